@@ -1,0 +1,59 @@
+"""Headless dynamics of the planar 2R arm, after the course note *Inverse Dynamic Model of the 2R robot
+with gravity using Lagrange's method* (G. Garcia, M. Stein, ECN/RWU 2022).
+
+The documented surface is what this module exports:
+
+>>> import numpy as np
+>>> from dynamics import Params, idm, breakdown, regressor, parameter_names, parameter_vector, ddm
+>>> p = Params()
+>>> q, qd, qdd = np.array([0.3, -0.5]), np.array([1.0, 2.0]), np.array([0.5, -1.0])
+>>> Gamma = idm(q, qd, qdd, p)
+>>> Gamma.shape
+(2,)
+>>> W = regressor(q, qd, qdd, p, "standard")
+>>> bool(np.allclose(W @ parameter_vector(p, "standard"), Gamma))
+True
+
+The symbolic derivation (sympy) is loaded only when asked for: ``dynamics.derivation.derive()``;
+importing this package does not import sympy, nor anything of the GUI.
+"""
+
+from .base_params import BaseParameters, base_parameters, minimum_samples
+from .glossary import GLOSSARY, Entry
+from .models import MODELS, Model, parameter_names
+from .numeric import (
+    breakdown,
+    coriolis_matrix,
+    ddm,
+    idm,
+    inertia_matrix,
+    kinetic_energy,
+    potential_energy,
+)
+from .params import PARAM_GROUPS, STANDARD_NAMES, Params, problems
+from .regressor import parameter_vector, regressor, stack
+
+__all__ = [
+    "GLOSSARY",
+    "MODELS",
+    "PARAM_GROUPS",
+    "STANDARD_NAMES",
+    "BaseParameters",
+    "Entry",
+    "Model",
+    "Params",
+    "base_parameters",
+    "breakdown",
+    "coriolis_matrix",
+    "ddm",
+    "idm",
+    "inertia_matrix",
+    "kinetic_energy",
+    "minimum_samples",
+    "parameter_names",
+    "parameter_vector",
+    "potential_energy",
+    "problems",
+    "regressor",
+    "stack",
+]

@@ -1,0 +1,90 @@
+"""Runs a generated kernel over arrays of any leading shape: checked inputs, cache-sized chunks, threads.
+
+Why chunks: a kernel is ~30 numpy operations; on 10^6 samples each would stream 8 MB through memory,
+while on 8192 samples every temporary stays in the CPU cache (measured here: a multiply costs 0.4 ns a
+sample in cache, 0.7 ns from memory). Why threads: numpy releases the GIL inside its loops, so chunks run
+on every core at once. Small inputs (one state from a slider) skip both.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from functools import cache
+
+import numpy as np
+import numpy.typing as npt
+
+Array = npt.NDArray[np.float64]
+
+CHUNK = 8192
+_PARALLEL_MIN = 4 * CHUNK
+
+
+@cache
+def _pool() -> ThreadPoolExecutor | None:
+    """One pool for the process, created on first large evaluation; None on a single core."""
+    workers = int(os.environ.get("DYNAMICS_THREADS", min(os.cpu_count() or 1, 4)))
+    return ThreadPoolExecutor(max_workers=workers, thread_name_prefix="dynamics") if workers > 1 else None
+
+
+def joint_array(x: npt.ArrayLike, name: str) -> Array:
+    """``x`` as a float array of shape (..., 2), or a ValueError that says what is wrong."""
+    try:
+        a = np.asarray(x, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be an array of numbers of shape (..., 2): {exc}") from None
+    if a.ndim == 0 or a.shape[-1] != 2:
+        raise ValueError(f"{name} must have shape (..., 2), one value per joint; got shape {a.shape}")
+    return a
+
+
+def check_finite(named: dict[str, Array], lead: tuple[int, ...] = (), offset: int = 0) -> None:
+    """Raise a ValueError naming the first input that holds a NaN or an infinity, and where.
+
+    ``named`` holds (n, 2) blocks that start at flat sample ``offset`` of inputs of leading shape ``lead``.
+    """
+    for name, a in named.items():
+        if not np.isfinite(a).all():
+            row, col = (int(i) for i in np.argwhere(~np.isfinite(a))[0])
+            index = (*np.unravel_index(offset + row, lead), col) if lead else (col,)
+            where = ", ".join(str(int(i)) for i in index)
+            raise ValueError(f"{name} holds a NaN or an infinity at index ({where}): {a[row, col]}")
+
+
+def evaluate(
+    kernel: Callable[..., tuple],
+    inputs: dict[str, Array],
+    p: object,
+    slots: Sequence[tuple[int, ...]],
+    out_shape: tuple[int, ...],
+) -> Array:
+    """Evaluate ``kernel`` on the joint inputs and scatter its outputs into a new array.
+
+    ``inputs`` are (..., 2) arrays (broadcast together, checked finite); the kernel receives their
+    columns in order. Output k goes to ``out[..., *slots[k]]``; ``out`` has shape (..., *out_shape) and
+    is zero elsewhere.
+    """
+    arrays = np.broadcast_arrays(*inputs.values())
+    lead = arrays[0].shape[:-1]
+    n = int(np.prod(lead, dtype=np.int64))
+    out = np.zeros((n, *out_shape))
+    flat = [a.reshape(n, 2) for a in arrays]
+
+    def run(lo: int, hi: int) -> None:
+        chunks = {name: f[lo:hi] for name, f in zip(inputs, flat)}
+        check_finite(chunks, lead, lo)  # before computing: no numpy warnings, a message that says where
+        cols = [c[:, j] for c in chunks.values() for j in (0, 1)]
+        for slot, value in zip(slots, kernel(*cols, p)):
+            out[(slice(lo, hi), *slot)] = value
+
+    pool = _pool() if n >= _PARALLEL_MIN else None
+    bounds = [(lo, min(lo + CHUNK, n)) for lo in range(0, n, CHUNK)] or [(0, 0)]
+    if pool is None:
+        for lo, hi in bounds:
+            run(lo, hi)
+    else:
+        for future in [pool.submit(run, lo, hi) for lo, hi in bounds]:
+            future.result()
+    return out.reshape(*lead, *out_shape)

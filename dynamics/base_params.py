@@ -1,0 +1,199 @@
+"""The rank test of §3.2 and the base (minimal) parameters, found from the numbers alone.
+
+Stack W over random states as eq. (29) does; its numerical rank is the number of parameters that can be
+identified. A QR decomposition then says which columns are independent and how the others depend on
+them: W_dep = W_ind β, so Γ = W_ind (K_ind + β K_dep), and each base parameter is the combination
+K_ind,i + Σ_j β_ij K_dep,j of standard parameters. On the standard model this is how Ja and MXa come
+out of the numbers.
+
+Two choices of the independent columns, both worth showing a student:
+- ``order="note"``: keep a column when it is independent of the columns before it in the note's order
+  (an unpivoted QR, as SymPyBotics does). zz1 is kept and absorbs Ia1 and m2: zz1 + n1² Ia1 + l1² m2 = Ja.
+- ``order="pivoted"``: QR with column pivoting takes the largest remaining column first. Ia1's column is
+  n1² times zz1's, so Ia1 is kept and stands for Ja / n1² -- the same information, scaled.
+
+The rank needs enough samples (2N rows and, for friction, speeds of both signs: with every θ̇i > 0,
+sgn(θ̇i) and the constant 1 are the same column, and Fs_i cannot be told from o_i).
+
+The tolerance is relative (σ_max · max(rows, cols) · eps, numpy's choice): an absolute one breaks as
+soon as units, gear ratios or sample counts change.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+
+from ._engine import Array
+from .models import parameter_names
+from .params import Params
+from .regressor import regressor, stack
+
+
+@dataclass(frozen=True)
+class BaseParameters:
+    """Result of the rank test: which parameters are identifiable and what each base parameter means."""
+
+    model: str
+    names: tuple[str, ...]  # the model's parameters (the columns of W)
+    rank: int
+    singular_values: Array
+    tolerance: float
+    independent: tuple[int, ...]  # columns kept, in the order of ``names``' base set
+    dependent: tuple[int, ...]
+    combination: Array  # (rank, n): base parameter i = combination[i] @ K
+    order: str
+    samples: int
+
+    @property
+    def base_names(self) -> tuple[str, ...]:
+        return tuple(self.names[i] for i in self.independent)
+
+    def base_vector(self, K: Array) -> Array:
+        """The base parameters for a full parameter vector K of the model."""
+        return self.combination @ np.asarray(K, dtype=np.float64)
+
+    def describe(self, p: Params | None = None) -> list[str]:
+        """One line a base parameter: 'zz1 -> zz1 + 2500 Ia1 (= n1²) + 0.0625 m2 (= l1²)'."""
+        lines = []
+        for i, col in enumerate(self.independent):
+            terms = [self.names[col]]
+            for j in self.dependent:
+                c = self.combination[i, j]
+                if c == 0.0:
+                    continue
+                known = recognise(c, p) if p is not None else None
+                sign = "-" if c < 0 else "+"
+                terms.append(f"{sign} {abs(c):.6g} {self.names[j]}" + (f" ({known})" if known else ""))
+            lines.append(f"{self.names[col]} -> " + " ".join(terms))
+        return lines
+
+
+def random_states(n: int, rng: np.random.Generator) -> tuple[Array, Array, Array]:
+    """n random states, with speeds of both signs: q in [-π, π], q̇ in [-2, 2], q̈ in [-5, 5]."""
+    q = rng.uniform(-np.pi, np.pi, (n, 2))
+    qd = rng.uniform(-2.0, 2.0, (n, 2))
+    qdd = rng.uniform(-5.0, 5.0, (n, 2))
+    return q, qd, qdd
+
+
+def stacked_regressor(q: Array, qd: Array, qdd: Array, p: Params, model: str) -> Array:
+    """W_all of eq. (29): the regressor of every sample, all Γ1 rows first, then all Γ2 rows."""
+    return stack(regressor(q, qd, qdd, p, model))
+
+
+def numerical_rank(W: Array) -> tuple[int, Array, float]:
+    """Rank of W with numpy's relative tolerance; also its singular values and that tolerance."""
+    sv = np.linalg.svd(W, compute_uv=False)
+    tol = float(sv.max() * max(W.shape) * np.finfo(np.float64).eps) if sv.size else 0.0
+    return int((sv > tol).sum()), sv, tol
+
+
+def base_parameters_of(
+    W: Array, names: tuple[str, ...], order: str = "note", model: str = ""
+) -> BaseParameters:
+    """Rank and base parameters of a stacked regressor W (2N x n) whose columns are ``names``."""
+    if order not in ("note", "pivoted"):
+        raise ValueError(f"order must be 'note' or 'pivoted', got {order!r}")
+    import scipy.linalg  # here, not at the top: `import dynamics` stays fast
+
+    rank, sv, tol = numerical_rank(W)
+    n = W.shape[1]
+    if order == "pivoted":
+        _, R, piv = scipy.linalg.qr(W, mode="economic", pivoting=True)
+        independent = tuple(int(i) for i in piv[:rank])
+    else:
+        _, R = scipy.linalg.qr(W, mode="economic")
+        diag = np.abs(np.diag(R))
+        # A column is dependent on those before it when its part orthogonal to them is ~0.
+        keep = diag > max(W.shape) * np.finfo(np.float64).eps * diag.max()
+        independent = tuple(int(i) for i in np.flatnonzero(keep))
+        if len(independent) != rank:
+            raise np.linalg.LinAlgError(f"ordered QR found {len(independent)} columns, SVD rank {rank}")
+    dependent = tuple(i for i in range(n) if i not in independent)
+    combination = np.zeros((rank, n))
+    combination[np.arange(rank), list(independent)] = 1.0
+    if dependent:
+        beta, *_ = np.linalg.lstsq(W[:, list(independent)], W[:, list(dependent)], rcond=None)
+        beta[np.abs(beta) < 1e-9 * max(1.0, np.abs(beta).max())] = 0.0
+        combination[:, list(dependent)] = beta
+    return BaseParameters(
+        model, names, rank, sv, tol, independent, dependent, combination, order, W.shape[0] // 2
+    )
+
+
+def base_parameters(
+    p: Params | None = None,
+    model: str = "standard",
+    order: str = "note",
+    samples: int = 100,
+    seed: int = 0,
+) -> BaseParameters:
+    """The rank test on ``samples`` random states (speeds of both signs) for ``model``.
+
+    >>> b = base_parameters(Params(), "standard")
+    >>> b.rank, b.base_names[:2]
+    (11, ('zz1', 'mx1'))
+    >>> b.describe(Params())[0]
+    'zz1 -> zz1 + 2500 Ia1 (n1²) + 0.0625 m2 (l1²)'
+    """
+    p = p or Params()
+    q, qd, qdd = random_states(samples, np.random.default_rng(seed))
+    W = stacked_regressor(q, qd, qdd, p, model)
+    return base_parameters_of(W, parameter_names(model), order, model)
+
+
+def minimum_samples(p: Params | None = None, model: str = "standard", seed: int = 0, limit: int = 50) -> int:
+    """Smallest number of random states whose stacked W reaches the model's full rank.
+
+    >>> minimum_samples(Params(), "horizontal")
+    2
+    """
+    p = p or Params()
+    full = base_parameters(p, model, samples=max(limit, 20), seed=seed).rank
+    q, qd, qdd = random_states(limit, np.random.default_rng(seed + 1))
+    for n in range(1, limit + 1):
+        if numerical_rank(stacked_regressor(q[:n], qd[:n], qdd[:n], p, model))[0] == full:
+            return n
+    raise RuntimeError(f"{model}: full rank {full} not reached with {limit} samples")
+
+
+@cache
+def _candidates(l1: float, n1: float, n2: float, g: float) -> tuple[tuple[str, float], ...]:
+    names = {"l1": l1, "n1": n1, "n2": n2, "g": g}
+    out = []
+    for powers in itertools.product((0, 1, 2, -1, -2), (0, 2, -2), (0, 2, -2), (0, 1, -1)):
+        value, num, den = 1.0, [], []
+        for (name, base), k in zip(names.items(), powers):
+            value *= base**k
+            text = name + ("²" if abs(k) == 2 else "")
+            if k > 0:
+                num.append(text)
+            elif k < 0:
+                den.append(text)
+        if num or den:
+            label = (" ".join(num) or "1") + ("/" + " ".join(den) if den else "")
+            out.append((label, value))
+    # Simplest first; joint 1's gear before joint 2's when both give the same number.
+    out.sort(key=lambda item: (item[0].count(" ") + item[0].count("/"), "n2" in item[0]))
+    return tuple(out)
+
+
+def recognise(coefficient: float, p: Params | None) -> str | None:
+    """The product of known constants (l1, n1, n2, g, up to squares) that equals ``coefficient``.
+
+    Only a hint for display: with n1 = n2 the first match (n1) is returned.
+
+    >>> recognise(0.0625, Params())
+    'l1²'
+    """
+    if p is None or coefficient == 0:
+        return None
+    sign = "-" if coefficient < 0 else ""
+    for label, value in _candidates(p.l1, p.n1, p.n2, p.g):
+        if abs(abs(coefficient) - value) <= 1e-6 * value:
+            return sign + label
+    return None

@@ -1,0 +1,368 @@
+"""Generate the numeric kernels (``dynamics/_kernels.py``) from the symbolic derivation.
+
+Why generate: the numbers must be the derivation's, and the import must not wait for sympy. Why not
+``lambdify``: speed on 10^6 samples is decided by how many passes over memory the code makes, so the
+printer here (1) hoists every product of constants into a scalar computed once per call, (2) computes
+sin/cos of θ1 and θ2 once and gets cos(θ1+θ2), sin(θ1+θ2) from them (one cosine costs as much as ~20
+multiplications), (3) factors each expression greedily (multivariate Horner) to cut array operations,
+and (4) writes x² as x*x.
+
+Run ``python -m dynamics.codegen`` after changing the derivation; ``--check`` exits non-zero when the
+committed file is stale (the test suite runs that check).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections import Counter
+from dataclasses import dataclass
+from pathlib import Path
+
+import sympy as sp
+from sympy import cos, sign, sin
+
+from . import symbols as s
+from .derivation import derive
+from .linear_form import K_in_standard, regressor, torque
+from .models import MODELS
+from .params import Params
+
+TARGET = Path(__file__).with_name("_kernels.py")
+
+PARAM_NAMES = tuple(Params.__dataclass_fields__)
+PARAM_SYMBOLS = {s.by_name[n] for n in PARAM_NAMES if n in s.by_name}
+
+# Array symbols standing for the trigonometric functions of the joint angles.
+s1, c1, s2, c2, s12, c12 = sp.symbols("s1 c1 s2 c2 s12 c12", real=True)
+sgn1, sgn2 = sp.symbols("sgn1 sgn2", real=True)
+_TRIG_LINES = {
+    s1: "s1 = sin(q1)",
+    c1: "c1 = cos(q1)",
+    s2: "s2 = sin(q2)",
+    c2: "c2 = cos(q2)",
+    s12: "s12 = s1*c2 + c1*s2  # sin(q1 + q2), no extra sine",
+    c12: "c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra cosine",
+    sgn1: "sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)",
+    sgn2: "sgn2 = sign(qd2)",
+}
+_TRIG_NEEDS = {s12: (s1, c1, s2, c2), c12: (s1, c1, s2, c2)}
+
+
+def _to_arrays(expr: sp.Expr) -> sp.Expr:
+    """Replace sin, cos and sign of the joint variables by the array symbols above."""
+    table = {
+        sin(s.q1): s1, cos(s.q1): c1, sin(s.q2): s2, cos(s.q2): c2,
+        sin(s.q1 + s.q2): s12, cos(s.q1 + s.q2): c12, sign(s.qd1): sgn1, sign(s.qd2): sgn2,
+    }  # fmt: skip
+    out = sp.sympify(expr).xreplace(table)
+    stray = out.atoms(sp.sin, sp.cos, sp.sign)
+    if stray:
+        raise ValueError(f"cannot generate code for {stray}")
+    return out
+
+
+@dataclass
+class Kernel:
+    """One generated function: its name, inputs, docstring and its (name, expression) lines."""
+
+    name: str
+    inputs: tuple[str, ...]
+    doc: str
+    lines: list[tuple[str, sp.Expr]]  # intermediate and output assignments, in order
+    outputs: tuple[str, ...]
+
+
+class _Printer:
+    """Prints an expression as numpy code, constants first in every product (they are scalars)."""
+
+    def __init__(self, scalars: set[sp.Symbol]) -> None:
+        self.scalars = scalars
+
+    def is_scalar(self, e: sp.Expr) -> bool:
+        return e.free_symbols <= self.scalars
+
+    def __call__(self, e: sp.Expr) -> str:
+        if e.is_Symbol:
+            return e.name
+        if e.is_Integer:
+            return str(int(e))
+        if e.is_Number:
+            return repr(float(e))
+        if e.is_Add:
+            return self._add(e)
+        if e.is_Mul:
+            return self._mul(e)
+        if e.is_Pow:
+            return self._pow(e)
+        raise ValueError(f"no code for {e!r}")
+
+    def _paren(self, e: sp.Expr) -> str:
+        text = self(e)
+        return f"({text})" if e.is_Add or (e.is_Number and e < 0) else text
+
+    def _add(self, e: sp.Expr) -> str:
+        # Array terms first, constants last: fewer temporaries when a constant is added once.
+        terms = sorted(e.args, key=lambda t: (self.is_scalar(t), sp.default_sort_key(t)))
+        out = ""
+        for i, term in enumerate(terms):
+            coeff, _ = term.as_coeff_Mul()
+            negative = coeff.is_Number and coeff < 0
+            text = self(-term) if negative else self(term)
+            if i == 0:
+                out = f"-{self._paren(-term)}" if negative else text
+            else:
+                out += f" - {text}" if negative else f" + {text}"
+        return out
+
+    def _mul(self, e: sp.Expr) -> str:
+        coeff, factors = e.as_coeff_mul()
+        sign_ = "-" if coeff < 0 else ""
+        coeff = abs(coeff)
+        numer = [f for f in factors if not (f.is_Pow and f.exp.is_negative)]
+        denom = [1 / f for f in factors if f.is_Pow and f.exp.is_negative]
+        scal = [f for f in numer if self.is_scalar(f)]
+        arr = [f for f in numer if not self.is_scalar(f)]
+        pieces = [] if coeff == 1 else [self(coeff)]
+        pieces += [self._paren(f) for f in scal]
+        for f in arr:
+            if f.is_Pow and f.exp.is_Integer and f.exp > 0:
+                pieces += [self._paren(f.base)] * int(f.exp)
+            else:
+                pieces.append(self._paren(f))
+        text = "*".join(pieces) if pieces else "1"
+        for d in denom:
+            text += f"/{self._paren(d) if not d.is_Mul else '(' + self(d) + ')'}"
+        return sign_ + text
+
+    def _pow(self, e: sp.Expr) -> str:
+        base, exp = e.args
+        if exp.is_Integer and exp > 0:
+            return "*".join([self._paren(base)] * int(exp))
+        if exp == -1:
+            return f"1/{self._paren(base)}"
+        return f"{self._paren(base)}**{self(exp)}"
+
+
+def _horner(terms: list[tuple[sp.Expr, Counter]], arrays: set[sp.Symbol]) -> sp.Expr:
+    """Greedy multivariate Horner form of Σ coeff·monomial: factor out the array variable that
+    occurs in the most terms, recurse on both halves."""
+    if not terms:
+        return sp.Integer(0)
+    counts = Counter(v for _, mono in terms for v, n in mono.items() if n > 0)
+    if not counts or counts.most_common(1)[0][1] < 2:
+        return sp.Add(*(coeff * sp.Mul(*(v**n for v, n in mono.items())) for coeff, mono in terms))
+    var = max(counts, key=lambda v: (counts[v], sp.default_sort_key(v)))
+    with_v, without = [], []
+    for coeff, mono in terms:
+        if mono.get(var, 0) > 0:
+            reduced = Counter(mono)
+            reduced[var] -= 1
+            with_v.append((coeff, +reduced))
+        else:
+            without.append((coeff, mono))
+    return var * _horner(with_v, arrays) + _horner(without, arrays)
+
+
+def _split(expr: sp.Expr, arrays: set[sp.Symbol]) -> list[tuple[sp.Expr, Counter]]:
+    """Σ coeff·monomial with coeff free of array symbols; coefficients of equal monomials summed."""
+    grouped: dict[tuple, sp.Expr] = {}
+    for term in sp.Add.make_args(sp.expand(expr)):
+        coeff, mono = sp.Integer(1), Counter()
+        for factor in sp.Mul.make_args(term):
+            base, exp = factor.as_base_exp()
+            if base in arrays:
+                mono[base] += int(exp)
+            else:
+                coeff *= factor
+        key = tuple(sorted(((v.name, n) for v, n in mono.items())))
+        grouped[key] = grouped.get(key, sp.Integer(0)) + coeff
+    out = []
+    for key, coeff in grouped.items():
+        mono = Counter({sp.Symbol(name, real=True): n for name, n in key})
+        out.append((sp.factor(coeff), mono))
+    return out
+
+
+def _emit(kernel: Kernel) -> str:
+    """Source of one kernel function."""
+    arrays = {sp.Symbol(n, real=True) for n in kernel.inputs} | set(_TRIG_LINES)
+    constant_names: set[sp.Symbol] = set()
+    scalars_used: dict[sp.Expr, sp.Symbol] = {}
+    body: list[tuple[str, sp.Expr]] = []
+    for name, expr in kernel.lines:
+        expr = _to_arrays(expr)
+        if not (expr.free_symbols & arrays):  # a constant of the arm: stays a scalar
+            body.append((name, sp.factor(expr)))
+            constant_names.add(sp.Symbol(name, real=True))
+            continue
+        arrays.add(sp.Symbol(name, real=True))
+        if not expr.is_polynomial(*arrays):  # e.g. 1/det: printed as it stands
+            body.append((name, expr))
+            continue
+        terms = []
+        for coeff, mono in _split(expr, arrays):
+            if coeff.is_Number or coeff.is_Symbol:
+                terms.append((coeff, mono))
+                continue
+            if coeff not in scalars_used:
+                scalars_used[coeff] = sp.Symbol(f"k{len(scalars_used)}", real=True)
+            terms.append((scalars_used[coeff], mono))
+        body.append((name, _horner(terms, arrays)))
+
+    scalars = PARAM_SYMBOLS | set(scalars_used.values()) | constant_names
+    pr = _Printer(scalars)
+    used = set().union(*(e.free_symbols for _, e in body), *(k.free_symbols for k in scalars_used))
+    params = [n for n in PARAM_NAMES if s.by_name.get(n) in used]
+    trig = [t for t in _TRIG_LINES if t in used]
+    for t in list(trig):
+        trig += [n for n in _TRIG_NEEDS.get(t, ()) if n not in trig]
+    trig_order = [t for t in _TRIG_LINES if t in trig]
+
+    lines = [f"def {kernel.name}({', '.join(kernel.inputs)}, p):", f'    """{kernel.doc}"""']
+    lines += [f"    {n} = p.{n}" for n in params]
+    lines += [f"    {k.name} = {pr(coeff)}" for coeff, k in scalars_used.items()]
+    lines += [f"    {_TRIG_LINES[t]}" for t in trig_order]
+    lines += [f"    {name} = {pr(expr)}" for name, expr in body]
+    lines.append(f"    return ({', '.join(kernel.outputs)},)")
+    return "\n".join(lines)
+
+
+def _kernels() -> list[Kernel]:
+    d = derive()
+    H, C = d["H"], d["C"]
+    state = ("q1", "q2", "qd1", "qd2", "qdd1", "qdd2")
+    parts = ("inertial", "coriolis", "gravity", "friction")
+    out = [
+        Kernel(
+            "inertia_matrix",
+            ("q1", "q2"),
+            "H(q), eq. (17): H11, H12, H22.",
+            [("H11", H[0, 0]), ("H12", H[0, 1]), ("H22", H[1, 1])],
+            ("H11", "H12", "H22"),
+        ),
+        Kernel(
+            "coriolis_matrix",
+            ("q1", "q2", "qd1", "qd2"),
+            "C(q, q̇) of Christoffel symbols: C11, C12, C21, C22.",
+            [(f"C{i + 1}{j + 1}", C[i, j]) for i in range(2) for j in range(2)],
+            ("C11", "C12", "C21", "C22"),
+        ),
+        Kernel(
+            "breakdown",
+            state,
+            "Γ's four parts, eq. (24): inertial, Coriolis/centrifugal, gravity, friction.",
+            [(f"{part}{j + 1}", d[part][j]) for part in parts for j in range(2)],
+            tuple(f"{part}{j + 1}" for part in parts for j in range(2)),
+        ),
+        Kernel(
+            "idm",
+            state,
+            "Γ of eq. (24) (g = 0 for the horizontal plane, zero friction for eq. (23)).",
+            [("Gamma1", d["Gamma"][0]), ("Gamma2", d["Gamma"][1])],
+            ("Gamma1", "Gamma2"),
+        ),
+    ]
+    # Direct dynamic model, eq. (2): q̈ = H⁻¹ (Γ - C q̇ - G - F), by Cramer's rule on the 2 x 2 H.
+    n = [d["coriolis"][j] + d["gravity"][j] + d["friction"][j] for j in range(2)]
+    H11, H12, H22, inv_det = sp.symbols("H11 H12 H22 inv_det", real=True)
+    r1, r2, G1, G2 = sp.symbols("r1 r2 Gamma1 Gamma2", real=True)
+    out.append(
+        Kernel(
+            "ddm",
+            ("q1", "q2", "qd1", "qd2", "Gamma1", "Gamma2"),
+            "q̈ of the direct dynamic model, eq. (2), for joint torques Γ.",
+            [
+                ("H11", H[0, 0]),
+                ("H12", H[0, 1]),
+                ("H22", H[1, 1]),
+                ("inv_det", 1 / (H11 * H22 - H12**2)),
+                ("r1", G1 - n[0]),
+                ("r2", G2 - n[1]),
+                ("qdd1", inv_det * (H22 * r1 - H12 * r2)),
+                ("qdd2", inv_det * (H11 * r2 - H12 * r1)),
+            ],
+            ("qdd1", "qdd2"),
+        )
+    )
+    out.append(
+        Kernel(
+            "energies",
+            ("q1", "q2", "qd1", "qd2"),
+            "Kinetic energy E, eq. (15), and potential energy U, eq. (6).",
+            [("E", d["E"]), ("U", d["U"])],
+            ("E", "U"),
+        )
+    )
+    for name, model in MODELS.items():
+        W = regressor(name)
+        entries = [(i, j) for i in range(2) for j in range(W.shape[1]) if W[i, j] != 0]
+        out.append(
+            Kernel(
+                f"regressor_{name}",
+                state,
+                f"Non-zero entries of W for the '{name}' model, eq. {model.eq}, row by row.",
+                [(f"W{i + 1}_{j + 1}", W[i, j]) for i, j in entries],
+                tuple(f"W{i + 1}_{j + 1}" for i, j in entries),
+            )
+        )
+    return out
+
+
+def _entries_table() -> str:
+    rows = []
+    for name in MODELS:
+        W = regressor(name)
+        entries = tuple((i, j) for i in range(2) for j in range(W.shape[1]) if W[i, j] != 0)
+        rows.append(f"    {name!r}: ({W.shape[1]}, {entries!r}),")
+    return "REGRESSOR_ENTRIES = {\n" + "\n".join(rows) + "\n}"
+
+
+def _parameter_vectors() -> str:
+    pr = _Printer(set())
+    out = []
+    for name, model in MODELS.items():
+        body = ", ".join(pr(e) for e in K_in_standard(name))
+        needed = sorted({str(v) for e in K_in_standard(name) for v in e.free_symbols})
+        out.append(
+            f"def parameter_vector_{name}(p):\n"
+            f'    """K of eq. {model.eq}, in the note\'s order."""\n'
+            + "".join(f"    {v} = p.{v}\n" for v in needed)
+            + f"    return ({body},)"
+        )
+    return "\n\n\n".join(out)
+
+
+def generate() -> str:
+    """The whole source of ``_kernels.py``."""
+    torque()  # the derivation runs once here; the kernels below read its cached results
+    header = (
+        "# Generated by `python -m dynamics.codegen` from dynamics/derivation.py -- do not edit by hand.\n"
+        '"""Numeric kernels of the 2R model, generated from the symbolic derivation.\n\n'
+        "Each takes arrays of one shape (or scalars) and the parameters ``p``; constant outputs come\n"
+        "back as Python floats for the caller to broadcast. The public, checked API is in\n"
+        '``dynamics.numeric``."""\n\n'
+        "from numpy import cos, sign, sin\n"
+    )
+    body = "\n\n\n".join(_emit(k) for k in _kernels())
+    return f"{header}\n{_entries_table()}\n\n\n{body}\n\n\n{_parameter_vectors()}\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="exit 1 if dynamics/_kernels.py is stale")
+    args = parser.parse_args(argv)
+    source = generate()
+    if args.check:
+        if not TARGET.exists() or TARGET.read_text() != source:
+            print(f"{TARGET} is stale: run python -m dynamics.codegen", file=sys.stderr)
+            return 1
+        print(f"{TARGET} is up to date")
+        return 0
+    TARGET.write_text(source)
+    print(f"wrote {TARGET}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

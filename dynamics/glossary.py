@@ -1,0 +1,169 @@
+"""The glossary: every symbol of the course note, its meaning, SI unit, display form and place in the note.
+
+One table serves the code, the GUI labels, the lesson text and the rendered equations, so that a symbol
+reads the same everywhere. Code names follow the note's spelling (``zz1``, ``mx2``, ``Ia1``, ``Fs1``);
+the note's θ1, θ̇1, θ̈1 are ``q1``, ``qd1``, ``qdd1`` in code (vectors ``q``, ``qd``, ``qdd``).
+
+Source: G. Garcia and M. Stein, *Inverse Dynamic Model of the 2R robot with gravity using Lagrange's
+method*, ECN/RWU, 2022 (``shared/seed/idm-2r-lagrange.txt``), and its reference [2] for the parameters.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+Kind = Literal["state", "parameter", "constant", "regrouped", "derived"]
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One symbol: how code spells it, how the note writes it, what it means."""
+
+    name: str
+    latex: str
+    meaning: str
+    unit: str
+    note: str
+    kind: Kind
+
+
+def _e(name: str, latex: str, meaning: str, unit: str, note: str, kind: Kind) -> Entry:
+    return Entry(name, latex, meaning, unit, note, kind)
+
+
+_ENTRIES = (
+    # Joint state (the note's θi and their time derivatives).
+    _e("q1", r"\theta_{1}", "angle of joint 1, from the horizontal x0 axis", "rad", "Fig. 1, §2.2", "state"),
+    _e("q2", r"\theta_{2}", "angle of joint 2, link 2 relative to link 1", "rad", "Fig. 1, §2.2", "state"),
+    _e("qd1", r"\dot{\theta}_{1}", "speed of joint 1", "rad/s", "§2.3", "state"),
+    _e("qd2", r"\dot{\theta}_{2}", "speed of joint 2", "rad/s", "§2.3", "state"),
+    _e("qdd1", r"\ddot{\theta}_{1}", "acceleration of joint 1", "rad/s²", "§2.5", "state"),
+    _e("qdd2", r"\ddot{\theta}_{2}", "acceleration of joint 2", "rad/s²", "§2.5", "state"),
+    _e(
+        "Gamma1",
+        r"\Gamma_{1}",
+        "torque of joint 1 (motor torque seen at the joint)",
+        "N·m",
+        "eq. (23)-(24)",
+        "derived",
+    ),
+    _e("Gamma2", r"\Gamma_{2}", "torque of joint 2", "N·m", "eq. (23)-(24)", "derived"),
+    # Constants of the robot that are not identified.
+    _e("l1", r"l_{1}", "length of link 1 (O1 to O2)", "m", "Fig. 1; §3.1: known, not identified", "constant"),
+    _e("l2", r"l_{2}", "length of link 2 (O2 to the tip), for drawing only", "m", "Fig. 1", "constant"),
+    _e("g", r"g", "acceleration of gravity", "m/s²", "eq. (5)", "constant"),
+    _e("n1", r"n_{1}", "gear ratio of joint 1 (rotor speed / joint speed)", "1", "eq. (12)", "constant"),
+    _e("n2", r"n_{2}", "gear ratio of joint 2", "1", "eq. (14)", "constant"),
+    # Standard inertial parameters, in the order of the note's vector χ, eq. (3).
+    _e(
+        "zz1",
+        r"\mathit{zz}_{1}",
+        "inertia of link 1 about joint axis z1 (at O1)",
+        "kg·m²",
+        "eq. (3), (10)",
+        "parameter",
+    ),
+    _e(
+        "mx1",
+        r"\mathit{mx}_{1}",
+        "first moment of link 1 along x1: m1·c1",
+        "kg·m",
+        "eq. (3), (6)",
+        "parameter",
+    ),
+    _e("m1", r"m_{1}", "mass of link 1 (with the stator of motor 2)", "kg", "eq. (3), (5)", "parameter"),
+    _e(
+        "Ia1",
+        r"\mathit{Ia}_{1}",
+        "inertia of the rotor of motor 1 (with its gearbox)",
+        "kg·m²",
+        "eq. (3), (12)",
+        "parameter",
+    ),
+    _e(
+        "zz2",
+        r"\mathit{zz}_{2}",
+        "inertia of link 2 about joint axis z2 (at O2)",
+        "kg·m²",
+        "eq. (3), (13)",
+        "parameter",
+    ),
+    _e(
+        "mx2",
+        r"\mathit{mx}_{2}",
+        "first moment of link 2 along x2: m2·c2",
+        "kg·m",
+        "eq. (3), (6)",
+        "parameter",
+    ),
+    _e("m2", r"m_{2}", "mass of link 2", "kg", "eq. (3), (5)", "parameter"),
+    _e(
+        "Ia2",
+        r"\mathit{Ia}_{2}",
+        "inertia of the rotor of motor 2 (with its gearbox)",
+        "kg·m²",
+        "eq. (3), (14)",
+        "parameter",
+    ),
+    # Friction parameters, eq. (24).
+    _e("Fs1", r"F_{s1}", "Coulomb friction of joint 1", "N·m", "eq. (24)", "parameter"),
+    _e(
+        "o1",
+        r"o_{1}",
+        "offset of the Coulomb friction of joint 1 (asymmetry)",
+        "N·m",
+        "eq. (24), Fig. 3",
+        "parameter",
+    ),
+    _e("Fv1", r"F_{v1}", "viscous friction of joint 1", "N·m·s/rad", "eq. (24)", "parameter"),
+    _e("Fs2", r"F_{s2}", "Coulomb friction of joint 2", "N·m", "eq. (24)", "parameter"),
+    _e("o2", r"o_{2}", "offset of the Coulomb friction of joint 2", "N·m", "eq. (24), Fig. 3", "parameter"),
+    _e("Fv2", r"F_{v2}", "viscous friction of joint 2", "N·m·s/rad", "eq. (24)", "parameter"),
+    # Regrouped (minimal) parameters, §3.
+    _e(
+        "Ja",
+        r"J_{a}",
+        "regrouped inertia of joint 1: zz1 + n1²·Ia1 + l1²·m2",
+        "kg·m²",
+        "eq. (28)",
+        "regrouped",
+    ),
+    _e(
+        "MXa",
+        r"\mathit{MX}_{a}",
+        "regrouped first moment of link 1: mx1 + l1·m2",
+        "kg·m",
+        "eq. (34)",
+        "regrouped",
+    ),
+    # Derived quantities shown by the lessons and the app.
+    _e("c1", r"c_{1}", "distance O1G1 along x1 (mx1 = m1·c1)", "m", "§2.2, Fig. 2", "derived"),
+    _e("c2", r"c_{2}", "distance O2G2 along x2 (mx2 = m2·c2)", "m", "§2.2, Fig. 2", "derived"),
+    _e(
+        "U",
+        r"U",
+        "potential energy of the arm (zero when fully extended horizontally)",
+        "J",
+        "eq. (5)-(6)",
+        "derived",
+    ),
+    _e("E", r"E", "kinetic energy of the arm, rotors included", "J", "eq. (15)-(16)", "derived"),
+    _e("L", r"L", "Lagrangian L = E - U", "J", "eq. (18)", "derived"),
+    _e("H11", r"H_{11}", "inertia matrix entry (1,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
+    _e("H12", r"H_{12}", "inertia matrix entry (1,2) = (2,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
+    _e("H22", r"H_{22}", "inertia matrix entry (2,2), constant", "kg·m²", "eq. (17)", "derived"),
+)
+
+GLOSSARY: dict[str, Entry] = {entry.name: entry for entry in _ENTRIES}
+
+
+def latex_name(name: str) -> str:
+    """The note's display form of a code name, as LaTeX (``'Fs1'`` -> ``'F_{s1}'``)."""
+    return GLOSSARY[name].latex
+
+
+def label(name: str) -> str:
+    """A plain-text label with the unit, for GUI controls: ``'zz1 [kg·m²]'``."""
+    entry = GLOSSARY[name]
+    return f"{name} [{entry.unit}]"

@@ -1,0 +1,66 @@
+"""Γ = W(q, q̇, q̈) K, derived: the regressors of eqs. (26), (30), (35) and (37) from the derivation of §2.
+
+Γ is linear in the standard parameters, so W is the Jacobian of Γ with respect to K. For the regrouped
+models the standard parameters that cannot be told apart are first replaced by the regrouped ones
+(zz1 = Ja - n1² Ia1 - l1² m2, mx1 = MXa - l1 m2): every standard parameter that Ja or MXa absorbs then
+drops out, which is the proof, parameter by parameter, that the regrouping is exact.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import sympy as sp
+
+from . import symbols as s
+from .derivation import derive
+from .models import model_spec
+
+# What the regrouped parameters stand for, eqs. (28) and (34).
+REGROUPED: dict[sp.Symbol, sp.Expr] = {
+    s.Ja: s.zz1 + s.n1**2 * s.Ia1 + s.l1**2 * s.m2,
+    s.MXa: s.mx1 + s.l1 * s.m2,
+}
+# The substitutions that put them in: the note's choice of which standard parameter each replaces.
+_ABSORBED = {s.Ja: (s.zz1, s.Ja - s.n1**2 * s.Ia1 - s.l1**2 * s.m2), s.MXa: (s.mx1, s.MXa - s.l1 * s.m2)}
+
+
+def torque(gravity: bool = True, friction: bool = True) -> sp.Matrix:
+    """Γ of eq. (24), or of eq. (23) without friction, or of eq. (25) in the horizontal plane."""
+    d = derive()
+    Gamma = d["Gamma"] if friction else d["Gamma_rigid"]
+    if not gravity:
+        Gamma = Gamma.subs(s.g, 0)
+    return Gamma.applyfunc(sp.expand)
+
+
+@cache
+def K_symbols(model: str) -> tuple[sp.Symbol, ...]:
+    """The parameter vector K of ``model`` as sympy symbols, in the note's order."""
+    return tuple(s.by_name[name] for name in model_spec(model).names)
+
+
+@cache
+def K_in_standard(model: str) -> tuple[sp.Expr, ...]:
+    """Each entry of K written with the standard parameters (Ja -> zz1 + n1² Ia1 + l1² m2 ...)."""
+    return tuple(REGROUPED.get(k, k) for k in K_symbols(model))
+
+
+@cache
+def regressor(model: str) -> sp.Matrix:
+    """W of ``model``, a 2 x n sympy matrix with Γ = W K exactly (checked on construction)."""
+    spec = model_spec(model)
+    K = K_symbols(model)
+    Gamma = torque(spec.gravity, spec.friction)
+    for k in K:
+        if k in _ABSORBED:
+            old, new = _ABSORBED[k]
+            Gamma = Gamma.subs(old, new).applyfunc(sp.expand)
+    W = Gamma.jacobian(K)
+    residual = (Gamma - W * sp.Matrix(K)).applyfunc(sp.expand)
+    if residual != sp.zeros(2, 1):
+        raise AssertionError(f"Γ is not W K for {model}: left over {residual.T}")
+    leftover = W.free_symbols & {*s.standard, s.Ja, s.MXa}
+    if leftover:
+        raise AssertionError(f"W of {model} still holds parameters {leftover}")
+    return W

@@ -1,0 +1,36 @@
+"""The sympy symbols of the derivation, one per glossary entry, named as the code names them.
+
+``sym.zz1`` and ``p.zz1`` share a name, so the symbolic and numeric models read side by side.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+# Joint state: the note's θi, θ̇i, θ̈i.
+q1, q2 = sp.symbols("q1 q2", real=True)
+qd1, qd2 = sp.symbols("qd1 qd2", real=True)
+qdd1, qdd2 = sp.symbols("qdd1 qdd2", real=True)
+q = (q1, q2)
+qd = (qd1, qd2)
+qdd = (qdd1, qdd2)
+
+# Constants of the arm (known, not identified).
+l1, g, n1, n2 = sp.symbols("l1 g n1 n2", positive=True)
+
+# Standard inertial parameters, eq. (3).
+zz1, mx1, m1, Ia1, zz2, mx2, m2, Ia2 = sp.symbols("zz1 mx1 m1 Ia1 zz2 mx2 m2 Ia2", real=True)
+# Friction parameters, eq. (24).
+Fs1, o1, Fv1, Fs2, o2, Fv2 = sp.symbols("Fs1 o1 Fv1 Fs2 o2 Fv2", real=True)
+# Distances O_jG_j (mx_j = m_j c_j), used by the note before it substitutes them away.
+c1, c2 = sp.symbols("c1 c2", real=True)
+# Regrouped parameters, eqs. (28) and (34).
+Ja, MXa = sp.symbols("Ja MXa", real=True)
+
+chi = (zz1, mx1, m1, Ia1, zz2, mx2, m2, Ia2)
+friction = (Fs1, o1, Fv1, Fs2, o2, Fv2)
+standard = chi + friction
+
+by_name: dict[str, sp.Symbol] = {
+    s.name: s for s in (*q, *qd, *qdd, l1, g, n1, n2, *standard, c1, c2, Ja, MXa)
+}

@@ -1,0 +1,110 @@
+"""Γ = W K for the four models of §3, W against the Jacobian of the derivation, and the rank test."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from dynamics import MODELS, Params, base_parameters, idm, parameter_names, parameter_vector, regressor, stack
+from dynamics import symbols as s
+from dynamics.base_params import numerical_rank, random_states, stacked_regressor
+from dynamics.linear_form import regressor as symbolic_regressor
+
+RNG = np.random.default_rng(3)
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_W_times_K_is_the_idm(model):
+    p = Params()
+    spec = MODELS[model]
+    q, qd, qdd = random_states(300, RNG)
+    W = regressor(q, qd, qdd, p, model)
+    assert W.shape == (300, 2, len(parameter_names(model)))
+    np.testing.assert_allclose(
+        W @ parameter_vector(p, model),
+        idm(q, qd, qdd, p, spec.gravity, spec.friction),
+        rtol=1e-12,
+        atol=1e-12,
+    )
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_numeric_W_is_the_lambdified_jacobian(model):
+    p = Params()
+    consts = {s.l1: p.l1, s.g: p.g, s.n1: p.n1, s.n2: p.n2}
+    f = sp.lambdify([*s.q, *s.qd, *s.qdd], symbolic_regressor(model).subs(consts), modules="numpy")
+    q, qd, qdd = random_states(20, RNG)
+    W = regressor(q, qd, qdd, p, model)
+    for i in range(20):
+        np.testing.assert_allclose(
+            W[i], np.array(f(*q[i], *qd[i], *qdd[i]), dtype=float), rtol=1e-13, atol=1e-14
+        )
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_rank_is_the_one_the_note_announces(model):
+    """Ranks 4, 10, 11 and 11 (the standard model has 14 columns: m1 has no effect, Ia1 and m2 merge)."""
+    b = base_parameters(Params(), model)
+    assert b.rank == MODELS[model].rank
+    assert (
+        len(b.names)
+        == {"horizontal": 4, "horizontal_friction": 10, "vertical_friction": 11, "standard": 14}[model]
+    )
+
+
+def test_the_numbers_find_Ja_and_MXa():
+    p = Params()
+    b = base_parameters(p, "standard", order="note")
+    assert b.dependent == tuple(parameter_names("standard").index(n) for n in ("m1", "Ia1", "m2"))
+    K = parameter_vector(p, "standard")
+    base = dict(zip(b.base_names, b.base_vector(K)))
+    Ja, MXa = parameter_vector(p, "vertical_friction")[[0, 3]]
+    assert base["zz1"] == pytest.approx(Ja, rel=1e-10)  # zz1 + n1² Ia1 + l1² m2
+    assert base["mx1"] == pytest.approx(MXa, rel=1e-10)  # mx1 + l1 m2
+    assert "n1²" in b.describe(p)[0] and "l1²" in b.describe(p)[0]
+
+
+def test_pivoted_qr_keeps_Ia1_and_reports_Ja_over_n1_squared():
+    p = Params()
+    b = base_parameters(p, "standard", order="pivoted")
+    assert "Ia1" in b.base_names and "zz1" not in b.base_names
+    K = parameter_vector(p, "standard")
+    value = dict(zip(b.base_names, b.base_vector(K)))["Ia1"]
+    assert value == pytest.approx(parameter_vector(p, "vertical_friction")[0] / p.n1**2, rel=1e-10)
+
+
+def test_base_parameters_predict_the_torque_like_the_full_vector():
+    p = Params()
+    b = base_parameters(p, "standard", order="pivoted")
+    q, qd, qdd = random_states(50, RNG)
+    W = stacked_regressor(q, qd, qdd, p, "standard")
+    K = parameter_vector(p, "standard")
+    np.testing.assert_allclose(W[:, list(b.independent)] @ b.base_vector(K), W @ K, rtol=1e-10, atol=1e-12)
+
+
+def test_friction_needs_speeds_of_both_signs():
+    """With every θ̇i > 0, sgn(θ̇i) is the column of ones: Fs_i and o_i merge, one rank lost per joint."""
+    p = Params()
+    q, qd, qdd = random_states(100, RNG)
+    rank_one_sign = numerical_rank(stacked_regressor(q, np.abs(qd) + 0.1, qdd, p, "vertical_friction"))[0]
+    assert rank_one_sign == MODELS["vertical_friction"].rank - 2
+
+
+def test_rank_tolerance_is_relative_to_units():
+    """The same rank whether torques are in N·m or in mN·m (an absolute tolerance would change it)."""
+    q, qd, qdd = random_states(100, RNG)
+    W = stacked_regressor(q, qd, qdd, Params(), "standard")
+    assert numerical_rank(W)[0] == numerical_rank(W * 1e-6)[0] == numerical_rank(W * 1e6)[0] == 11
+
+
+def test_stack_puts_all_joint1_rows_first():
+    W = np.arange(12.0).reshape(3, 2, 2)
+    np.testing.assert_array_equal(stack(W), np.concatenate([W[:, 0], W[:, 1]]))
+    with pytest.raises(ValueError, match="expected shape"):
+        stack(np.zeros((3, 3)))
+
+
+def test_unknown_model_lists_the_known_ones():
+    with pytest.raises(ValueError, match="choose one of horizontal, horizontal_friction"):
+        parameter_names("vertical")
