@@ -1,0 +1,101 @@
+"""LaTeX and MathML of the derivation's expressions, in the course note's symbols and term order.
+
+The note writes each term as <factor><inertial parameter><function of q, q̇, q̈> (``2 l1 mx2 cos θ2 θ̇1``)
+and orders terms as the parameters appear in χ = (zz1, mx1, m1, Ia1, zz2, mx2, m2, Ia2), friction last.
+``note_latex`` prints any expression of the derivation that way, so a student can compare it with the
+note line by line; the symbols' display forms come from the glossary.
+
+MathML (for the browser, which renders it natively) is converted from that LaTeX by latex2mathml, so
+both views come from one printer.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy.printing.latex import LatexPrinter
+
+from . import symbols as s
+from .glossary import GLOSSARY
+
+# Parameter order of the note: χ of eq. (3), the regrouped ones where the note puts them, friction last.
+NOTE_ORDER: tuple[sp.Symbol, ...] = (
+    s.zz1, s.mx1, s.m1, s.Ia1, s.Ja, s.zz2, s.mx2, s.MXa, s.m2, s.Ia2, *s.friction,
+)  # fmt: skip
+_CONSTANTS = {s.l1, s.g, s.n1, s.n2}
+_PARAMS = set(NOTE_ORDER)
+
+
+class NotePrinter(LatexPrinter):
+    """sympy's LaTeX printer with the glossary's symbols (θ1, zz1, F_{s1}...) and sgn for sign."""
+
+    def _print_Symbol(self, expr: sp.Symbol, style: str = "plain") -> str:
+        entry = GLOSSARY.get(expr.name)
+        return entry.latex if entry else super()._print_Symbol(expr, style)
+
+    def _print_sign(self, expr: sp.Expr, exp: str | None = None) -> str:
+        text = rf"\operatorname{{sgn}}\left({self._print(expr.args[0])}\right)"
+        return f"{text}^{{{exp}}}" if exp else text
+
+
+def latex(expr: sp.Basic) -> str:
+    """LaTeX of any sympy object (expression, matrix) with the note's symbols."""
+    return NotePrinter({"mul_symbol": None}).doprint(expr)
+
+
+def _factor_rank(f: sp.Expr) -> tuple[int, str]:
+    """Order of factors inside a term: constants, the parameter, trigonometric, θ̇, θ̈, sgn."""
+    base = f.as_base_exp()[0]
+    if base in _CONSTANTS:
+        return (0, base.name)
+    if base in _PARAMS:
+        return (1, base.name)
+    if isinstance(base, sp.sin | sp.cos):
+        return (2, sp.srepr(base))
+    if base in s.qd:
+        return (3, base.name)
+    if base in s.qdd:
+        return (4, base.name)
+    if isinstance(base, sp.sign):
+        return (5, sp.srepr(base))
+    return (6, sp.srepr(base))
+
+
+def _term_rank(term: sp.Expr) -> tuple:
+    params = [NOTE_ORDER.index(f) for f in term.free_symbols if f in _PARAMS]
+    return (min(params) if params else len(NOTE_ORDER), sp.default_sort_key(term))
+
+
+def _term_latex(term: sp.Expr, pr: NotePrinter) -> tuple[bool, str]:
+    """(negative?, LaTeX of |term|) with the factors in the note's order."""
+    coeff, factors = term.as_coeff_mul()
+    negative = bool(coeff < 0)
+    coeff = abs(coeff)
+    pieces = [] if coeff == 1 and factors else [pr.doprint(coeff)]
+    pieces += [pr.doprint(f) for f in sorted(factors, key=_factor_rank)]
+    return negative, " ".join(pieces)
+
+
+def note_latex(expr: sp.Expr) -> str:
+    """LaTeX of an expression, expanded, terms ordered and written as the course note does.
+
+    >>> from dynamics.derivation import derive
+    >>> print(note_latex(derive()["H"][0, 1]))  # eq. (17): H12 = zz2 + l1 mx2 cos(θ2)
+    \\mathit{zz}_{2} + l_{1} \\mathit{mx}_{2} \\cos{\\left(\\theta_{2} \\right)}
+    """
+    pr = NotePrinter({"mul_symbol": None})
+    terms = sorted(sp.Add.make_args(sp.expand(expr)), key=_term_rank)
+    out = ""
+    for i, term in enumerate(terms):
+        negative, text = _term_latex(term, pr)
+        if i == 0:
+            out = f"-{text}" if negative else text
+        else:
+            out += f" - {text}" if negative else f" + {text}"
+    return out or "0"
+
+
+def mathml(tex: str, display: bool = True) -> str:
+    """MathML of a LaTeX string (rendered natively by browsers; give them a math font)."""
+    import latex2mathml.converter  # here: only the GUI needs MathML
+
+    return latex2mathml.converter.convert(tex, display="block" if display else "inline")
