@@ -3,7 +3,9 @@
 Why chunks: a kernel is ~30 numpy operations; on 10^6 samples each would stream 8 MB through memory,
 while on 8192 samples every temporary stays in the CPU cache (measured here: a multiply costs 0.4 ns a
 sample in cache, 0.7 ns from memory). Why threads: numpy releases the GIL inside its loops, so chunks run
-on every core at once. Small inputs (one state from a slider) skip both.
+on every core at once -- with larger chunks, because each of the kernel's numpy calls hands the GIL over
+(measured on 2 cores: 8192-sample chunks made two threads slower than one; 65536 made them 1.6x faster).
+Small inputs (one state from a slider) skip both. ``DYNAMICS_THREADS=1`` turns the threads off.
 """
 
 from __future__ import annotations
@@ -18,8 +20,9 @@ import numpy.typing as npt
 
 Array = npt.NDArray[np.float64]
 
-CHUNK = 8192
-_PARALLEL_MIN = 4 * CHUNK
+CHUNK = 8192  # one thread: every temporary stays in the L2 cache
+PARALLEL_CHUNK = 65536  # several threads: larger pieces, fewer hand-overs of the GIL between numpy calls
+_PARALLEL_MIN = 2 * PARALLEL_CHUNK
 
 
 @cache
@@ -80,7 +83,8 @@ def evaluate(
             out[(slice(lo, hi), *slot)] = value
 
     pool = _pool() if n >= _PARALLEL_MIN else None
-    bounds = [(lo, min(lo + CHUNK, n)) for lo in range(0, n, CHUNK)] or [(0, 0)]
+    step = CHUNK if pool is None else PARALLEL_CHUNK
+    bounds = [(lo, min(lo + step, n)) for lo in range(0, n, step)] or [(0, 0)]
     if pool is None:
         for lo, hi in bounds:
             run(lo, hi)

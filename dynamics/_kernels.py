@@ -5,7 +5,7 @@ Each takes arrays of one shape (or scalars) and the parameters ``p``; constant o
 back as Python floats for the caller to broadcast. The public, checked API is in
 ``dynamics.numeric``."""
 
-from numpy import cos, sign, sin
+from numpy import sign, tan
 
 REGRESSOR_ENTRIES = {
     'horizontal': (4, ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (1, 3))),
@@ -29,7 +29,9 @@ def inertia_matrix(q1, q2, p):
     k0 = zz1 + zz2 + Ia1*n1*n1 + m2*l1*l1
     k1 = 2*mx2*l1
     k2 = mx2*l1
-    c2 = cos(q2)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
     H11 = k1*c2 + k0
     H12 = k2*c2 + zz2
     H22 = zz2 + Ia2*n2*n2
@@ -42,9 +44,12 @@ def coriolis_matrix(q1, q2, qd1, qd2, p):
     mx2 = p.mx2
     k0 = -mx2*l1
     k1 = mx2*l1
-    s2 = sin(q2)
-    C11 = k0*qd2*s2
-    C12 = s2*(k0*qd1 + k0*qd2)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    x0 = k0*qd2
+    C11 = s2*x0
+    C12 = s2*(x0 + k0*qd1)
     C21 = k1*qd1*s2
     C22 = 0
     return (C11, C12, C21, C22,)
@@ -77,19 +82,25 @@ def breakdown(q1, q2, qd1, qd2, qdd1, qdd2, p):
     k5 = -2*mx2*l1
     k6 = g*(mx1 + m2*l1)
     k7 = mx2*g
-    s1 = sin(q1)
-    c1 = cos(q1)
-    s2 = sin(q2)
-    c2 = cos(q2)
-    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra cosine
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
     sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
     sgn2 = sign(qd2)
-    inertial1 = qdd1*(k2*c2 + k0) + qdd2*(k1*c2 + zz2)
-    inertial2 = k3*qdd2 + qdd1*(k1*c2 + zz2)
+    x0 = k1*c2 + zz2
+    x1 = k7*c12
+    inertial1 = qdd1*(k2*c2 + k0) + qdd2*x0
+    inertial2 = k3*qdd2 + qdd1*x0
     coriolis1 = qd2*s2*(k4*qd2 + k5*qd1)
     coriolis2 = k1*s2*qd1*qd1
-    gravity1 = k6*c1 + k7*c12
-    gravity2 = k7*c12
+    gravity1 = x1 + k6*c1
+    gravity2 = x1
     friction1 = Fs1*sgn1 + Fv1*qd1 + o1
     friction2 = Fs2*sgn2 + Fv2*qd2 + o2
     return (inertial1, inertial2, coriolis1, coriolis2, gravity1, gravity2, friction1, friction2,)
@@ -122,15 +133,21 @@ def idm(q1, q2, qd1, qd2, qdd1, qdd2, p):
     k5 = 2*mx2*l1
     k6 = -2*mx2*l1
     k7 = zz2 + Ia2*n2*n2
-    s1 = sin(q1)
-    c1 = cos(q1)
-    s2 = sin(q2)
-    c2 = cos(q2)
-    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra cosine
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
     sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
     sgn2 = sign(qd2)
-    Gamma1 = Fs1*sgn1 + Fv1*qd1 + k1*c1 + k2*c12 + qdd1*(k5*c2 + k0) + qdd2*(k3*c2 + zz2) + qd2*s2*(k4*qd2 + k6*qd1) + o1
-    Gamma2 = Fs2*sgn2 + Fv2*qd2 + k2*c12 + k7*qdd2 + qdd1*(k3*c2 + zz2) + k3*s2*qd1*qd1 + o2
+    x0 = k2*c12
+    x1 = k3*c2 + zz2
+    Gamma1 = x0 + Fs1*sgn1 + Fv1*qd1 + k1*c1 + qdd1*(k5*c2 + k0) + qdd2*x1 + qd2*s2*(k4*qd2 + k6*qd1) + o1
+    Gamma2 = x0 + Fs2*sgn2 + Fv2*qd2 + k7*qdd2 + qdd1*x1 + k3*s2*qd1*qd1 + o2
     return (Gamma1, Gamma2,)
 
 
@@ -165,19 +182,24 @@ def ddm(q1, q2, qd1, qd2, Gamma1, Gamma2, p):
     k9 = -Fs2
     k10 = -Fv2
     k11 = -mx2*l1
-    s1 = sin(q1)
-    c1 = cos(q1)
-    s2 = sin(q2)
-    c2 = cos(q2)
-    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra cosine
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
     sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
     sgn2 = sign(qd2)
+    x0 = k7*c12
     H11 = k1*c2 + k0
     H12 = k2*c2 + zz2
     H22 = zz2 + Ia2*n2*n2
     inv_det = 1/(-H12*H12 + H22*H11)
-    r1 = Gamma1 + k6*c1 + k7*c12 + k4*sgn1 + k5*qd1 + qd2*s2*(k1*qd1 + k2*qd2) + k3
-    r2 = Gamma2 + k7*c12 + k10*qd2 + k9*sgn2 + k11*s2*qd1*qd1 + k8
+    r1 = Gamma1 + x0 + k6*c1 + k4*sgn1 + k5*qd1 + qd2*s2*(k1*qd1 + k2*qd2) + k3
+    r2 = Gamma2 + x0 + k10*qd2 + k9*sgn2 + k11*s2*qd1*qd1 + k8
     qdd1 = inv_det*(-H12*r2 + H22*r1)
     qdd2 = inv_det*(H11*r2 - H12*r1)
     return (qdd1, qdd2,)
@@ -201,12 +223,17 @@ def energies(q1, q2, qd1, qd2, p):
     k2 = mx2*l1
     k3 = g*(mx1 + m2*l1)
     k4 = mx2*g
-    s1 = sin(q1)
-    c1 = cos(q1)
-    s2 = sin(q2)
-    c2 = cos(q2)
-    s12 = s1*c2 + c1*s2  # sin(q1 + q2), no extra sine
-    E = k1*qd2*qd2 + qd1*(qd1*(k2*c2 + k0) + qd2*(k2*c2 + zz2))
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    s12 = s1*c2 + c1*s2  # sin(q1 + q2), no extra call
+    x0 = k2*c2
+    E = k1*qd2*qd2 + qd1*(qd1*(x0 + k0) + qd2*(x0 + zz2))
     U = k3*s1 + k4*s12
     return (E, U,)
 
@@ -219,12 +246,15 @@ def regressor_horizontal(q1, q2, qd1, qd2, qdd1, qdd2, p):
     k1 = 2*l1
     k2 = -2*l1
     k3 = n2*n2
-    s2 = sin(q2)
-    c2 = cos(q2)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    x0 = qdd1 + qdd2
     W1_1 = qdd1
-    W1_2 = qdd1 + qdd2
+    W1_2 = x0
     W1_3 = c2*(k1*qdd1 + l1*qdd2) + qd2*s2*(k0*qd2 + k2*qd1)
-    W2_2 = qdd1 + qdd2
+    W2_2 = x0
     W2_3 = l1*c2*qdd1 + l1*s2*qd1*qd1
     W2_4 = k3*qdd2
     return (W1_1, W1_2, W1_3, W2_2, W2_3, W2_4,)
@@ -238,17 +268,20 @@ def regressor_horizontal_friction(q1, q2, qd1, qd2, qdd1, qdd2, p):
     k1 = 2*l1
     k2 = -2*l1
     k3 = n2*n2
-    s2 = sin(q2)
-    c2 = cos(q2)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
     sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
     sgn2 = sign(qd2)
+    x0 = qdd1 + qdd2
     W1_1 = qdd1
-    W1_2 = qdd1 + qdd2
+    W1_2 = x0
     W1_3 = c2*(k1*qdd1 + l1*qdd2) + qd2*s2*(k0*qd2 + k2*qd1)
     W1_5 = sgn1
     W1_6 = 1
     W1_7 = qd1
-    W2_2 = qdd1 + qdd2
+    W2_2 = x0
     W2_3 = l1*c2*qdd1 + l1*s2*qd1*qd1
     W2_4 = k3*qdd2
     W2_8 = sgn2
@@ -266,22 +299,28 @@ def regressor_vertical_friction(q1, q2, qd1, qd2, qdd1, qdd2, p):
     k1 = 2*l1
     k2 = -2*l1
     k3 = n2*n2
-    s1 = sin(q1)
-    c1 = cos(q1)
-    s2 = sin(q2)
-    c2 = cos(q2)
-    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra cosine
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
     sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
     sgn2 = sign(qd2)
+    x0 = qdd1 + qdd2
+    x1 = g*c12
     W1_1 = qdd1
-    W1_2 = qdd1 + qdd2
-    W1_3 = g*c12 + c2*(k1*qdd1 + l1*qdd2) + qd2*s2*(k0*qd2 + k2*qd1)
+    W1_2 = x0
+    W1_3 = x1 + c2*(k1*qdd1 + l1*qdd2) + qd2*s2*(k0*qd2 + k2*qd1)
     W1_4 = g*c1
     W1_6 = sgn1
     W1_7 = 1
     W1_8 = qd1
-    W2_2 = qdd1 + qdd2
-    W2_3 = g*c12 + l1*c2*qdd1 + l1*s2*qd1*qd1
+    W2_2 = x0
+    W2_3 = x1 + l1*c2*qdd1 + l1*s2*qd1*qd1
     W2_5 = k3*qdd2
     W2_9 = sgn2
     W2_10 = 1
@@ -302,24 +341,30 @@ def regressor_standard(q1, q2, qd1, qd2, qdd1, qdd2, p):
     k4 = l1*l1
     k5 = g*l1
     k6 = n2*n2
-    s1 = sin(q1)
-    c1 = cos(q1)
-    s2 = sin(q2)
-    c2 = cos(q2)
-    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra cosine
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
     sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
     sgn2 = sign(qd2)
+    x0 = qdd1 + qdd2
+    x1 = g*c12
     W1_1 = qdd1
     W1_2 = g*c1
     W1_4 = k0*qdd1
-    W1_5 = qdd1 + qdd2
-    W1_6 = g*c12 + c2*(k2*qdd1 + l1*qdd2) + qd2*s2*(k1*qd2 + k3*qd1)
+    W1_5 = x0
+    W1_6 = x1 + c2*(k2*qdd1 + l1*qdd2) + qd2*s2*(k1*qd2 + k3*qd1)
     W1_7 = k5*c1 + k4*qdd1
     W1_9 = sgn1
     W1_10 = 1
     W1_11 = qd1
-    W2_5 = qdd1 + qdd2
-    W2_6 = g*c12 + l1*c2*qdd1 + l1*s2*qd1*qd1
+    W2_5 = x0
+    W2_6 = x1 + l1*c2*qdd1 + l1*s2*qd1*qd1
     W2_8 = k6*qdd2
     W2_12 = sgn2
     W2_13 = 1
