@@ -23,6 +23,8 @@ NOTE_ORDER: tuple[sp.Symbol, ...] = (
 )  # fmt: skip
 _CONSTANTS = {s.l1, s.g, s.n1, s.n2}
 _PARAMS = set(NOTE_ORDER)
+# Entries of H written as symbols (H11 θ̈1 + H12 θ̈2): placed where the note puts a parameter.
+_INERTIA = set(sp.symbols("H11 H12 H22"))
 
 
 class NotePrinter(LatexPrinter):
@@ -31,6 +33,12 @@ class NotePrinter(LatexPrinter):
     def _print_Symbol(self, expr: sp.Symbol, style: str = "plain") -> str:
         entry = GLOSSARY.get(expr.name)
         return entry.latex if entry else super()._print_Symbol(expr, style)
+
+    def _print_Pow(self, expr: sp.Pow) -> str:
+        # θ̇1² as {θ̇1}^2: the square sits after the dotted, subscripted symbol, not above it.
+        if expr.base.is_Symbol and expr.base.name in GLOSSARY and expr.exp.is_Integer and expr.exp > 0:
+            return f"{{{self._print(expr.base)}}}^{{{expr.exp}}}"
+        return super()._print_Pow(expr)
 
     def _print_sign(self, expr: sp.Expr, exp: str | None = None) -> str:
         text = rf"\operatorname{{sgn}}\left({self._print(expr.args[0])}\right)"
@@ -47,7 +55,7 @@ def _factor_rank(f: sp.Expr) -> tuple[int, str]:
     base = f.as_base_exp()[0]
     if base in _CONSTANTS:
         return (0, base.name)
-    if base in _PARAMS:
+    if base in _PARAMS or base in _INERTIA:
         return (1, base.name)
     if isinstance(base, sp.sin | sp.cos):
         return (2, sp.srepr(base))

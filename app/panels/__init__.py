@@ -1,0 +1,1 @@
+"""Panels of the app, one concern each; each reads a Readout and shows it."""

@@ -1,0 +1,87 @@
+"""Joint state sliders (θ in degrees on screen, radians inside), the plane and friction switches, reset.
+
+Callbacks only record the slider's current value into the session (see ``app.session``); they never
+compute. Moving the sliders from code (presets, playback, lessons) goes through ``show``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import replace
+
+import numpy as np
+import viser
+
+from ..session import Session
+from ..state import ArmState
+
+# name -> (label, unit, min, max, step, screen -> SI)
+JOINT_SLIDERS: dict[str, tuple[str, str, float, float, float]] = {
+    "q": ("θ{j}", "deg", -180.0, 180.0, 1.0),
+    "qd": ("θ̇{j}", "rad/s", -10.0, 10.0, 0.05),
+    "qdd": ("θ̈{j}", "rad/s²", -50.0, 50.0, 0.5),
+}
+HINTS = {
+    "q": "joint angle θ{j}; radians inside, degrees here",
+    "qd": "joint speed θ̇{j}",
+    "qdd": "joint acceleration θ̈{j}",
+}
+
+
+def to_si(name: str, value: float) -> float:
+    return float(np.deg2rad(value)) if name == "q" else float(value)
+
+
+def to_screen(name: str, value: float) -> float:
+    return float(np.rad2deg(value)) if name == "q" else float(value)
+
+
+class JointControls:
+    """Six sliders and the two switches of one session, with a reset to the defaults."""
+
+    def __init__(
+        self, gui: viser.GuiApi, session: Session, on_user_input: Callable[[], None] = lambda: None
+    ) -> None:
+        self.session = session
+        self.sliders: dict[tuple[str, int], viser.GuiSliderHandle] = {}
+        self._on_user_input = on_user_input
+        with gui.add_folder("Joint state"):
+            for name, (label, unit, lo, hi, step) in JOINT_SLIDERS.items():
+                for j in (0, 1):
+                    handle = gui.add_slider(
+                        f"{label.format(j=j + 1)} [{unit}]", min=lo, max=hi, step=step, initial_value=0.0,
+                        hint=HINTS[name].format(j=j + 1),
+                    )  # fmt: skip
+                    handle.on_update(self._joint_callback(name, j, handle))
+                    self.sliders[name, j] = handle
+            self.gui_vertical = gui.add_checkbox(
+                "Vertical plane (gravity)", initial_value=True,
+                hint="on: the arm moves in a vertical plane; off: in a horizontal plane (g gives no torque)",
+            )  # fmt: skip
+            self.gui_friction = gui.add_checkbox(
+                "Friction", initial_value=True, hint="eq. (24); off: eq. (23)"
+            )
+            self.gui_vertical.on_update(self._switch_callback("gravity", self.gui_vertical))
+            self.gui_friction.on_update(self._switch_callback("friction", self.gui_friction))
+
+    def _joint_callback(self, name: str, joint: int, handle: viser.GuiSliderHandle):
+        def _(event: viser.GuiEvent) -> None:
+            if event.client is not None:
+                self._on_user_input()
+            value = to_si(name, handle.value)  # the handle's value now, not the event's: always the latest
+            self.session.update(lambda s: s.with_joint(name, joint, value))
+
+        return _
+
+    def _switch_callback(self, field: str, handle: viser.GuiCheckboxHandle):
+        def _(_: viser.GuiEvent) -> None:
+            self.session.update(lambda s: replace(s, **{field: bool(handle.value)}))
+
+        return _
+
+    def show(self, state: ArmState) -> None:
+        """Move the controls to ``state`` (their callbacks record it into the session)."""
+        for (name, j), handle in self.sliders.items():
+            handle.value = float(np.clip(to_screen(name, getattr(state, name)[j]), handle.min, handle.max))
+        self.gui_vertical.value = state.gravity
+        self.gui_friction.value = state.friction

@@ -1,0 +1,135 @@
+"""The equations beside the numbers: Γ1 and Γ2 as in eq. (24), each part in its bar's colour, and H(q).
+
+Every formula is printed from ``dynamics.derivation`` by ``dynamics.printing`` (never a retyped string)
+and rendered as MathML, which browsers draw natively. Each part's MathML is built once (cached); a render
+only puts the current values beside the formulas.
+"""
+
+from __future__ import annotations
+
+import html
+from functools import cache
+
+import sympy as sp
+import viser
+
+from dynamics import symbols as s
+from dynamics.derivation import derive
+from dynamics.note import PRINTED, TEXT_SLIPS
+from dynamics.printing import mathml, note_latex
+
+from ..readout import PARTS, Readout
+from ..theme import PART_COLORS, torque
+
+_H = sp.Matrix([[sp.Symbol("H11"), sp.Symbol("H12")], [sp.Symbol("H12"), sp.Symbol("H22")]])
+EQ_NUMBER = {
+    (True, True): "(24)",
+    (True, False): "(23)",
+    (False, True): "(30), no gravity",
+    (False, False): "(25)",
+}
+
+
+def part_latex(part: str, joint: int) -> str:
+    """LaTeX of one part of Γ_joint, as the derivation gives it (inertial written with H's entries)."""
+    d = derive()
+    expr = (_H * sp.Matrix(s.qdd))[joint] if part == "inertial" else d[part][joint]
+    return note_latex(expr)
+
+
+@cache
+def part_mathml(part: str, joint: int) -> tuple[str, str]:
+    """(sign, MathML) of one part of Γ_joint, leading minus pulled out so rows read '+ …' or '− …'."""
+    tex = part_latex(part, joint)
+    sign, tex = ("−", tex[1:]) if tex.startswith("-") else ("+", tex)
+    return sign, mathml(tex, display=False)
+
+
+@cache
+def gamma_mathml(joint: int) -> str:
+    return mathml(rf"\Gamma_{{{joint + 1}}} =", display=False)
+
+
+def shown_parts(gravity: bool, friction: bool) -> tuple[str, ...]:
+    """The parts of eq. (24) that the switches keep (eq. (23) without friction, (25) in the plane)."""
+    return tuple(p for p in PARTS if (gravity or p != "gravity") and (friction or p != "friction"))
+
+
+def torque_table_html(r: Readout, joint: int) -> str:
+    """Γ_joint, one row a part: the part's formula in its colour, then its value now."""
+    rows = []
+    for k, part in enumerate(shown_parts(r.state.gravity, r.state.friction)):
+        sign, formula = part_mathml(part, joint)
+        lead = gamma_mathml(joint) if k == 0 else ""
+        op = "" if k == 0 and sign == "+" else sign
+        rows.append(
+            f'<tr style="color:{PART_COLORS[part]}"><td style="color:#222">{lead}</td><td>{op}</td>'
+            f'<td class="idm-eq">{formula}</td>'
+            f'<td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="text-align:right">'
+            f"{torque(float(r.parts[part][joint]))}</td></tr>"
+        )
+    rows.append(
+        f'<tr><td></td><td>=</td><td style="font-size:0.85em">Γ{joint + 1}, N·m</td>'
+        f'<td class="idm-values" style="text-align:right"><b>{torque(float(r.total[joint]))}</b></td></tr>'
+    )
+    return f'<table style="border-collapse:collapse;width:100%">{"".join(rows)}</table>'
+
+
+@cache
+def inertia_mathml() -> dict[str, str]:
+    """MathML of H11, H12, H22, eq. (17), in the note's term order."""
+    H = derive()["H"]
+    return {
+        f"H{i + 1}{j + 1}": mathml(rf"H_{{{i + 1}{j + 1}}} = {note_latex(H[i, j])}")
+        for i, j in ((0, 0), (0, 1), (1, 1))
+    }
+
+
+@cache
+def note_comparison_html() -> str:
+    """Where the course note as printed differs from the derivation (from ``dynamics.note``)."""
+    items = [
+        f"<li><b>eq. {e.eq}</b>, {mathml(e.quantity, display=False)}: {html.escape(e.remark)}</li>"
+        for e in PRINTED
+        if e.verdict == "slip"
+    ]
+    items += [f"<li><b>{html.escape(where)}</b>: {html.escape(text)}</li>" for where, text in TEXT_SLIPS]
+    n_extraction = sum(e.verdict == "extraction" for e in PRINTED)
+    return (
+        '<div style="font-size:0.85em"><p>Every equation was derived again with sympy. Where the printed '
+        f"note differs from the derivation:</p><ul>{''.join(items)}</ul><p>{n_extraction} more equations "
+        "differ in our copy only where its text extraction lost a superscript or a dot.</p></div>"
+    )
+
+
+class EquationPanel:
+    """The equations of one session and the values under them."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        self._switches: tuple[bool, bool] | None = None
+        with gui.add_folder("Equations"):
+            self.gui_title = gui.add_markdown("")
+            self.gui_torque = [gui.add_html(""), gui.add_html("")]
+            gui.add_markdown("**Inertia matrix H(θ2)**, eq. (17), kg·m²:")
+            self.gui_H = {
+                name: gui.add_html(f'<div class="idm-eq">{m}</div>') for name, m in inertia_mathml().items()
+            }
+            self.gui_H_values = gui.add_html("")
+            with gui.add_folder("The course note vs the derivation", expand_by_default=False):
+                gui.add_html(note_comparison_html())
+
+    def render(self, r: Readout) -> None:
+        st = r.state
+        switches = (st.gravity, st.friction)
+        if switches != self._switches:
+            self.gui_title.content = (
+                f"**Joint torques**, eq. {EQ_NUMBER[switches]}, with their values now (N·m):"
+            )
+            self._switches = switches
+        for j in (0, 1):
+            self.gui_torque[j].content = torque_table_html(r, j)
+        H = r.H
+        self.gui_H_values.content = (
+            f'<div class="idm-values" data-quantity="H">H11 = {H[0, 0]:.5f}, H12 = {H[0, 1]:.5f}, '
+            f"H22 = {H[1, 1]:.5f}</div>"
+        )

@@ -1,0 +1,103 @@
+"""Every parameter of ``dynamics.Params`` in a number box, grouped as the note groups them.
+
+A box accepts a plain number in SI units (``0.26``, ``1.2e-6``). A bad entry -- not a number, or a
+value no arm can have -- is explained under the boxes and the previous valid parameters stay in use;
+the message names the field, the rule and the value kept.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import replace
+
+import viser
+
+from dynamics import GLOSSARY, PARAM_GROUPS, Params, problems
+
+from ..session import Session
+
+_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+MAX_CHARS = 40
+
+
+def parse_number(name: str, text: str) -> float:
+    """A finite float from the box's text, or a ValueError a student can act on (no eval, ever)."""
+    unit = GLOSSARY[name].unit
+    t = text.strip().replace(",", ".") if text.count(",") == 1 and "." not in text else text.strip()
+    if not t:
+        raise ValueError(f"{name}: empty; type a number in {unit}")
+    if len(t) > MAX_CHARS or not _NUMBER.match(t):
+        shown = t if len(t) <= MAX_CHARS else t[:MAX_CHARS] + "…"
+        raise ValueError(f"{name}: '{shown}' is not a number; type e.g. 0.26 or 1.2e-6 ({unit})")
+    value = float(t)
+    if not math.isfinite(value):
+        raise ValueError(f"{name}: '{t}' is too large")
+    return value
+
+
+def fmt(value: float) -> str:
+    return f"{value:.6g}"
+
+
+class ParameterControls:
+    """The number boxes of one session, one folder a group, and the message line for bad entries."""
+
+    def __init__(self, gui: viser.GuiApi, session: Session) -> None:
+        self.session = session
+        self.boxes: dict[str, viser.GuiTextHandle] = {}
+        self._errors: dict[str, str] = {}
+        defaults = Params()
+        with gui.add_folder("Parameters (SI units)", expand_by_default=False):
+            self.gui_message = gui.add_markdown("")
+            for group, names in PARAM_GROUPS.items():
+                with gui.add_folder(group.capitalize(), expand_by_default=group in ("link 1", "link 2")):
+                    for name in names:
+                        entry = GLOSSARY[name]
+                        box = gui.add_text(
+                            f"{name} [{entry.unit}]", initial_value=fmt(getattr(defaults, name)),
+                            hint=f"{entry.meaning} (note: {entry.note})",
+                        )  # fmt: skip
+                        box.on_update(self._callback(name, box))
+                        self.boxes[name] = box
+
+    def _callback(self, name: str, box: viser.GuiTextHandle):
+        def _(_: viser.GuiEvent) -> None:
+            try:
+                value = parse_number(name, box.value)
+            except ValueError as exc:
+                self._errors[name] = str(exc)
+                self._show_errors()
+                return
+            self._errors.pop(name, None)
+            outcome: list[str] = []
+
+            def change(state):
+                values = {**state.params.as_dict(), name: value}
+                found = problems(values)
+                if found:
+                    outcome.extend(found)
+                    return state
+                return replace(state, params=Params(**values))
+
+            self.session.update(change)
+            if outcome:
+                kept = fmt(getattr(self.session.state.params, name))
+                self._errors[name] = "; ".join(outcome) + f" — keeping {name} = {kept}"
+            self._show_errors()
+
+        return _
+
+    def _show_errors(self) -> None:
+        self.gui_message.content = "\n".join(f"⚠️ {m}" for m in self._errors.values())
+
+    @property
+    def message(self) -> str:
+        return self.gui_message.content
+
+    def show(self, p: Params) -> None:
+        """Put ``p`` in the boxes (reset, presets) and clear the messages."""
+        self._errors.clear()
+        for name, box in self.boxes.items():
+            box.value = fmt(getattr(p, name))
+        self._show_errors()

@@ -1,0 +1,152 @@
+"""The 3D arm: base, links, joints, centres of mass, frames R0-R2, gravity and a torque dial at each joint.
+
+The scene tree mirrors the kinematic chain, so moving a joint is one rotation: ``/arm`` holds R0 (its
+orientation says whether the arm moves in the vertical or the horizontal plane), ``/arm/link1`` turns
+by θ1 about z0, ``/arm/link1/link2`` sits at O2 = l1 x1 and turns by θ2 about z1. In R0, x0 is
+horizontal, y0 is the note's "up" (heights z_G in §2.2), and z0 is the joint axis.
+
+Each joint carries concentric arcs, one per torque part plus the total (outermost, dark): an arc starts
+at the link it drives and sweeps the way the torque turns it, its angle proportional to the torque.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import viser
+
+from dynamics import Params
+
+from ..readout import PARTS, Readout
+from ..theme import PART_COLORS, TOTAL_COLOR, rgb
+
+LINK_COLOR = (160, 170, 185)
+JOINT_COLOR = (70, 75, 90)
+COM_COLOR = (230, 190, 40)
+WIDTH, THICKNESS = 0.03, 0.012  # link cross-section, m (drawing only)
+ARC_SWEEP = 1.5 * np.pi  # an arc of this angle stands for the full-scale torque
+ARC_SEGMENTS = 32
+
+# R0 in world coordinates (viser's world has z up): vertical plane -> y0 is world z, z0 is world -y.
+VERTICAL_WXYZ = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0)
+HORIZONTAL_WXYZ = (1.0, 0.0, 0.0, 0.0)
+
+
+def wxyz_about_z(angle: float) -> tuple[float, float, float, float]:
+    """Quaternion of a rotation by ``angle`` (rad) about the local z axis."""
+    return (float(np.cos(angle / 2)), 0.0, 0.0, float(np.sin(angle / 2)))
+
+
+def arc_segments(start: float, sweep: float, radius: float) -> np.ndarray:
+    """Line segments (n, 2, 3) of an arc in the local xy plane, from angle ``start`` over ``sweep``."""
+    n = max(2, int(ARC_SEGMENTS * abs(sweep) / ARC_SWEEP) + 1)
+    a = start + np.linspace(0.0, sweep, n)
+    pts = np.stack([radius * np.cos(a), radius * np.sin(a), np.zeros_like(a)], axis=-1)
+    return np.stack([pts[:-1], pts[1:]], axis=1)
+
+
+class ArmScene:
+    """Owns the arm's scene nodes for one scene (a tab's, or the shared one)."""
+
+    def __init__(self, scene: viser.SceneApi, full_scale: float = 3.0) -> None:
+        self.scene = scene
+        self.full_scale = full_scale  # N·m drawn as an arc of ARC_SWEEP
+        self._geometry: tuple | None = None
+        self._vertical: bool | None = None
+        scene.set_up_direction("+z")
+        scene.add_grid(
+            "/floor", width=1.6, height=1.6, cell_size=0.1, section_size=0.5, position=(0, 0, -0.45)
+        )
+        self.arm = scene.add_frame("/arm", show_axes=False)
+        self.frames = [
+            scene.add_frame("/arm/R0", axes_length=0.08, axes_radius=0.003),
+            scene.add_frame("/arm/link1/R1", axes_length=0.08, axes_radius=0.003),
+            scene.add_frame("/arm/link1/link2/R2", axes_length=0.08, axes_radius=0.003),
+        ]
+        self.link1 = scene.add_frame("/arm/link1", show_axes=False)
+        self.link2 = scene.add_frame("/arm/link1/link2", show_axes=False)
+        self.gravity_arrow = scene.add_arrows(
+            "/gravity", np.array([[[-0.3, 0.0, 0.25], [-0.3, 0.0, 0.05]]]), (90, 90, 200),
+            shaft_radius=0.005, head_radius=0.014, head_length=0.03,
+        )  # fmt: skip
+        self.gravity_label = scene.add_label("/gravity/label", "g", position=(-0.28, 0.0, 0.15))
+        self.table = scene.add_box(
+            "/table",
+            color=(225, 215, 195),
+            dimensions=(0.9, 0.9, 0.01),
+            position=(0.1, 0.0, -0.03),
+            visible=False,
+        )
+        self._l1 = 0.0
+
+    def show_frames(self, visible: bool) -> None:
+        for frame in self.frames:
+            frame.visible = visible
+
+    def _build_geometry(self, p: Params) -> None:
+        """(Re)draw what depends on the parameters: link lengths, joints, centres of mass."""
+        s, l1, l2 = self.scene, p.l1, p.l2
+        c1, c2 = p.mx1 / p.m1, p.mx2 / p.m2
+        s.add_box("/arm/base", color=JOINT_COLOR, dimensions=(0.08, 0.08, 0.04), position=(0, 0, -0.04))
+        s.add_cylinder("/arm/joint1", radius=0.022, height=0.03, color=JOINT_COLOR)
+        s.add_box(
+            "/arm/link1/body", color=LINK_COLOR, dimensions=(l1, WIDTH, THICKNESS), position=(l1 / 2, 0, 0)
+        )
+        s.add_icosphere("/arm/link1/G1", radius=0.011, color=COM_COLOR, position=(c1, 0, THICKNESS))
+        s.add_label("/arm/link1/G1/label", "G1", position=(0, 0.02, 0.0))
+        self.link2.position = (l1, 0.0, 0.0)
+        s.add_cylinder("/arm/link1/link2/joint2", radius=0.018, height=0.03, color=JOINT_COLOR)
+        s.add_box(
+            "/arm/link1/link2/body", color=LINK_COLOR, dimensions=(l2, WIDTH * 0.8, THICKNESS),
+            position=(l2 / 2, 0, THICKNESS),
+        )  # fmt: skip
+        s.add_icosphere("/arm/link1/link2/G2", radius=0.011, color=COM_COLOR, position=(c2, 0, 2 * THICKNESS))
+        s.add_label("/arm/link1/link2/G2/label", "G2", position=(0, 0.02, 0.0))
+        self._l1 = l1
+
+    def _set_plane(self, vertical: bool) -> None:
+        self.arm.wxyz = VERTICAL_WXYZ if vertical else HORIZONTAL_WXYZ
+        self.table.visible = not vertical
+        self.gravity_label.text = "g" if vertical else "g (normal to the plane: no torque)"
+
+    def render(self, r: Readout) -> None:
+        st = r.state
+        p = st.params
+        geometry = (p.l1, p.l2, p.mx1 / p.m1, p.mx2 / p.m2)
+        if geometry != self._geometry:
+            self._build_geometry(p)
+            self._geometry = geometry
+        if st.gravity != self._vertical:
+            self._set_plane(st.gravity)
+            self._vertical = st.gravity
+        self.link1.wxyz = wxyz_about_z(st.q[0])
+        self.link2.wxyz = wxyz_about_z(st.q[1])
+        for j, start in enumerate(st.q):  # dial 1 lives in R0 (starts at link 1), dial 2 in R1 (at link 2)
+            self._draw_dial(j, start, {name: r.parts[name][j] for name in PARTS}, float(r.total[j]))
+
+    def _draw_dial(self, joint: int, start: float, parts: dict[str, float], total: float) -> None:
+        """Re-add the joint's arcs (one message each for lines and heads, so shapes never mismatch)."""
+        segments, colors, heads, head_colors = [], [], [], []
+        arcs = [PART_COLORS[name] for name in parts] + [TOTAL_COLOR]
+        for k, (value, color) in enumerate(zip([*parts.values(), total], arcs)):
+            sweep = float(np.clip(value / self.full_scale, -1.0, 1.0)) * ARC_SWEEP
+            if abs(sweep) < 1e-3:
+                continue
+            seg = arc_segments(start, sweep, 0.04 + 0.012 * k)
+            c = np.array(rgb(color), dtype=np.uint8)
+            segments.append(seg)
+            colors.append(np.broadcast_to(c, seg.shape))
+            heads.append(seg[-1:])
+            head_colors.append(c[None])
+        name, where = (
+            ("/arm/dial1", (0.0, 0.0, 0.02)) if joint == 0 else ("/arm/link1/dial2", (self._l1, 0.0, 0.02))
+        )
+        if not segments:  # no torque at all: nothing to draw
+            segments, colors = [np.zeros((1, 2, 3))], [np.zeros((1, 2, 3), dtype=np.uint8)]
+            heads, head_colors = segments, [np.zeros((1, 3), dtype=np.uint8)]
+        self.scene.add_line_segments(
+            name, np.concatenate(segments), np.concatenate(colors), thickness=0.004, position=where
+        )
+        self.scene.add_arrows(
+            f"{name}_heads", np.concatenate(heads), np.concatenate(head_colors),
+            shaft_radius=0.0, head_radius=0.006, head_length=0.012, position=where,
+        )  # fmt: skip

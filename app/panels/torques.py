@@ -1,0 +1,64 @@
+"""The live torque breakdown: for each joint the four parts and the total, as numbers and as bars.
+
+The colours are the scene's and the equations' (``app.theme``). Cells carry ``data-quantity`` so that
+tests (and curious students with the browser's inspector) can find each number.
+"""
+
+from __future__ import annotations
+
+import viser
+
+from ..readout import PARTS, Readout
+from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+
+BAR_PX = 70  # half-width of a bar for |Γ| = scale
+
+
+def _bar(value: float, scale: float, color: str) -> str:
+    """A horizontal bar, centred at zero, to the right for positive values."""
+    w = min(abs(value) / scale, 1.0) * BAR_PX
+    left = BAR_PX if value >= 0 else BAR_PX - w
+    box = "position:absolute;top:0;height:10px"
+    return (
+        f'<div style="position:relative;width:{2 * BAR_PX}px;height:10px;background:#f1f1f1">'
+        f'<div style="{box};left:{BAR_PX}px;width:1px;background:#999"></div>'
+        f'<div style="{box};left:{left:.1f}px;width:{w:.1f}px;background:{color}"></div></div>'
+    )
+
+
+def table_html(r: Readout) -> str:
+    """The breakdown table for one readout (pure function: the browser test compares its numbers)."""
+    scale = max(0.5, max(abs(float(v)) for values in (*r.parts.values(), r.total) for v in values))
+    rows = []
+    for name in PARTS:
+        values = [float(v) for v in r.parts[name]]
+        cells = "".join(
+            f'<td data-quantity="{name}{j + 1}" style="text-align:right">{torque(values[j])}</td>'
+            f"<td>{_bar(values[j], scale, PART_COLORS[name])}</td>"
+            for j in range(2)
+        )
+        rows.append(f'<tr><td style="color:{PART_COLORS[name]}">■ {PART_LABELS[name]}</td>{cells}</tr>')
+    total = "".join(
+        f'<td data-quantity="Gamma{j + 1}" style="text-align:right"><b>{torque(float(r.total[j]))}</b></td>'
+        f"<td>{_bar(float(r.total[j]), scale, TOTAL_COLOR)}</td>"
+        for j in range(2)
+    )
+    rows.append(f"<tr><td><b>Γ total</b></td>{total}</tr>")
+    return (
+        '<table style="border-collapse:collapse;font-size:0.85em;width:100%">'
+        '<tr><th style="text-align:left">N·m</th>'
+        '<th colspan="2">joint 1</th><th colspan="2">joint 2</th></tr>'
+        + "".join(rows)
+        + f'</table><div style="font-size:0.75em;color:#666">bars: full width = {scale:.2f} N·m</div>'
+    )
+
+
+class TorquePanel:
+    """Owns the breakdown's HTML element of one session."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        with gui.add_folder("Torque breakdown"):
+            self.gui_table = gui.add_html("")
+
+    def render(self, r: Readout) -> None:
+        self.gui_table.content = table_html(r)

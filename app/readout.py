@@ -1,0 +1,31 @@
+"""The numbers every panel shows for one state, computed once per change by ``dynamics``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from dynamics import breakdown, inertia_matrix
+
+from .state import ArmState
+
+PARTS = ("inertial", "coriolis", "gravity", "friction")
+
+
+@dataclass(frozen=True)
+class Readout:
+    """Torque parts (N·m, per joint), their total and H(q) for one ``ArmState``."""
+
+    state: ArmState
+    parts: dict[str, np.ndarray]  # part -> (2,)
+    total: np.ndarray  # (2,)
+    H: np.ndarray  # (2, 2)
+
+
+def read(state: ArmState) -> Readout:
+    """Everything the panels display for ``state`` (one call into dynamics each)."""
+    q, qd, qdd = state.arrays()
+    parts = breakdown(q, qd, qdd, state.params, gravity=state.gravity, friction=state.friction)
+    total = sum(parts.values())
+    return Readout(state, parts, total, inertia_matrix(q, state.params))
