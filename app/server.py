@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import viser
 
+from . import mathfont
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.parameters import ParameterControls
@@ -23,7 +24,6 @@ from .panels.torques import TorquePanel
 from .readout import PARTS
 from .session import Session
 from .state import ArmState
-from .theme import math_font_css
 
 log = logging.getLogger(__name__)
 
@@ -36,7 +36,7 @@ class ArmView:
 
     def __init__(self, gui: viser.GuiApi, scene: viser.SceneApi, session: Session) -> None:
         self.session = session
-        gui.add_html(math_font_css())
+        gui.add_html(mathfont.css())
         # Left: what the torques are and where they come from. Right: what the student changes.
         readouts = gui.add_panel()
         with readouts.add_tab("Torques and equations", viser.Icon.MATH_FUNCTION):
@@ -111,7 +111,7 @@ def warm_up() -> None:
             part_mathml(part, joint)
     inertia_mathml()
     note_comparison_html()
-    math_font_css()
+    mathfont.css()
 
 
 def start(host: str = "127.0.0.1", port: int = 8080, shared: bool = False, verbose: bool = False) -> App:

@@ -41,7 +41,7 @@ class NotePrinter(LatexPrinter):
         return super()._print_Pow(expr)
 
     def _print_sign(self, expr: sp.Expr, exp: str | None = None) -> str:
-        text = rf"\operatorname{{sgn}}\left({self._print(expr.args[0])}\right)"
+        text = rf"\operatorname{{sgn}}({self._print(expr.args[0])})"
         return f"{text}^{{{exp}}}" if exp else text
 
 

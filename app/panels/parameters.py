@@ -48,18 +48,18 @@ class ParameterControls:
         self.boxes: dict[str, viser.GuiTextHandle] = {}
         self._errors: dict[str, str] = {}
         defaults = Params()
-        with gui.add_folder("Parameters (SI units)", expand_by_default=False):
-            self.gui_message = gui.add_markdown("")
-            for group, names in PARAM_GROUPS.items():
-                with gui.add_folder(group.capitalize(), expand_by_default=group in ("link 1", "link 2")):
-                    for name in names:
-                        entry = GLOSSARY[name]
-                        box = gui.add_text(
-                            f"{name} [{entry.unit}]", initial_value=fmt(getattr(defaults, name)),
-                            hint=f"{entry.meaning} (note: {entry.note})",
-                        )  # fmt: skip
-                        box.on_update(self._callback(name, box))
-                        self.boxes[name] = box
+        gui.add_markdown("SI units; hover a name for its meaning and its place in the note.")
+        self.gui_message = gui.add_markdown("")
+        for group, names in PARAM_GROUPS.items():
+            with gui.add_folder(group.capitalize(), expand_by_default=group != "geometry"):
+                for name in names:
+                    entry = GLOSSARY[name]
+                    box = gui.add_text(
+                        f"{name} [{entry.unit}]", initial_value=fmt(getattr(defaults, name)),
+                        hint=f"{entry.meaning} (note: {entry.note})",
+                    )  # fmt: skip
+                    box.on_update(self._callback(name, box))
+                    self.boxes[name] = box
 
     def _callback(self, name: str, box: viser.GuiTextHandle):
         def _(_: viser.GuiEvent) -> None:

@@ -37,9 +37,8 @@ def wxyz_about_z(angle: float) -> tuple[float, float, float, float]:
 
 
 def arc_segments(start: float, sweep: float, radius: float) -> np.ndarray:
-    """Line segments (n, 2, 3) of an arc in the local xy plane, from angle ``start`` over ``sweep``."""
-    n = max(2, int(ARC_SEGMENTS * abs(sweep) / ARC_SWEEP) + 1)
-    a = start + np.linspace(0.0, sweep, n)
+    """ARC_SEGMENTS line segments (n, 2, 3) of an arc in the local xy plane, from ``start`` over ``sweep``."""
+    a = start + np.linspace(0.0, sweep, ARC_SEGMENTS + 1)
     pts = np.stack([radius * np.cos(a), radius * np.sin(a), np.zeros_like(a)], axis=-1)
     return np.stack([pts[:-1], pts[1:]], axis=1)
 
@@ -101,7 +100,9 @@ class ArmScene:
         )  # fmt: skip
         s.add_icosphere("/arm/link1/link2/G2", radius=0.011, color=COM_COLOR, position=(c2, 0, 2 * THICKNESS))
         s.add_label("/arm/link1/link2/G2/label", "G2", position=(0, 0.02, 0.0))
-        self._l1 = l1
+        if self._l1 != l1:
+            self._l1 = l1
+            self._make_dials()
 
     def _set_plane(self, vertical: bool) -> None:
         self.arm.wxyz = VERTICAL_WXYZ if vertical else HORIZONTAL_WXYZ
@@ -123,30 +124,37 @@ class ArmScene:
         for j, start in enumerate(st.q):  # dial 1 lives in R0 (starts at link 1), dial 2 in R1 (at link 2)
             self._draw_dial(j, start, {name: r.parts[name][j] for name in PARTS}, float(r.total[j]))
 
+    def _make_dials(self) -> None:
+        """Create each joint's arcs once, with a fixed number of segments: renders then only move points
+        (re-adding scene nodes costs ~0.5 ms each in viser; a points update is one small message)."""
+        colors = [np.array(rgb(c), dtype=np.uint8) for c in (*(PART_COLORS[p] for p in PARTS), TOTAL_COLOR)]
+        seg_colors = np.concatenate([np.broadcast_to(c, (ARC_SEGMENTS, 2, 3)) for c in colors])
+        head_colors = np.stack(colors)
+        zeros = np.zeros((len(colors) * ARC_SEGMENTS, 2, 3))
+        self.dials, self.heads = [], []
+        for name, where in (("/arm/dial1", (0.0, 0.0, 0.02)), ("/arm/link1/dial2", (self._l1, 0.0, 0.02))):
+            self.dials.append(
+                self.scene.add_line_segments(name, zeros, seg_colors, thickness=0.004, position=where)
+            )
+            self.heads.append(
+                self.scene.add_arrows(
+                    f"{name}_heads",
+                    np.zeros((len(colors), 2, 3)),
+                    head_colors,
+                    shaft_radius=0.0,
+                    head_radius=0.006,
+                    head_length=0.012,
+                    position=where,
+                )
+            )
+
     def _draw_dial(self, joint: int, start: float, parts: dict[str, float], total: float) -> None:
-        """Re-add the joint's arcs (one message each for lines and heads, so shapes never mismatch)."""
-        segments, colors, heads, head_colors = [], [], [], []
-        arcs = [PART_COLORS[name] for name in parts] + [TOTAL_COLOR]
-        for k, (value, color) in enumerate(zip([*parts.values(), total], arcs)):
+        segments, heads = [], []
+        for k, value in enumerate([*parts.values(), total]):
             sweep = float(np.clip(value / self.full_scale, -1.0, 1.0)) * ARC_SWEEP
-            if abs(sweep) < 1e-3:
-                continue
             seg = arc_segments(start, sweep, 0.04 + 0.012 * k)
-            c = np.array(rgb(color), dtype=np.uint8)
             segments.append(seg)
-            colors.append(np.broadcast_to(c, seg.shape))
-            heads.append(seg[-1:])
-            head_colors.append(c[None])
-        name, where = (
-            ("/arm/dial1", (0.0, 0.0, 0.02)) if joint == 0 else ("/arm/link1/dial2", (self._l1, 0.0, 0.02))
-        )
-        if not segments:  # no torque at all: nothing to draw
-            segments, colors = [np.zeros((1, 2, 3))], [np.zeros((1, 2, 3), dtype=np.uint8)]
-            heads, head_colors = segments, [np.zeros((1, 3), dtype=np.uint8)]
-        self.scene.add_line_segments(
-            name, np.concatenate(segments), np.concatenate(colors), thickness=0.004, position=where
-        )
-        self.scene.add_arrows(
-            f"{name}_heads", np.concatenate(heads), np.concatenate(head_colors),
-            shaft_radius=0.0, head_radius=0.006, head_length=0.012, position=where,
-        )  # fmt: skip
+            # No torque, no head: it goes inside the joint's cylinder, out of sight.
+            heads.append(seg[-1] if abs(sweep) > 0.02 else np.array([[0.0, 0.0, -0.03], [0.0, 0.0, -0.02]]))
+        self.dials[joint].points = np.concatenate(segments).astype(np.float32)
+        self.heads[joint].points = np.stack(heads).astype(np.float32)

@@ -1,0 +1,139 @@
+"""The real page in headless Chromium: it loads, a slider really moves, and the torque shown is the IDM's.
+
+Each test opens its own browser context (a separate user). Inputs go one at a time, each waited for:
+viser's client throttles input messages, so back-to-back keys on different inputs could drop one.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from app.theme import torque
+from dynamics import Params, idm
+
+from .conftest import ARTIFACTS, free_port
+
+GAMMA1 = '[data-quantity="Gamma1"]'
+GAMMA2 = '[data-quantity="Gamma2"]'
+
+
+def move_slider(page, index: int, presses: int, key: str = "ArrowRight") -> None:
+    """Press ``key`` on slider ``index`` (θ1, θ2, θ̇1, θ̇2, θ̈1, θ̈2 in order) and wait for its value."""
+    slider = page.get_by_role("slider").nth(index)
+    start = float(slider.get_attribute("aria-valuenow"))
+    slider.focus()
+    for _ in range(presses):
+        page.keyboard.press(key)
+    step = {0: 1.0, 1: 1.0, 2: 0.05, 3: 0.05, 4: 0.5, 5: 0.5}[index]
+    target = start + (presses if key == "ArrowRight" else -presses) * step
+    page.wait_for_function(
+        "([i, v]) => Math.abs(parseFloat(document.querySelectorAll('[role=slider]')[i]"
+        ".getAttribute('aria-valuenow')) - v) < 1e-9",
+        arg=[index, target],
+        polling=20,
+    )
+
+
+def input_labelled(page, label: str):
+    """The text box beside a viser label (viser's labels point at no input id, so get_by_label fails)."""
+    return (
+        page.locator("label", has_text=label)
+        .locator("xpath=ancestor::div[.//input][1]")
+        .locator("input")
+        .first
+    )
+
+
+def wait_for_text(page, selector: str, text: str, timeout: float = 10_000) -> None:
+    page.wait_for_function(
+        "([s, t]) => document.querySelector(s) && document.querySelector(s).innerText.trim() === t",
+        arg=[selector, text],
+        timeout=timeout,
+    )
+
+
+def test_moving_a_slider_updates_the_torques_to_the_idm(open_page):
+    page = open_page()
+    p = Params()
+    wait_for_text(page, GAMMA1, torque(idm([0, 0], [0, 0], [0, 0], p)[0]))
+    move_slider(page, 0, 15)  # θ1 = 15°
+    move_slider(page, 3, 20)  # θ̇2 = 1.0 rad/s
+    expected = idm(np.deg2rad([15.0, 0.0]), [0.0, 1.0], [0.0, 0.0], p)
+    wait_for_text(page, GAMMA1, torque(expected[0]))
+    wait_for_text(page, GAMMA2, torque(expected[1]))
+    # The arm turned too: link 1's node holds the rotation θ1 about z.
+    z = page.evaluate("() => window.__viserMutable.nodeRefFromName['/arm/link1'].quaternion.z")
+    assert z == pytest.approx(np.sin(np.deg2rad(15.0) / 2), abs=1e-6)
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "app.png"))
+
+
+def _new_view(served, known: set[int]) -> int:
+    """The client id of the view that a page just opened created (waiting for it to appear)."""
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        new = set(served.views) - known
+        if new:
+            return new.pop()
+        time.sleep(0.05)
+    raise AssertionError("opening a page made no view")
+
+
+def test_each_tab_has_its_own_arm_and_leaving_frees_it(open_page, served):
+    known = set(served.views)
+    a = open_page()
+    id_a = _new_view(served, known)
+    known = set(served.views)
+    b = open_page()
+    id_b = _new_view(served, known)
+    assert id_a != id_b and served.views[id_a].session is not served.views[id_b].session
+    rest = torque(idm([0, 0], [0, 0], [0, 0], Params())[0])
+    move_slider(a, 0, 30)
+    wait_for_text(a, GAMMA1, torque(idm(np.deg2rad([30.0, 0.0]), [0, 0], [0, 0], Params())[0]))
+    time.sleep(0.3)  # give a wrongly shared update time to arrive
+    assert b.locator(GAMMA1).inner_text().strip() == rest
+    assert float(b.get_by_role("slider").nth(0).get_attribute("aria-valuenow")) == 0.0
+    a.context.close()
+    deadline = time.monotonic() + 10
+    while id_a in served.views and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert id_a not in served.views and id_b in served.views  # the leaver's session is freed, not the other
+
+
+def test_shared_mode_mirrors_one_arm_to_every_tab(browser):
+    from app.server import start
+
+    from .conftest import HIDE_NOTIFICATIONS
+
+    app = start(port=free_port(), shared=True)
+    try:
+        pages = []
+        for _ in range(2):
+            page = browser.new_context().new_page()
+            page.goto(f"http://127.0.0.1:{app.server.get_port()}")
+            page.wait_for_selector(GAMMA1, timeout=30_000)
+            page.add_style_tag(content=HIDE_NOTIFICATIONS)
+            pages.append(page)
+        move_slider(pages[0], 0, 20)
+        expected = torque(idm(np.deg2rad([20.0, 0.0]), [0, 0], [0, 0], Params())[0])
+        wait_for_text(pages[0], GAMMA1, expected)
+        wait_for_text(pages[1], GAMMA1, expected)
+        assert float(pages[1].get_by_role("slider").nth(0).get_attribute("aria-valuenow")) == 20.0
+        for page in pages:
+            page.context.close()
+    finally:
+        app.stop()
+
+
+def test_a_bad_number_box_shows_a_message_and_keeps_the_arm(open_page):
+    page = open_page()
+    page.get_by_role("tab", name="Parameters").click()
+    box = input_labelled(page, "m2 [kg]")
+    box.fill("heavy")
+    page.wait_for_selector("text=m2: 'heavy' is not a number")
+    wait_for_text(page, GAMMA1, torque(idm([0, 0], [0, 0], [0, 0], Params())[0]))
+    box.fill("0.5")
+    wait_for_text(page, GAMMA1, torque(idm([0, 0], [0, 0], [0, 0], Params(m2=0.5))[0]))
