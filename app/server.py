@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 import socket
 import threading
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import viser
@@ -18,24 +19,35 @@ import viser
 from . import mathfont
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.motion import MotionPanel
 from .panels.parameters import ParameterControls
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
-from .readout import PARTS
+from .presets import PRESETS, Preset
+from .readout import PARTS, Readout
 from .session import Session
 from .state import ArmState
+from .theme import PRESENTATION_CSS
 
 log = logging.getLogger(__name__)
 
-CAMERA_POSITION = (0.2, -0.78, 0.22)
-CAMERA_LOOK_AT = (0.2, 0.0, 0.02)
+# Where the camera looks from: in front of the vertical plane, or above the horizontal one.
+CAMERA = {True: ((0.2, -0.78, 0.22), (0.2, 0.0, 0.02)), False: ((0.2, -0.5, 0.62), (0.2, 0.0, 0.0))}
 
 
 class ArmView:
     """The panels of one arm, composed on one GUI and one scene, all fed by one session."""
 
-    def __init__(self, gui: viser.GuiApi, scene: viser.SceneApi, session: Session) -> None:
+    def __init__(
+        self,
+        gui: viser.GuiApi,
+        scene: viser.SceneApi,
+        session: Session,
+        cameras: Callable[[], Iterable[viser.CameraHandle]] = tuple,
+    ) -> None:
         self.session = session
+        self._cameras = cameras
+        self._vertical = True
         gui.add_html(mathfont.css())
         # Left: what the torques are and where they come from. Right: what the student changes.
         readouts = gui.add_panel()
@@ -47,24 +59,54 @@ class ArmView:
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm
         tabs = gui.add_tab_group()
         with tabs.add_tab("Arm", viser.Icon.ROBOT):
-            self.controls = JointControls(gui, session)
+            self.controls = JointControls(gui, session, on_user_input=lambda: self.motion.pause())
             self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
             self.gui_reset = gui.add_button("Reset to defaults", icon=viser.Icon.REFRESH)
+            with gui.add_folder("Lecture presets"):
+                self.gui_presentation = gui.add_checkbox(
+                    "Presentation mode (larger text)", initial_value=False
+                )
+                self.gui_preset_text = gui.add_markdown("")
+                for preset in PRESETS:
+                    button = gui.add_button(preset.title)
+                    button.on_click(lambda _, preset=preset: self.apply_preset(preset))
+        with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
+            self.motion = MotionPanel(gui, session, self.controls)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
         self.scene = ArmScene(scene)
+        self.gui_style = gui.add_html("")  # presentation mode's CSS, when on
+        self.gui_presentation.on_update(
+            lambda _: setattr(
+                self.gui_style, "content", PRESENTATION_CSS if self.gui_presentation.value else ""
+            )
+        )
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
         for panel in (self.scene, self.torques, self.equations):
             session.subscribe(panel.render)
+        session.subscribe(self._follow_plane)
 
     def apply(self, state: ArmState) -> None:
-        """Show ``state`` on every control (reset, presets, lessons); the session follows the controls."""
+        """Make ``state`` the session's and show it on every control (reset, presets, lessons)."""
+        self.session.update(lambda _: state)
         self.parameters.show(state.params)
-        self.session.set(params=state.params)
         self.controls.show(state)
 
+    def _follow_plane(self, r: Readout) -> None:
+        """Turn the camera to face the plane the arm moves in, when that plane changes."""
+        if r.state.gravity != self._vertical:
+            self._vertical = r.state.gravity
+            for camera in self._cameras():
+                frame_camera(camera, self._vertical)
+
+    def apply_preset(self, preset: Preset) -> None:
+        self.motion.pause()
+        self.apply(preset.state)
+        self.gui_preset_text.content = f"**{preset.title}.** {preset.point}"
+
     def close(self) -> None:
+        self.motion.close()
         self.session.close()
 
 
@@ -98,10 +140,11 @@ def check_port_free(host: str, port: int) -> None:
             ) from None
 
 
-def _frame_camera(client: viser.ClientHandle) -> None:
-    client.camera.up_direction = (0.0, 0.0, 1.0)
-    client.camera.position = CAMERA_POSITION
-    client.camera.look_at = CAMERA_LOOK_AT
+def frame_camera(camera: viser.CameraHandle, vertical: bool = True) -> None:
+    position, look_at = CAMERA[vertical]
+    camera.up_direction = (0.0, 0.0, 1.0)
+    camera.position = position
+    camera.look_at = look_at
 
 
 def warm_up() -> None:
@@ -126,14 +169,15 @@ def start(host: str = "127.0.0.1", port: int = 8080, shared: bool = False, verbo
     app = App(server, shared)
 
     if shared:
-        view = ArmView(server.gui, server.scene, Session(flush=server.flush))
+        cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
+        view = ArmView(server.gui, server.scene, Session(flush=server.flush), cameras)
         app.views[-1] = view
-        server.on_client_connect(_frame_camera)
+        server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
         return app
 
     def connect(client: viser.ClientHandle) -> None:
-        _frame_camera(client)
-        view = ArmView(client.gui, client.scene, Session(flush=client.flush))
+        frame_camera(client.camera)
+        view = ArmView(client.gui, client.scene, Session(flush=client.flush), lambda: [client.camera])
         with app.lock:
             app.views[client.client_id] = view
 

@@ -11,8 +11,8 @@ PART_COLORS: dict[str, str] = {
 }
 TOTAL_COLOR = "#222222"
 PART_LABELS: dict[str, str] = {
-    "inertial": "inertial H(q) q̈",
-    "coriolis": "Coriolis/centrifugal C(q, q̇) q̇",
+    "inertial": "inertial H q̈",
+    "coriolis": "Coriolis, centrif.",
     "gravity": "gravity ∂U/∂q",
     "friction": "friction",
 }
@@ -29,7 +29,5 @@ def torque(value: float) -> str:
     return f"{0.0 if abs(value) < 5e-5 else value:+.4f}"
 
 
-PRESENTATION_CSS = (
-    "<style>.mantine-Paper-root, .mantine-Text-root, .mantine-InputWrapper-label, "
-    ".mantine-Slider-label, .mantine-Button-label, table, math {font-size: 1.35em !important;}</style>"
-)
+# Presentation mode: everything in rem (Mantine's sizes) grows with the root font size.
+PRESENTATION_CSS = "<style>html{font-size:130%!important}math{font-size:1.15em}</style>"

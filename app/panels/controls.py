@@ -1,7 +1,9 @@
 """Joint state sliders (θ in degrees on screen, radians inside), the plane and friction switches, reset.
 
 Callbacks only record the slider's current value into the session (see ``app.session``); they never
-compute. Moving the sliders from code (presets, playback, lessons) goes through ``show``.
+compute. Moving the sliders from code (presets, playback, lessons) goes through ``show``, which does not
+write back into the session: a slider clips (θ̈ beyond ±50 rad/s² during a fast motion) and its echo
+must not replace the true state.
 """
 
 from __future__ import annotations
@@ -45,6 +47,7 @@ class JointControls:
         self.session = session
         self.sliders: dict[tuple[str, int], viser.GuiSliderHandle] = {}
         self._on_user_input = on_user_input
+        self._shown: dict[tuple[str, int], float] = {}  # values put there by ``show``: their echo is ignored
         with gui.add_folder("Joint state"):
             for name, (label, unit, lo, hi, step) in JOINT_SLIDERS.items():
                 for j in (0, 1):
@@ -66,7 +69,10 @@ class JointControls:
 
     def _joint_callback(self, name: str, joint: int, handle: viser.GuiSliderHandle):
         def _(event: viser.GuiEvent) -> None:
+            if event.client is None and self._shown.get((name, joint)) == handle.value:
+                return  # the echo of ``show``
             if event.client is not None:
+                self._shown.pop((name, joint), None)
                 self._on_user_input()
             value = to_si(name, handle.value)  # the handle's value now, not the event's: always the latest
             self.session.update(lambda s: s.with_joint(name, joint, value))
@@ -80,8 +86,10 @@ class JointControls:
         return _
 
     def show(self, state: ArmState) -> None:
-        """Move the controls to ``state`` (their callbacks record it into the session)."""
+        """Move the controls to show ``state`` (the caller has put ``state`` in the session)."""
         for (name, j), handle in self.sliders.items():
-            handle.value = float(np.clip(to_screen(name, getattr(state, name)[j]), handle.min, handle.max))
+            value = float(np.clip(to_screen(name, getattr(state, name)[j]), handle.min, handle.max))
+            self._shown[name, j] = value
+            handle.value = value
         self.gui_vertical.value = state.gravity
         self.gui_friction.value = state.friction

@@ -37,7 +37,8 @@ def table_html(r: Readout) -> str:
             f"<td>{_bar(values[j], scale, PART_COLORS[name])}</td>"
             for j in range(2)
         )
-        rows.append(f'<tr><td style="color:{PART_COLORS[name]}">■ {PART_LABELS[name]}</td>{cells}</tr>')
+        label = f'<td style="color:{PART_COLORS[name]};white-space:nowrap">■ {PART_LABELS[name]}</td>'
+        rows.append(f"<tr>{label}{cells}</tr>")
     total = "".join(
         f'<td data-quantity="Gamma{j + 1}" style="text-align:right"><b>{torque(float(r.total[j]))}</b></td>'
         f"<td>{_bar(float(r.total[j]), scale, TOTAL_COLOR)}</td>"

@@ -1,0 +1,204 @@
+"""Motion: play a sinusoid per joint, or release the arm (Γ = 0), and watch the torques over time.
+
+The motion is computed whole by ``dynamics`` when Play is pressed (``sinusoid`` or ``release``), the
+torques along it by one vectorised ``breakdown``; a player thread then steps a clock through it at
+~30 frames/s, putting each instant's state in the session (so the scene, the numbers and the equations
+follow) and moving the time slider and the charts' cursor. Pause, scrub (the time slider), loop.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import replace
+
+import numpy as np
+import viser
+import viser.uplot
+
+from dynamics import breakdown
+from dynamics.simulation import Motion, SimulationError, release, sinusoid
+
+from ..readout import PARTS
+from ..session import Session
+from ..theme import PART_COLORS, TOTAL_COLOR
+from .controls import JointControls
+
+DURATION = 10.0  # s, the length of every motion
+PLOT_SAMPLES = 250
+FPS = 30.0
+CHART_EVERY = 3  # frames between chart cursor updates (~10 per second: each one resends the chart)
+SINUSOID, RELEASE = "sinusoid per joint", "release (Γ = 0)"
+CURSOR_AWAY = -1e3  # the cursor series' value off the cursor: far below its [0, 1] scale
+
+
+class MotionPanel:
+    """Motion controls, the player and the charts of one session."""
+
+    def __init__(self, gui: viser.GuiApi, session: Session, controls: JointControls) -> None:
+        self.session, self.controls = session, controls
+        self._lock = threading.Lock()
+        self._motion: Motion | None = None
+        self._plots: dict[str, tuple[np.ndarray, ...]] = {}
+        self._clock = 0.0
+        self._playing = threading.Event()
+        self._closed = threading.Event()
+        self.gui_kind = gui.add_dropdown("Motion", (SINUSOID, RELEASE), initial_value=SINUSOID)
+        self.gui_amplitude = [
+            gui.add_slider(f"amplitude θ{j + 1} [deg]", min=0.0, max=120.0, step=1.0, initial_value=a)
+            for j, a in enumerate((40.0, 60.0))
+        ]
+        self.gui_frequency = [
+            gui.add_slider(f"frequency θ{j + 1} [Hz]", min=0.0, max=2.0, step=0.05, initial_value=f)
+            for j, f in enumerate((0.3, 0.5))
+        ]
+        with gui.add_folder("Player"):
+            self.gui_play = gui.add_button("Play from the current state", icon=viser.Icon.PLAYER_PLAY)
+            self.gui_pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, color="gray")
+            self.gui_loop = gui.add_checkbox("Loop", initial_value=True)
+            self.gui_time = gui.add_slider("time [s]", min=0.0, max=DURATION, step=0.01, initial_value=0.0)
+            self.gui_message = gui.add_markdown(
+                "Press Play: the sliders of the Arm tab give the centre of the motion."
+            )
+        self.gui_plot = [self._chart(gui, f"Γ{j + 1} and its parts [N·m]") for j in (0, 1)]
+        self.gui_energy = gui.add_uplot(
+            (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
+            (
+                viser.uplot.Series(label="t [s]"),
+                viser.uplot.Series(label="E", stroke="#1f77b4", width=1.5),
+                viser.uplot.Series(label="U", stroke="#2ca02c", width=1.5),
+                viser.uplot.Series(label="E+U", stroke=TOTAL_COLOR, width=2),
+            ),
+            title="energy [J] (release)", scales={"x": viser.uplot.Scale(time=False, auto=True)},
+            aspect=2.0, visible=False,
+        )  # fmt: skip
+        self.gui_kind.on_update(lambda _: self._show_knobs())
+        self.gui_play.on_click(lambda _: self.play())
+        self.gui_pause.on_click(lambda _: self.pause())
+        self.gui_time.on_update(self._scrub)
+        self._thread = threading.Thread(target=self._run, name="motion-player", daemon=True)
+        self._thread.start()
+
+    @staticmethod
+    def _chart(gui: viser.GuiApi, title: str) -> viser.GuiUplotHandle:
+        series = [viser.uplot.Series(label="t [s]")]
+        series += [viser.uplot.Series(label=p, stroke=PART_COLORS[p], width=1.5) for p in PARTS]
+        series += [
+            viser.uplot.Series(label="Γ", stroke=TOTAL_COLOR, width=2.5),
+            viser.uplot.Series(label="now", stroke="#666666", width=1.5, scale="cursor"),
+        ]
+        empty = tuple(np.zeros(2) for _ in series)
+        scales = {
+            "x": viser.uplot.Scale(time=False, auto=True),
+            "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0)),
+        }
+        return gui.add_uplot(empty, tuple(series), title=title, scales=scales, aspect=2.0)
+
+    def _show_knobs(self) -> None:
+        sinus = self.gui_kind.value == SINUSOID
+        for handle in (*self.gui_amplitude, *self.gui_frequency):
+            handle.visible = sinus
+        self.gui_energy.visible = not sinus
+
+    def compute(self) -> None:
+        """Compute the motion from the current state and the knobs (raises SimulationError)."""
+        st = self.session.state
+        t = np.linspace(0.0, DURATION, 1001 if self.gui_kind.value == SINUSOID else 10_001)
+        if self.gui_kind.value == SINUSOID:
+            amplitude = np.deg2rad([h.value for h in self.gui_amplitude])
+            motion = sinusoid(t, st.q, amplitude, [h.value for h in self.gui_frequency])
+            energy = None
+        else:
+            sim = release(
+                st.q, st.qd, st.params, DURATION, dt=t[1] - t[0], gravity=st.gravity, friction=st.friction
+            )
+            motion, energy = sim.motion, (sim.E, sim.U)
+        idx = np.linspace(0, len(t) - 1, PLOT_SAMPLES).astype(int)
+        parts = breakdown(motion.q[idx], motion.qd[idx], motion.qdd[idx], st.params, st.gravity, st.friction)
+        total = sum(parts.values())
+        plots = {}
+        for j in (0, 1):
+            plots[f"torque{j}"] = (t[idx], *(parts[p][:, j] for p in PARTS), total[:, j])
+        if energy is not None:
+            E, U = energy[0][idx], energy[1][idx]
+            self.gui_energy.data = (t[idx], E, U, E + U)
+        with self._lock:
+            self._motion, self._plots = motion, plots
+
+    def play(self) -> None:
+        try:
+            self.compute()
+        except (SimulationError, ValueError) as exc:
+            self.gui_message.content = f"⚠️ {exc}"
+            return
+        kind = "the released arm (Γ = 0)" if self.gui_kind.value == RELEASE else "the sinusoid"
+        self.gui_message.content = (
+            f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop."
+        )
+        self._clock = 0.0
+        self._playing.set()
+
+    def pause(self) -> None:
+        self._playing.clear()
+
+    def close(self) -> None:
+        self._closed.set()
+        self._playing.set()
+
+    def _scrub(self, event: viser.GuiEvent) -> None:
+        if event.client is None:  # moved by the player itself
+            return
+        self.pause()
+        self._clock = float(self.gui_time.value)
+        self._show(self._clock, charts=True)
+
+    def _show(self, clock: float, charts: bool) -> None:
+        with self._lock:
+            motion, plots = self._motion, self._plots
+        if motion is None:
+            return
+        q, qd, qdd = motion.at(clock)
+        self.session.update(lambda s: replace(s, q=tuple(q), qd=tuple(qd), qdd=tuple(qdd)))
+        self.controls.show(self.session.state)
+        self.gui_time.value = round(clock, 2)
+        if charts:
+            for j, handle in enumerate(self.gui_plot):
+                handle.data = with_cursor(plots[f"torque{j}"], clock)
+
+    def _run(self) -> None:
+        frame = 0
+        while not self._closed.is_set():
+            self._playing.wait()
+            if self._closed.is_set():
+                return
+            start = time.monotonic()
+            self._show(self._clock, charts=frame % CHART_EVERY == 0)
+            frame += 1
+            self._clock += 1.0 / FPS
+            if self._clock > DURATION:
+                if self.gui_loop.value:
+                    self._clock = 0.0
+                else:
+                    self._clock = DURATION
+                    self.pause()
+            time.sleep(max(0.0, 1.0 / FPS - (time.monotonic() - start)))
+
+
+def with_cursor(data: tuple[np.ndarray, ...], clock: float) -> tuple[np.ndarray, ...]:
+    """The chart's series with a vertical line at ``clock``.
+
+    uPlot's aligned data cannot hold a vertical segment, and NaN (a gap elsewhere) breaks its autoscale.
+    So: two extra samples at ``clock`` (the other series interpolated there), and a cursor series on a
+    scale of its own, fixed to [0, 1], that goes 0 -> 1 at ``clock`` and sits far below the plot
+    elsewhere: what shows is a vertical line.
+    """
+    t, *ys = data
+    i = int(np.searchsorted(t, clock))
+    t2 = np.insert(t, i, [clock, clock])
+    out = [t2]
+    for y in ys:
+        out.append(np.insert(y, i, [np.interp(clock, t, y)] * 2))
+    cursor = np.full(len(t2), CURSOR_AWAY)
+    cursor[i], cursor[i + 1] = 0.0, 1.0
+    out.append(cursor)
+    return tuple(out)
