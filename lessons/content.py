@@ -1,0 +1,400 @@
+"""The lessons as a teacher writes them: one Markdown file each, ``content/NN-slug.md``, TOML front matter.
+
+A lesson file looks like this (the order of the files is the order of the course)::
+
+    +++
+    id = "potential"
+    title = "Heights of G1 and G2, and the potential energy U"
+    source = "§2.2, eqs. (5)-(6)"
+
+    [scene]                      # what the app sets with one click
+    q = [30, 45]                 # degrees
+    qd = [0, 0]                  # degrees per second
+    qdd = [0, 0]                 # degrees per second squared
+    gravity = true               # vertical plane
+    friction = false
+    watch = "gravity"            # the torque part to look at: inertial, coriolis, gravity, friction, total
+    sliders = ["q1", "q2", "m2"] # the controls that matter here
+    params = { m2 = 0.5 }        # overrides of dynamics.Params (SI units)
+    caption = "Raise link 2 ..."
+
+    [[exercise]]
+    id = "zG2"
+    prompt = "Height of G2 above O1 ..."
+    quantity = "z_G2"                        # how the answer is named in messages
+    answer = "{derive:zG2}"                  # a reference into dynamics (see lessons.refs), never retyped
+    accept = ["q", "l1", "c2"]               # the names the student may type (q = θ1, θ2)
+    hint = "Go up link 1 first ..."          # shown on request
+    mistakes = ["sin_cos_swapped", "c2_from_wrong_point"]   # rules of lessons.mistakes
+    equivalent = ["l1*sin(th1) + c2*sin(th1+th2)"]          # typed forms that must pass (tested)
+    [exercise.hints]                         # this exercise's wording of a mistake's hint
+    sin_cos_swapped = "..."
+    [[exercise.wrong]]                       # a wrong answer written out, with its hint (tested)
+    text = "c2*sin(theta2)"
+    hint = "..."
+    +++
+
+    The explanation, in Markdown. A line holding only {{eq: derive:zG2 | z_{G_2}}} becomes a displayed
+    equation; {{note: (36)}} the note's remark on that equation; see lessons.render for the others.
+
+Loading reads only text (no sympy): the checker can refuse a hostile answer before any maths is loaded.
+"""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from dataclasses import dataclass, field, fields
+from functools import cache
+from importlib import resources
+from typing import Any, Literal
+
+from .names import SYMBOL_NAMES, describe, expand_accept
+
+WATCH = ("inertial", "coriolis", "gravity", "friction", "total")
+_STATE_SLIDERS = ("q1", "q2", "qd1", "qd2", "qdd1", "qdd2")
+_ID = re.compile(r"^[a-z0-9][a-z0-9_-]*$")
+_EX_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
+_FILE = re.compile(r"^(\d\d)-([a-z0-9-]+)\.md$")
+
+
+BlockKind = Literal["text", "math", "remark"]
+
+
+@dataclass(frozen=True)
+class Block:
+    """One block of a lesson.
+
+    - ``text``: ``text`` is Markdown without math.
+    - ``math``: ``latex`` is a displayed equation, ``label`` its number in the note ("(17)", "§2.2").
+    - ``remark``: where the printed note differs from the derivation. ``text`` says what and why,
+      ``label`` the equation ("(36)") or section, ``verdict`` is "slip" (the note is wrong), "extraction"
+      (our copy lost a superscript or a dot) or "prose"; ``latex`` the note's printed form and
+      ``derived`` the derivation's, both LaTeX (empty for prose).
+    """
+
+    kind: BlockKind
+    text: str = ""
+    latex: str = ""
+    label: str = ""
+    verdict: str = ""
+    derived: str = ""
+
+    def mathml(self) -> str:
+        """MathML of ``latex`` (display), for the browser."""
+        from dynamics.printing import mathml
+
+        return mathml(self.latex) if self.latex else ""
+
+    def derived_mathml(self) -> str:
+        from dynamics.printing import mathml
+
+        return mathml(self.derived) if self.derived else ""
+
+
+class ContentError(ValueError):
+    """A lesson file that does not follow the format; the message names the file and the field."""
+
+
+def _param_fields() -> tuple[str, ...]:
+    from dynamics.params import Params
+
+    return tuple(f.name for f in fields(Params))
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A set-up of the app that illustrates a lesson. Angles in degrees, as the app's sliders show them.
+
+    The app applies it as: sliders q, qd, qdd to these values; every Params field to its default, then
+    ``params`` over it; the gravity (vertical plane) and friction switches; highlight ``sliders`` and
+    the torque part ``watch``; show ``caption``.
+    """
+
+    q: tuple[float, float] = (0.0, 0.0)
+    qd: tuple[float, float] = (0.0, 0.0)
+    qdd: tuple[float, float] = (0.0, 0.0)
+    params: tuple[tuple[str, float], ...] = ()
+    gravity: bool = True
+    friction: bool = False
+    watch: str = "total"
+    sliders: tuple[str, ...] = ()
+    caption: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """The set-up as plain JSON-ready data (degrees, SI parameter overrides)."""
+        return {
+            "q": list(self.q),
+            "qd": list(self.qd),
+            "qdd": list(self.qdd),
+            "params": dict(self.params),
+            "gravity": self.gravity,
+            "friction": self.friction,
+            "watch": self.watch,
+            "sliders": list(self.sliders),
+            "caption": self.caption,
+        }
+
+    def parameters(self):
+        """The ``dynamics.Params`` of this scene (defaults with the overrides)."""
+        from dynamics.params import Params
+
+        return Params().replace(**dict(self.params))
+
+    def state(self):
+        """(q, qd, qdd) in SI units (rad, rad/s, rad/s²), as numpy arrays for ``dynamics``."""
+        import numpy as np
+
+        return tuple(np.radians(np.array(v, dtype=float)) for v in (self.q, self.qd, self.qdd))
+
+
+@dataclass(frozen=True)
+class WrongAnswer:
+    """A wrong answer a teacher has seen, written out, and what to tell the student who types it."""
+
+    text: str
+    hint: str
+    name: str = "typed"
+
+
+@dataclass(frozen=True)
+class Exercise:
+    """One self-checked exercise: what is asked, which names the student may type, and the answer key."""
+
+    id: str  # "lesson.exercise", unique in the course
+    lesson: str
+    prompt: str
+    quantity: str
+    answer: str
+    accept: tuple[str, ...]
+    hint: str
+    quantity_latex: str = ""
+    settings: tuple[tuple[str, float], ...] = ()
+    regrouped: tuple[str, ...] = ()  # write the answer with these regrouped parameters (Ja, MXa)
+    mistakes: tuple[str, ...] = ()
+    hints: tuple[tuple[str, str], ...] = ()
+    wrong: tuple[WrongAnswer, ...] = ()
+    equivalent: tuple[str, ...] = ()
+    file: str = field(default="", compare=False)
+
+    @property
+    def names(self):
+        """The accepted names as :class:`lessons.names.Name` records (what to type, how the note reads)."""
+        return tuple(describe(n) for n in self.accept)
+
+    @property
+    def names_help(self) -> str:
+        """A line to show beside the box: the names, functions and operators accepted."""
+        if not self.accept:
+            return "Type a number (e.g. 4)."
+        names = ", ".join(n.label() for n in self.names)
+        return f"Names: {names}. Functions: sin cos tan sqrt abs sgn, pi. Powers: ^ (or **)."
+
+    def hint_for(self, mistake: str, default: str) -> str:
+        return dict(self.hints).get(mistake, default)
+
+    def solution(self):
+        """The answer (:class:`lessons.checker.Solution`): LaTeX and the text to type."""
+        from .checker import solution
+
+        return solution(self.id)
+
+
+@dataclass(frozen=True)
+class LessonSource:
+    """A lesson as read from its file, before its equations are rendered."""
+
+    id: str
+    number: int
+    title: str
+    source: str
+    body: str
+    scene: Scene
+    exercises: tuple[Exercise, ...]
+    file: str
+
+
+def _need(table: dict, key: str, kind: type | tuple, where: str, default: Any = ...) -> Any:
+    if key not in table:
+        if default is ...:
+            raise ContentError(f"{where}: '{key}' is missing")
+        return default
+    value = table[key]
+    if kind is float and isinstance(value, int) and not isinstance(value, bool):
+        value = float(value)
+    if not isinstance(value, kind) or (kind is not bool and isinstance(value, bool)):
+        raise ContentError(f"{where}: '{key}' must be {getattr(kind, '__name__', kind)}, got {value!r}")
+    return value
+
+
+def _pair(table: dict, key: str, where: str) -> tuple[float, float]:
+    value = table.get(key, [0, 0])
+    if (
+        not isinstance(value, list)
+        or len(value) != 2
+        or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    ):
+        raise ContentError(f"{where}: '{key}' must be two numbers, got {value!r}")
+    return (float(value[0]), float(value[1]))
+
+
+def _scene(table: dict, where: str) -> Scene:
+    known = {"q", "qd", "qdd", "params", "gravity", "friction", "watch", "sliders", "caption"}
+    unknown = set(table) - known
+    if unknown:
+        raise ContentError(f"{where}: unknown scene keys {sorted(unknown)}; known: {sorted(known)}")
+    params = _need(table, "params", dict, where, {})
+    fields_ = _param_fields()
+    for name, value in params.items():
+        if name not in fields_:
+            raise ContentError(f"{where}: params.{name} is not a parameter; known: {', '.join(fields_)}")
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            raise ContentError(f"{where}: params.{name} must be a number")
+    watch = _need(table, "watch", str, where, "total")
+    if watch not in WATCH:
+        raise ContentError(f"{where}: watch must be one of {', '.join(WATCH)}, got {watch!r}")
+    sliders = tuple(_need(table, "sliders", list, where, []))
+    for s in sliders:
+        if s not in _STATE_SLIDERS and s not in fields_:
+            raise ContentError(f"{where}: slider {s!r} is neither a joint variable nor a parameter")
+    scene = Scene(
+        q=_pair(table, "q", where),
+        qd=_pair(table, "qd", where),
+        qdd=_pair(table, "qdd", where),
+        params=tuple((k, float(v)) for k, v in params.items()),
+        gravity=_need(table, "gravity", bool, where, True),
+        friction=_need(table, "friction", bool, where, False),
+        watch=watch,
+        sliders=sliders,
+        caption=_need(table, "caption", str, where, ""),
+    )
+    try:
+        scene.parameters()
+    except ValueError as err:
+        raise ContentError(f"{where}: {err}") from None
+    return scene
+
+
+def _exercise(table: dict, lesson: str, where: str) -> Exercise:
+    known = {
+        "id", "prompt", "quantity", "quantity_latex", "answer", "set", "regrouped", "accept", "hint",
+        "mistakes", "hints", "wrong", "equivalent",
+    }  # fmt: skip
+    unknown = set(table) - known
+    if unknown:
+        raise ContentError(f"{where}: unknown exercise keys {sorted(unknown)}; known: {sorted(known)}")
+    ex_id = _need(table, "id", str, where)
+    if not _EX_ID.match(ex_id):
+        raise ContentError(f"{where}: exercise id {ex_id!r} must be letters, digits, - or _")
+    where = f"{where} exercise {ex_id!r}"
+    try:
+        accept = expand_accept(_need(table, "accept", list, where))
+    except ValueError as err:
+        raise ContentError(f"{where}: {err}") from None
+    settings = _need(table, "set", dict, where, {})
+    for name, value in settings.items():
+        if name not in SYMBOL_NAMES or not isinstance(value, int | float) or isinstance(value, bool):
+            raise ContentError(f"{where}: set.{name} must name a symbol and give a number")
+    wrong = []
+    for i, w in enumerate(_need(table, "wrong", list, where, [])):
+        at = f"{where} wrong[{i}]"
+        if not isinstance(w, dict):
+            raise ContentError(f"{at}: must be a table with text and hint")
+        wrong.append(
+            WrongAnswer(
+                _need(w, "text", str, at), _need(w, "hint", str, at), _need(w, "name", str, at, "typed")
+            )
+        )
+    hints = _need(table, "hints", dict, where, {})
+    for name, text in hints.items():
+        if not isinstance(text, str):
+            raise ContentError(f"{where}: hints.{name} must be text")
+    equivalent = _need(table, "equivalent", list, where, [])
+    if not all(isinstance(e, str) for e in equivalent):
+        raise ContentError(f"{where}: equivalent must be a list of typed answers")
+    mistakes = _need(table, "mistakes", list, where, [])
+    regrouped = tuple(_need(table, "regrouped", list, where, []))
+    if not set(regrouped) <= {"Ja", "MXa"}:
+        raise ContentError(f"{where}: regrouped may list Ja and MXa only")
+    return Exercise(
+        id=f"{lesson}.{ex_id}",
+        lesson=lesson,
+        prompt=_need(table, "prompt", str, where).strip(),
+        quantity=_need(table, "quantity", str, where),
+        quantity_latex=_need(table, "quantity_latex", str, where, ""),
+        answer=_need(table, "answer", str, where),
+        accept=accept,
+        hint=_need(table, "hint", str, where).strip(),
+        settings=tuple((k, float(v)) for k, v in settings.items()),
+        regrouped=regrouped,
+        mistakes=tuple(mistakes),
+        hints=tuple(hints.items()),
+        wrong=tuple(wrong),
+        equivalent=tuple(equivalent),
+        file=where.split(":")[0],
+    )
+
+
+def parse_lesson(text: str, filename: str) -> LessonSource:
+    """One lesson file (front matter between ``+++`` lines, then Markdown)."""
+    m = _FILE.match(filename)
+    if not m:
+        raise ContentError(f"{filename}: lesson files are named NN-slug.md (two digits, a dash, a slug)")
+    parts = re.split(r"^\+\+\+[ \t]*$", text, maxsplit=2, flags=re.M)
+    if len(parts) != 3 or parts[0].strip():
+        raise ContentError(f"{filename}: the file must start with TOML front matter between '+++' lines")
+    try:
+        meta = tomllib.loads(parts[1])
+    except tomllib.TOMLDecodeError as err:
+        raise ContentError(f"{filename}: front matter is not valid TOML: {err}") from None
+    known = {"id", "title", "source", "scene", "exercise"}
+    unknown = set(meta) - known
+    if unknown:
+        raise ContentError(f"{filename}: unknown keys {sorted(unknown)}; known: {sorted(known)}")
+    lesson_id = _need(meta, "id", str, filename)
+    if not _ID.match(lesson_id):
+        raise ContentError(f"{filename}: id {lesson_id!r} must be lower-case letters, digits, - or _")
+    exercises = tuple(
+        _exercise(t, lesson_id, f"{filename}") for t in _need(meta, "exercise", list, filename, [])
+    )
+    return LessonSource(
+        id=lesson_id,
+        number=int(m.group(1)),
+        title=_need(meta, "title", str, filename),
+        source=_need(meta, "source", str, filename, ""),
+        body=parts[2].strip("\n"),
+        scene=_scene(_need(meta, "scene", dict, filename, {}), f"{filename} [scene]"),
+        exercises=exercises,
+        file=filename,
+    )
+
+
+@cache
+def lesson_sources() -> tuple[LessonSource, ...]:
+    """Every lesson file of ``lessons/content``, in the order of their numbers."""
+    folder = resources.files("lessons") / "content"
+    found = sorted((entry for entry in folder.iterdir() if entry.name.endswith(".md")), key=lambda e: e.name)
+    out = tuple(parse_lesson(entry.read_text(encoding="utf-8"), entry.name) for entry in found)
+    ids = [lesson.id for lesson in out]
+    dupes = {i for i in ids if ids.count(i) > 1}
+    if dupes:
+        raise ContentError(f"lesson ids used twice: {sorted(dupes)}")
+    ex_ids = [e.id for lesson in out for e in lesson.exercises]
+    dupes = {i for i in ex_ids if ex_ids.count(i) > 1}
+    if dupes:
+        raise ContentError(f"exercise ids used twice: {sorted(dupes)}")
+    return out
+
+
+@cache
+def exercises() -> dict[str, Exercise]:
+    """Every exercise of the course by id, in the course's order."""
+    return {e.id: e for lesson in lesson_sources() for e in lesson.exercises}
+
+
+@cache
+def mistake_hints() -> dict[str, str]:
+    """The default hint of each mistake (``content/mistakes.toml``)."""
+    text = (resources.files("lessons") / "content" / "mistakes.toml").read_text(encoding="utf-8")
+    table = tomllib.loads(text)
+    return {name: entry["hint"].strip() for name, entry in table.items()}

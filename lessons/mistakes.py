@@ -1,0 +1,240 @@
+"""Typical mistakes, generated from the reference answer: each one is a rule that makes the wrong formula.
+
+A mistake is a function of the right answer that returns the wrong answers a student makes that way
+(``n1_missing``: the reference with n1 = 1; ``sin_cos_swapped``: every sin a cos and back...). The
+checker evaluates them at the random states once per exercise and compares a student's answer with
+each: a match gets the mistake's hint (``content/mistakes.toml``, overridable per exercise) instead of
+a bare "wrong". A rule applies only where it changes the answer, so a lesson can list it freely.
+
+``GENERIC`` rules are tried on every exercise after its own list: the whole sign, one term's sign, one
+term missing. A term is described to the student by its parameters, not given away.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+Detail = dict[str, str]
+Rule = Callable[[sp.Expr], list[tuple[sp.Expr, Detail]]]
+
+GENERIC: tuple[str, ...] = ("sign", "term_sign", "term_missing")
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One wrong answer a mistake produces, with what its hint may mention."""
+
+    mistake: str
+    expr: sp.Expr
+    detail: tuple[tuple[str, str], ...] = ()
+
+
+def _s():
+    from dynamics import symbols as s
+
+    return s
+
+
+def _terms(r: sp.Expr) -> tuple[sp.Expr, ...]:
+    return sp.Add.make_args(sp.expand(r))
+
+
+def _describe(term: sp.Expr) -> Detail:
+    from .build import pretty
+
+    s = _s()
+    state = {*s.q, *s.qd, *s.qdd}
+    params = sorted(
+        (f for f in term.free_symbols if f not in state),
+        key=lambda f: (f.name not in ("l1", "g", "n1", "n2"), f.name),
+    )
+    from .names import unicode_of
+
+    return {
+        "term": pretty(term),
+        "params": " and ".join(unicode_of(p.name) for p in params) if params else "no parameter",
+    }
+
+
+def _sign(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    return [(-r, {})]
+
+
+def _term_sign(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    terms = _terms(r)
+    return [(r - 2 * t, _describe(t)) for t in terms] if len(terms) > 1 else []
+
+
+def _term_missing(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    terms = _terms(r)
+    return [(r - t, _describe(t)) for t in terms] if len(terms) > 1 else []
+
+
+def _term_factor_2(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    out = []
+    for t in _terms(r):
+        out += [(r + t, _describe(t)), (r - t / 2, _describe(t))]
+    return out
+
+
+def _coriolis_factor_2(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    out = []
+    for t in _terms(r):
+        powers = t.as_powers_dict()
+        if powers.get(s.qd1) == 1 and powers.get(s.qd2) == 1:
+            out += [(r - t / 2, _describe(t)), (r + t, _describe(t))]
+    return out
+
+
+def _gear_missing(n: sp.Symbol) -> Rule:
+    return lambda r: [(r.subs(n, 1), {})] if r.has(n) else []
+
+
+def _gear_not_squared(n: sp.Symbol) -> Rule:
+    return lambda r: [(r.subs(n**2, n), {})] if r.has(n**2) else []
+
+
+def _trig_swap(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    atoms = sorted(r.atoms(sp.sin, sp.cos), key=sp.default_sort_key)
+    if not atoms:
+        return []
+    swap = {a: (sp.cos if a.func == sp.sin else sp.sin)(a.args[0]) for a in atoms}
+    whole = r.xreplace(swap)
+    out = [(whole, {}), (-whole, {})]
+    if len(atoms) > 1:
+        out += [(r.xreplace({a: swap[a]}), {}) for a in atoms]
+    return out
+
+
+def _relative_angle(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    a = s.q1 + s.q2
+    return [(r.xreplace({sp.sin(a): sp.sin(s.q2), sp.cos(a): sp.cos(s.q2)}), {})]
+
+
+def _absolute_for_relative(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    a = s.q1 + s.q2
+    return [(r.xreplace({sp.sin(s.q2): sp.sin(a), sp.cos(s.q2): sp.cos(a)}), {})]
+
+
+def _c2_from_wrong_point(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    if not r.has(s.l1) or not (r.has(s.c2) or r.has(s.mx2) or r.has(s.m2)):
+        return []
+    # G2 placed from O1 along link 2: the way up link 1 (the l1 terms) is forgotten.
+    return [(r.subs(s.l1, 0), {})]
+
+
+def _missing_half(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    terms = _terms(r)
+    halves = [t for t in terms if t.as_coeff_Mul()[0].q == 2]
+    return [(r + sum(halves), {})] if halves else []
+
+
+def _missing_gravity(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    return [(r.subs(s.g, 0), {})] if r.has(s.g) else []
+
+
+def _missing_friction(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    return [(r.subs({f: 0 for f in s.friction}), {})] if any(r.has(f) for f in s.friction) else []
+
+
+def _coulomb_without_sign(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    return [(r.replace(sp.sign, lambda _: sp.Integer(1)), {})] if r.has(sp.sign) else []
+
+
+def _dH_dt_missing(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    if not any(r.has(a) for a in s.qdd):
+        return []
+    return [(r.subs({s.qd1: 0, s.qd2: 0}), {})]
+
+
+def _dE_dq_missing(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    from dynamics.derivation import derive
+
+    s = _s()
+    E = derive()["E"]
+    return [(r + sp.diff(E, q), {}) for q in s.q]
+
+
+def _speed_for_acceleration(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    return [(r.xreplace({s.qdd1: s.qd1, s.qdd2: s.qd2}), {})]
+
+
+def _gears_swapped(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    return [(r.xreplace({s.n1: s.n2, s.n2: s.n1}), {})]
+
+
+def _l1_not_squared(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    s = _s()
+    return [(r.subs(s.l1**2, s.l1), {})] if r.has(s.l1**2) else []
+
+
+def _rotor2_relative_speed(r: sp.Expr) -> list[tuple[sp.Expr, Detail]]:
+    """Rotor 2 taken to turn at n2 θ̇2 absolutely (it turns at θ̇1 + n2 θ̇2): its Ia2 terms lose θ̇1."""
+    s = _s()
+    out = []
+    for t in _terms(r):
+        if t.has(s.Ia2) and t.has(s.qd1):
+            out.append(t)
+    return [(r - sum(out), {})] if out else []
+
+
+@cache
+def rules() -> dict[str, Rule]:
+    s = _s()
+    return {
+        "sign": _sign,
+        "term_sign": _term_sign,
+        "term_missing": _term_missing,
+        "term_factor_2": _term_factor_2,
+        "coriolis_factor_2": _coriolis_factor_2,
+        "n1_missing": _gear_missing(s.n1),
+        "n2_missing": _gear_missing(s.n2),
+        "n1_not_squared": _gear_not_squared(s.n1),
+        "n2_not_squared": _gear_not_squared(s.n2),
+        "gears_swapped": _gears_swapped,
+        "sin_cos_swapped": _trig_swap,
+        "relative_angle": _relative_angle,
+        "absolute_for_relative": _absolute_for_relative,
+        "c2_from_wrong_point": _c2_from_wrong_point,
+        "missing_half": _missing_half,
+        "missing_gravity": _missing_gravity,
+        "missing_friction": _missing_friction,
+        "coulomb_without_sign": _coulomb_without_sign,
+        "dH_dt_missing": _dH_dt_missing,
+        "dE_dq_missing": _dE_dq_missing,
+        "speed_for_acceleration": _speed_for_acceleration,
+        "l1_not_squared": _l1_not_squared,
+        "rotor2_relative_speed": _rotor2_relative_speed,
+    }
+
+
+def variants(name: str, reference: sp.Expr) -> list[Variant]:
+    """The wrong answers mistake ``name`` makes of ``reference`` (possibly none)."""
+    rule = rules().get(name)
+    if rule is None:
+        raise KeyError(f"unknown mistake {name!r}; known: {', '.join(rules())}")
+    return [
+        Variant(name, expr, tuple(detail.items()))
+        for expr, detail in rule(reference)
+        if sp.expand(expr - reference) != 0  # a rule applies only where it changes the answer
+    ]
+
+
+def fill(hint: str, detail: tuple[tuple[str, str], ...]) -> str:
+    """The hint with ``{term}``, ``{params}``... replaced (plain replacement, no format mini-language)."""
+    for key, value in detail:
+        hint = hint.replace("{" + key + "}", value)
+    return hint

@@ -1,0 +1,149 @@
+"""Equivalence by numbers: formulas evaluated at random states, with a walker over sympy's tree.
+
+Two formulas are taken as equal when they agree at every one of ``POINTS`` random states (relative
+tolerance 1e-9); a wrong formula agreeing at twelve random points of a 25-dimensional space by chance
+is not a practical concern. The states respect the definitions a student may use in place of each other:
+c_j = mx_j / m_j, Ja = zz1 + n1² Ia1 + l1² m2 and MXa = mx1 + l1 m2, so ``m2*c2`` passes where ``mx2``
+is expected. Speeds stay away from zero (|θ̇| ≥ 0.3 rad/s), so that sgn(θ̇) is defined.
+
+The evaluator walks the expression itself and knows only the node types the parser can produce and the
+derivation uses (numbers, π, symbols, +, ×, powers, sin, cos, tan, abs, sgn): nothing is compiled,
+``lambdify`` (which runs ``exec``) is never used.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from .names import PARAM_NAMES, STATE_NAMES
+
+POINTS = 12
+RTOL = 1e-9
+SEED = 20221116  # the note's date
+
+_UNARY = {
+    sp.sin: np.sin,
+    sp.cos: np.cos,
+    sp.tan: np.tan,
+    sp.Abs: np.abs,
+    sp.sign: np.sign,
+}
+
+
+class Unsupported(ValueError):
+    """The expression holds something the evaluator does not know (cannot come from the parser)."""
+
+
+@cache
+def base_env() -> dict[str, np.ndarray]:
+    """The random states: every canonical name with its ``POINTS`` values (read-only arrays)."""
+    rng = np.random.default_rng(SEED)
+    u = lambda lo, hi: rng.uniform(lo, hi, POINTS)  # noqa: E731
+    env: dict[str, np.ndarray] = {}
+    for name in STATE_NAMES:
+        if name.startswith("qdd"):
+            env[name] = u(-3.0, 3.0)
+        elif name.startswith("qd"):
+            env[name] = u(0.3, 2.0) * rng.choice([-1.0, 1.0], POINTS)
+        else:
+            env[name] = u(-np.pi, np.pi)
+    for name in PARAM_NAMES:
+        if name in ("n1", "n2"):
+            env[name] = u(2.0, 5.0)
+        elif name == "g":
+            env[name] = u(5.0, 15.0)
+        elif name in ("o1", "o2"):
+            env[name] = u(-1.0, 1.0)
+        else:
+            env[name] = u(0.5, 2.0)
+    derived(env)
+    for value in env.values():
+        value.setflags(write=False)
+    return env
+
+
+def derived(env: dict[str, np.ndarray]) -> None:
+    """Set the names defined by others (c_j, Ja, MXa) from the ones they are defined by."""
+    env["c1"] = env["mx1"] / env["m1"]
+    env["c2"] = env["mx2"] / env["m2"]
+    env["Ja"] = env["zz1"] + env["n1"] ** 2 * env["Ia1"] + env["l1"] ** 2 * env["m2"]
+    env["MXa"] = env["mx1"] + env["l1"] * env["m2"]
+
+
+def evaluate(expr: sp.Basic, env: dict[str, np.ndarray] | None = None) -> np.ndarray:
+    """The values of ``expr`` at the states of ``env`` (default: ``base_env()``); NaN where undefined."""
+    env = base_env() if env is None else env
+    with np.errstate(all="ignore"):
+        out = _walk(expr, env)
+    return np.broadcast_to(np.asarray(out, dtype=np.float64), (POINTS,))
+
+
+def _walk(e: sp.Basic, env: dict[str, np.ndarray]):
+    if e.is_Symbol:
+        try:
+            return env[e.name]
+        except KeyError:
+            raise Unsupported(f"no value for {e.name}") from None
+    if e.is_Integer or e.is_Rational or e.is_Float:
+        return float(e)
+    if e is sp.pi:
+        return np.pi
+    if e in (sp.zoo, sp.nan, sp.oo, -sp.oo):
+        return np.nan
+    if e.is_Add:
+        total = 0.0
+        for a in e.args:
+            total = total + _walk(a, env)
+        return total
+    if e.is_Mul:
+        prod = 1.0
+        for a in e.args:
+            prod = prod * _walk(a, env)
+        return prod
+    if e.is_Pow:
+        base, exp = e.args
+        if not exp.is_Rational:
+            raise Unsupported("only numeric exponents")
+        b = np.asarray(_walk(base, env), dtype=np.float64)
+        if exp.q == 1:
+            return b ** int(exp.p)
+        return np.where(b >= 0, np.abs(b) ** float(exp), np.nan)
+    fn = _UNARY.get(e.func)
+    if fn is not None:
+        return fn(_walk(e.args[0], env))
+    raise Unsupported(f"cannot evaluate {type(e).__name__}")
+
+
+def close(a: np.ndarray, b: np.ndarray, rtol: float = RTOL) -> bool:
+    """True when ``a`` and ``b`` agree at every point, relative to the size of ``b`` (the reference)."""
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        return False
+    scale = max(float(np.max(np.abs(b))), float(np.max(np.abs(a))))
+    if scale == 0.0:
+        return True
+    return bool(np.max(np.abs(a - b)) <= rtol * scale)
+
+
+def constant_ratio(a: np.ndarray, b: np.ndarray, rtol: float = 1e-7) -> float | None:
+    """k when a = k·b at every point (b nonzero), else None."""
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))) or np.min(np.abs(b)) < 1e-9:
+        return None
+    ratio = a / b
+    k = float(np.median(ratio))
+    if np.max(np.abs(ratio - k)) <= rtol * max(1.0, abs(k)):
+        return k
+    return None
+
+
+def depends_on(expr: sp.Basic, name: str, values: np.ndarray | None = None) -> bool:
+    """Whether ``expr`` changes when the state variable ``name`` alone changes (numerically)."""
+    base = evaluate(expr) if values is None else values
+    env = dict(base_env())
+    env[name] = env[name] * 0.7 + 0.37 * np.sign(env[name])
+    moved = evaluate(expr, env)
+    if not (np.all(np.isfinite(base)) and np.all(np.isfinite(moved))):
+        return True
+    return not close(moved, base, 1e-9)

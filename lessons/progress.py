@@ -1,0 +1,160 @@
+"""One student's progress through the course: what was tried, solved, or looked up.
+
+The app keeps one :class:`Progress` per browser tab (there is no module-level state: two students never
+share one). It can be saved as JSON (``to_dict``) and restored (``from_dict``), e.g. in the browser's
+local storage; restoring ignores exercises that no longer exist.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any, Literal
+
+Status = Literal["new", "tried", "revealed", "solved"]
+
+
+class Progress:
+    """Attempts, solved exercises and solutions shown, for one student.
+
+    >>> from lessons import Progress
+    >>> p = Progress()
+    >>> p.check("potential.zG2", "l1*sin(theta1) + c2*sin(theta1 + theta2)").ok
+    True
+    >>> p.status("potential.zG2"), p.attempts("potential.zG2")
+    ('solved', 1)
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._attempts: dict[str, int] = {}
+        self._solved: dict[str, int] = {}  # exercise -> attempts it took
+        self._revealed: set[str] = set()
+
+    # -- recording -------------------------------------------------------------------------------------
+    def record(self, result) -> None:
+        """Count a checked answer (a :class:`lessons.Result`); texts that were not read do not count."""
+        if result.kind in ("syntax", "name", "refused"):
+            return
+        with self._lock:
+            n = self._attempts.get(result.exercise, 0) + 1
+            self._attempts[result.exercise] = n
+            if result.ok and result.exercise not in self._solved:
+                self._solved[result.exercise] = n
+
+    def check(self, exercise_id: str, text: object):
+        """Check an answer and record it: ``lessons.check(exercise_id, text, self)``."""
+        from .checker import check
+
+        return check(exercise_id, text, self)
+
+    def reveal(self, exercise_id: str):
+        """The solution of an exercise, noting that this student has seen it."""
+        from .checker import solution
+
+        sol = solution(exercise_id)
+        with self._lock:
+            self._revealed.add(exercise_id)
+        return sol
+
+    def reset(self, exercise_id: str | None = None) -> None:
+        """Forget one exercise, or everything."""
+        with self._lock:
+            if exercise_id is None:
+                self._attempts.clear()
+                self._solved.clear()
+                self._revealed.clear()
+            else:
+                self._attempts.pop(exercise_id, None)
+                self._solved.pop(exercise_id, None)
+                self._revealed.discard(exercise_id)
+
+    # -- reading ---------------------------------------------------------------------------------------
+    @property
+    def solved(self) -> frozenset[str]:
+        with self._lock:
+            return frozenset(self._solved)
+
+    def attempts(self, exercise_id: str) -> int:
+        with self._lock:
+            return self._attempts.get(exercise_id, 0)
+
+    def revealed(self, exercise_id: str) -> bool:
+        with self._lock:
+            return exercise_id in self._revealed
+
+    def status(self, exercise_id: str) -> Status:
+        """One of: solved (even after looking at the solution), revealed, tried, new."""
+        with self._lock:
+            if exercise_id in self._solved:
+                return "solved"
+            if exercise_id in self._revealed:
+                return "revealed"
+            return "tried" if self._attempts.get(exercise_id) else "new"
+
+    def lesson(self, lesson_id: str) -> tuple[int, int]:
+        """(solved, total) for one lesson."""
+        from .content import lesson_sources
+
+        for lesson in lesson_sources():
+            if lesson.id == lesson_id:
+                ids = [e.id for e in lesson.exercises]
+                return sum(i in self.solved for i in ids), len(ids)
+        raise KeyError(f"unknown lesson {lesson_id!r}")
+
+    def summary(self) -> list[dict[str, Any]]:
+        """One row per lesson, in order: id, title, solved, total (for a progress view)."""
+        from .content import lesson_sources
+
+        solved = self.solved
+        return [
+            {
+                "lesson": lesson.id,
+                "title": lesson.title,
+                "solved": sum(e.id in solved for e in lesson.exercises),
+                "total": len(lesson.exercises),
+            }
+            for lesson in lesson_sources()
+        ]
+
+    def fraction(self) -> float:
+        """Share of the course's exercises solved (0 to 1)."""
+        from .content import exercises
+
+        total = len(exercises())
+        return len(self.solved & set(exercises())) / total if total else 0.0
+
+    # -- saving ----------------------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: {"attempts": {id: n}, "solved": {id: n}, "revealed": [id]}."""
+        with self._lock:
+            return {
+                "attempts": dict(self._attempts),
+                "solved": dict(self._solved),
+                "revealed": sorted(self._revealed),
+            }
+
+    @classmethod
+    def from_dict(cls, data: Any) -> Progress:
+        """Restore from ``to_dict`` data (from a browser: checked, unknown ids and bad values dropped)."""
+        from .content import exercises
+
+        known = set(exercises())
+        p = cls()
+        if not isinstance(data, dict):
+            return p
+
+        def counts(table: Any) -> dict[str, int]:
+            if not isinstance(table, dict):
+                return {}
+            return {
+                k: v
+                for k, v in table.items()
+                if k in known and isinstance(v, int) and not isinstance(v, bool) and 0 < v < 10**6
+            }
+
+        p._attempts = counts(data.get("attempts"))
+        p._solved = counts(data.get("solved"))
+        revealed = data.get("revealed")
+        if isinstance(revealed, list):
+            p._revealed = {r for r in revealed if isinstance(r, str) and r in known}
+        return p

@@ -1,0 +1,295 @@
+"""A lesson's Markdown turned into blocks the app can show: text, displayed equations and the note's remarks.
+
+A line of the Markdown body that holds only a placeholder becomes a block of its own:
+
+=============================================  ===========================================================
+``{{eq: derive:zG2}}``                         the step, with its default left-hand side and equation number
+``{{eq: derive:H[1,2] | H_{12}(\theta_2)}}``   an entry, with the left-hand side given (LaTeX)
+``{{model: horizontal}}``                      Γ = W K of that model, as a table of W's columns
+``{{note: (36)}}``                             the remarks of ``dynamics.note`` on that printed equation
+``{{slip: §3.2}}``                             a slip of the note's prose (``dynamics.note.TEXT_SLIPS``)
+``{{glossary: q1 qd1 zz1 ...}}``               a table of symbols: what to type, meaning, unit, default
+``{{base: standard}}``                         the rank test on that model: rank and base parameters
+``{{math: \\Gamma = ...}}``                   a formula written by hand (for definitions, not results)
+=============================================  ===========================================================
+
+Everything else is Markdown text, kept as it is (the app's Markdown has no math: write θ1, θ̇1, n1² in
+Unicode in the prose, and put formulas in placeholders). References are those of ``lessons.refs``.
+"""
+
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+
+from .content import Block, ContentError, LessonSource
+from .refs import ReferenceError_, resolve
+
+# Left-hand sides of the derivation's steps, as the note writes them.
+LHS: dict[str, str] = {
+    "zG1": r"z_{G_1}",
+    "zG2": r"z_{G_2}",
+    "U_c": r"U",
+    "U": r"U",
+    "omega1": r"{}^{1}\omega_{1}",
+    "J1": r"{}^{1}J_{1}",
+    "E1_link": r"E_{1}",
+    "E1": r"E_{1}",
+    "omega2": r"{}^{2}\omega_{2}",
+    "J2": r"{}^{2}J_{2}",
+    "vO2_R1": r"{}^{1}v_{O_2}",
+    "R21": r"{}^{2}R_{1}",
+    "vO2": r"{}^{2}v_{O_2}",
+    "vO2_x_omega2": r"v_{O_2} \times \omega_{2}",
+    "E2_link": r"E_{2}",
+    "E2": r"E_{2}",
+    "E": r"E",
+    "H": r"H(\theta_2)",
+    "L": r"L",
+    "dL_dq1": r"\frac{\partial L}{\partial \theta_{1}}",
+    "dL_dq2": r"\frac{\partial L}{\partial \theta_{2}}",
+    "dL_dqd1": r"\frac{\partial L}{\partial \dot{\theta}_{1}}",
+    "dL_dqd2": r"\frac{\partial L}{\partial \dot{\theta}_{2}}",
+    "ddt_dL_dqd1": r"\frac{d}{dt}\frac{\partial L}{\partial \dot{\theta}_{1}}",
+    "ddt_dL_dqd2": r"\frac{d}{dt}\frac{\partial L}{\partial \dot{\theta}_{2}}",
+    "Gamma_rigid": r"\Gamma",
+    "friction": r"\Gamma_{f}",
+    "Gamma": r"\Gamma",
+    "inertial": r"H(\theta_2)\,\ddot{q}",
+    "gravity": r"G(q)",
+    "C": r"C(q, \dot{q})",
+    "coriolis": r"C(q, \dot{q})\,\dot{q}",
+    "H_links": r"H(\theta_2)",
+    "Er1": r"E_{r1}",
+    "Er2": r"E_{r2}",
+    "H_prime": r"H'(\theta_2)",
+    "H_regrouped": r"H'(\theta_2)",
+}
+_PRIMED = {"zz1p": r"\mathit{zz}'_{1}", "zz2p": r"\mathit{zz}'_{2}", "Ia2p": r"\mathit{Ia}'_{2}"}
+
+_PLACEHOLDER = re.compile(r"^\s*\{\{\s*(?P<kind>[a-z]+)\s*:\s*(?P<arg>.*?)\s*\}\}\s*$")
+
+
+def _entry_latex(e: sp.Basic) -> str:
+    """An expression in the note's form; the appendix's primed parameters written zz'1, zz'2, Ia'2."""
+    from dynamics import symbols as s
+    from dynamics.printing import NOTE_ORDER, latex, note_latex
+
+    from .build import note_order_latex
+
+    known = {*NOTE_ORDER, s.l1, s.g, s.n1, s.n2, *s.q, *s.qd, *s.qdd}
+    try:
+        # note_latex orders the note's own symbols; c1, c2, mr2, r1 are placed by the same rule here.
+        text = note_latex(e) if e.free_symbols <= known else note_order_latex(e)
+    except (TypeError, AttributeError):
+        text = latex(e)
+    return re.sub(r"\b(zz1p|zz2p|Ia2p)\b", lambda m: _PRIMED[m.group(1)], text)
+
+
+def matrix_latex(m: sp.MatrixBase) -> str:
+    """A matrix with each entry in the note's form."""
+    rows = [" & ".join(_entry_latex(m[i, j]) for j in range(m.shape[1])) for i in range(m.shape[0])]
+    return r"\begin{bmatrix} " + r" \\ ".join(rows) + r" \end{bmatrix}"
+
+
+def _label_of(ref: str) -> str:
+    kind, _, rest = ref.partition(":")
+    target = re.split(r"\[", rest)[0]
+    if kind in ("derive", "appendix"):
+        from dynamics.derivation import appendix, derive
+
+        steps = derive() if kind == "derive" else appendix()
+        return steps.step(target).eq
+    if kind in ("regressor", "linear", "params"):
+        from dynamics.models import MODELS
+
+        return f"eq. {MODELS[target].eq}"
+    return ""
+
+
+def eq_block(arg: str, where: str) -> Block:
+    ref, _, lhs = (part.strip() for part in arg.partition("|"))
+    try:
+        value = resolve(ref)
+    except ReferenceError_ as err:
+        raise ContentError(f"{where}: {err}") from None
+    target, _, index = ref.partition(":")[2].partition("[")
+    if isinstance(value, sp.Tuple):  # the appendix's regrouped parameters: one line each
+        lines = [rf"{_entry_latex(eq.lhs)} & = & {_entry_latex(eq.rhs)}" for eq in value]
+        body = r"\begin{array}{rcl} " + r" \\ ".join(lines) + r" \end{array}"
+        return Block("math", latex=body, label=_label_of(ref))
+    if not lhs:
+        if index or target not in LHS:
+            raise ContentError(f"{where}: give the left-hand side: {{{{eq: {ref} | LaTeX}}}}")
+        lhs = LHS[target]
+    rhs = matrix_latex(value) if isinstance(value, sp.MatrixBase) else _entry_latex(value)
+    return Block("math", latex=f"{lhs} = {rhs}", label=_label_of(ref))
+
+
+def model_block(model: str, where: str) -> Block:
+    """Γ = W K as a table: one row per parameter of K, its column of W for Γ1 and Γ2."""
+    from dynamics.glossary import GLOSSARY
+    from dynamics.linear_form import regressor
+    from dynamics.models import MODELS, parameter_names
+
+    if model not in MODELS:
+        raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
+    W = regressor(model)
+    rows = [r"K & \text{in } \Gamma_{1} & \text{in } \Gamma_{2}"]
+    for j, name in enumerate(parameter_names(model)):
+        rows.append(f"{GLOSSARY[name].latex} & {_entry_latex(W[0, j])} & {_entry_latex(W[1, j])}")
+    table = r"\begin{array}{l|ll} " + r" \\ ".join(rows[:1]) + r" \\ \hline " + r" \\ ".join(rows[1:])
+    return Block("math", latex=table + r" \end{array}", label=f"eq. {MODELS[model].eq}")
+
+
+def note_blocks(eq: str, where: str) -> list[Block]:
+    from dynamics.note import by_equation
+    from dynamics.printing import latex
+
+    entries = by_equation().get(eq)
+    if not entries:
+        raise ContentError(
+            f"{where}: dynamics.note has no printed equation {eq}; known: {', '.join(by_equation())}"
+        )
+    out: list[Block] = []
+    for e in entries:
+        if not e.remark:
+            continue
+        printed = f"{e.quantity} = {latex(e.printed())}"
+        derived = f"{e.quantity} = {_entry_latex(e.derived())}"
+        same = [i for i, b in enumerate(out) if b.text == e.remark]
+        if same:  # one remark for several entries of the equation (H11 and H22 of (17)): one block
+            b = out[same[0]]
+            out[same[0]] = Block(
+                "remark",
+                text=b.text,
+                latex=_stack(b.latex, printed),
+                label=b.label,
+                verdict=b.verdict,
+                derived=_stack(b.derived, derived),
+            )
+            continue
+        out.append(
+            Block("remark", text=e.remark, latex=printed, label=e.eq, verdict=e.verdict, derived=derived)
+        )
+    if not out:
+        raise ContentError(f"{where}: the note's {eq} agrees with the derivation: there is no remark to show")
+    return out
+
+
+def _stack(a: str, b: str) -> str:
+    """Two formulas one under the other (an array, which latex2mathml renders)."""
+    lines = [*a.removeprefix(r"\begin{array}{l} ").removesuffix(r" \end{array}").split(r" \\ "), b]
+    return r"\begin{array}{l} " + r" \\ ".join(lines) + r" \end{array}"
+
+
+def slip_block(section: str, where: str) -> Block:
+    from dynamics.note import TEXT_SLIPS
+
+    for key, text in TEXT_SLIPS:
+        if key == section:
+            return Block("remark", text=text, label=key, verdict="prose")
+    raise ContentError(f"{where}: no prose slip {section!r}; known: {', '.join(k for k, _ in TEXT_SLIPS)}")
+
+
+def glossary_block(names: str, where: str) -> Block:
+    from dataclasses import fields
+
+    from dynamics.glossary import GLOSSARY
+    from dynamics.params import Params
+
+    from .names import typed_of, unicode_of
+
+    defaults = {f.name: getattr(Params(), f.name) for f in fields(Params)}
+    lines = ["| type | in the note | meaning | unit | default |", "| --- | --- | --- | --- | --- |"]
+    for name in names.split():
+        if name not in GLOSSARY:
+            raise ContentError(f"{where}: {name!r} is not in the glossary")
+        entry = GLOSSARY[name]
+        default = f"{defaults[name]:g}" if name in defaults else ""
+        lines.append(
+            f"| `{typed_of(name)}` | {unicode_of(name)} | {entry.meaning} | {entry.unit} | {default} |"
+        )
+    return Block("text", text="\n".join(lines))
+
+
+def base_block(model: str, where: str) -> Block:
+    from dynamics import Params, base_parameters
+    from dynamics.models import MODELS
+
+    if model not in MODELS:
+        raise ContentError(f"{where}: no model {model!r}")
+    b = base_parameters(Params(), model)
+    lines = [
+        f"Rank test on the model *{MODELS[model].title}* ({len(b.names)} parameters, {b.samples} random "
+        f"states, default parameters): **rank {b.rank}**.",
+        "",
+        *(f"- `{line}`" for line in b.describe(Params())),
+    ]
+    dropped = [b.names[j] for j in b.dependent]
+    if dropped:
+        lines += ["", f"Not identifiable on their own: {', '.join(dropped)}."]
+    return Block("text", text="\n".join(lines))
+
+
+def render(lesson: LessonSource) -> tuple[Block, ...]:
+    """The blocks of a lesson, its placeholders resolved (raises ContentError naming the line)."""
+    blocks: list[Block] = []
+    text: list[str] = []
+
+    def flush() -> None:
+        body = "\n".join(text).strip("\n")
+        if body.strip():
+            blocks.append(Block("text", text=body))
+        text.clear()
+
+    for number, line in enumerate(lesson.body.splitlines(), start=1):
+        where = f"{lesson.file} line {number}"
+        m = _PLACEHOLDER.match(line)
+        if not m:
+            if "{{" in line or "}}" in line:
+                raise ContentError(f"{where}: a placeholder must be alone on its line: {line.strip()!r}")
+            text.append(line)
+            continue
+        flush()
+        kind, arg = m["kind"], m["arg"]
+        if kind == "eq":
+            blocks.append(eq_block(arg, where))
+        elif kind == "model":
+            blocks.append(model_block(arg, where))
+        elif kind == "note":
+            blocks.extend(note_blocks(arg, where))
+        elif kind == "slip":
+            blocks.append(slip_block(arg, where))
+        elif kind == "glossary":
+            blocks.append(glossary_block(arg, where))
+        elif kind == "base":
+            blocks.append(base_block(arg, where))
+        elif kind == "math":
+            blocks.append(Block("math", latex=arg))
+        else:
+            raise ContentError(
+                f"{where}: unknown placeholder {kind!r}; known: eq, model, note, slip, glossary, base, math"
+            )
+    flush()
+    return tuple(blocks)
+
+
+def to_markdown(title: str, blocks: tuple[Block, ...]) -> str:
+    """The lesson as one Markdown text with $$ math $$, for a notebook (Jupyter renders it)."""
+    out = [f"# {title}", ""]
+    for b in blocks:
+        if b.kind == "text":
+            out += [b.text, ""]
+        elif b.kind == "math":
+            tag = rf" \qquad \text{{{b.label}}}" if b.label else ""
+            out += ["$$", b.latex + tag, "$$", ""]
+        else:
+            head = "Where the note differs" + (f", {b.label}" if b.label else "")
+            out += [f"> **{head}.** {b.text}", ">"]
+            if b.latex:
+                out += [f"> printed: $${b.latex}$$", ">", f"> derived: $${b.derived}$$", ""]
+            else:
+                out.append("")
+    return "\n".join(out).rstrip() + "\n"

@@ -1,0 +1,186 @@
+"""The checker accepts every form of the right answer and names the typical mistakes.
+
+For each exercise: the reference (its solution, as a student would type it), the teacher's equivalent
+forms and a rewriting generated here (terms reversed, trigonometric sums expanded) are accepted; every
+mistake the exercise lists, generated from the reference, gets that mistake's hint; every wrong answer
+a teacher wrote out gets its own hint.
+"""
+
+from __future__ import annotations
+
+import pytest
+import sympy as sp
+
+import lessons
+from lessons.build import plain
+from lessons.checker import answer_key
+from lessons.content import mistake_hints
+from lessons.mistakes import GENERIC, fill, variants
+
+EXERCISES = [e for lesson in lessons.catalog() for e in lesson.exercises]
+ids = [e.id for e in EXERCISES]
+
+
+def _rewritten(expr: sp.Expr) -> str:
+    """The reference typed differently: trigonometric sums expanded, terms in reverse order, grouped."""
+    terms = sp.Add.make_args(sp.expand(sp.expand_trig(expr)))
+    return " + ".join(f"({plain(t)})" for t in reversed(terms))
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=ids)
+def test_the_reference_answer_passes(ex):
+    sol = lessons.solution(ex.id)
+    r = lessons.check(ex.id, sol.text)
+    assert r.ok and r.kind == "correct", (sol.text, r.message)
+    assert r.how in ("symbolic", "numeric")
+    assert r.message.startswith("Correct")
+    assert r.latex and r.read_as
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=ids)
+def test_equivalent_rewritings_pass(ex):
+    assert ex.equivalent, "each exercise lists at least one typed equivalent form"
+    for text in ex.equivalent:
+        r = lessons.check(ex.id, text)
+        assert r.ok, (text, r.message)
+    text = _rewritten(answer_key(ex.id).reference)
+    r = lessons.check(ex.id, text)
+    assert r.ok, (text, r.message)
+
+
+@pytest.mark.parametrize("ex", EXERCISES, ids=ids)
+def test_each_listed_mistake_gets_its_hint(ex):
+    key = answer_key(ex.id)
+    assert not key.skipped, f"mistakes that do not change the answer: {key.skipped}"
+    defaults = mistake_hints()
+    for name in ex.mistakes:
+        messages = set()
+        for v in variants(name, key.reference):
+            r = lessons.check(ex.id, plain(v.expr))
+            assert not r.ok
+            if r.mistake == name:
+                messages.add(r.message)
+                assert r.message == fill(ex.hint_for(name, defaults[name]), v.detail)
+        assert messages, f"no answer made by the mistake {name!r} gets its hint"
+    for w in ex.wrong:
+        r = lessons.check(ex.id, w.text)
+        assert (r.ok, r.kind, r.message) == (False, "mistake", w.hint), w.text
+
+
+@pytest.mark.parametrize(
+    "ex", [e for e in EXERCISES if not answer_key(e.id).reference.is_Number], ids=lambda e: e.id
+)
+def test_generic_mistakes_apply_to_every_formula(ex):
+    key = answer_key(ex.id)
+    for name in GENERIC:
+        for v in variants(name, key.reference):
+            r = lessons.check(ex.id, plain(v.expr))
+            assert not r.ok and r.kind == "mistake", (name, plain(v.expr), r.message)
+
+
+# The typical mistakes the issue names, typed as a student would.
+NAMED = [
+    ("kinetic-link1.E1", "1/2 zz1 thd1^2 + 1/2 Ia1 thd1^2", "n1_missing", "n1²·Ia1"),
+    ("idm.coriolis1", "-l1 mx2 sin(th2) thd2^2 - l1 mx2 sin(th2) thd1 thd2", "coriolis_factor_2", "factor"),
+    ("lagrangian.ddt1", "zz1 thdd1", None, None),
+    ("potential.zG2", "l1 cos(theta1) + c2 cos(theta1 + theta2)", "sin_cos_swapped", "sin"),
+    ("potential.zG2", "c2*sin(theta1 + theta2)", "c2_from_wrong_point", "measured from O2"),
+    ("lagrangian.dL_dq1", "g (mx1 + l1 m2) cos(th1) + g mx2 cos(th1+th2)", "sign", "L = E − U"),
+    ("energy.H12", "2*zz2 + 2*l1*mx2*cos(th2)", "factor", "2 times"),
+    ("linear-horizontal.Ja", "zz1 + n1^2 Ia1", "term_missing", "m2"),
+    ("linear-vertical.Ia1-column", "n1^2 thd1", "speed_for_acceleration", "slip"),
+    ("appendix-rotors.H12-prime", "zz2 + Ia2 + l1 mx2 cos(th2)", "n2_missing", "(43)"),
+]
+
+
+@pytest.mark.parametrize(
+    ("exercise", "text", "mistake", "says"), NAMED, ids=[f"{n[0]}:{n[2]}" for n in NAMED]
+)
+def test_the_typical_mistakes_of_the_issue_get_a_specific_hint(exercise, text, mistake, says):
+    r = lessons.check(exercise, text)
+    assert not r.ok
+    if mistake is None:
+        assert r.kind == "wrong" and r.message.startswith("Not yet")
+        return
+    assert (r.kind, r.mistake) == ("mistake", mistake), r.message
+    assert says in r.message
+
+
+def test_what_a_student_would_type_is_understood():
+    same = [
+        "l1*sin(theta1) + c2*sin(theta1+theta2)",
+        "l1 sin(th1) + c2 sin(th1 + th2)",
+        "l1·sin(θ1) + c2·sin(θ1+θ2)",
+        "[l1 sin(q1)] + c2 sin(q1+q2)",
+        "L1*SIN(Theta1) + C2*sin(theta1+theta2)",
+    ]
+    for text in same:
+        assert lessons.check("potential.zG2", text).ok, text
+    assert lessons.check("kinetic-link1.E1", "(zz1 + n1^2 Ia1) thd1^2/2").ok
+    assert lessons.check("kinetic-link1.E1", "(zz1 + n1**2*Ia1)*thetad1**2/2").ok
+    assert lessons.check("kinetic-link1.E1", "½".replace("½", "1/2") + " (zz1 + n1² Ia1) θ̇1²").ok
+    assert lessons.check("linear-horizontal.w23", "l1 (cos(th2) thdd1 + sin(th2) thd1^2)").ok
+    assert lessons.check("linear-horizontal.w23", "l1 (cos(th2) θ̈1 + sin^2(th2)/sin(th2) θ̇1^2)").ok
+    assert lessons.check("potential.U_c", "g (m1 c1 sin(th1) + m2 (l1 sin(th1) + c2 sin(th1+th2)))").ok
+
+
+def test_definitions_may_replace_each_other_where_the_names_are_accepted():
+    # mx2 = m2 c2 and MXa = mx1 + l1 m2 hold at every random state.
+    assert lessons.check("robot.mx2", "m2 c2").ok
+    assert lessons.check("linear-vertical.G1-MXa", "g MXa cos(th1) + g mx2 cos(th1+th2)").ok
+
+
+def test_names_not_accepted_here_are_refused_with_the_list():
+    r = lessons.check("potential.zG2", "x + l1")
+    assert (r.ok, r.kind) == (False, "name")
+    assert "unknown name 'x'" in r.message and "theta1 (θ1)" in r.message
+    r = lessons.check("linear-horizontal.Ja", "Ja")
+    assert r.kind == "name" and "not used in this exercise" in r.message
+
+
+@pytest.mark.parametrize(
+    ("text", "kind"),
+    [("", "syntax"), ("   ", "syntax"), ("l1 +", "syntax"), ("(l1", "syntax"), ("l1)", "syntax"),
+     ("sin theta1", "syntax"), ("2 3", "syntax"), ("l1 sin(th1) = 0", "refused")],
+)  # fmt: skip
+def test_malformed_formulas_get_a_message_not_an_error(text, kind):
+    r = lessons.check("potential.zG2", text)
+    assert (r.ok, r.kind) == (False, kind)
+    assert r.message and r.latex == ""
+
+
+def test_undefined_formulas_are_wrong_not_errors():
+    r = lessons.check("potential.zG2", "l1/0")
+    assert r.kind in ("wrong", "refused") and not r.ok
+    r = lessons.check("potential.zG2", "sqrt(-l1)")
+    assert not r.ok and "evaluated" in r.message
+
+
+def test_a_wrong_answer_says_what_it_can_for_sure():
+    r = lessons.check("energy.H12", "zz2 + l1 mx2 cos(th1)")
+    assert r.kind in ("wrong", "mistake") and not r.ok
+    r = lessons.check("lagrangian.dL_dq2", "-g mx2 cos(th1+th2) + l1 mx2 thd2")
+    assert r.kind == "wrong" and "depends on θ̇1" in r.message
+
+
+def test_a_zero_answer_and_a_number_answer():
+    assert lessons.check("linear-vertical.m1-column", "0").ok
+    assert not lessons.check("linear-vertical.m1-column", "g cos(th1)").ok
+    assert lessons.check("rank.rank-standard", "11").ok
+    r = lessons.check("rank.rank-standard", "14")
+    assert r.kind == "mistake" and "number of standard parameters" in r.message
+    r = lessons.check("rank.rank-standard", "12")
+    assert r.kind == "wrong"
+
+
+def test_an_unknown_exercise_is_a_key_error():
+    with pytest.raises(KeyError, match="unknown exercise"):
+        lessons.check("no.such", "1")
+
+
+def test_the_solution_is_typed_in_the_accepted_syntax():
+    sol = lessons.solution("lagrangian.dL_dq2")
+    assert (
+        sol.text == "-g*mx2*cos(theta1 + theta2) - l1*mx2*sin(theta2)*thd1^2 - l1*mx2*sin(theta2)*thd1*thd2"
+    )
+    assert sol.latex.startswith(r"\frac{\partial L}{\partial \theta_2} = ")
