@@ -87,11 +87,11 @@ def _walk(e: sp.Basic, env: dict[str, np.ndarray]):
             return env[e.name]
         except KeyError:
             raise Unsupported(f"no value for {e.name}") from None
-    if e.is_Integer or e.is_Rational or e.is_Float:
+    if e.is_Rational or e.is_Float:
         return float(e)
     if e is sp.pi:
         return np.pi
-    if e in (sp.zoo, sp.nan, sp.oo, -sp.oo):
+    if e in (sp.zoo, sp.nan, sp.oo, -sp.oo, sp.I):  # undefined, infinite or complex: not a torque
         return np.nan
     if e.is_Add:
         total = 0.0
@@ -133,6 +133,8 @@ def constant_ratio(a: np.ndarray, b: np.ndarray, rtol: float = 1e-7) -> float | 
         return None
     ratio = a / b
     k = float(np.median(ratio))
+    if abs(k) < 1e-9:
+        return None
     if np.max(np.abs(ratio - k)) <= rtol * max(1.0, abs(k)):
         return k
     return None
