@@ -11,7 +11,7 @@
 ['theta1 (θ1)', 'theta2 (θ2)', 'l1', 'c2']
 >>> r = lessons.check("potential.zG2", "l1*sin(theta1) + c2*sin(theta1 + theta2)")
 >>> r.ok, r.message
-(True, "Correct! In the note's form: z_G2 = l1 sin(θ1) + c2 sin(θ1 + θ2).")
+(True, 'Correct! z_G2 = l1 sin(θ1) + c2 sin(θ1 + θ2).')
 >>> wrong = lessons.check("potential.zG2", "c2*sin(th1+th2)")
 >>> wrong.kind, wrong.mistake
 ('mistake', 'c2_from_wrong_point')

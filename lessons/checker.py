@@ -254,7 +254,11 @@ def _check(ex: Exercise, text: object, t0: float, budget: float) -> Result:
         if time.perf_counter() - t0 < budget / 4 and _confirm(expr, key.reference):
             how = "symbolic"
         sol = solution(ex.id)
-        return done("correct", f"Correct! In the note's form: {sol.pretty}.", how=how, **shown)
+        from .build import plain
+
+        same = _expanded_size(expr) <= 300 and plain(expr) == sol.text
+        text = "Correct!" if same else "Correct: your form is equivalent to the note's,"
+        return done("correct", f"{text} {sol.pretty}.", how=how, **shown)
 
     for w in key.wrong:
         if numeric.close(values, w.values):

@@ -345,7 +345,9 @@ class _Parser:
             return self.node("sym", (self.extra[word],), 1)
         canonical = ALIASES.get(low)
         if canonical is None:
-            raise InputError("name", f"unknown name '{word[:20]}'; {self.accepted_text()}.")
+            raise InputError(
+                "name", f"unknown name '{word[:20]}'{self.suggest(low)}; {self.accepted_text()}."
+            )
         if self.accept is not None and canonical not in self.accept:
             raise InputError(
                 "name",
@@ -353,6 +355,19 @@ class _Parser:
                 f"{self.accepted_text()}.",
             )
         return self.node("sym", (canonical,), 1)
+
+    def suggest(self, low: str) -> str:
+        """ " (did you mean thd1?)" for a near miss among the accepted names, else ""."""
+        import difflib
+
+        pool = {alias: c for alias, c in ALIASES.items() if self.accept is None or c in self.accept}
+        pool.update({f: f for f in FUNCTIONS})
+        shown: list[str] = []
+        for hit in difflib.get_close_matches(low[:20], list(pool), n=4, cutoff=0.75):
+            name = hit if hit in FUNCTIONS else typed_of(pool[hit])
+            if name not in shown:
+                shown.append(name)
+        return f" (did you mean {' or '.join(sorted(shown[:2]))}?)" if shown else ""
 
     def accepted_text(self) -> str:
         if self.accept is None:

@@ -184,3 +184,9 @@ def test_the_solution_is_typed_in_the_accepted_syntax():
         sol.text == "-g*mx2*cos(theta1 + theta2) - l1*mx2*sin(theta2)*thd1^2 - l1*mx2*sin(theta2)*thd1*thd2"
     )
     assert sol.latex.startswith(r"\frac{\partial L}{\partial \theta_2} = ")
+
+
+def test_a_near_miss_of_a_name_gets_a_suggestion():
+    r = lessons.check("kinetic-link2.E2", "theta + l1")
+    assert r.kind == "name" and "did you mean theta1 or theta2?" in r.message
+    assert "did you mean Ia2?" in lessons.check("kinetic-link2.E2", "Ia").message
