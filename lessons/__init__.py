@@ -53,6 +53,7 @@ __all__ = [
     "lesson",
     "solution",
     "validate",
+    "warm",
 ]
 
 
@@ -102,6 +103,17 @@ def exercise(exercise_id: str) -> Exercise:
     return find(exercise_id)
 
 
+def warm() -> None:
+    """Render every lesson and build every answer key now (about 2 s), e.g. when the server starts,
+    so that no student waits for the first check of an exercise."""
+    from .checker import answer_key
+
+    for item in catalog():
+        for ex in item.exercises:
+            answer_key(ex.id)
+            solution(ex.id)
+
+
 def validate() -> list[str]:
     """Every problem of the content, for a teacher who edited it (empty when all is well).
 
@@ -146,7 +158,10 @@ def validate() -> list[str]:
                 problems.append(f"{where}: the answer does not resolve: {err}")
                 continue
             for name in key.skipped:
-                problems.append(f"{where}: mistake {name!r} does not change this answer: remove it")
+                if name.startswith("wrong answer"):
+                    problems.append(f"{where}: {name}")
+                else:
+                    problems.append(f"{where}: mistake {name!r} does not change this answer: remove it")
             sol = solution(ex.id)
             for text in (sol.text, *ex.equivalent):
                 r = check(ex.id, text)

@@ -16,6 +16,7 @@ The answer key of an exercise (reference and mistakes' values) is built on first
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import dataclass
 from functools import cache
@@ -25,6 +26,8 @@ import numpy as np
 
 from .content import Exercise, exercises, mistake_hints
 from .parse import InputError, parse
+
+log = logging.getLogger(__name__)
 
 Kind = Literal["correct", "mistake", "wrong", "syntax", "name", "refused"]
 
@@ -77,7 +80,7 @@ class AnswerKey:
     values: np.ndarray
     wrong: tuple[_Wrong, ...]
     depends: frozenset[str]
-    skipped: tuple[str, ...]  # mistakes listed for the exercise that do not change its answer
+    skipped: tuple[str, ...]  # listed mistakes that do not change the answer, wrong answers that do not parse
 
 
 def exercise(exercise_id: str) -> Exercise:
@@ -105,10 +108,14 @@ def answer_key(exercise_id: str) -> AnswerKey:
         raise ValueError(f"{exercise_id}: the reference cannot be evaluated at the random states")
     defaults = mistake_hints()
     candidates: list[tuple[str, str, np.ndarray]] = []
+    skipped: list[str] = []
     for w in ex.wrong:
-        expr = to_sympy(parse(w.text, ex.accept))
+        try:
+            expr = to_sympy(parse(w.text, ex.accept))
+        except InputError:
+            skipped.append(f"wrong answer {w.text!r} does not parse")
+            continue
         candidates.append((w.name, w.hint, numeric.evaluate(expr)))
-    skipped = []
     listed = list(ex.mistakes)
     if not reference.is_Number:  # "the opposite sign" or "a term missing" make no sense for a count
         listed += [g for g in GENERIC if g not in ex.mistakes]
@@ -236,7 +243,13 @@ def _check(ex: Exercise, text: object, t0: float, budget: float) -> Result:
     if time.perf_counter() - t0 > budget:
         return done("refused", "this formula took too long to read; write it more simply.")
 
-    key = answer_key(ex.id)
+    try:
+        key = answer_key(ex.id)
+    except Exception:  # a broken answer key (python -m lessons reports it): tell the student politely
+        log.exception("answer key of %s", ex.id)
+        return done(
+            "refused", "This exercise cannot be checked at the moment; please tell your teacher.", **shown
+        )
     try:
         values = numeric.evaluate(expr)
     except (numeric.Unsupported, ValueError, TypeError, OverflowError):

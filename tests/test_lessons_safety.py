@@ -38,7 +38,6 @@ HOSTILE = [
     "x" * 10_000_000,  # 10 MB
     "l1+" * 200,
     "*".join(["th1"] * 120),
-    "+".join(["(th1+th2)^6*(th1+th2)^6"] * 20),
     f"__import__('os').system('touch {CANARY}')",
     f'__import__("os").system("touch {CANARY}")',
     "().__class__.__bases__[0].__subclasses__()",
@@ -84,6 +83,7 @@ HOSTILE = [
 @pytest.fixture(scope="module")
 def warm():
     """Load everything once (answer keys, printers), so the timings below are those of a running server."""
+    lessons.warm()
     for lesson in lessons.catalog():
         for ex in lesson.exercises:
             lessons.check(ex.id, lessons.solution(ex.id).text)
@@ -131,17 +131,37 @@ def _checked(text: str, exercise: str = EXERCISE):
     return result, elapsed, list(_AUDIT.events)
 
 
-@pytest.mark.parametrize(
-    "text", HOSTILE, ids=lambda t: repr(t[:40]) + (f"..({len(t)})" if len(t) > 40 else "")
-)
+def _id(text: str) -> str:
+    return repr(text[:40]) + (f"..({len(text)})" if len(text) > 40 else "")
+
+
+@pytest.mark.parametrize("text", HOSTILE, ids=_id)
 def test_hostile_input_is_refused_fast_without_running_anything(warm, text):
     result, elapsed, events = _checked(text)
     assert not result.ok
-    assert result.kind in ("refused", "syntax", "name", "wrong"), result
+    assert result.kind in ("refused", "syntax", "name"), result
     assert result.message and len(result.message) < 400
     assert elapsed < LIMIT, f"{elapsed:.3f} s"
     assert events == [], events
     assert not CANARY.exists()
+
+
+# Formulas that are legitimate but costly to expand: answered (wrongly) within the bound, not refused.
+HEAVY = [
+    "+".join(["(th1+th2)^6*(th1+th2)^6"] * 20),
+    "(" + "+".join(["th1", "th2", "l1", "c2"] * 10) + ")^6",
+    "sqrt(" + "*".join(["999983"] * 60) + ")",
+    "cos(pi/65537) + sin(pi/257) + tan(pi/17)",
+    "sin(sin(sin(sin(sin(sin(sin(sin(sin(sin(th1))))))))))",
+]
+
+
+@pytest.mark.parametrize("text", HEAVY, ids=_id)
+def test_heavy_but_legitimate_formulas_are_answered_fast(warm, text):
+    result, elapsed, events = _checked(text)
+    assert result.kind == "wrong" and result.latex
+    assert elapsed < LIMIT, f"{elapsed:.3f} s"
+    assert events == []
 
 
 def test_the_audit_hook_would_see_an_eval():
