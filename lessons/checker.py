@@ -226,9 +226,9 @@ def _check(ex: Exercise, text: object, t0: float, budget: float) -> Result:
     try:
         node = parse(text, ex.accept)
     except InputError as err:
-        return done(err.kind, err.message)
+        return done(err.kind, err.message[:1].upper() + err.message[1:])  # the parser's start lower-case
     except RecursionError:  # cannot happen within the depth limit; refused all the same
-        return done("refused", "this formula is nested too deeply.")
+        return done("refused", "This formula is nested too deeply.")
 
     from dynamics.printing import latex
 
@@ -239,9 +239,9 @@ def _check(ex: Exercise, text: object, t0: float, budget: float) -> Result:
         expr = to_sympy(node)
         shown = {"latex": latex(expr), "read_as": readable(expr)}
     except (ValueError, TypeError, ZeroDivisionError, RecursionError, OverflowError):
-        return done("refused", "this formula could not be read; write it more simply.")
+        return done("refused", "This formula could not be read; write it more simply.")
     if time.perf_counter() - t0 > budget:
-        return done("refused", "this formula took too long to read; write it more simply.")
+        return done("refused", "This formula took too long to read; write it more simply.")
 
     try:
         key = answer_key(ex.id)
@@ -253,7 +253,7 @@ def _check(ex: Exercise, text: object, t0: float, budget: float) -> Result:
     try:
         values = numeric.evaluate(expr)
     except (numeric.Unsupported, ValueError, TypeError, OverflowError):
-        return done("refused", "this formula could not be evaluated; write it more simply.", **shown)
+        return done("refused", "This formula could not be evaluated; write it more simply.", **shown)
     if not np.all(np.isfinite(values)):
         return done(
             "wrong",

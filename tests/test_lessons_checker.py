@@ -133,7 +133,7 @@ def test_definitions_may_replace_each_other_where_the_names_are_accepted():
 def test_names_not_accepted_here_are_refused_with_the_list():
     r = lessons.check("potential.zG2", "x + l1")
     assert (r.ok, r.kind) == (False, "name")
-    assert "unknown name 'x'" in r.message and "theta1 (θ1)" in r.message
+    assert "Unknown name 'x'" in r.message and "theta1 (θ1)" in r.message
     r = lessons.check("linear-horizontal.Ja", "Ja")
     assert r.kind == "name" and "not used in this exercise" in r.message
 
