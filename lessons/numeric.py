@@ -144,7 +144,8 @@ def depends_on(expr: sp.Basic, name: str, values: np.ndarray | None = None) -> b
     """Whether ``expr`` changes when the state variable ``name`` alone changes (numerically)."""
     base = evaluate(expr) if values is None else values
     env = dict(base_env())
-    env[name] = env[name] * 0.7 + 0.37 * np.sign(env[name])
+    # New magnitude and the opposite sign (speeds stay away from zero): sgn(θ̇) dependence is seen too.
+    env[name] = -(env[name] * 0.7 + 0.37 * np.sign(env[name]))
     moved = evaluate(expr, env)
     if not (np.all(np.isfinite(base)) and np.all(np.isfinite(moved))):
         return True
