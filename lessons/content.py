@@ -147,6 +147,23 @@ class Scene:
 
         return tuple(np.radians(np.array(v, dtype=float)) for v in (self.q, self.qd, self.qdd))
 
+    def as_si(self) -> dict[str, Any]:
+        """The arm this scene sets, in SI units: q, qd, qdd (tuples of rad, rad/s, rad/s²), params
+        (a ``dynamics.Params``), gravity, friction. What the app's arm state is made of."""
+        import math
+
+        def rad(pair: tuple[float, float]) -> tuple[float, float]:
+            return (math.radians(pair[0]), math.radians(pair[1]))
+
+        return {
+            "q": rad(self.q),
+            "qd": rad(self.qd),
+            "qdd": rad(self.qdd),
+            "params": self.parameters(),
+            "gravity": self.gravity,
+            "friction": self.friction,
+        }
+
 
 @dataclass(frozen=True)
 class WrongAnswer:

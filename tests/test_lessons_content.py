@@ -67,6 +67,9 @@ def test_every_lesson_has_text_equations_and_a_scene_the_app_can_apply(lesson):
     assert json.loads(json.dumps(scene.to_dict())) == scene.to_dict()
     q, qd, qdd = scene.state()
     assert q.shape == qd.shape == qdd.shape == (2,)
+    si = scene.as_si()
+    assert set(si) == {"q", "qd", "qdd", "params", "gravity", "friction"}
+    assert si["q"] == pytest.approx(tuple(q)) and si["params"] == scene.parameters()
     assert "Set the scene" in lesson.markdown()
     assert lesson.markdown().startswith(f"# {lesson.number}. {lesson.title}")
 
