@@ -23,8 +23,7 @@ NOTE_ORDER: tuple[sp.Symbol, ...] = (
 )  # fmt: skip
 _CONSTANTS = {s.l1, s.g, s.n1, s.n2}
 _PARAMS = set(NOTE_ORDER)
-# Entries of H written as symbols (H11 θ̈1 + H12 θ̈2): placed where the note puts a parameter.
-_INERTIA = set(sp.symbols("H11 H12 H22"))
+_STATE = {*s.q, *s.qd, *s.qdd}
 
 
 class NotePrinter(LatexPrinter):
@@ -50,12 +49,18 @@ def latex(expr: sp.Basic) -> str:
     return NotePrinter({"mul_symbol": None}).doprint(expr)
 
 
-def _factor_rank(f: sp.Expr) -> tuple[int, str]:
-    """Order of factors inside a term: constants, the parameter, trigonometric, θ̇, θ̈, sgn."""
+def factor_rank(f: sp.Expr) -> tuple[int, str]:
+    """Order of factors inside a term: constants, the parameter, trigonometric, θ̇, θ̈, sgn.
+
+    Any other symbol that is not a joint variable (c1, c2, H11, the appendix's mr2, r1) stands where
+    a parameter does: ``c2 sin(θ1+θ2)``, ``H11 θ̈1``.
+    """
     base = f.as_base_exp()[0]
     if base in _CONSTANTS:
         return (0, base.name)
-    if base in _PARAMS or base in _INERTIA:
+    if base in _PARAMS:
+        return (1, f"{NOTE_ORDER.index(base):02d}")
+    if base.is_Symbol and base not in _STATE:
         return (1, base.name)
     if isinstance(base, sp.sin | sp.cos):
         return (2, sp.srepr(base))
@@ -68,19 +73,24 @@ def _factor_rank(f: sp.Expr) -> tuple[int, str]:
     return (6, sp.srepr(base))
 
 
-def _term_rank(term: sp.Expr) -> tuple:
-    params = [NOTE_ORDER.index(f) for f in term.free_symbols if f in _PARAMS]
-    return (min(params) if params else len(NOTE_ORDER), sp.default_sort_key(term))
+def term_rank(term: sp.Expr) -> tuple:
+    """Order of terms: by the first parameter of χ they hold (c1, c2 where mx1, mx2 are); terms of
+    lengths and angles alone first (``l1 sin θ1 + c2 sin(θ1+θ2)``)."""
+    where = {s.c1: NOTE_ORDER.index(s.mx1), s.c2: NOTE_ORDER.index(s.mx2)}
+    params = [NOTE_ORDER.index(f) if f in _PARAMS else where.get(f, -1) for f in term.free_symbols]
+    return (min((i for i in params if i >= 0), default=-1), sp.default_sort_key(term))
 
 
-def _term_latex(term: sp.Expr, pr: NotePrinter) -> tuple[bool, str]:
-    """(negative?, LaTeX of |term|) with the factors in the note's order."""
-    coeff, factors = term.as_coeff_mul()
-    negative = bool(coeff < 0)
-    coeff = abs(coeff)
-    pieces = [] if coeff == 1 and factors else [pr.doprint(coeff)]
-    pieces += [pr.doprint(f) for f in sorted(factors, key=_factor_rank)]
-    return negative, " ".join(pieces)
+def note_terms(expr: sp.Expr) -> list[tuple[bool, sp.Expr, list[sp.Expr]]]:
+    """The expanded terms of ``expr`` in the note's order, each as (negative, |coefficient|, factors
+    in the note's order): what every printer of the note's form (LaTeX here, the answer syntax of the
+    lessons) lays out."""
+    out = []
+    for term in sorted(sp.Add.make_args(sp.expand(expr)), key=term_rank):
+        coeff, factors = term.as_coeff_mul()
+        negative = bool(coeff.is_real and coeff < 0)
+        out.append((negative, abs(coeff) if coeff.is_real else coeff, sorted(factors, key=factor_rank)))
+    return out
 
 
 def note_latex(expr: sp.Expr) -> str:
@@ -91,10 +101,10 @@ def note_latex(expr: sp.Expr) -> str:
     \\mathit{zz}_{2} + l_{1} \\mathit{mx}_{2} \\cos{\\left(\\theta_{2} \\right)}
     """
     pr = NotePrinter({"mul_symbol": None})
-    terms = sorted(sp.Add.make_args(sp.expand(expr)), key=_term_rank)
     out = ""
-    for i, term in enumerate(terms):
-        negative, text = _term_latex(term, pr)
+    for i, (negative, coeff, factors) in enumerate(note_terms(expr)):
+        pieces = [] if coeff == 1 and factors else [pr.doprint(coeff)]
+        text = " ".join(pieces + [pr.doprint(f) for f in factors])
         if i == 0:
             out = f"-{text}" if negative else text
         else:

@@ -99,40 +99,6 @@ class _PrettyPrinter(_PlainPrinter):
         return f"sgn({self._print(expr.args[0])})"
 
 
-def _factor_rank(f: sp.Expr) -> tuple[int, str]:
-    """Factors in the note's order: number, constants, the parameter, trigonometric, θ̇, θ̈, sgn."""
-    from dynamics import symbols as s
-    from dynamics.printing import NOTE_ORDER
-
-    base = f.as_base_exp()[0]
-    if base in (s.l1, s.g, s.n1, s.n2):
-        return (0, base.name)
-    if base in NOTE_ORDER:
-        return (1, f"{NOTE_ORDER.index(base):02d}")
-    if base.is_Symbol and base not in (*s.q, *s.qd, *s.qdd):  # c1, c2, mr2, r1
-        return (1, base.name)
-    if isinstance(base, sp.sin | sp.cos):
-        return (2, sp.srepr(base))
-    if base in s.qd:
-        return (3, base.name)
-    if base in s.qdd:
-        return (4, base.name)
-    if isinstance(base, sp.sign):
-        return (5, sp.srepr(base))
-    return (6, sp.srepr(base))
-
-
-def _term_rank(term: sp.Expr) -> tuple:
-    from dynamics import symbols as s
-    from dynamics.printing import NOTE_ORDER
-
-    # c1, c2 sit where mx1, mx2 do; terms of lengths and angles alone come first (l1 sin θ1 + ...).
-    where = {s.c1: NOTE_ORDER.index(s.mx1), s.c2: NOTE_ORDER.index(s.mx2)}
-    params = [NOTE_ORDER.index(f) if f in NOTE_ORDER else where.get(f, -1) for f in term.free_symbols]
-    params = [i for i in params if i >= 0]
-    return (min(params) if params else -1, sp.default_sort_key(term))
-
-
 def pretty(expr: sp.Basic) -> str:
     """As :func:`plain`, in the note's symbols, for messages: ``l1 mx2 sin(θ2) θ̇2²``.
 
@@ -152,14 +118,12 @@ def plain(expr: sp.Basic, printer: StrPrinter | None = None, times: str = "*") -
     >>> plain(derive()["H"][0, 1])
     'zz2 + l1*mx2*cos(theta2)'
     """
+    from dynamics.printing import note_terms
+
     printer = printer or _PlainPrinter({"order": "none"})
-    terms = sorted(sp.Add.make_args(sp.expand(expr)), key=_term_rank)
     out = ""
-    for i, term in enumerate(terms):
-        coeff, factors = term.as_coeff_mul()
-        negative = bool(coeff < 0) if coeff.is_real else False
-        coeff = abs(coeff) if coeff.is_real else coeff
-        pieces = [printer.doprint(f) for f in sorted(factors, key=_factor_rank)]
+    for i, (negative, coeff, factors) in enumerate(note_terms(expr)):
+        pieces = [printer.doprint(f) for f in factors]
         if coeff != 1 or not pieces:
             if isinstance(coeff, sp.Rational) and coeff.q != 1:
                 pieces = ([str(coeff.p)] if coeff.p != 1 else []) + pieces
@@ -179,32 +143,3 @@ def plain(expr: sp.Basic, printer: StrPrinter | None = None, times: str = "*") -
 def readable(expr: sp.Basic) -> str:
     """A student's formula as it was read, in the note's symbols, not expanded (``θ̇1² zz1/2``)."""
     return _PrettyPrinter({"order": "none"}).doprint(expr)
-
-
-def note_order_latex(expr: sp.Basic) -> str:
-    """LaTeX in the note's order of terms and factors, with c1 and c2 placed as parameters.
-
-    ``dynamics.printing.note_latex`` ranks c1, c2 after the trigonometric factors (``\\sin θ1 c1``);
-    this keeps its symbols and printer and only orders the factors as :func:`plain` does.
-
-    >>> from dynamics.derivation import derive
-    >>> print(note_order_latex(derive()["zG2"]))
-    l_{1} \\sin{\\left(\\theta_{1} \\right)} + c_{2} \\sin{\\left(\\theta_{1} + \\theta_{2} \\right)}
-    """
-    from dynamics.printing import NotePrinter
-
-    printer = NotePrinter({"mul_symbol": None})
-    terms = sorted(sp.Add.make_args(sp.expand(expr)), key=_term_rank)
-    out = ""
-    for i, term in enumerate(terms):
-        coeff, factors = term.as_coeff_mul()
-        negative = bool(coeff < 0)
-        coeff = abs(coeff)
-        pieces = [] if coeff == 1 and factors else [printer.doprint(coeff)]
-        pieces += [printer.doprint(f) for f in sorted(factors, key=_factor_rank)]
-        text = " ".join(pieces)
-        if i == 0:
-            out = f"-{text}" if negative else text
-        else:
-            out += f" - {text}" if negative else f" + {text}"
-    return out or "0"

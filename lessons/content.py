@@ -9,8 +9,8 @@ A lesson file looks like this (the order of the files is the order of the course
 
     [scene]                      # what the app sets with one click
     q = [30, 45]                 # degrees
-    qd = [0, 0]                  # degrees per second
-    qdd = [0, 0]                 # degrees per second squared
+    qd = [0, 0]                  # rad/s, as the app's slider
+    qdd = [0, 0]                 # rad/s², as the app's slider
     gravity = true               # vertical plane
     friction = false
     watch = "gravity"            # the torque part to look at: inertial, coriolis, gravity, friction, total
@@ -104,7 +104,8 @@ def _param_fields() -> tuple[str, ...]:
 
 @dataclass(frozen=True)
 class Scene:
-    """A set-up of the app that illustrates a lesson. Angles in degrees, as the app's sliders show them.
+    """A set-up of the app that illustrates a lesson, in the units of the app's sliders: angles in
+    degrees, speeds in rad/s, accelerations in rad/s².
 
     The app applies it as: sliders q, qd, qdd to these values; every Params field to its default, then
     ``params`` over it; the gravity (vertical plane) and friction switches; highlight ``sliders`` and
@@ -122,7 +123,7 @@ class Scene:
     caption: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """The set-up as plain JSON-ready data (degrees, SI parameter overrides)."""
+        """The set-up as plain JSON-ready data (the sliders' units, SI parameter overrides)."""
         return {
             "q": list(self.q),
             "qd": list(self.qd),
@@ -145,7 +146,7 @@ class Scene:
         """(q, qd, qdd) in SI units (rad, rad/s, rad/s²), as numpy arrays for ``dynamics``."""
         import numpy as np
 
-        return tuple(np.radians(np.array(v, dtype=float)) for v in (self.q, self.qd, self.qdd))
+        return np.radians(np.array(self.q, dtype=float)), np.array(self.qd, float), np.array(self.qdd, float)
 
     def as_si(self) -> dict[str, Any]:
         """The arm this scene sets, in SI units: q, qd, qdd (tuples of rad, rad/s, rad/s²), params
@@ -157,8 +158,8 @@ class Scene:
 
         return {
             "q": rad(self.q),
-            "qd": rad(self.qd),
-            "qdd": rad(self.qdd),
+            "qd": (float(self.qd[0]), float(self.qd[1])),
+            "qdd": (float(self.qdd[0]), float(self.qdd[1])),
             "params": self.parameters(),
             "gravity": self.gravity,
             "friction": self.friction,

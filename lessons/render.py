@@ -73,15 +73,10 @@ _PLACEHOLDER = re.compile(r"^\s*\{\{\s*(?P<kind>[a-z]+)\s*:\s*(?P<arg>.*?)\s*\}\
 
 def _entry_latex(e: sp.Basic) -> str:
     """An expression in the note's form; the appendix's primed parameters written zz'1, zz'2, Ia'2."""
-    from dynamics import symbols as s
-    from dynamics.printing import NOTE_ORDER, latex, note_latex
+    from dynamics.printing import latex, note_latex
 
-    from .build import note_order_latex
-
-    known = {*NOTE_ORDER, s.l1, s.g, s.n1, s.n2, *s.q, *s.qd, *s.qdd}
     try:
-        # note_latex orders the note's own symbols; c1, c2, mr2, r1 are placed by the same rule here.
-        text = note_latex(e) if e.free_symbols <= known else note_order_latex(e)
+        text = note_latex(e)
     except (TypeError, AttributeError):
         text = latex(e)
     return re.sub(r"\b(zz1p|zz2p|Ia2p)\b", lambda m: _PRIMED[m.group(1)], text)
