@@ -16,9 +16,12 @@ from dataclasses import dataclass, field
 
 import viser
 
+import lessons
+
 from . import mathfont
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.lessons import LessonPanel
 from .panels.motion import MotionPanel
 from .panels.parameters import ParameterControls
 from .panels.scene import ArmScene
@@ -54,6 +57,8 @@ class ArmView:
         with readouts.add_tab("Torques and equations", viser.Icon.MATH_FUNCTION):
             self.torques = TorquePanel(gui)
             self.equations = EquationPanel(gui)
+        with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
+            self.lessons = LessonPanel(gui, self.apply)
         readouts.dock_left()
         readouts.set_width(540)
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm
@@ -83,7 +88,7 @@ class ArmView:
         )
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
-        for panel in (self.scene, self.torques, self.equations):
+        for panel in (self.scene, self.torques, self.equations, self.lessons):
             session.subscribe(panel.render)
         session.subscribe(self._follow_plane)
 
@@ -154,6 +159,7 @@ def warm_up() -> None:
             part_mathml(part, joint)
     inertia_mathml()
     note_comparison_html()
+    lessons.warm()
     mathfont.css()
 
 

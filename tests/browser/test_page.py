@@ -137,3 +137,27 @@ def test_a_bad_number_box_shows_a_message_and_keeps_the_arm(open_page):
     wait_for_text(page, GAMMA1, torque(idm([0, 0], [0, 0], [0, 0], Params())[0]))
     box.fill("0.5")
     wait_for_text(page, GAMMA1, torque(idm([0, 0], [0, 0], [0, 0], Params(m2=0.5))[0]))
+
+
+def test_a_student_answers_an_exercise_through_the_page(open_page):
+    page = open_page()
+    page.get_by_role("tab", name="Lessons").click()
+    page.get_by_role("combobox", name="Lesson").click()
+    page.get_by_role("option", name="2. Heights of G1 and G2, and the potential energy U").click()
+    page.wait_for_selector("text=Height of G2, the centre of mass of link 2")
+    box = input_labelled(page, "z_G2 =")
+    box.fill("c2*sin(th1+th2)")  # measured from O1: the typical mistake
+    row = page.locator("label", has_text="z_G2").nth(1).locator("xpath=ancestor::div[.//button][1]")
+    row.get_by_role("button", name="Check").click()
+    page.wait_for_selector("[data-result=mistake]")
+    assert "c2 is measured from O2" in page.locator("[data-result=mistake]").inner_text()
+    box.fill("l1*sin(theta1) + c2*sin(theta1+theta2)")
+    row.get_by_role("button", name="Check").click()
+    page.wait_for_selector("[data-result=correct]")
+    page.wait_for_selector("text=Solved 1 of 3")
+    page.get_by_role("button", name="Set the scene").click()
+    wait_for_text(
+        page, GAMMA1, torque(idm(np.deg2rad([30.0, 45.0]), [0, 0], [0, 0], Params(), friction=False)[0])
+    )
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "lesson.png"))

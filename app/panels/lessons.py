@@ -1,0 +1,161 @@
+"""The lessons panel: read a lesson with its equations, set its scene with one click, do its exercises.
+
+Content, checking and progress all come from the ``lessons`` package; this panel only lays them out.
+A lesson's handles live in one folder that is emptied and refilled when the student picks another
+lesson. Each tab keeps its own ``lessons.Progress`` (one student each).
+"""
+
+from __future__ import annotations
+
+import html
+import threading
+from collections.abc import Callable
+
+import viser
+
+import lessons
+from dynamics.printing import mathml
+
+from ..readout import Readout
+from ..state import ArmState
+from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+
+_VERDICT_STYLE = {
+    "slip": "#fff4e5;border-left:4px solid #e8590c",
+    "extraction": "#f1f3f5;border-left:4px solid #868e96",
+}
+_KIND_COLOR = {"correct": "#2b8a3e", "mistake": "#c92a2a", "wrong": "#c92a2a"}
+
+
+def block_html(block: lessons.Block) -> str:
+    """A math or remark block as HTML (text blocks go to viser's Markdown)."""
+    if block.kind == "math":
+        label = (
+            f'<span style="float:right;color:#666">{html.escape(block.label)}</span>' if block.label else ""
+        )
+        return f'<div class="idm-eq">{label}{block.mathml()}</div>'
+    style = _VERDICT_STYLE.get(block.verdict, "#f1f3f5;border-left:4px solid #868e96")
+    title = {"slip": "The note slips here", "extraction": "Our copy of the note"}.get(block.verdict, "Note")
+    printed = derived = ""
+    if block.latex:
+        printed = f'<div>printed in the note:</div><div class="idm-eq">{block.mathml()}</div>'
+    if block.derived:
+        derived = f'<div>derived:</div><div class="idm-eq">{block.derived_mathml()}</div>'
+    where = f" ({html.escape(block.label)})" if block.label else ""
+    return (
+        f'<div style="background:{style};padding:6px 8px;margin:4px 0;font-size:0.9em">'
+        f"<b>{title}{where}.</b> {html.escape(block.text)}{printed}{derived}</div>"
+    )
+
+
+def result_html(r: lessons.Result) -> str:
+    color = _KIND_COLOR.get(r.kind, "#495057")
+    read = f'<div style="color:#666">read as: {mathml(r.latex, display=False)}</div>' if r.latex else ""
+    return f'<div data-result="{r.kind}" style="color:{color}">{html.escape(r.message)}</div>{read}'
+
+
+class LessonPanel:
+    """Lesson picker, lesson content, scene button, exercises and progress for one session."""
+
+    def __init__(self, gui: viser.GuiApi, apply: Callable[[ArmState], None]) -> None:
+        self.gui, self._apply = gui, apply
+        self.progress = lessons.Progress()
+        self.course = lessons.catalog()
+        self._handles: list = []
+        self._lock = threading.Lock()  # two quick picks must not refill the folder at once
+        self._watch: str | None = None
+        self._current = 0
+        titles = tuple(f"{lesson.number}. {lesson.title}" for lesson in self.course)
+        self.gui_pick = gui.add_dropdown("Lesson", titles, initial_value=titles[0])
+        self.gui_progress = gui.add_markdown("")
+        with gui.add_folder("Lesson", expand_by_default=True) as self.folder:
+            pass
+        self.gui_pick.on_update(lambda _: self.show(titles.index(self.gui_pick.value)))
+        self.show(0)
+
+    def show(self, index: int) -> None:
+        """Empty the lesson folder and lay out lesson ``index``."""
+        with self._lock:
+            self._show(index)
+
+    def _show(self, index: int) -> None:
+        for handle in self._handles:
+            handle.remove()
+        self._handles.clear()
+        self._current, self._watch = index, None
+        lesson = self.course[index]
+        gui, add = self.gui, self._handles.append
+        with self.folder:
+            add(gui.add_markdown(f"### {lesson.number}. {lesson.title}\n*{lesson.source} of the note.*"))
+            scene = gui.add_button("Set the scene", icon=viser.Icon.ROBOT)
+            scene.on_click(lambda _: self.set_scene())
+            add(scene)
+            self.gui_watch = gui.add_html("")
+            add(self.gui_watch)
+            for block in lesson.blocks:
+                add(gui.add_markdown(block.text) if block.kind == "text" else gui.add_html(block_html(block)))
+            add(gui.add_markdown("---\n#### Exercises"))
+            for ex in lesson.exercises:
+                self._exercise(ex)
+            if index + 1 < len(self.course):
+                nxt = gui.add_button(f"Next: {self.course[index + 1].title}", icon=viser.Icon.ARROW_RIGHT)
+                nxt.on_click(lambda _: setattr(self.gui_pick, "value", self.gui_pick.options[index + 1]))
+                add(nxt)
+        self._update_progress()
+
+    def _exercise(self, ex: lessons.Exercise) -> None:
+        gui, add = self.gui, self._handles.append
+        add(gui.add_markdown(f"**{ex.prompt}**"))
+        box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=ex.names_help)
+        buttons = gui.add_button_group(f"{ex.quantity}", ("Check", "Hint", "Solution"))
+        out = gui.add_html(self._status_html(ex.id))
+        for handle in (box, buttons, out):
+            add(handle)
+
+        def on_click(_: viser.GuiEvent) -> None:
+            if buttons.value == "Check":
+                out.content = result_html(self.progress.check(ex.id, box.value))
+            elif buttons.value == "Hint":
+                out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
+            else:
+                sol = self.progress.reveal(ex.id)
+                out.content = (
+                    f'<div data-result="solution">Solution: {mathml(sol.latex, display=False)}'
+                    f"<br><small>typed: <code>{html.escape(sol.text)}</code></small></div>"
+                )
+            self._update_progress()
+
+        buttons.on_click(on_click)
+
+    def _status_html(self, exercise_id: str) -> str:
+        status = self.progress.status(exercise_id)
+        return "" if status == "new" else f'<div style="color:#666">({status} before)</div>'
+
+    def _update_progress(self) -> None:
+        rows = self.progress.summary()
+        solved, total = sum(r["solved"] for r in rows), sum(r["total"] for r in rows)
+        here = rows[self._current]
+        self.gui_progress.content = (
+            f"Solved **{here['solved']} of {here['total']}** here, **{solved} of {total}** in the course."
+        )
+
+    def set_scene(self) -> None:
+        """Apply the lesson's scene to the arm and say what to look at."""
+        scene = self.course[self._current].scene
+        self._apply(ArmState(**scene.as_si()))
+        self._watch = scene.watch
+        self.gui_watch.content = f'<div style="font-size:0.9em">{html.escape(scene.caption)}</div>'
+
+    def render(self, r: Readout) -> None:
+        """While a scene is set, show the part it asks to watch, live."""
+        if self._watch is None:
+            return
+        name = self._watch
+        values = r.total if name == "total" else r.parts[name]
+        color = TOTAL_COLOR if name == "total" else PART_COLORS[name]
+        label = "Γ total" if name == "total" else PART_LABELS[name]
+        caption = html.escape(self.course[self._current].scene.caption)
+        self.gui_watch.content = (
+            f'<div style="font-size:0.9em">{caption}</div><div class="idm-values" style="color:{color}">'
+            f"watch {label}: joint 1 {torque(float(values[0]))}, joint 2 {torque(float(values[1]))} N·m</div>"
+        )
