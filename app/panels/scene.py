@@ -52,6 +52,8 @@ class ArmScene:
         self._geometry: tuple | None = None
         self._vertical: bool | None = None
         scene.set_up_direction("+z")
+        # No shadows: in a browser without a GPU (software WebGL) they cost a third of every frame.
+        scene.configure_default_lights(cast_shadow=False)
         scene.add_grid(
             "/floor", width=1.6, height=1.6, cell_size=0.1, section_size=0.5, position=(0, 0, -0.45)
         )
