@@ -1,0 +1,99 @@
+"""The identification lab (issue 4): generate data on a hidden "true" arm, estimate its base
+parameters, and judge the estimate -- headless, for the command line (``python -m dynamics.identify``),
+the tests and the app's identification tab.
+
+One module per step, each a plain function of typed, frozen inputs:
+
+1. ``trajectory`` (Swevers' Fourier series, joint limits, poor trajectories), ``excitation`` (rank,
+   normalised condition number and the reasons for a bad one), ``optimisation`` (scipy);
+2. ``truth`` (the hidden robot), ``measurement`` (encoders, torque noise, sampling), ``simulation``
+   (closed-loop PD data);
+3. ``preprocessing`` (filter, central differences, parallel filtering and decimation -> Y = W K);
+4. ``base`` (rank and base parameters of the data, named as in the note);
+5. ``estimation`` (OLS, WLS, σ%);
+6. ``validation`` (torques predicted on a second trajectory, beside the noise floor);
+7. ``consistency`` (is the estimate a possible robot; constrained least squares);
+
+and ``pipeline.run`` chains them, ``report`` turns the result into a table, JSON or CSV.
+
+>>> from dynamics.identification import LabConfig, run
+>>> from dynamics.identification.trajectory import random_trajectory, sample_times
+>>> import numpy as np
+>>> traj = random_trajectory(np.random.default_rng(1), sample_times(10.0, 1000.0))
+>>> r = run(LabConfig(seed=1), trajectory=traj)
+>>> r.names[:5], r.estimate.rank
+(('Ja', 'zz2', 'mx2', 'MXa', 'Ia2'), 11)
+>>> bool(abs(r.error_pct[0]) < 0.5), r.consistency.physical
+(True, True)
+"""
+
+from .consistency import Consistency, check_consistency, constrained_fit
+from .estimation import Estimate, estimate, ols, wls
+from .excitation import Excitation, excitation_of, normalised_cond
+from .measurement import NOISE_LEVELS, MeasurementConfig, Measurements, measure, quantisation_step
+from .optimisation import Optimised, OptimiserConfig, optimise_trajectory
+from .pipeline import TRAJECTORIES, LabConfig, LabResult, identify, run
+from .preprocessing import FilterConfig, System, build_system, estimate_derivatives, system_from_states
+from .report import as_json, table, write_csv
+from .simulation import PDGains, track
+from .trajectory import (
+    POOR_KINDS,
+    FourierTrajectory,
+    JointLimits,
+    poor_trajectory,
+    random_trajectory,
+    sample_times,
+    scale_to_limits,
+    violations,
+)
+from .truth import perturbed_params, true_params
+from .validation import Validation, predict, validate
+
+__all__ = [
+    "NOISE_LEVELS",
+    "POOR_KINDS",
+    "TRAJECTORIES",
+    "Consistency",
+    "Estimate",
+    "Excitation",
+    "FilterConfig",
+    "FourierTrajectory",
+    "JointLimits",
+    "LabConfig",
+    "LabResult",
+    "MeasurementConfig",
+    "Measurements",
+    "Optimised",
+    "OptimiserConfig",
+    "PDGains",
+    "System",
+    "Validation",
+    "as_json",
+    "build_system",
+    "check_consistency",
+    "constrained_fit",
+    "estimate",
+    "estimate_derivatives",
+    "excitation_of",
+    "identify",
+    "measure",
+    "normalised_cond",
+    "ols",
+    "optimise_trajectory",
+    "perturbed_params",
+    "poor_trajectory",
+    "predict",
+    "quantisation_step",
+    "random_trajectory",
+    "run",
+    "sample_times",
+    "scale_to_limits",
+    "system_from_states",
+    "table",
+    "track",
+    "true_params",
+    "validate",
+    "violations",
+    "wls",
+    "write_csv",
+]

@@ -1,0 +1,150 @@
+"""Step 7: is an estimate a robot that can exist, and the closest one that can when it is not.
+
+Least squares knows nothing of physics: on data that excite a parameter poorly it may return a negative
+rotor inertia or an inertia matrix that is not positive definite -- a fit that reproduces its own data
+and predicts nonsense elsewhere. For this arm the kinetic energy ½ q̇ᵀ H(q) q̇ is positive for every q
+and q̇ exactly when (the note's eq. (17) with c = cos q2 ranging over [-1, 1]):
+
+    H(q) = Ja e1 e1ᵀ + zz2 v vᵀ + c l1 mx2 (e1 vᵀ + v e1ᵀ) + n2² Ia2 e2 e2ᵀ,   v = e1 + e2,
+
+so H(q) ⪰ 0 for all q if [[Ja, l1·mx2], [l1·mx2, zz2]] ⪰ 0 and Ia2 >= 0 (Sousa & Cortesão,
+"Physical feasibility of robot base inertial parameter identification", IJRR 33(6), 2014, treat the
+general case with LMIs). Friction dissipates: Fs_i >= 0 and Fv_i >= 0. The offsets o_i have no sign.
+
+The constrained fit minimises the same weighted residual under those constraints with SLSQP (scipy),
+in variables scaled by the column norms of W so that all are of order one. The set is convex (a
+rotated second-order cone and half-spaces), so a local optimum is the optimum.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._engine import Array
+from .estimation import Estimate, _residual_rms, joint_noise
+from .excitation import normalised, normalised_cond
+from .preprocessing import System
+
+
+@dataclass(frozen=True)
+class Consistency:
+    """Whether an estimate is physically possible, and every reason it is not, in words."""
+
+    physical: bool
+    problems: tuple[str, ...]
+    min_eigenvalue: float | None  # of [[Ja, l1 mx2], [l1 mx2, zz2]], kg·m² (None if not in the model)
+
+
+def _value(names: tuple[str, ...], K: Array, name: str) -> float | None:
+    return float(K[names.index(name)]) if name in names else None
+
+
+def check_consistency(names: tuple[str, ...], K: Array, l1: float) -> Consistency:
+    """The physical-consistency test of an estimate K of the parameters ``names``.
+
+    >>> from dynamics import Params, parameter_names, parameter_vector
+    >>> names = parameter_names("vertical_friction")
+    >>> check_consistency(names, parameter_vector(Params()), 0.25).physical
+    True
+    >>> K = parameter_vector(Params()).copy(); K[names.index("Ia2")] = -1e-7
+    >>> check_consistency(names, K, 0.25).problems
+    ('Ia2 = -1e-07 kg·m² < 0: a rotor inertia cannot be negative',)
+    """
+    problems = []
+    Ja, zz2, mx2 = (_value(names, K, n) for n in ("Ja", "zz2", "mx2"))
+    min_eig = None
+    if Ja is not None and zz2 is not None and mx2 is not None:
+        M = np.array([[Ja, l1 * mx2], [l1 * mx2, zz2]])
+        min_eig = float(np.linalg.eigvalsh(M)[0])
+        if min_eig < 0:
+            problems.append(
+                f"H(q) is not positive definite for every q: [[Ja, l1·mx2], [l1·mx2, zz2]] has the "
+                f"eigenvalue {min_eig:.3g} kg·m² < 0 (Ja·zz2 = {Ja * zz2:.3g}, (l1·mx2)² = "
+                f"{(l1 * mx2) ** 2:.3g}): some motion would have a negative kinetic energy"
+            )
+    Ia2 = _value(names, K, "Ia2")
+    if Ia2 is not None and Ia2 < 0:
+        problems.append(f"Ia2 = {Ia2:.3g} kg·m² < 0: a rotor inertia cannot be negative")
+    for name, what in (("Fs1", "Coulomb"), ("Fv1", "viscous"), ("Fs2", "Coulomb"), ("Fv2", "viscous")):
+        value = _value(names, K, name)
+        if value is not None and value < 0:
+            problems.append(
+                f"{name} = {value:.3g} < 0: {what} friction cannot push the joint (it dissipates)"
+            )
+    return Consistency(not problems, tuple(problems), min_eig)
+
+
+def constrained_fit(system: System, l1: float, weights: tuple[float, float] | None = None) -> Estimate:
+    """Weighted least squares under the physical constraints (SLSQP); ``weights`` are 1/σ_j per joint.
+
+    The covariance returned is the unconstrained one, σ² (WᵀW)⁻¹: an approximation where a constraint
+    is active (the true uncertainty there is one-sided).
+    """
+    from scipy.optimize import minimize  # here, so that importing dynamics stays fast
+
+    names = system.names
+    if weights is None:
+        from .estimation import ols
+
+        sj = np.array(joint_noise(system, ols(system).K))
+        weights = (1.0, 1.0) if (sj <= 0).any() else (1 / sj[0], 1 / sj[1])
+    w = np.repeat(np.asarray(weights, dtype=float), system.samples)
+    Ww, Yw = system.W * w[:, None], system.Y * w
+    Wn, norms = normalised(Ww)
+    norms = np.where(norms > 0, norms, 1.0)
+    G, h = Wn.T @ Wn, Wn.T @ Yw
+    scale = float(np.sum(Yw**2)) or 1.0
+
+    def objective(u: Array) -> tuple[float, Array]:
+        return float((0.5 * u @ G @ u - h @ u) / scale), (G @ u - h) / scale
+
+    idx = {n: names.index(n) for n in ("Ja", "zz2", "mx2", "Ia2", "Fs1", "Fv1", "Fs2", "Fv2") if n in names}
+    constraints = []
+    for n in ("Ja", "zz2", "Ia2", "Fs1", "Fv1", "Fs2", "Fv2"):
+        if n in idx:
+            e = np.zeros(len(names))
+            e[idx[n]] = 1.0 / norms[idx[n]]
+            constraints.append({"type": "ineq", "fun": lambda u, e=e: e @ u, "jac": lambda u, e=e: e})
+    if {"Ja", "zz2", "mx2"} <= idx.keys():
+        i, j, k = idx["Ja"], idx["zz2"], idx["mx2"]
+        # Ja zz2 - (l1 mx2)² >= 0, in the scaled variables u = K · norms.
+        cij = 1.0 / (norms[i] * norms[j])
+        ck = (l1 / norms[k]) ** 2
+
+        def det(u: Array) -> float:
+            return cij * u[i] * u[j] - ck * u[k] ** 2
+
+        def det_jac(u: Array) -> Array:
+            g = np.zeros(len(u))
+            g[i], g[j], g[k] = cij * u[j], cij * u[i], -2 * ck * u[k]
+            return g
+
+        constraints.append({"type": "ineq", "fun": det, "jac": det_jac})
+    u0, *_ = np.linalg.lstsq(Wn, Yw, rcond=None)
+    result = minimize(
+        objective,
+        u0,
+        jac=True,
+        method="SLSQP",
+        constraints=constraints,
+        options={"maxiter": 500, "ftol": 1e-15},
+    )
+    K = result.x / norms
+    r, b = Ww.shape
+    sigma2 = float(np.sum((Yw - Ww @ K) ** 2) / (r - b))
+    try:
+        inv = np.linalg.inv(G) / np.outer(norms, norms)
+    except np.linalg.LinAlgError:
+        inv = np.full((b, b), np.inf)
+    return Estimate(
+        names,
+        K,
+        sigma2 * inv,
+        "constrained",
+        int(np.linalg.matrix_rank(Wn)),
+        normalised_cond(Ww),
+        _residual_rms(system, K),
+        (float(1 / weights[0]), float(1 / weights[1])),
+    )

@@ -1,0 +1,242 @@
+"""The identification lab end to end: one config in, every intermediate result out.
+
+``run(LabConfig())`` goes through the issue's steps in order -- trajectory, true robot and measurements,
+pre-processing, base parameters, estimation, physical consistency, validation -- and returns a
+``LabResult`` holding each step's output, so that a GUI can plot any of them and a test can check any
+of them. Each step is also a plain function of its own module, for a GUI that runs them one at a time.
+
+Randomness: ``seed`` drives the measurement noise and the validation trajectory; ``robot_seed``
+(defaults to ``seed``) draws the hidden true robot, so a teacher can give a class one robot and each
+student their own noise. The optimiser has its own seed (``OptimiserConfig.seed``), so the default
+trajectory is the same for everyone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from .._engine import Array
+from ..base_params import BaseParameters
+from ..models import MODELS, model_spec
+from ..params import Params
+from ..regressor import regressor, stack
+from .base import base_of_data, identifiable, true_base_vector
+from .consistency import Consistency, check_consistency, constrained_fit
+from .estimation import Estimate, estimate, ols
+from .excitation import Excitation, excitation_of
+from .measurement import MeasurementConfig, Measurements, measure
+from .optimisation import OptimiserConfig, optimise_trajectory
+from .preprocessing import FilterConfig, System, build_system, system_from_states
+from .trajectory import (
+    POOR_KINDS,
+    FourierTrajectory,
+    JointLimits,
+    poor_trajectory,
+    random_trajectory,
+    sample_times,
+)
+from .truth import true_params
+from .validation import Validation, validate
+
+Progress = Callable[[str, float], None]
+TRAJECTORIES: tuple[str, ...] = ("optimised", "random", *POOR_KINDS)
+
+
+@dataclass(frozen=True)
+class LabConfig:
+    """Every choice of a lab session; the defaults are the issue's (optimised trajectory, standard
+    noise, WLS, a perturbed true robot drawn from the seed)."""
+
+    model: str = "vertical_friction"
+    seed: int = 0
+    robot_seed: int | None = None  # None: the same as seed
+    true_robot: Literal["perturbed", "defaults"] = "perturbed"
+    spread: float = 0.2  # relative perturbation of the true robot
+    trajectory: str = "optimised"  # or 'random', 'single_sine', 'one_joint_still', 'one_sign_speeds'
+    optimiser: OptimiserConfig = field(default_factory=OptimiserConfig)
+    limits: JointLimits = field(default_factory=JointLimits)
+    measurement: MeasurementConfig = field(default_factory=MeasurementConfig)
+    filters: FilterConfig = field(default_factory=FilterConfig)
+    derivatives: Literal["estimated", "exact"] = "estimated"
+    estimator: Literal["ols", "wls"] = "wls"
+    constrained: bool = False  # also fit under the physical constraints
+
+    def __post_init__(self) -> None:
+        model_spec(self.model)
+        if self.true_robot not in ("perturbed", "defaults"):
+            raise ValueError(f"true_robot must be 'perturbed' or 'defaults', got {self.true_robot!r}")
+        if self.trajectory not in TRAJECTORIES:
+            raise ValueError(f"trajectory must be one of {', '.join(TRAJECTORIES)}, got {self.trajectory!r}")
+        if self.derivatives not in ("estimated", "exact"):
+            raise ValueError(f"derivatives must be 'estimated' or 'exact', got {self.derivatives!r}")
+        if self.estimator not in ("ols", "wls"):
+            raise ValueError(f"estimator must be 'ols' or 'wls', got {self.estimator!r}")
+        if not 0 <= self.spread < 1:
+            raise ValueError(f"spread must be in [0, 1) (0.2 = ±20%), got {self.spread}")
+        fs = self.measurement.fs
+        for name in ("cutoff", "parallel_cutoff"):
+            value = getattr(self.filters, name)
+            if value is not None and value >= fs / 2:
+                raise ValueError(
+                    f"{name} must be below the Nyquist frequency fs/2 = {fs / 2:g} Hz, got {value:g}"
+                )
+
+    @property
+    def robot(self) -> Params:
+        """The hidden true robot of this session."""
+        if self.true_robot == "defaults":
+            return Params()
+        return true_params(self.seed if self.robot_seed is None else self.robot_seed, self.spread)
+
+
+@dataclass(frozen=True, eq=False)
+class LabResult:
+    """Everything a session produced, step by step."""
+
+    config: LabConfig
+    truth: Params
+    trajectory: FourierTrajectory
+    excitation: Excitation  # of the reference, on the sampling grid
+    data: Measurements
+    states: tuple[Array, Array, Array]  # estimated q, q̇, q̈ at full rate (or the exact ones)
+    system: System
+    base: BaseParameters  # of the standard model on these data, pivoted QR
+    base_note: BaseParameters  # the same with the note's column order (Ja, MXa appear)
+    true_K: Array  # the true values of ``names``
+    ols: Estimate
+    estimate: Estimate  # the chosen estimator's
+    consistency: Consistency
+    validation_data: Measurements
+    validation: Validation
+    constrained: Estimate | None = None
+    constrained_consistency: Consistency | None = None
+    constrained_validation: Validation | None = None
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return self.estimate.names
+
+    @property
+    def error_pct(self) -> Array:
+        """100 (K̂ - K) / |K| per parameter."""
+        return 100 * (self.estimate.K - self.true_K) / np.abs(self.true_K)
+
+
+def _trajectory(config: LabConfig, t: Array, progress: Progress | None) -> FourierTrajectory:
+    kind, o = config.trajectory, config.optimiser
+    if kind == "optimised":
+        return optimise_trajectory(
+            t,
+            config.robot,
+            config.model,
+            config.limits,
+            o,
+            config.measurement.torque_noise or (1, 1),
+            progress,
+        ).trajectory
+    if kind == "random":
+        rng = np.random.default_rng([config.seed, 1])
+        return random_trajectory(rng, t, o.harmonics, o.base_frequency, config.limits)
+    return poor_trajectory(kind, t, config.limits, o.base_frequency)
+
+
+def identify(
+    config: LabConfig,
+    data: Measurements,
+    truth: Params,
+) -> tuple[System, tuple[Array, Array, Array], Estimate, Estimate]:
+    """Steps 3 and 5 on one data set: the system, the states it came from, OLS and the chosen estimate."""
+    if config.derivatives == "exact":
+        states = (data.q_true, data.qd_true, data.qdd_true)
+        system = system_from_states(data.t, *states, data.Gamma, truth, config.model)
+    else:
+        system, states = build_system(
+            data.t, data.q, data.Gamma, data.fs, data.reference.bandwidth, truth, config.model, config.filters
+        )
+    first = ols(system)
+    chosen = first if config.estimator == "ols" else estimate(system, config.estimator)
+    return system, states, first, chosen
+
+
+def run(
+    config: LabConfig | None = None,
+    trajectory: FourierTrajectory | None = None,
+    progress: Progress | None = None,
+) -> LabResult:
+    """Run a whole session. ``trajectory`` overrides ``config.trajectory`` (e.g. one optimised once and
+    reused); ``progress(step, fraction)`` is called as each step starts, fraction in [0, 1].
+
+    Only l1, g, n1, n2 of the true robot reach the identification (as known constants); the rest of it
+    is used to generate the data and to judge the estimate.
+    """
+    config = config or LabConfig()
+
+    def report(step: str, fraction: float) -> None:
+        if progress is not None:
+            progress(step, fraction)
+
+    m = config.measurement
+    t = sample_times(m.duration, m.fs)
+    truth = config.robot
+    report("trajectory", 0.0)
+    if trajectory is None:
+        sub = None if progress is None else (lambda step, f: progress(step, 0.6 * f))
+        trajectory = _trajectory(config, t, sub)
+    ref_states = trajectory.evaluate(t)
+    excitation = excitation_of(*ref_states, truth, config.model)
+
+    report("measure", 0.6)
+    rng = np.random.default_rng(config.seed)
+    data = measure(trajectory, truth, m, rng, config.model)
+
+    report("pre-process and estimate", 0.7)
+    system, states, first, chosen = identify(config, data, truth)
+
+    report("base parameters", 0.8)
+    keep = slice(None, None, max(1, system.decimation))
+    q, qd, qdd = (s[keep] for s in states)
+    W_std = stack(regressor(q, qd, qdd, truth, "standard"))
+    base = base_of_data(W_std, truth, "standard", "pivoted")
+    base_note = base_of_data(W_std, truth, "standard", "note")
+
+    true_K = true_base_vector(truth, config.model)
+    consistency = check_consistency(chosen.names, chosen.K, truth.l1)
+
+    report("validate", 0.9)
+    o = config.optimiser
+    val_traj = random_trajectory(
+        np.random.default_rng([config.seed, 2]), t, o.harmonics, o.base_frequency, config.limits
+    )
+    val_data = measure(val_traj, truth, m, rng, config.model)
+    exact = config.derivatives == "exact"
+    columns = system.columns
+    val = validate(chosen.K, columns, val_data, truth, config.model, config.filters, exact)
+
+    extra: dict[str, object] = {}
+    if config.constrained:
+        report("constrained fit", 0.95)
+        weights = (
+            (1.0, 1.0)
+            if chosen.joint_sigma is None
+            else tuple(1 / max(s, 1e-300) for s in chosen.joint_sigma)
+        )
+        c = constrained_fit(system, truth.l1, weights)  # type: ignore[arg-type]
+        extra = {
+            "constrained": c,
+            "constrained_consistency": check_consistency(c.names, c.K, truth.l1),
+            "constrained_validation": validate(
+                c.K, columns, val_data, truth, config.model, config.filters, exact
+            ),
+        }
+    report("done", 1.0)
+    return LabResult(
+        config, truth, trajectory, excitation, data, states, system, base, base_note, true_K, first, chosen,
+        consistency, val_data, val, **extra,  # type: ignore[arg-type]
+    )  # fmt: skip
+
+
+__all__ = ["MODELS", "TRAJECTORIES", "LabConfig", "LabResult", "identifiable", "identify", "run"]
