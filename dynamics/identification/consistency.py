@@ -23,9 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._engine import Array
-from .estimation import Estimate, _residual_rms, joint_noise
+from .estimation import Estimate, _residual_rms, _solve, joint_noise
 from .excitation import normalised, normalised_cond
 from .preprocessing import System
+
+_ROUNDING = 1e-9
 
 
 @dataclass(frozen=True)
@@ -58,7 +60,7 @@ def check_consistency(names: tuple[str, ...], K: Array, l1: float) -> Consistenc
     if Ja is not None and zz2 is not None and mx2 is not None:
         M = np.array([[Ja, l1 * mx2], [l1 * mx2, zz2]])
         min_eig = float(np.linalg.eigvalsh(M)[0])
-        if min_eig < 0:
+        if min_eig < -_ROUNDING * np.abs(M).max():  # a fit on the boundary is physical, to rounding
             problems.append(
                 f"H(q) is not positive definite for every q: [[Ja, l1·mx2], [l1·mx2, zz2]] has the "
                 f"eigenvalue {min_eig:.3g} kg·m² < 0 (Ja·zz2 = {Ja * zz2:.3g}, (l1·mx2)² = "
@@ -122,7 +124,7 @@ def constrained_fit(system: System, l1: float, weights: tuple[float, float] | No
             return g
 
         constraints.append({"type": "ineq", "fun": det, "jac": det_jac})
-    u0, *_ = np.linalg.lstsq(Wn, Yw, rcond=None)
+    u0 = _solve(Ww, Yw)[0] * norms  # the unconstrained optimum as the start
     result = minimize(
         objective,
         u0,
@@ -132,6 +134,9 @@ def constrained_fit(system: System, l1: float, weights: tuple[float, float] | No
         options={"maxiter": 500, "ftol": 1e-15},
     )
     K = result.x / norms
+    for n in ("Ia2", "Fs1", "Fv1", "Fs2", "Fv2"):  # SLSQP meets a bound to rounding: put it on it
+        if n in idx:
+            K[idx[n]] = max(K[idx[n]], 0.0)
     r, b = Ww.shape
     sigma2 = float(np.sum((Yw - Ww @ K) ** 2) / (r - b))
     try:

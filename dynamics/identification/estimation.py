@@ -23,6 +23,7 @@ import numpy as np
 
 from .._engine import Array
 from .excitation import normalised, normalised_cond
+from .linalg import tall_r
 from .preprocessing import System
 
 
@@ -55,16 +56,19 @@ class Estimate:
 
 
 def _solve(W: Array, Y: Array) -> tuple[Array, Array, int]:
-    """K̂, (WᵀW)⁻¹ and the rank, from the SVD of W with unit-norm columns."""
+    """K̂, (WᵀW)⁻¹ and the rank, from the QR of [Wn | Y] (Wn: W with unit-norm columns)."""
     Wn, norms = normalised(W)
-    U, s, Vt = np.linalg.svd(Wn, full_matrices=False)
+    b = W.shape[1]
+    R_aug = tall_r(np.column_stack([Wn, Y]))
+    R, z = R_aug[:b, :b], R_aug[:b, b]  # Wn K = Y in least squares <=> R K = z
+    U, s, Vt = np.linalg.svd(R)
     tol = s.max() * max(W.shape) * np.finfo(np.float64).eps if s.size else 0.0
     rank = int((s > tol).sum())
     inv_s = np.where(s > tol, 1 / np.where(s > tol, s, 1), 0.0)
     scale = np.where(norms > 0, norms, 1.0)
-    K = (Vt.T @ (inv_s * (U.T @ Y))) / scale
-    if rank < W.shape[1]:
-        return K, np.full((W.shape[1], W.shape[1]), np.inf), rank
+    K = (Vt.T @ (inv_s * (U.T @ z))) / scale
+    if rank < b:
+        return K, np.full((b, b), np.inf), rank
     inv = (Vt.T * inv_s**2) @ Vt
     return K, inv / np.outer(scale, scale), rank
 

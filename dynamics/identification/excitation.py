@@ -19,10 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._engine import Array
-from ..base_params import numerical_rank
 from ..params import Params
 from ..regressor import regressor, stack
 from .base import identifiable
+from .linalg import svd_of_tall
 
 # Above this normalised condition number the estimate is called poorly conditioned: random feasible
 # Fourier trajectories of this arm sit near 4-8 and optimised ones near 3.3 (see the benchmark).
@@ -61,6 +61,11 @@ def normalised(W: Array) -> tuple[Array, Array]:
     return W / np.where(norms > 0, norms, 1.0), norms
 
 
+def _rank_tol(s: Array, shape: tuple[int, ...]) -> float:
+    """numpy's relative rank tolerance, σ_max · max(rows, cols) · eps."""
+    return float(s.max() * max(shape) * np.finfo(np.float64).eps) if s.size else 0.0
+
+
 def normalised_cond(W: Array) -> float:
     """Condition number of W with unit-norm columns: σ_max / σ_min (inf for a zero or lost column).
 
@@ -68,8 +73,8 @@ def normalised_cond(W: Array) -> float:
     True
     """
     Wn, norms = normalised(W)
-    sv = np.linalg.svd(Wn, compute_uv=False)
-    if (norms == 0).any() or sv[-1] <= sv[0] * max(W.shape) * np.finfo(np.float64).eps:
+    sv, _ = svd_of_tall(Wn)
+    if (norms == 0).any() or sv[-1] <= _rank_tol(sv, W.shape):
         return float("inf")
     return float(sv[0] / sv[-1])
 
@@ -93,34 +98,34 @@ def _joint_reasons(q: Array, qd: Array, qdd: Array) -> list[str]:
                 f"so Fs{n} and o{n} cannot be told apart"
             )
         # A single sine: q̈ = -ω² (q - q0) exactly; fit q̈ on [q, 1] and look at what is left.
-        A = np.column_stack([q[:, j], np.ones(len(q))])
-        coef, *_ = np.linalg.lstsq(A, qdd[:, j], rcond=None)
-        rest = np.linalg.norm(qdd[:, j] - A @ coef) / max(np.linalg.norm(qdd[:, j]), 1e-300)
-        if rest < 1e-3 and coef[0] < 0:
-            omega[j] = np.sqrt(-coef[0])
+        dq, dqdd = q[:, j] - q[:, j].mean(), qdd[:, j] - qdd[:, j].mean()
+        slope = float(dq @ dqdd / max(dq @ dq, 1e-300))  # least squares of q̈ on [q, 1]
+        rest = np.linalg.norm(dqdd - slope * dq) / max(np.linalg.norm(qdd[:, j]), 1e-300)
+        if rest < 1e-3 and slope < 0:
+            omega[j] = np.sqrt(-slope)
             out.append(
                 f"q̈{n} = -ω²(q{n} - q0{n}) with ω = 2π·{omega[j] / (2 * np.pi):.3g} Hz: joint {n} is a "
                 "single sine, its acceleration carries no information its position does not"
             )
     if omega[0] and omega[1] and abs(omega[0] - omega[1]) <= 1e-3 * omega[0]:
         out.append(
-            "both joints are sines of one frequency: every q̇j and q̈j is a combination of sin ωt and cos ωt, "
-            "so the inertial columns (q̈) and the viscous ones (q̇) are linearly dependent"
+            "both joints are sines of one frequency: every q̇j and q̈j is a combination of sin ωt and "
+            "cos ωt, so the inertial columns (Ja, zz2, Ia2: q̈) and the viscous ones (Fv1, Fv2: q̇) are "
+            "linearly dependent"
         )
     return out
 
 
-def _weakest_direction(Wn: Array, names: tuple[str, ...], rank: int) -> list[str]:
+def _weakest_direction(sv: Array, Vt: Array, norms: Array, names: tuple[str, ...], rank: int) -> list[str]:
     """The parameters that the smallest singular direction(s) of the normalised W combine."""
-    _, sv, Vt = np.linalg.svd(Wn, full_matrices=False)
     out = []
-    zero = [names[i] for i in np.flatnonzero(np.linalg.norm(Wn, axis=0) == 0)]
+    zero = [names[i] for i in np.flatnonzero(norms == 0)]
     if zero:
         out.append(f"the columns of {', '.join(zero)} are zero: no motion here excites them")
     lost = len(names) - rank
     for k in range(len(names) - max(lost, 1), len(names)):
         v = Vt[k]
-        big = [i for i in np.argsort(-np.abs(v)) if abs(v[i]) > 0.2 and names[i] not in zero][:4]
+        big = [i for i in np.argsort(-np.abs(v)) if abs(v[i]) > 0.1 and names[i] not in zero][:5]
         if len(big) < 2:
             continue
         terms = " ".join(f"{'+' if v[i] > 0 else '-'} {abs(v[i]):.2f}·{names[i]}" for i in big)
@@ -147,11 +152,13 @@ def excitation_of(
     p = p or Params()
     columns, names = identifiable(p, model)
     W = stack(regressor(q, qd, qdd, p, model))[:, list(columns)]
-    rank, _, _ = numerical_rank(normalised(W)[0])
+    Wn, norms = normalised(W)
+    sv, Vt = svd_of_tall(Wn)
+    rank = int((sv > _rank_tol(sv, W.shape)).sum())
     reasons = _joint_reasons(q, qd, qdd)
-    cond = normalised_cond(W) if rank == len(names) else float("inf")
+    cond = float(sv[0] / sv[-1]) if rank == len(names) and (norms > 0).all() else float("inf")
     if rank < len(names) or cond > POOR_COND:
-        reasons += _weakest_direction(normalised(W)[0], names, rank)
-    sv_raw = np.linalg.svd(W, compute_uv=False)
+        reasons += _weakest_direction(sv, Vt, norms, names, rank)
+    sv_raw, _ = svd_of_tall(W)
     cond_raw = float(sv_raw[0] / sv_raw[-1]) if sv_raw[-1] > 0 else float("inf")
     return Excitation(model, names, rank, cond, cond_raw, tuple(reasons))

@@ -197,7 +197,8 @@ def run(
     system, states, first, chosen = identify(config, data, truth)
 
     report("base parameters", 0.8)
-    keep = slice(None, None, max(1, system.decimation))
+    # The base set is structural: 200 instants show it as well as 10^4, and keep its QR small.
+    keep = slice(None, None, max(len(states[0]) // 200, 1))
     q, qd, qdd = (s[keep] for s in states)
     W_std = stack(regressor(q, qd, qdd, truth, "standard"))
     base = base_of_data(W_std, truth, "standard", "pivoted")

@@ -10,10 +10,11 @@ The controller is the usual one of identification experiments: feedforward of th
 
     Γ_k = IDM_nominal(q_ref, q̇_ref, q̈_ref)(t_k) + Kp (q_ref - q)(t_k) + Kd (q̇_ref - q̇)(t_k),
 
-held over each sample period (zero-order hold) while the true arm, q̈ = DDM(q, q̇, Γ), is integrated by
-fourth-order Runge-Kutta. At each sample Γ_k = IDM_true(q_k, q̇_k, q̈_k) holds exactly, with q̈_k the
-acceleration just after the update. The PD acts on the true state (an ideal sensor): the measurement
-model adds the encoder and the current noise afterwards.
+updated ``substeps`` times per sample and held in between (zero-order hold) while the true arm,
+q̈ = DDM(q, q̇, Γ), is integrated by fourth-order Runge-Kutta. The torque recorded at a sample is the mean
+of the held torques over the sample period centred on it (see ``_centred_mean``), and the recorded q̈ is
+the one that torque gives at the sampled state, so Γ_k = IDM_true(q_k, q̇_k, q̈_k) holds exactly. The PD
+acts on the true state (an ideal sensor): the measurement model adds the encoder and current noise.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import numpy as np
 
 from .. import _kernels
 from .._engine import Array
+from ..numeric import ddm as ddm_numeric
 from ..numeric import effective, idm
 from ..params import Params
 from .trajectory import FourierTrajectory
@@ -31,12 +33,16 @@ from .trajectory import FourierTrajectory
 
 @dataclass(frozen=True)
 class PDGains:
-    """PD gains per joint, N·m/rad and N·m·s/rad; the defaults give about 10 Hz, ζ ≈ 0.7 on this arm."""
+    """PD gains per joint, N·m/rad and N·m·s/rad (the defaults give about 10 Hz, ζ ≈ 0.7 on this arm),
+    and how many times per sample the controller updates its torque."""
 
     kp: tuple[float, float] = (200.0, 40.0)
     kd: tuple[float, float] = (4.0, 0.8)
+    substeps: int = 4
 
     def __post_init__(self) -> None:
+        if int(self.substeps) != self.substeps or self.substeps < 1:
+            raise ValueError(f"substeps must be a whole number >= 1, got {self.substeps}")
         for name in ("kp", "kd"):
             value = tuple(float(v) for v in getattr(self, name))
             if len(value) != 2 or min(value) < 0 or not np.isfinite(value).all():
@@ -59,11 +65,13 @@ def track(
     """
     gains = gains or PDGains()
     pe = effective(p, gravity, friction)
-    q_ref, qd_ref, qdd_ref = reference.evaluate(t)
+    m = gains.substeps
+    dt = (float(t[1] - t[0]) if len(t) > 1 else 0.0) / m
+    tc = t[0] + np.arange(len(t) * m) * dt  # the controller's clock
+    q_ref, qd_ref, qdd_ref = reference.evaluate(tc)
     ff = idm(q_ref, qd_ref, qdd_ref, nominal or Params(), gravity, friction)
     kp1, kp2 = gains.kp
     kd1, kd2 = gains.kd
-    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
     ddm = _kernels.ddm  # the generated kernel itself: on Python floats it costs ~2 µs a call
 
     def f(x: tuple[float, float, float, float], G1: float, G2: float) -> tuple[float, ...]:
@@ -71,17 +79,41 @@ def track(
         return x[2], x[3], float(a1), float(a2)
 
     n = len(t)
-    q, qd, qdd, Gamma = (np.empty((n, 2)) for _ in range(4))
+    q, qd = np.empty((n, 2)), np.empty((n, 2))
+    applied = np.empty((n * m, 2))  # the torque held over each control period
     x = (*(float(v) for v in q_ref[0]), *(float(v) for v in qd_ref[0]))
-    for k in range(n):
+    for k in range(n * m):
         G1 = ff[k, 0] + kp1 * (q_ref[k, 0] - x[0]) + kd1 * (qd_ref[k, 0] - x[2])
         G2 = ff[k, 1] + kp2 * (q_ref[k, 1] - x[1]) + kd2 * (qd_ref[k, 1] - x[3])
+        applied[k] = G1, G2
+        if k % m == 0:  # a sample: the state the sensors see at this instant
+            q[k // m], qd[k // m] = x[:2], x[2:]
         k1 = f(x, G1, G2)
-        q[k], qd[k], qdd[k], Gamma[k] = x[:2], x[2:], k1[2:], (G1, G2)
         k2 = f(tuple(xi + dt / 2 * ki for xi, ki in zip(x, k1)), G1, G2)
         k3 = f(tuple(xi + dt / 2 * ki for xi, ki in zip(x, k2)), G1, G2)
         k4 = f(tuple(xi + dt * ki for xi, ki in zip(x, k3)), G1, G2)
         x = tuple(xi + dt / 6 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4))
         if not np.isfinite(x).all():
-            raise FloatingPointError(f"the closed-loop simulation diverged at t = {t[k]:.3f} s")
-    return q, qd, qdd, Gamma
+            raise FloatingPointError(f"the closed-loop simulation diverged at t = {tc[k]:.3f} s")
+    Gamma = _centred_mean(applied, m)
+    return q, qd, ddm_numeric(q, qd, Gamma, p, gravity, friction), Gamma
+
+
+def _centred_mean(applied: Array, m: int) -> Array:
+    """Mean of the torques held over the sample period centred on each sample (m control periods).
+
+    Why: a held torque steps at every control update, so the acceleration just after a sample is not
+    the one that the positions around it show (their central differences average both sides); the
+    mismatch, ½ dΓ/dt per sample period, correlates with q̇ (dΓ/dt follows the jerk, -ω² q̇) and biases
+    Fv by several per cent. A current sensor that averages over the sample period (anti-aliasing)
+    reports the torque that the motion around the sample reflects.
+    """
+    if m == 1:
+        return applied.copy()
+    lo = m // 2
+    padded = np.concatenate(
+        [np.repeat(applied[:1], lo, axis=0), applied, np.repeat(applied[-1:], m - lo, axis=0)]
+    )
+    c = np.cumsum(np.concatenate([np.zeros((1, 2)), padded]), axis=0)
+    starts = np.arange(0, len(applied), m)  # window [k m - lo, k m - lo + m) in applied's indices
+    return (c[starts + m] - c[starts]) / m

@@ -1,0 +1,123 @@
+"""The accuracy figures of issue 4, measured on the default pipeline (optimised trajectory, standard
+noise, WLS, a perturbed true robot per seed) and on exact data.
+
+The full statistics (200 seeds) are printed by ``python -m dynamics.identification_accuracy``; these
+tests use 20 seeds, about 1 s.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from dynamics import MODELS, Params
+from dynamics.identification import (
+    LabConfig,
+    MeasurementConfig,
+    as_json,
+    optimise_trajectory,
+    run,
+    sample_times,
+)
+
+SEEDS = range(20)
+INERTIAL = ("Ja", "zz2", "mx2", "MXa", "Ia2")
+FRICTION = ("Fs1", "Fv1", "Fs2", "Fv2")
+
+
+@pytest.fixture(scope="module")
+def trajectory():
+    return optimise_trajectory(sample_times(10.0, 1000.0)).trajectory
+
+
+@pytest.fixture(scope="module")
+def results(trajectory):
+    return [run(LabConfig(seed=seed), trajectory=trajectory) for seed in SEEDS]
+
+
+@pytest.mark.parametrize("model", list(MODELS))
+def test_noise_free_exact_derivatives_recover_every_base_parameter(model, trajectory):
+    r = run(
+        LabConfig(model=model, derivatives="exact", measurement=MeasurementConfig.with_noise("none")),
+        trajectory=trajectory,
+    )
+    assert np.abs(r.error_pct / 100).max() < 1e-8, dict(zip(r.names, r.error_pct))
+
+
+def test_the_standard_model_is_identified_as_its_base_set_with_the_notes_names(trajectory):
+    """Independent truth: Ja and MXa from eqs. (28) and (34), computed here by hand."""
+    r = run(
+        LabConfig(model="standard", derivatives="exact", measurement=MeasurementConfig.with_noise("none")),
+        trajectory=trajectory,
+    )
+    p = r.truth
+    est = r.estimate.as_dict()
+    assert r.names[:2] == ("Ja", "MXa") and len(r.names) == 11
+    assert est["Ja"] == pytest.approx(p.zz1 + p.n1**2 * p.Ia1 + p.l1**2 * p.m2, rel=1e-9)
+    assert est["MXa"] == pytest.approx(p.mx1 + p.l1 * p.m2, rel=1e-9)
+    # The rank test on these data: 11, and the pivoted QR keeps Ia1 to carry Ja / n1² (the note's lesson).
+    assert r.base.rank == 11 and "Ia1" in r.base.base_names
+    assert any(line.startswith("zz1 -> zz1 + 2500 Ia1") for line in r.base_note.describe(Params()))
+
+
+def test_noisy_standard_and_vertical_models_give_the_same_estimate(trajectory):
+    """The same data, the same base columns in another order: the same numbers."""
+    a = run(LabConfig(seed=3), trajectory=trajectory)
+    b = run(LabConfig(seed=3, model="standard"), trajectory=trajectory)
+    for name in a.names:
+        assert b.estimate.as_dict()[name] == pytest.approx(a.estimate.as_dict()[name], rel=1e-9)
+
+
+def test_noise_free_estimated_derivatives_cost_almost_nothing(trajectory):
+    """Filter + central differences + parallel filtering on exact positions: below 0.01 % (offsets 0.05 %)."""
+    r = run(LabConfig(measurement=MeasurementConfig.with_noise("none")), trajectory=trajectory)
+    err = dict(zip(r.names, np.abs(r.error_pct)))
+    assert max(err[n] for n in INERTIAL + FRICTION) < 0.01, err
+    assert max(err["o1"], err["o2"]) < 0.05, err
+
+
+def test_sigma_is_honest_over_repeated_seeds(results):
+    """At least 9 errors in 10 within 3σ (measured with 200 seeds: 99 %); and not over-cautious either:
+    the RMS of error/σ is near 1 (measured 1.1)."""
+    z = np.array([(r.estimate.K - r.true_K) / r.estimate.sigma for r in results])
+    assert (np.abs(z) <= 3).mean() >= 0.9
+    assert 0.7 < np.sqrt(np.mean(z**2)) < 1.5
+
+
+def test_validation_is_within_1_1_of_the_noise_floor_for_every_seed(results):
+    ratios = np.array([r.validation.ratio for r in results], dtype=float)
+    assert (ratios <= 1.1).all(), ratios.max(axis=0)
+    assert all(r.consistency.physical for r in results)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="Out of reach at the default noise (measured, 200 seeds: ~75 % of seeds meet both bounds). The "
+    "Cramér-Rao bound stands in the way: σ(Fs1) >= 0.05 N·m / √9000 = 0.44 % of Fs1 (0.55 % for a robot "
+    "with Fs1 20 % low), so 1.5 % is 2.7-3.4 σ even with a perfect trajectory; the optimised one gives "
+    "σ% ≈ 0.6 (Fs1) and ≈ 0.3 (Ia2, against 0.5 %). See python -m dynamics.identification_accuracy.",
+)
+def test_issue_accuracy_target_for_every_seed(results):
+    """Issue 4: inertial base parameters within 0.5 % and Fs_i, Fv_i within 1.5 %, for every seed."""
+    for r in results:
+        err = dict(zip(r.names, np.abs(r.error_pct)))
+        assert max(err[n] for n in INERTIAL) < 0.5 and max(err[n] for n in FRICTION) < 1.5, err
+
+
+def test_json_holds_the_issues_keys_and_is_strict_json(results):
+    doc = as_json(results[0])
+    for key in ("names", "true", "estimate", "sigma_pct", "rank", "cond", "validation_rms"):
+        assert key in doc
+    text = json.dumps(doc, allow_nan=False)
+    assert json.loads(text)["names"][0] == "Ja"
+    assert len(doc["estimate"]) == len(doc["names"]) == len(doc["sigma_pct"])
+
+
+def test_progress_reports_every_step_in_order(trajectory):
+    seen = []
+    run(LabConfig(seed=1, constrained=True), trajectory=trajectory, progress=lambda s, f: seen.append((s, f)))
+    fractions = [f for _, f in seen]
+    assert fractions == sorted(fractions) and fractions[0] == 0.0 and fractions[-1] == 1.0
+    assert [s for s, _ in seen][-1] == "done" and "validate" in [s for s, _ in seen]

@@ -1,0 +1,71 @@
+"""``python -m dynamics.identify``: the JSON and CSV outputs, the table, and bad options (exit 2)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def identify(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "dynamics.identify", *args],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+
+
+def test_json_and_csv_with_the_defaults(tmp_path):
+    csv = tmp_path / "lab.csv"
+    out = identify("--json", "--csv", str(csv), "--seed", "5")
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    for key in ("names", "true", "estimate", "sigma_pct", "rank", "cond", "validation_rms"):
+        assert key in doc
+    assert doc["names"][:5] == ["Ja", "zz2", "mx2", "MXa", "Ia2"] and doc["rank"] == 11
+    assert doc["estimator"] == "wls" and doc["model"] == "vertical_friction" and doc["cond"] < 5
+    assert doc["true"] != doc["estimate"]
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert csv.read_text().splitlines()[0] == "t_s,q1_rad,q2_rad,Gamma1_Nm,Gamma2_Nm"
+    assert data.shape == (10_000, 5)
+    np.testing.assert_allclose(np.diff(data[:, 0]), 1e-3, rtol=1e-6)
+    assert np.abs(data[:, 1:3]).max() <= 2.5 + 1e-3  # within the joint limits (plus noise)
+
+
+def test_the_table_says_what_is_wrong_with_a_poor_trajectory():
+    out = identify("--trajectory", "single_sine", "--constrained", "--estimator", "ols")
+    assert out.returncode == 0, out.stderr
+    text = out.stdout
+    assert "rank lost" in text and "single sine" in text
+    assert "physically consistent: NO" in text and "constrained fit" in text
+    assert "OLS" in text and "Ja" in text and "σ %" in text
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--cutoff", "800"], "--cutoff must be below the Nyquist frequency fs/2 = 500 Hz, got 800"),
+        (["--fs", "0"], "--fs must be positive"),
+        (["--model", "nope"], "invalid choice: 'nope'"),
+        (["--torque-noise", "-1", "0.02"], "--torque-noise must be two values >= 0"),
+        (["--trajectory", "random", "--duration", "1"], "trim = 0.5 s at each end leaves"),
+        (["--seed", "x"], "invalid int value"),
+    ],
+)
+def test_bad_options_exit_2_with_a_message_that_names_them(args, message):
+    out = identify(*args)
+    assert out.returncode == 2
+    assert message in out.stderr, out.stderr
+
+
+def test_an_unwritable_csv_path_fails_cleanly(tmp_path):
+    out = identify("--trajectory", "random", "--csv", str(tmp_path / "missing" / "lab.csv"))
+    assert out.returncode == 1 and "cannot write --csv" in out.stderr
