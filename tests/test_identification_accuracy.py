@@ -94,16 +94,28 @@ def test_validation_is_within_1_1_of_the_noise_floor_for_every_seed(results):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="Out of reach at the default noise (measured, 200 seeds: ~75 % of seeds meet both bounds). The "
-    "Cramér-Rao bound stands in the way: σ(Fs1) >= 0.05 N·m / √9000 = 0.44 % of Fs1 (0.55 % for a robot "
-    "with Fs1 20 % low), so 1.5 % is 2.7-3.4 σ even with a perfect trajectory; the optimised one gives "
-    "σ% ≈ 0.6 (Fs1) and ≈ 0.3 (Ia2, against 0.5 %). See python -m dynamics.identification_accuracy.",
+    reason="Out of reach at the default noise. Measured over 200 seeds: 77 % of seeds meet both bounds "
+    "(inertial 81 %, friction 95 %; max errors Ia2 0.88 %, Fs1 2.9 %). The Cramér-Rao bound stands in the "
+    "way: σ(Fs1) >= 0.05 N·m / √9000 = 0.44 % of Fs1 (0.55 % for a robot with Fs1 20 % low), so 1.5 % is "
+    "2.7-3.4 σ even for a perfect trajectory; the optimised one gives a median σ% of 0.64 (Fs1) and 0.32 "
+    "(Ia2, against 0.5 %). See python -m dynamics.identification_accuracy.",
 )
 def test_issue_accuracy_target_for_every_seed(results):
     """Issue 4: inertial base parameters within 0.5 % and Fs_i, Fv_i within 1.5 %, for every seed."""
     for r in results:
         err = dict(zip(r.names, np.abs(r.error_pct)))
         assert max(err[n] for n in INERTIAL) < 0.5 and max(err[n] for n in FRICTION) < 1.5, err
+
+
+def test_closed_loop_data_identify_as_well(trajectory):
+    """The arm follows the reference only approximately under PD control; the identification uses the
+    motion measured, so it still works (measured: inertial errors within 2.6σ, validation × 1.02-1.05)."""
+    r = run(LabConfig(seed=2, measurement=MeasurementConfig(source="closed_loop")), trajectory=trajectory)
+    q_ref, *_ = trajectory.evaluate(r.data.t)
+    assert np.abs(r.data.q_true - q_ref).max() > 1e-4  # it did not follow the reference exactly
+    z = dict(zip(r.names, np.abs(r.estimate.K - r.true_K) / r.estimate.sigma))
+    assert max(z[n] for n in INERTIAL) < 3, z
+    assert max(r.validation.ratio) < 1.1
 
 
 def test_json_holds_the_issues_keys_and_is_strict_json(results):

@@ -32,9 +32,9 @@ from .estimation import Estimate, estimate, ols, wls
 from .excitation import Excitation, excitation_of, normalised_cond
 from .measurement import NOISE_LEVELS, MeasurementConfig, Measurements, measure, quantisation_step
 from .optimisation import Optimised, OptimiserConfig, optimise_trajectory
-from .pipeline import TRAJECTORIES, LabConfig, LabResult, identify, run
+from .pipeline import TRAJECTORIES, LabConfig, LabResult, identify, make_trajectory, run
 from .preprocessing import FilterConfig, System, build_system, estimate_derivatives, system_from_states
-from .report import as_json, table, write_csv
+from .report import as_json, csv_text, table, write_csv
 from .simulation import PDGains, track
 from .trajectory import (
     POOR_KINDS,
@@ -72,10 +72,12 @@ __all__ = [
     "build_system",
     "check_consistency",
     "constrained_fit",
+    "csv_text",
     "estimate",
     "estimate_derivatives",
     "excitation_of",
     "identify",
+    "make_trajectory",
     "measure",
     "normalised_cond",
     "ols",

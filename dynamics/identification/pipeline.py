@@ -126,17 +126,17 @@ class LabResult:
         return 100 * (self.estimate.K - self.true_K) / np.abs(self.true_K)
 
 
-def _trajectory(config: LabConfig, t: Array, progress: Progress | None) -> FourierTrajectory:
+def make_trajectory(config: LabConfig, t: Array, progress: Progress | None = None) -> FourierTrajectory:
+    """Step 1: the trajectory ``config.trajectory`` names, feasible on the grid ``t``.
+
+    'optimised' runs the optimiser (about 2.5 s; ``progress`` is told after each restart); 'random'
+    draws from the session's seed; the poor kinds are fixed shapes.
+    """
     kind, o = config.trajectory, config.optimiser
     if kind == "optimised":
+        noise = config.measurement.torque_noise
         return optimise_trajectory(
-            t,
-            config.robot,
-            config.model,
-            config.limits,
-            o,
-            config.measurement.torque_noise or (1, 1),
-            progress,
+            t, config.robot, config.model, config.limits, o, noise, progress
         ).trajectory
     if kind == "random":
         rng = np.random.default_rng([config.seed, 1])
@@ -185,7 +185,7 @@ def run(
     report("trajectory", 0.0)
     if trajectory is None:
         sub = None if progress is None else (lambda step, f: progress(step, 0.6 * f))
-        trajectory = _trajectory(config, t, sub)
+        trajectory = make_trajectory(config, t, sub)
     ref_states = trajectory.evaluate(t)
     excitation = excitation_of(*ref_states, truth, config.model)
 
@@ -240,4 +240,13 @@ def run(
     )  # fmt: skip
 
 
-__all__ = ["MODELS", "TRAJECTORIES", "LabConfig", "LabResult", "identifiable", "identify", "run"]
+__all__ = [
+    "MODELS",
+    "TRAJECTORIES",
+    "LabConfig",
+    "LabResult",
+    "identifiable",
+    "identify",
+    "make_trajectory",
+    "run",
+]

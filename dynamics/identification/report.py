@@ -7,6 +7,7 @@ number of a lost rank) become ``None`` in JSON, which has no NaN or infinity.
 
 from __future__ import annotations
 
+import io
 import math
 from pathlib import Path
 from typing import Any
@@ -158,12 +159,23 @@ def table(result: LabResult) -> str:
             f"constrained fit: validation RMS {cv.rms[0]:.4g} / {cv.rms[1]:.4g} N·m; "
             + " ".join(f"{n}={k:.6g}" for n, k in zip(result.names, result.constrained.K))
         )
-    lines += ["", "base parameters of the standard model (pivoted QR on these data):"]
-    lines += [f"  {line}" for line in result.base.describe(result.truth)]
+    lines += ["", f"base parameters of the standard model on these data: rank {result.base.rank}"]
+    lines += ["  QR with column pivoting (the largest column first: Ia1 carries Ja / n1²):"]
+    lines += [f"    {line}" for line in result.base.describe(result.truth)]
+    lines += ["  the note's column order (zz1 carries Ja, mx1 carries MXa, eqs. (28), (34)):"]
+    lines += [f"    {line}" for line in result.base_note.describe(result.truth) if "+" in line]
     return "\n".join(lines)
 
 
-def write_csv(data: Measurements, path: str | Path) -> None:
-    """The data set as a student would get it from the lab: t, measured q (rad), measured Γ (N·m)."""
+def csv_text(data: Measurements) -> str:
+    """The data set as a student would get it from the lab: t (s), measured q (rad), measured Γ (N·m),
+    one header line (for a download button; ``write_csv`` writes the same to a file)."""
+    buffer = io.StringIO()
     rows = np.column_stack([data.t, data.q, data.Gamma])
-    np.savetxt(path, rows, delimiter=",", header=CSV_HEADER, comments="", fmt="%.10g")
+    np.savetxt(buffer, rows, delimiter=",", header=CSV_HEADER, comments="", fmt="%.10g")
+    return buffer.getvalue()
+
+
+def write_csv(data: Measurements, path: str | Path) -> None:
+    """``csv_text`` to a file."""
+    Path(path).write_text(csv_text(data), encoding="utf-8")

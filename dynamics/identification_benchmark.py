@@ -1,0 +1,122 @@
+"""Speed of the identification pipeline, printed: ``python -m dynamics.identification_benchmark``.
+
+Issue 4 asks for the whole pipeline on 10 s at 1 kHz (generate, quantise, filter, differentiate, build
+W for 2 × 10^4 rows, base parameters, OLS and WLS, validation) under 0.5 s, and the trajectory
+optimiser under 5 s. Each step is timed on its own, as a GUI would call it, then ``run`` end to end;
+the best and the median of the repeats are printed (the first call, which imports scipy, is not
+counted). Figures, not assertions: the machine decides them.
+
+    python -m dynamics.identification_benchmark             # 7 pipeline repeats, 3 optimiser runs
+    python -m dynamics.identification_benchmark --repeats 20 --optimiser-runs 1
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from .identification import (
+    FilterConfig,
+    LabConfig,
+    MeasurementConfig,
+    OptimiserConfig,
+    build_system,
+    excitation_of,
+    measure,
+    ols,
+    optimise_trajectory,
+    random_trajectory,
+    run,
+    sample_times,
+    true_params,
+    validate,
+    wls,
+)
+from .identification.base import base_of_data
+from .regressor import regressor, stack
+
+
+def _time(f: Callable[[], object], repeats: int) -> tuple[float, float]:
+    f()  # warm-up: imports, caches
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        f()
+        times.append(time.perf_counter() - start)
+    return min(times), statistics.median(times)
+
+
+def pipeline(repeats: int) -> None:
+    t = sample_times(10.0, 1000.0)
+    trajectory = random_trajectory(np.random.default_rng(0), t)
+    p = true_params(0)
+    config, filters = MeasurementConfig(), FilterConfig()
+    rng = np.random.default_rng(1)
+    data = measure(trajectory, p, config, rng)
+    system, states = build_system(data.t, data.q, data.Gamma, data.fs, trajectory.bandwidth, p)
+    keep = slice(None, None, 50)
+    K = wls(system).K
+    steps: dict[str, Callable[[], object]] = {
+        "generate + quantise + noise": lambda: measure(trajectory, p, config, rng),
+        "excitation (W of 2e4 rows, cond)": lambda: excitation_of(*trajectory.evaluate(t), p),
+        "filter, differentiate, W, parallel": lambda: build_system(
+            data.t, data.q, data.Gamma, data.fs, trajectory.bandwidth, p, "vertical_friction", filters
+        ),
+        "base parameters (standard, QR)": lambda: base_of_data(
+            stack(regressor(*(s[keep] for s in states), p, "standard")), p
+        ),
+        "OLS + WLS": lambda: wls(system, ols(system)),
+        "validation (new data, predict)": lambda: validate(
+            K, system.columns, measure(trajectory, p, config, rng), p
+        ),
+    }
+    print(f"pipeline steps, 10 s at 1 kHz ({len(t)} samples, {2 * len(t)} rows of W), {repeats} repeats:")
+    total_best = 0.0
+    for name, f in steps.items():
+        best, median = _time(f, repeats)
+        total_best += best
+        print(f"  {name:<38} best {best * 1e3:7.1f} ms   median {median * 1e3:7.1f} ms")
+    print(f"  {'sum of the steps':<38} best {total_best * 1e3:7.1f} ms")
+    best, median = _time(lambda: run(LabConfig(), trajectory=trajectory), repeats)
+    print(f"  {'run(LabConfig()), end to end':<38} best {best * 1e3:7.1f} ms   median {median * 1e3:7.1f} ms")
+    best, median = _time(
+        lambda: run(LabConfig(measurement=MeasurementConfig(source="closed_loop")), trajectory=trajectory), 1
+    )
+    print(f"  {'  the same with closed-loop data':<38} best {best * 1e3:7.1f} ms")
+
+
+def optimiser(runs: int) -> None:
+    t = sample_times(10.0, 1000.0)
+    print(f"trajectory optimiser (5 harmonics, 3 restarts, Powell), {runs} runs:")
+    for criterion in ("cond", "logdet"):
+        times, conds = [], []
+        for _ in range(runs):
+            start = time.perf_counter()
+            result = optimise_trajectory(t, config=OptimiserConfig(criterion=criterion))
+            times.append(time.perf_counter() - start)
+            conds.append(excitation_of(*result.trajectory.evaluate(t)).cond)
+        print(
+            f"  {criterion:<7} best {min(times):5.2f} s   worst {max(times):5.2f} s   "
+            f"normalised cond {conds[0]:.2f} ({result.evaluations} evaluations)"
+        )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m dynamics.identification_benchmark", description=__doc__)
+    ap.add_argument("--repeats", type=int, default=7, help="repeats of each pipeline step (default 7)")
+    ap.add_argument("--optimiser-runs", type=int, default=3, help="runs of the optimiser (default 3)")
+    a = ap.parse_args(argv)
+    if a.repeats < 1 or a.optimiser_runs < 1:
+        ap.error("--repeats and --optimiser-runs must be at least 1")
+    pipeline(a.repeats)
+    optimiser(a.optimiser_runs)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
