@@ -73,6 +73,5 @@ def test_a_single_sine_gives_an_impossible_robot_and_the_constrained_fit_repairs
 def test_the_constrained_fit_leaves_a_physical_estimate_alone():
     r = run(LabConfig(trajectory="random", seed=2))
     assert r.consistency.physical
-    weights = tuple(1 / s for s in r.estimate.joint_sigma)
-    c = constrained_fit(r.system, r.truth.l1, weights)
+    c = constrained_fit(r.system, r.truth.l1)  # WLS's weights
     np.testing.assert_allclose(c.K, r.estimate.K, rtol=1e-6, atol=1e-12)

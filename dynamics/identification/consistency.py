@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._engine import Array
-from .estimation import Estimate, _residual_rms, _solve, joint_noise
+from .estimation import Estimate, _residual_rms, _solve, joint_weights
 from .excitation import normalised, normalised_cond
 from .preprocessing import System
 
@@ -78,8 +78,9 @@ def check_consistency(names: tuple[str, ...], K: Array, l1: float) -> Consistenc
     return Consistency(not problems, tuple(problems), min_eig)
 
 
-def constrained_fit(system: System, l1: float, weights: tuple[float, float] | None = None) -> Estimate:
-    """Weighted least squares under the physical constraints (SLSQP); ``weights`` are 1/σ_j per joint.
+def constrained_fit(system: System, l1: float, weights: Array | None = None) -> Estimate:
+    """Weighted least squares under the physical constraints (SLSQP); ``weights`` are the row weights
+    of each joint (by default WLS's, 1/σ_j from the OLS residuals).
 
     The covariance returned is the unconstrained one, σ² (WᵀW)⁻¹: an approximation where a constraint
     is active (the true uncertainty there is one-sided).
@@ -88,10 +89,7 @@ def constrained_fit(system: System, l1: float, weights: tuple[float, float] | No
 
     names = system.names
     if weights is None:
-        from .estimation import ols
-
-        sj = np.array(joint_noise(system, ols(system).K))
-        weights = (1.0, 1.0) if (sj <= 0).any() else (1 / sj[0], 1 / sj[1])
+        weights, _ = joint_weights(system)
     w = np.repeat(np.asarray(weights, dtype=float), system.samples)
     Ww, Yw = system.W * w[:, None], system.Y * w
     Wn, norms = normalised(Ww)
@@ -151,5 +149,5 @@ def constrained_fit(system: System, l1: float, weights: tuple[float, float] | No
         int(np.linalg.matrix_rank(Wn)),
         normalised_cond(Ww),
         _residual_rms(system, K),
-        (float(1 / weights[0]), float(1 / weights[1])),
+        (float(1 / w[0]), float(1 / w[-1])),
     )

@@ -114,16 +114,21 @@ def joint_noise(system: System, K: Array) -> tuple[float, float]:
     return out[0], out[1]
 
 
-def wls(system: System, first: Estimate | None = None) -> Estimate:
-    """Weighted least squares with per-joint weights 1/σ_j from the OLS residuals (Gautier).
+def joint_weights(system: System, first: Estimate | None = None) -> tuple[Array, Array]:
+    """Gautier's row weights 1/σ_j per joint, and the σ_j themselves, from the OLS residuals.
 
-    With residuals that vanish on one joint (exact data), the weights are left equal: there is no noise
+    With residuals that vanish on a joint (exact data) the weights are left equal: there is no noise
     to weigh, and OLS is already exact.
     """
     first = first or ols(system)
     sj = np.array(joint_noise(system, first.K))
     floor = 1e-9 * float(np.sqrt(np.mean(system.Y**2)) or 1.0)
-    weights = np.ones(2) if (sj <= floor).any() else 1.0 / sj
+    return (np.ones(2) if (sj <= floor).any() else 1.0 / sj), sj
+
+
+def wls(system: System, first: Estimate | None = None) -> Estimate:
+    """Weighted least squares with per-joint weights 1/σ_j from the OLS residuals (Gautier)."""
+    weights, sj = joint_weights(system, first)
     w = np.repeat(weights, system.samples)
     Ww, Yw = system.W * w[:, None], system.Y * w
     r, b = Ww.shape

@@ -25,7 +25,8 @@ from .base import identifiable
 from .linalg import svd_of_tall
 
 # Above this normalised condition number the estimate is called poorly conditioned: random feasible
-# Fourier trajectories of this arm sit near 4-8 and optimised ones near 3.3 (see the benchmark).
+# Fourier trajectories of this arm measured 3.8-16 (median 5.1), optimised ones 3.3-4 (python -m
+# dynamics.identification_accuracy); the poor ones lose the rank or go far above.
 POOR_COND = 30.0
 
 

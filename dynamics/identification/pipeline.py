@@ -220,12 +220,7 @@ def run(
     extra: dict[str, object] = {}
     if config.constrained:
         report("constrained fit", 0.95)
-        weights = (
-            (1.0, 1.0)
-            if chosen.joint_sigma is None
-            else tuple(1 / max(s, 1e-300) for s in chosen.joint_sigma)
-        )
-        c = constrained_fit(system, truth.l1, weights)  # type: ignore[arg-type]
+        c = constrained_fit(system, truth.l1, None if config.estimator == "wls" else np.ones(2))
         extra = {
             "constrained": c,
             "constrained_consistency": check_consistency(c.names, c.K, truth.l1),

@@ -33,7 +33,7 @@ from .trajectory import FourierTrajectory
 
 @dataclass(frozen=True)
 class PDGains:
-    """PD gains per joint, N·m/rad and N·m·s/rad (the defaults give about 10 Hz, ζ ≈ 0.7 on this arm),
+    """PD gains per joint, N·m/rad and N·m·s/rad (the defaults give 9-11 Hz, ζ ≈ 0.6-0.7 on this arm),
     and how many times per sample the controller updates its torque."""
 
     kp: tuple[float, float] = (200.0, 40.0)

@@ -7,9 +7,9 @@ IEEE Trans. Robotics and Automation 13(5), 1997: each joint follows
     qdj(t)  =       Σ_l  a_jl cos(ωf l t) + b_jl sin(ωf l t)
     qddj(t) =       Σ_l -a_jl ωf l sin(ωf l t) + b_jl ωf l cos(ωf l t)
 
-with ωf = 2π f_base and l = 1 … L harmonics. Why this form: the trajectory is periodic (so data can be
-averaged over periods and the filters see no start-up), its bandwidth is known exactly (L f_base, which
-sets the filter cutoffs), and q̇, q̈ are analytic, so the excitation can be judged before any data exist.
+with ωf = 2π f_base and l = 1 … L harmonics. Why this form: the trajectory is periodic (data can be
+averaged over periods), its bandwidth is known exactly (L f_base, which sets the filter cutoffs), and
+q̇, q̈ are analytic, so the excitation can be judged before any data exist.
 
 q - q0, q̇ and q̈ are linear in (a, b): scaling one joint's coefficients by s scales all three by s. That
 is how ``scale_to_limits`` brings any coefficients inside (or up to) the position, speed and
@@ -204,7 +204,8 @@ def random_trajectory(
 ) -> FourierTrajectory:
     """Random Gaussian coefficients, scaled to the limits: what one gets without optimising.
 
-    The coefficients fall off as 1/l so that every harmonic contributes to the position about equally.
+    The coefficients fall off as 1/l, so that each harmonic adds about as much to q̈ (a ωf l) and the
+    slow ones still move the joint far (a / (ωf l) in q).
     """
     limits = limits or JointLimits()
     if harmonics < 1:
