@@ -89,3 +89,14 @@ def test_cutoff_at_or_above_nyquist_is_refused_with_the_numbers():
         LabConfig(filters=FilterConfig(cutoff=800.0))
     with pytest.raises(ValueError, match=r"trim = 0\.5 s at each end leaves"):
         run(LabConfig(trajectory="random", measurement=MeasurementConfig(duration=1.0)))
+
+
+@pytest.mark.parametrize("kind", ["single_sine", "one_joint_still", "one_sign_speeds"])
+def test_a_poor_trajectory_is_flagged_before_and_fails_after(kind):
+    """Flagged on the motion (rank lost, in the excitation and the base step); the fit then predicts the
+    validation torques far above the noise floor (measured: 27-3800 ×). The normalised cond of the
+    *estimated* W can look fine (5.1 with a still joint: its noise columns seem independent): it is the
+    motion's rank that tells."""
+    r = run(LabConfig(trajectory=kind))
+    assert r.excitation.rank < 11 and r.base.rank < 11 and r.excitation.reasons
+    assert max(r.validation.ratio) > 10

@@ -122,10 +122,10 @@ def constrained_fit(system: System, l1: float, weights: Array | None = None) -> 
             return g
 
         constraints.append({"type": "ineq", "fun": det, "jac": det_jac})
-    u0 = _solve(Ww, Yw)[0] * norms  # the unconstrained optimum as the start
+    K0, inv, rank = _solve(Ww, Yw)  # the unconstrained optimum: the start, and the covariance
     result = minimize(
         objective,
-        u0,
+        K0 * norms,
         jac=True,
         method="SLSQP",
         constraints=constraints,
@@ -135,18 +135,16 @@ def constrained_fit(system: System, l1: float, weights: Array | None = None) -> 
     for n in ("Ia2", "Fs1", "Fv1", "Fs2", "Fv2"):  # SLSQP meets a bound to rounding: put it on it
         if n in idx:
             K[idx[n]] = max(K[idx[n]], 0.0)
+    if not result.success:
+        raise RuntimeError(f"the constrained fit did not converge: {result.message}")
     r, b = Ww.shape
     sigma2 = float(np.sum((Yw - Ww @ K) ** 2) / (r - b))
-    try:
-        inv = np.linalg.inv(G) / np.outer(norms, norms)
-    except np.linalg.LinAlgError:
-        inv = np.full((b, b), np.inf)
     return Estimate(
         names,
         K,
         sigma2 * inv,
         "constrained",
-        int(np.linalg.matrix_rank(Wn)),
+        rank,
         normalised_cond(Ww),
         _residual_rms(system, K),
         (float(1 / w[0]), float(1 / w[-1])),

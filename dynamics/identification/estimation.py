@@ -96,7 +96,11 @@ def ols(system: System) -> Estimate:
     W, Y = system.W, system.Y
     r, b = W.shape
     if r <= b:
-        raise ValueError(f"{r} rows for {b} parameters: least squares needs more rows than parameters")
+        raise ValueError(
+            f"{r} rows for {b} parameters: least squares needs more rows than parameters (the record keeps "
+            f"{system.samples} instants, one in {system.decimation} after decimation); lengthen the record, "
+            "raise the cutoff or turn decimation off"
+        )
     K, inv, rank = _solve(W, Y)
     sigma2 = float(np.sum((Y - W @ K) ** 2) / (r - b))
     return Estimate(system.names, K, sigma2 * inv, "ols", rank, normalised_cond(W), _residual_rms(system, K))

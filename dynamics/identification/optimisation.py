@@ -37,6 +37,7 @@ CRITERIA: tuple[str, ...] = ("cond", "logdet")
 Progress = Callable[[str, float], None]
 
 _P_NORM = 16
+_SINGULAR = 1e3  # the criterion's value for a singular W: worse than any trajectory's
 
 
 @dataclass(frozen=True)
@@ -68,7 +69,7 @@ class Optimised:
 
     trajectory: FourierTrajectory
     criterion: str
-    start_value: float  # the criterion at the best random start
+    start_value: float  # the criterion at the best random start (for 'cond': ½ log trace((WnᵀWn)⁻¹))
     value: float  # the criterion at the optimum (coarse grid)
     evaluations: int
 
@@ -87,7 +88,6 @@ class _Objective:
         model: str,
         limits: JointLimits,
         noise: tuple[float, float],
-        surrogate: bool = True,
     ) -> None:
         self.config, self.p, self.model, self.limits = config, p, model, limits
         self.columns = list(identifiable(p, model)[0])
@@ -101,7 +101,6 @@ class _Objective:
         self.span_up = np.array(limits.q_max) - self.q0
         self.span_down = self.q0 - np.array(limits.q_min)
         self.row_weight = np.repeat(1.0 / np.maximum(np.asarray(noise, dtype=float), 1e-12), n)[:, None]
-        self.surrogate = surrogate
         self.evaluations = 0
 
     def coefficients(self, x: Array) -> tuple[Array, Array]:
@@ -136,18 +135,13 @@ class _Objective:
         q, qd, qdd, _ = self.motion(x)
         W = stack(regressor(q, qd, qdd, self.p, self.model))[:, self.columns]
         if self.config.criterion == "cond":
+            # ‖Wn‖_F ‖Wn⁺‖_F = (b · trace((WnᵀWn)⁻¹))^½, a smooth bound on the condition number of Wn.
             Wn = normalised(W)[0]
-            if self.surrogate:
-                # ‖Wn‖_F ‖Wn⁺‖_F: a smooth bound on the condition number (‖Wn‖_F² = b, unit columns).
-                sign, logdet = np.linalg.slogdet(Wn.T @ Wn)
-                if sign <= 0:
-                    return 1e3
-                return float(0.5 * np.log(np.trace(np.linalg.inv(Wn.T @ Wn))))
-            s = np.linalg.svd(Wn, compute_uv=False)
-            return float(np.log(s[0] / max(s[-1], 1e-300)))
+            eig = np.linalg.eigvalsh(Wn.T @ Wn)
+            return float(0.5 * np.log(np.sum(1 / eig))) if eig[0] > 0 else _SINGULAR
         Ww = W * self.row_weight
         sign, logdet = np.linalg.slogdet(Ww.T @ Ww)
-        return float(-logdet) if sign > 0 else 1e3
+        return float(-logdet) if sign > 0 else _SINGULAR
 
 
 def optimise_trajectory(

@@ -104,8 +104,8 @@ class LabResult:
     data: Measurements
     states: tuple[Array, Array, Array]  # estimated q, q̇, q̈ at full rate (or the exact ones)
     system: System
-    base: BaseParameters  # of the standard model on these data, pivoted QR
-    base_note: BaseParameters  # the same with the note's column order (Ja, MXa appear)
+    base: BaseParameters  # of the standard model on this motion, pivoted QR
+    base_note: BaseParameters | None  # the same in the note's column order (Ja, MXa appear); see below
     true_K: Array  # the true values of ``names``
     ols: Estimate
     estimate: Estimate  # the chosen estimator's
@@ -142,6 +142,28 @@ def make_trajectory(config: LabConfig, t: Array, progress: Progress | None = Non
         rng = np.random.default_rng([config.seed, 1])
         return random_trajectory(rng, t, o.harmonics, o.base_frequency, config.limits)
     return poor_trajectory(kind, t, config.limits, o.base_frequency)
+
+
+def base_parameters_of_motion(
+    states: tuple[Array, Array, Array], p: Params
+) -> tuple[BaseParameters, BaseParameters | None]:
+    """Step 4 on a motion: rank and base set of the standard model, by pivoted QR and in the note's order.
+
+    On the motion as designed (the reference), not on the estimated states: noise in q̇ and q̈ would
+    make a column that the motion cannot excite look independent (a still joint's columns become
+    noise), hiding the very rank loss this step is there to show. 200 instants show the base set as
+    well as 10^4. The note-order QR of ``dynamics.base_params`` can refuse a motion whose columns are
+    dependent only to rounding (its column test and the SVD rank use different tolerances): then
+    ``None`` is returned for it.
+    """
+    keep = slice(None, None, max(len(states[0]) // 200, 1))
+    W = stack(regressor(*(s[keep] for s in states), p, "standard"))
+    base = base_of_data(W, p, "standard", "pivoted")
+    try:
+        note = base_of_data(W, p, "standard", "note")
+    except np.linalg.LinAlgError:
+        note = None
+    return base, note
 
 
 def identify(
@@ -197,12 +219,7 @@ def run(
     system, states, first, chosen = identify(config, data, truth)
 
     report("base parameters", 0.8)
-    # The base set is structural: 200 instants show it as well as 10^4, and keep its QR small.
-    keep = slice(None, None, max(len(states[0]) // 200, 1))
-    q, qd, qdd = (s[keep] for s in states)
-    W_std = stack(regressor(q, qd, qdd, truth, "standard"))
-    base = base_of_data(W_std, truth, "standard", "pivoted")
-    base_note = base_of_data(W_std, truth, "standard", "note")
+    base, base_note = base_parameters_of_motion(ref_states, truth)
 
     true_K = true_base_vector(truth, config.model)
     consistency = check_consistency(chosen.names, chosen.K, truth.l1)

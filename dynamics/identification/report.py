@@ -67,7 +67,7 @@ def as_json(result: LabResult) -> dict[str, Any]:
         "base_parameters": {
             "rank": result.base.rank,
             "pivoted": result.base.describe(result.truth),
-            "note_order": result.base_note.describe(result.truth),
+            "note_order": None if result.base_note is None else result.base_note.describe(result.truth),
         },
         "trajectory": {
             "base_frequency": result.trajectory.base_frequency,
@@ -159,11 +159,12 @@ def table(result: LabResult) -> str:
             f"constrained fit: validation RMS {cv.rms[0]:.4g} / {cv.rms[1]:.4g} N·m; "
             + " ".join(f"{n}={k:.6g}" for n, k in zip(result.names, result.constrained.K))
         )
-    lines += ["", f"base parameters of the standard model on these data: rank {result.base.rank}"]
+    lines += ["", f"base parameters of the standard model on this trajectory: rank {result.base.rank}"]
     lines += ["  QR with column pivoting (the largest column first: Ia1 carries Ja / n1²):"]
     lines += [f"    {line}" for line in result.base.describe(result.truth)]
-    lines += ["  the note's column order (zz1 carries Ja, mx1 carries MXa, eqs. (28), (34)):"]
-    lines += [f"    {line}" for line in result.base_note.describe(result.truth) if "+" in line]
+    if result.base_note is not None:
+        lines += ["  the note's column order (zz1 carries Ja, mx1 carries MXa, eqs. (28), (34)):"]
+        lines += [f"    {line}" for line in result.base_note.describe(result.truth) if "+" in line]
     return "\n".join(lines)
 
 
