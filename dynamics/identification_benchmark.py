@@ -25,6 +25,7 @@ from .identification import (
     LabConfig,
     MeasurementConfig,
     OptimiserConfig,
+    base_parameters_of_motion,
     build_system,
     excitation_of,
     measure,
@@ -37,8 +38,6 @@ from .identification import (
     validate,
     wls,
 )
-from .identification.base import base_of_data
-from .regressor import regressor, stack
 
 
 def _time(f: Callable[[], object], repeats: int) -> tuple[float, float]:
@@ -58,8 +57,7 @@ def pipeline(repeats: int) -> None:
     config, filters = MeasurementConfig(), FilterConfig()
     rng = np.random.default_rng(1)
     data = measure(trajectory, p, config, rng)
-    system, states = build_system(data.t, data.q, data.Gamma, data.fs, trajectory.bandwidth, p)
-    keep = slice(None, None, 50)
+    system, _ = build_system(data.t, data.q, data.Gamma, data.fs, trajectory.bandwidth, p)
     K = wls(system).K
     steps: dict[str, Callable[[], object]] = {
         "generate + quantise + noise": lambda: measure(trajectory, p, config, rng),
@@ -67,9 +65,7 @@ def pipeline(repeats: int) -> None:
         "filter, differentiate, W, parallel": lambda: build_system(
             data.t, data.q, data.Gamma, data.fs, trajectory.bandwidth, p, "vertical_friction", filters
         ),
-        "base parameters (standard, QR)": lambda: base_of_data(
-            stack(regressor(*(s[keep] for s in states), p, "standard")), p
-        ),
+        "base parameters (standard, QR)": lambda: base_parameters_of_motion(trajectory.evaluate(t), p),
         "OLS + WLS": lambda: wls(system, ols(system)),
         "validation (new data, predict)": lambda: validate(
             K, system.columns, measure(trajectory, p, config, rng), p

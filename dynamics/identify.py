@@ -110,7 +110,7 @@ def _parser() -> argparse.ArgumentParser:
     g = ap.add_argument_group("output")
     g.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     g.add_argument("--csv", metavar="FILE", help="write the data set (t, q, measured Γ) to FILE")
-    return ap  # fmt: skip
+    return ap
 
 
 def _check(ap: argparse.ArgumentParser, a: argparse.Namespace) -> None:
@@ -202,8 +202,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         config = config_from_args(a)
         result = run(config)
-    except ValueError as exc:
+    except ValueError as exc:  # a setting that does not fit the others: the user's to change
         ap.error(str(exc))
+    except (FloatingPointError, RuntimeError) as exc:  # a simulation or a fit that failed
+        print(f"error: {exc}", file=sys.stderr)
+        return 1
     if a.csv:
         try:
             write_csv(result.data, a.csv)

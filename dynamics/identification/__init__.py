@@ -32,7 +32,15 @@ from .estimation import Estimate, estimate, ols, wls
 from .excitation import Excitation, excitation_of, normalised_cond
 from .measurement import NOISE_LEVELS, MeasurementConfig, Measurements, measure, quantisation_step
 from .optimisation import Optimised, OptimiserConfig, optimise_trajectory
-from .pipeline import TRAJECTORIES, LabConfig, LabResult, identify, make_trajectory, run
+from .pipeline import (
+    TRAJECTORIES,
+    LabConfig,
+    LabResult,
+    base_parameters_of_motion,
+    identify,
+    make_trajectory,
+    run,
+)
 from .preprocessing import FilterConfig, System, build_system, estimate_derivatives, system_from_states
 from .report import as_json, csv_text, table, write_csv
 from .simulation import PDGains, track
@@ -69,6 +77,7 @@ __all__ = [
     "System",
     "Validation",
     "as_json",
+    "base_parameters_of_motion",
     "build_system",
     "check_consistency",
     "constrained_fit",

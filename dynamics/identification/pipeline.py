@@ -257,6 +257,7 @@ __all__ = [
     "TRAJECTORIES",
     "LabConfig",
     "LabResult",
+    "base_parameters_of_motion",
     "identifiable",
     "identify",
     "make_trajectory",
