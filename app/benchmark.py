@@ -41,8 +41,12 @@ def percentile(values: list[float], q: float) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description="Latency and load time of the app in headless Chromium.")
-    parser.add_argument("--changes", type=int, default=60, help="slider changes to time (default 60, at least 50)")
-    parser.add_argument("--loads", type=int, default=3, help="fresh tabs to time the page load on (default 3)")
+    parser.add_argument(
+        "--changes", type=int, default=60, help="slider changes to time (default 60, at least 50)"
+    )
+    parser.add_argument(
+        "--loads", type=int, default=3, help="fresh tabs to time the page load on (default 3)"
+    )
     args = parser.parse_args(argv)
     if args.changes < 1 or args.loads < 1:
         parser.error("--changes and --loads must be positive")
@@ -88,7 +92,10 @@ def main(argv: list[str] | None = None) -> int:
             browser.close()
     finally:
         app.stop()
-    print(f"page load to usable GUI: median {statistics.median(loads):.2f} s, max {max(loads):.2f} s ({len(loads)} tabs)")
+    print(
+        f"page load to usable GUI: median {statistics.median(loads):.2f} s, max {max(loads):.2f} s "
+        f"({len(loads)} tabs)"
+    )
     print(
         f"slider keydown -> torque text updated: median {statistics.median(latencies):.1f} ms, "
         f"p95 {percentile(latencies, 0.95):.1f} ms, max {max(latencies):.1f} ms ({len(latencies)} changes)"

@@ -5,10 +5,10 @@ direct dynamic model of eq. (2), q̈ = g(q, q̇, Γ), from a state with Γ = 0 (
 swings under gravity, and without friction its energy E + U stays constant -- a check of the model and
 of the integrator at once.
 
-Integration: classical Runge-Kutta (RK4) with a fixed step. Coulomb friction makes q̈ jump when a
-speed changes sign; an adaptive integrator then shrinks its step without end, while a fixed step just
-chatters by a negligible amount around a stop (θ̇ of order Fs·dt/H). At exactly zero speed the friction
-offsets o_i are not applied (see ``release``). 1 ms steps keep the energy drift
+Integration (``Integrator``, also used for the closed-loop data of the identification lab): classical
+Runge-Kutta (RK4) with a fixed step. Coulomb friction makes q̈ jump when a speed changes sign; an
+adaptive integrator then shrinks its step without end, while a fixed step just chatters by a negligible
+amount around a stop (θ̇ of order Fs·dt/H). 1 ms steps keep the energy drift
 without friction below 1e-8 of E + U over 10 s for the default arm (tests/test_simulation.py).
 """
 
@@ -76,6 +76,37 @@ class Simulation:
     U: Array  # potential energy, J
 
 
+class Integrator:
+    """RK4 steps of the direct model q̈ = g(q, q̇, Γ) for one arm, the torque held over each step.
+
+    The state is (q1, q2, qd1, qd2) as Python floats: the generated kernel costs ~2 µs a call on floats,
+    against ~40 µs through the checked ``ddm``, and a motion takes tens of thousands of calls.
+    At rest (θ̇_i = 0 exactly) eq. (24) still gives the friction offset o_i: a constant torque that would
+    start a motion by itself. A friction force cannot, so here it is zero at exactly zero speed.
+    """
+
+    def __init__(self, p: Params, gravity: bool = True, friction: bool = True) -> None:
+        pe = effective(p, gravity, friction)
+        self._p = {
+            (m1, m2): pe.replace(o1=pe.o1 * m1, o2=pe.o2 * m2) for m1 in (0.0, 1.0) for m2 in (0.0, 1.0)
+        }
+
+    def accel(self, x: tuple[float, ...], G1: float, G2: float) -> tuple[float, float]:
+        p = self._p[float(x[2] != 0.0), float(x[3] != 0.0)]
+        a1, a2 = k.ddm(x[0], x[1], x[2], x[3], G1, G2, p)
+        return float(a1), float(a2)
+
+    def step(self, x: tuple[float, ...], G1: float, G2: float, dt: float) -> tuple[float, ...]:
+        def f(y: tuple[float, ...]) -> tuple[float, ...]:
+            return (y[2], y[3], *self.accel(y, G1, G2))
+
+        k1 = f(x)
+        k2 = f(tuple(xi + dt / 2 * ki for xi, ki in zip(x, k1)))
+        k3 = f(tuple(xi + dt / 2 * ki for xi, ki in zip(x, k2)))
+        k4 = f(tuple(xi + dt * ki for xi, ki in zip(x, k3)))
+        return tuple(xi + dt / 6 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4))
+
+
 def release(
     q0: npt.ArrayLike,
     qd0: npt.ArrayLike,
@@ -88,7 +119,7 @@ def release(
 ) -> Simulation:
     """Integrate q̈ = g(q, q̇, Γ) from (q0, q̇0) for ``duration`` s with RK4 steps of ``dt`` s.
 
-    ``torque(t, q, qd)`` gives Γ (default: zero, the motors let go).
+    ``torque(t, q, qd)`` gives Γ, held over each step (default: zero, the motors let go).
 
     >>> sim = release([0.0, 0.0], [0.0, 0.0], Params(), duration=1.0, friction=False)
     >>> bool(sim.motion.q[-1, 0] < 0)  # it falls
@@ -98,39 +129,31 @@ def release(
         raise ValueError(f"duration must be in (0, 600] s, got {duration}")
     if not (np.isfinite(dt) and 0 < dt <= 0.05):
         raise ValueError(f"dt must be in (0, 0.05] s, got {dt}")
-    pe = effective(p, gravity, friction)
-    # At rest (θ̇_i = 0 exactly) eq. (24) still gives the offset o_i: a constant torque that would start
-    # a motion by itself. A friction force cannot, so here it is zero at exactly zero speed.
-    at_rest = {(s1, s2): pe.replace(o1=pe.o1 * s1, o2=pe.o2 * s2) for s1 in (0.0, 1.0) for s2 in (0.0, 1.0)}
+    x0 = np.concatenate([np.asarray(q0, dtype=np.float64), np.asarray(qd0, dtype=np.float64)])
+    if x0.shape != (4,) or not np.isfinite(x0).all():
+        raise ValueError(
+            f"the initial state must be two finite angles and two speeds, got q0={q0}, qd0={qd0}"
+        )
+    model = Integrator(p, gravity, friction)
     n = round(duration / dt) + 1
     t = np.arange(n) * dt
-    x = np.zeros((n, 4))  # q1, q2, qd1, qd2
-    x[0, :2], x[0, 2:] = np.asarray(q0, dtype=np.float64), np.asarray(qd0, dtype=np.float64)
-    if not np.isfinite(x[0]).all():
-        raise ValueError(f"the initial state must be finite, got q0={q0}, qd0={qd0}")
+    x = np.empty((n, 4))
     Gamma = np.zeros((n, 2))
-
-    def f(ti: float, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        G = np.zeros(2) if torque is None else np.asarray(torque(ti, xi[:2], xi[2:]), dtype=np.float64)
-        pi = at_rest[float(xi[2] != 0.0), float(xi[3] != 0.0)]
-        qdd = np.array(k.ddm(xi[0], xi[1], xi[2], xi[3], G[0], G[1], pi), dtype=np.float64)
-        return np.concatenate([xi[2:], qdd]), G
-
-    with np.errstate(all="ignore"):
-        for i in range(n - 1):
-            xi, ti = x[i], t[i]
-            k1, Gamma[i] = f(ti, xi)
-            k2, _ = f(ti + dt / 2, xi + dt / 2 * k1)
-            k3, _ = f(ti + dt / 2, xi + dt / 2 * k2)
-            k4, _ = f(ti + dt, xi + dt * k3)
-            x[i + 1] = xi + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            if not np.isfinite(x[i + 1]).all() or np.abs(x[i + 1, 2:]).max() > MAX_SPEED:
-                raise SimulationError(
-                    f"the direct model could not be integrated past t = {ti:.3f} s (q = {xi[:2].round(3)}"
-                    f" rad): the speeds ran away. Is H(q) nearly singular (zz_j = mx_j²/m_j with no rotor)?"
-                )
-        Gamma[-1] = f(t[-1], x[-1])[1]
+    xi = tuple(float(v) for v in x0)
+    for i in range(n):
+        x[i] = xi
+        if torque is not None:
+            Gamma[i] = np.asarray(torque(t[i], x[i, :2], x[i, 2:]), dtype=np.float64)
+        if i == n - 1:
+            break
+        with np.errstate(all="ignore"):
+            xi = model.step(xi, float(Gamma[i, 0]), float(Gamma[i, 1]), dt)
+        if not all(np.isfinite(xi)) or max(abs(xi[2]), abs(xi[3])) > MAX_SPEED:
+            raise SimulationError(
+                f"the direct model could not be integrated past t = {t[i]:.3f} s (q = {x[i, :2].round(3)}"
+                f" rad): the speeds ran away. Is H(q) nearly singular (zz_j = mx_j²/m_j with no rotor)?"
+            )
     q, qd = x[:, :2], x[:, 2:]
-    qdd = np.array(k.ddm(q[:, 0], q[:, 1], qd[:, 0], qd[:, 1], Gamma[:, 0], Gamma[:, 1], pe)).T
+    qdd = np.array([model.accel(tuple(xi), *G) for xi, G in zip(x, Gamma)])
     motion = Motion(t, q, qd, qdd)
     return Simulation(motion, Gamma, kinetic_energy(q, qd, p), potential_energy(q, p, gravity))

@@ -11,10 +11,11 @@ The controller is the usual one of identification experiments: feedforward of th
     Γ_k = IDM_nominal(q_ref, q̇_ref, q̈_ref)(t_k) + Kp (q_ref - q)(t_k) + Kd (q̇_ref - q̇)(t_k),
 
 updated ``substeps`` times per sample and held in between (zero-order hold) while the true arm,
-q̈ = DDM(q, q̇, Γ), is integrated by fourth-order Runge-Kutta. The torque recorded at a sample is the mean
-of the held torques over the sample period centred on it (see ``_centred_mean``), and the recorded q̈ is
-the one that torque gives at the sampled state, so Γ_k = IDM_true(q_k, q̇_k, q̈_k) holds exactly. The PD
-acts on the true state (an ideal sensor): the measurement model adds the encoder and current noise.
+q̈ = DDM(q, q̇, Γ), is integrated by fourth-order Runge-Kutta (``dynamics.simulation.Integrator``).
+The torque recorded at a sample is the mean of the held torques over the sample period centred on it
+(see ``_centred_mean``), and the recorded q̈ is the one that torque gives at the sampled state, so
+Γ_k = IDM_true(q_k, q̇_k, q̈_k) holds exactly. The PD acts on the true state (an ideal sensor): the
+measurement model adds the encoder and current noise.
 """
 
 from __future__ import annotations
@@ -23,11 +24,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _kernels
 from .._engine import Array
 from ..numeric import ddm as ddm_numeric
-from ..numeric import effective, idm
+from ..numeric import idm
 from ..params import Params
+from ..simulation import Integrator
 from .trajectory import FourierTrajectory
 
 
@@ -64,7 +65,7 @@ def track(
     ``nominal`` is what the controller believes the arm to be (the defaults when None).
     """
     gains = gains or PDGains()
-    pe = effective(p, gravity, friction)
+    arm = Integrator(p, gravity, friction)
     m = gains.substeps
     dt = (float(t[1] - t[0]) if len(t) > 1 else 0.0) / m
     tc = t[0] + np.arange(len(t) * m) * dt  # the controller's clock
@@ -72,12 +73,6 @@ def track(
     ff = idm(q_ref, qd_ref, qdd_ref, nominal or Params(), gravity, friction)
     kp1, kp2 = gains.kp
     kd1, kd2 = gains.kd
-    ddm = _kernels.ddm  # the generated kernel itself: on Python floats it costs ~2 µs a call
-
-    def f(x: tuple[float, float, float, float], G1: float, G2: float) -> tuple[float, ...]:
-        a1, a2 = ddm(x[0], x[1], x[2], x[3], G1, G2, pe)
-        return x[2], x[3], float(a1), float(a2)
-
     n = len(t)
     q, qd = np.empty((n, 2)), np.empty((n, 2))
     applied = np.empty((n * m, 2))  # the torque held over each control period
@@ -88,11 +83,7 @@ def track(
         applied[k] = G1, G2
         if k % m == 0:  # a sample: the state the sensors see at this instant
             q[k // m], qd[k // m] = x[:2], x[2:]
-        k1 = f(x, G1, G2)
-        k2 = f(tuple(xi + dt / 2 * ki for xi, ki in zip(x, k1)), G1, G2)
-        k3 = f(tuple(xi + dt / 2 * ki for xi, ki in zip(x, k2)), G1, G2)
-        k4 = f(tuple(xi + dt * ki for xi, ki in zip(x, k3)), G1, G2)
-        x = tuple(xi + dt / 6 * (a + 2 * b + 2 * c + d) for xi, a, b, c, d in zip(x, k1, k2, k3, k4))
+        x = arm.step(x, G1, G2, dt)
         if not np.isfinite(x).all():
             raise FloatingPointError(f"the closed-loop simulation diverged at t = {tc[k]:.3f} s")
     Gamma = _centred_mean(applied, m)
