@@ -21,6 +21,7 @@ import lessons
 from . import mathfont
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.identification import IdentificationPanel
 from .panels.lessons import LessonPanel
 from .panels.motion import MotionPanel
 from .panels.parameters import ParameterControls
@@ -59,6 +60,8 @@ class ArmView:
             self.equations = EquationPanel(gui)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
             self.lessons = LessonPanel(gui, self.apply)
+        with readouts.add_tab("Identification lab", viser.Icon.FLASK):
+            self.identification = IdentificationPanel(gui)
         readouts.dock_left()
         readouts.set_width(540)
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm

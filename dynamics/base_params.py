@@ -56,8 +56,26 @@ class BaseParameters:
         """The base parameters for a full parameter vector K of the model."""
         return self.combination @ np.asarray(K, dtype=np.float64)
 
+    def regrouping(self, i: int, p: Params) -> str | None:
+        """'Ja', 'Ja/n1²', 'MXa'... when base parameter ``i`` is (a multiple of) one of the note's
+        regrouped parameters, for parameters ``p``; None otherwise."""
+        row = self.combination[i]
+        col = self.independent[i]
+        for name, coeffs in regrouped_coefficients(p).items():
+            v = np.array([coeffs.get(n, 0.0) for n in self.names])
+            if v[col] == 0 or not np.allclose(row * v[col], v * row[col], rtol=1e-9, atol=1e-15):
+                continue
+            scale = row[col] / v[col]  # row = scale v: this base parameter is scale × Ja
+            if np.isclose(scale, 1.0):
+                return name
+            known = recognise(scale, p)
+            if known is None:
+                return f"{scale:.6g} {name}"
+            return f"{name}/{known[2:]}" if known.startswith("1/") else f"{known} {name}"
+        return None
+
     def describe(self, p: Params | None = None) -> list[str]:
-        """One line a base parameter: 'zz1 -> zz1 + 2500 Ia1 (= n1²) + 0.0625 m2 (= l1²)'."""
+        """One line a base parameter: 'zz1 -> zz1 + 2500 Ia1 (n1²) + 0.0625 m2 (l1²) = Ja'."""
         lines = []
         for i, col in enumerate(self.independent):
             terms = [self.names[col]]
@@ -68,8 +86,31 @@ class BaseParameters:
                 known = recognise(c, p) if p is not None else None
                 sign = "-" if c < 0 else "+"
                 terms.append(f"{sign} {abs(c):.6g} {self.names[j]}" + (f" ({known})" if known else ""))
-            lines.append(f"{self.names[col]} -> " + " ".join(terms))
+            regrouped = self.regrouping(i, p) if p is not None and len(terms) > 1 else None
+            lines.append(
+                f"{self.names[col]} -> " + " ".join(terms) + (f" = {regrouped}" if regrouped else "")
+            )
         return lines
+
+
+def regrouped_coefficients(p: Params) -> dict[str, dict[str, float]]:
+    """The note's regrouped parameters as linear combinations of the standard ones, in numbers:
+    {'Ja': {'zz1': 1, 'Ia1': n1², 'm2': l1²}, 'MXa': {'mx1': 1, 'm2': l1}} (from the generated K)."""
+    from types import SimpleNamespace
+
+    from . import _kernels
+    from .params import STANDARD_NAMES
+
+    names = parameter_names("vertical_friction")
+    base = {**p.as_dict(), **dict.fromkeys(STANDARD_NAMES, 0.0)}
+    out: dict[str, dict[str, float]] = {"Ja": {}, "MXa": {}}
+    for std in STANDARD_NAMES:  # K is linear in the standard parameters: one unit at a time
+        K = _kernels.parameter_vector_vertical_friction(SimpleNamespace(**{**base, std: 1.0}))
+        for name in out:
+            c = float(K[names.index(name)])
+            if c:
+                out[name][std] = c
+    return out
 
 
 def random_states(n: int, rng: np.random.Generator) -> tuple[Array, Array, Array]:
@@ -138,7 +179,7 @@ def base_parameters(
     >>> b.rank, b.base_names[:2]
     (11, ('zz1', 'mx1'))
     >>> b.describe(Params())[0]
-    'zz1 -> zz1 + 2500 Ia1 (n1²) + 0.0625 m2 (l1²)'
+    'zz1 -> zz1 + 2500 Ia1 (n1²) + 0.0625 m2 (l1²) = Ja'
     """
     p = p or Params()
     q, qd, qdd = random_states(samples, np.random.default_rng(seed))

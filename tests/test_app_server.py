@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import random
 import re
-import socket
 import subprocess
 import sys
 import time
@@ -18,29 +17,8 @@ import numpy as np
 import pytest
 import viser
 
-from app.server import ArmView, check_port_free, start
+from app.server import ArmView, check_port_free
 from dynamics import Params, breakdown, idm
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@pytest.fixture(scope="module")
-def app():
-    a = start(port=free_port(), shared=True)
-    yield a
-    a.stop()
-
-
-@pytest.fixture
-def view(app) -> ArmView:
-    v = app.views[-1]
-    v.apply(v.session.state.__class__())  # defaults before each test
-    assert v.session.wait_rendered()
-    return v
 
 
 def shown(view: ArmView, quantity: str) -> float:

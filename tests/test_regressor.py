@@ -108,3 +108,14 @@ def test_stack_puts_all_joint1_rows_first():
 def test_unknown_model_lists_the_known_ones():
     with pytest.raises(ValueError, match="choose one of horizontal, horizontal_friction"):
         parameter_names("vertical")
+
+
+def test_base_parameters_are_named_after_the_notes_regroupings():
+    p = Params()
+    note = base_parameters(p, "standard", order="note").describe(p)
+    pivoted = base_parameters(p, "standard", order="pivoted").describe(p)
+    assert note[0].endswith("= Ja") and note[1].endswith("= MXa")
+    assert any(line.startswith("Ia1 ->") and line.endswith("= Ja/n1²") for line in pivoted)
+    # with other gear ratios and lengths the numbers change, the names do not
+    q = Params(n1=120.0, l1=0.4, mx1=0.15, zz1=0.06)
+    assert base_parameters(q, "standard", order="note").describe(q)[:2][0].endswith("= Ja")

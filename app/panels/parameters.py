@@ -7,33 +7,14 @@ the message names the field, the rule and the value kept.
 
 from __future__ import annotations
 
-import math
-import re
 from dataclasses import replace
 
 import viser
 
 from dynamics import GLOSSARY, PARAM_GROUPS, Params, problems
 
+from ..inputs import parse_number
 from ..session import Session
-
-_NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
-MAX_CHARS = 40
-
-
-def parse_number(name: str, text: str) -> float:
-    """A finite float from the box's text, or a ValueError a student can act on (no eval, ever)."""
-    unit = GLOSSARY[name].unit
-    t = text.strip().replace(",", ".") if text.count(",") == 1 and "." not in text else text.strip()
-    if not t:
-        raise ValueError(f"{name}: empty; type a number in {unit}")
-    if len(t) > MAX_CHARS or not _NUMBER.match(t):
-        shown = t if len(t) <= MAX_CHARS else t[:MAX_CHARS] + "…"
-        raise ValueError(f"{name}: '{shown}' is not a number; type e.g. 0.26 or 1.2e-6 ({unit})")
-    value = float(t)
-    if not math.isfinite(value):
-        raise ValueError(f"{name}: '{t}' is too large")
-    return value
 
 
 def fmt(value: float) -> str:
@@ -64,7 +45,7 @@ class ParameterControls:
     def _callback(self, name: str, box: viser.GuiTextHandle):
         def _(_: viser.GuiEvent) -> None:
             try:
-                value = parse_number(name, box.value)
+                value = parse_number(name, box.value, GLOSSARY[name].unit)
             except ValueError as exc:
                 self._errors[name] = str(exc)
                 self._show_errors()

@@ -1,0 +1,339 @@
+"""The identification lab: design a trajectory, generate data on a hidden robot, estimate, judge.
+
+Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig``, runs the
+pipeline in a thread of its own (the optimiser takes seconds) with a progress bar, and shows the
+results: the trajectory and its condition number, true vs estimated q̇/q̈, the table of estimates,
+the base parameters, the validation and the downloads. A bad knob is explained and nothing runs.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import threading
+from dataclasses import replace
+
+import numpy as np
+import viser
+import viser.uplot
+
+from dynamics import MODELS
+from dynamics.identification import (
+    FilterConfig,
+    FourierTrajectory,
+    LabConfig,
+    LabResult,
+    MeasurementConfig,
+    OptimiserConfig,
+    as_json,
+    csv_text,
+    excitation_of,
+    make_trajectory,
+    run,
+    sample_times,
+)
+
+from ..inputs import parse_number
+
+TRAJECTORY_LABELS = {
+    "optimised": "optimised (Fourier, best condition number)",
+    "random": "random Fourier series",
+    "single_sine": "poor: a single sine",
+    "one_joint_still": "poor: one joint still",
+    "one_sign_speeds": "poor: speeds of one sign",
+}
+PLOT_POINTS = 400
+_X = {"x": viser.uplot.Scale(time=False, auto=True)}
+
+
+def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
+    return (
+        viser.uplot.Series(label="t [s]"),
+        *(viser.uplot.Series(label=label, stroke=color, width=1.5) for label, color in labels_colors),
+    )
+
+
+def _thin(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
+    step = max(1, len(arrays[0]) // PLOT_POINTS)
+    return tuple(np.ascontiguousarray(a[::step], dtype=np.float64) for a in arrays)
+
+
+def scaled(trajectory: FourierTrajectory, fraction: float) -> FourierTrajectory:
+    """The same motion with ``fraction`` of its amplitude about q0 (speeds and accelerations follow)."""
+    return FourierTrajectory(
+        trajectory.base_frequency, trajectory.a * fraction, trajectory.b * fraction, trajectory.q0
+    )
+
+
+def results_html(r: LabResult) -> str:
+    """The table of estimates: true, estimate, error, σ%; an error beyond 3σ is shown in red."""
+    e = r.estimate
+    rows = []
+    for name, true, est, err, sig, spct in zip(r.names, r.true_K, e.K, r.error_pct, e.sigma, e.sigma_pct):
+        beyond = abs(est - true) > 3 * sig
+        style = ' style="color:#c92a2a"' if beyond else ""
+        rows.append(
+            f'<tr{style}><td>{name}</td><td>{true:.5g}</td><td data-estimate="{name}">{est:.5g}</td>'
+            f"<td>{err:+.3f}</td><td>{spct:.3f}</td></tr>"
+        )
+    v = r.validation
+    ratio = ", ".join("–" if x is None else f"{x:.3f}" for x in v.ratio)
+    problems = "".join(f"<li>{html.escape(p)}</li>" for p in r.consistency.problems)
+    verdict = (
+        "physically consistent"
+        if r.consistency.physical
+        else f"<b style='color:#c92a2a'>not physically possible</b>:<ul>{problems}</ul>"
+    )
+    constrained = ""
+    if r.constrained_validation is not None:
+        cv = r.constrained_validation
+        ok = r.constrained_consistency is not None and r.constrained_consistency.physical
+        constrained = (
+            f"<br>constrained fit: validation RMS {cv.rms[0]:.4f}, {cv.rms[1]:.4f} N·m "
+            f"({'physically consistent' if ok else 'still inconsistent'})"
+        )
+    return (
+        '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
+        "<tr><th align=left>K</th><th>true</th><th>estimate</th><th>error %</th><th>σ %</th></tr>"
+        + "".join(rows)
+        + "</table>"
+        f'<div style="font-size:0.85em">{e.method.upper()}: rank {e.rank}, normalised cond {e.cond:.3g}, '
+        f"residual RMS {e.residual_rms[0]:.4f}, {e.residual_rms[1]:.4f} N·m<br>"
+        f"validation RMS {v.rms[0]:.4f}, {v.rms[1]:.4f} N·m; noise floor {v.noise_floor[0]:.4f}, "
+        f"{v.noise_floor[1]:.4f} N·m (ratio {ratio}){constrained}<br>estimate {verdict}. "
+        "Red rows: error beyond 3σ (σ% does not tell the truth there).</div>"
+    )
+
+
+class IdentificationPanel:
+    """The lab's knobs, runner and results for one session (a tab, or everyone with --shared)."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        self.gui = gui
+        self._lock = threading.Lock()  # one run at a time per session
+        self._designed: tuple[LabConfig, FourierTrajectory] | None = None
+        self.result: LabResult | None = None
+        gui.add_markdown(
+            "Identify the base parameters of a hidden robot from data you generate. The defaults are the "
+            "textbook choices; each knob has a way to make it fail — try them."
+        )
+        with gui.add_folder("1. Exciting trajectory"):
+            self.gui_kind = gui.add_dropdown(
+                "trajectory", tuple(TRAJECTORY_LABELS.values()), initial_value=TRAJECTORY_LABELS["optimised"]
+            )
+            self.gui_harmonics = gui.add_slider("harmonics", min=1, max=8, step=1, initial_value=5)
+            self.gui_base = gui.add_slider(
+                "base frequency [Hz]", min=0.1, max=1.0, step=0.05, initial_value=0.5
+            )
+            self.gui_criterion = gui.add_dropdown("optimise", ("cond", "logdet"), initial_value="cond")
+            self.gui_amplitude = gui.add_slider(
+                "amplitude [% of design]", min=5, max=100, step=5, initial_value=100
+            )
+            self.gui_design = gui.add_button("Design the trajectory", icon=viser.Icon.WAVE_SINE)
+            self.gui_excitation = gui.add_markdown("")
+            angles = _series(("θ1 [deg]", "#1f77b4"), ("θ2 [deg]", "#ff7f0e"))
+            self.gui_traj_plot = gui.add_uplot(
+                (np.zeros(2),) * 3, angles, title="reference trajectory", scales=_X, aspect=2.2
+            )
+        with gui.add_folder("2. True robot and measurements", expand_by_default=False):
+            self.gui_truth = gui.add_dropdown("true robot", ("hidden ±20 % perturbation", "the defaults"))
+            self.gui_robot_seed = gui.add_text("robot seed", initial_value="0", hint="a class shares a robot")
+            self.gui_seed = gui.add_text("noise seed", initial_value="0")
+            self.gui_duration = gui.add_slider(
+                "duration [s]", min=2.0, max=30.0, step=1.0, initial_value=10.0
+            )
+            self.gui_fs = gui.add_dropdown(
+                "sampling rate [Hz]", ("250", "500", "1000", "2000"), initial_value="1000"
+            )
+            self.gui_counts = gui.add_text(
+                "encoder [counts/motor rev]", initial_value="4096", hint="0: no quantisation"
+            )
+            self.gui_q_noise = gui.add_text("position noise [deg]", initial_value="1e-3")
+            self.gui_noise1 = gui.add_text("torque noise σ1 [N·m]", initial_value="0.05")
+            self.gui_noise2 = gui.add_text("torque noise σ2 [N·m]", initial_value="0.02")
+            self.gui_source = gui.add_dropdown("torques from", ("the IDM (open loop)", "a PD tracking loop"))
+        with gui.add_folder("3. From measurements to W", expand_by_default=False):
+            self.gui_filter = gui.add_checkbox("low-pass the positions", initial_value=True)
+            self.gui_cutoff = gui.add_text(
+                "cutoff [Hz]", initial_value="auto", hint="auto: 5 × the bandwidth"
+            )
+            self.gui_parallel = gui.add_dropdown(
+                "parallel filter", ("Γ and W alike", "Γ only (wrong)", "none"), initial_value="Γ and W alike"
+            )
+            self.gui_decimate = gui.add_checkbox("decimate", initial_value=True)
+            self.gui_exact = gui.add_checkbox("exact q̇, q̈ (no measurement)", initial_value=False)
+        with gui.add_folder("4. Estimate"):
+            self.gui_model = gui.add_dropdown("model", tuple(MODELS), initial_value="vertical_friction")
+            self.gui_estimator = gui.add_dropdown("estimator", ("wls", "ols"), initial_value="wls")
+            self.gui_constrained = gui.add_checkbox("also a physically constrained fit", initial_value=False)
+            self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
+            self.gui_progress = gui.add_progress_bar(0.0, animated=False)
+            self.gui_message = gui.add_markdown("")
+        with gui.add_folder("Results"):
+            self.gui_results = gui.add_html("")
+            self.gui_base_params = gui.add_markdown("")
+            self.gui_joint = gui.add_dropdown("derivatives of joint", ("1", "2"), initial_value="1")
+            self.gui_qd_plot = gui.add_uplot(
+                (np.zeros(2),) * 3, _series(("true θ̇", "#222222"), ("estimated θ̇", "#d62728")),
+                title="θ̇ [rad/s]: true vs estimated", scales=_X, aspect=2.2,
+            )  # fmt: skip
+            self.gui_qdd_plot = gui.add_uplot(
+                (np.zeros(2),) * 3, _series(("true θ̈", "#222222"), ("estimated θ̈", "#d62728")),
+                title="θ̈ [rad/s²]: true vs estimated", scales=_X, aspect=2.2,
+            )  # fmt: skip
+            self.gui_val_plot = [
+                gui.add_uplot(
+                    (np.zeros(2),) * 3,
+                    _series(("measured", "#adb5bd"), ("predicted with K̂", "#1f77b4")),
+                    title=f"validation Γ{j + 1} [N·m]",
+                    scales=_X,
+                    aspect=2.2,
+                )
+                for j in (0, 1)
+            ]
+            self.gui_csv = gui.add_button(
+                "Download the data set (CSV)", icon=viser.Icon.DOWNLOAD, disabled=True
+            )
+            self.gui_json = gui.add_button(
+                "Download the results (JSON)", icon=viser.Icon.DOWNLOAD, disabled=True
+            )
+        self.gui_design.on_click(lambda _: self._start(design_only=True))
+        self.gui_run.on_click(lambda _: self._start(design_only=False))
+        self.gui_joint.on_update(lambda _: self._plot_derivatives())
+        self.gui_csv.on_click(self._download_csv)
+        self.gui_json.on_click(self._download_json)
+
+    # -- knobs -> config -------------------------------------------------------------------------------
+
+    def config(self) -> LabConfig:
+        """The LabConfig the knobs describe (ValueError, in words, for a bad one)."""
+        kind = next(k for k, label in TRAJECTORY_LABELS.items() if label == self.gui_kind.value)
+        seed = int(parse_number("noise seed", self.gui_seed.value, "", 0, 2**31 - 1))
+        robot_seed = int(parse_number("robot seed", self.gui_robot_seed.value, "", 0, 2**31 - 1))
+        counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e7))
+        cutoff_text = self.gui_cutoff.value.strip().lower()
+        cutoff = None if cutoff_text in ("", "auto") else parse_number("cutoff", cutoff_text, "Hz", 0.01, 1e5)
+        measurement = MeasurementConfig(
+            fs=float(self.gui_fs.value),
+            duration=float(self.gui_duration.value),
+            counts=counts or None,
+            q_noise=float(np.deg2rad(parse_number("position noise", self.gui_q_noise.value, "deg", 0, 10))),
+            torque_noise=(
+                parse_number("torque noise σ1", self.gui_noise1.value, "N·m", 0, 100),
+                parse_number("torque noise σ2", self.gui_noise2.value, "N·m", 0, 100),
+            ),
+            source="idm" if self.gui_source.value.startswith("the IDM") else "closed_loop",
+        )
+        parallel = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}[
+            self.gui_parallel.value
+        ]
+        filters = FilterConfig(
+            cutoff=cutoff,
+            filter_positions=self.gui_filter.value,
+            parallel=parallel,
+            decimate=self.gui_decimate.value,
+        )
+        optimiser = OptimiserConfig(
+            harmonics=int(self.gui_harmonics.value),
+            base_frequency=float(self.gui_base.value),
+            criterion=self.gui_criterion.value,
+        )
+        return LabConfig(
+            model=self.gui_model.value,
+            seed=seed,
+            robot_seed=robot_seed,
+            true_robot="perturbed" if self.gui_truth.value.startswith("hidden") else "defaults",
+            trajectory=kind,
+            optimiser=optimiser,
+            measurement=measurement,
+            filters=filters,
+            derivatives="exact" if self.gui_exact.value else "estimated",
+            estimator=self.gui_estimator.value,
+            constrained=self.gui_constrained.value,
+        )
+
+    # -- running ---------------------------------------------------------------------------------------
+
+    def _start(self, design_only: bool) -> None:
+        try:
+            config = self.config()
+        except ValueError as exc:
+            self.gui_message.content = f"⚠️ {exc}"
+            return
+        if not self._lock.acquire(blocking=False):
+            self.gui_message.content = "Already running: wait for the bar to fill."
+            return
+        self.gui_run.disabled = self.gui_design.disabled = True
+        threading.Thread(target=self._work, args=(config, design_only), daemon=True, name="lab").start()
+
+    def _progress(self, step: str, fraction: float) -> None:
+        self.gui_progress.value = round(100 * fraction, 1)
+        self.gui_message.content = f"{step}…"
+
+    def trajectory_for(self, config: LabConfig) -> FourierTrajectory:
+        """The designed trajectory for ``config``'s trajectory knobs (re-designed only when they change)."""
+        key = replace(config, seed=0, robot_seed=0, estimator="wls", constrained=False)
+        if self._designed is None or self._designed[0] != key:
+            t = sample_times(config.measurement.duration, config.measurement.fs)
+            self._designed = (key, make_trajectory(config, t, self._progress))
+        return scaled(self._designed[1], self.gui_amplitude.value / 100)
+
+    def _work(self, config: LabConfig, design_only: bool) -> None:
+        try:
+            trajectory = self.trajectory_for(config)
+            self._show_trajectory(config, trajectory)
+            if design_only:
+                self.gui_progress.value = 100.0
+                self.gui_message.content = "Trajectory ready: run the identification."
+                return
+            self.result = run(config, trajectory=trajectory, progress=self._progress)
+            self._show_result(self.result)
+            self.gui_message.content = "Done. Change a knob and run again to compare."
+        except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
+            self.gui_message.content = f"⚠️ {exc}"
+        finally:
+            self.gui_run.disabled = self.gui_design.disabled = False
+            self._lock.release()
+
+    # -- showing ---------------------------------------------------------------------------------------
+
+    def _show_trajectory(self, config: LabConfig, trajectory: FourierTrajectory) -> None:
+        t = sample_times(config.measurement.duration, config.measurement.fs)
+        q, qd, qdd = trajectory.evaluate(t)
+        ex = excitation_of(q, qd, qdd, config.robot, config.model)
+        self.gui_excitation.content = ex.summary()
+        self.gui_traj_plot.data = _thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
+
+    def _show_result(self, r: LabResult) -> None:
+        self.gui_results.content = results_html(r)
+        text = [f"**Base parameters of the standard model on this motion** (rank {r.base.rank} of 14).", ""]
+        text += ["QR with column pivoting (the largest column first):"]
+        text += [f"- `{line}`" for line in r.base.describe(r.truth)]
+        if r.base_note is not None:
+            text += ["", "Columns kept in the note's order:"]
+            text += [f"- `{line}`" for line in r.base_note.describe(r.truth) if " = " in line]
+        self.gui_base_params.content = "\n".join(text)
+        v = r.validation
+        for j, handle in enumerate(self.gui_val_plot):
+            handle.data = _thin(v.t, v.measured[:, j], v.predicted[:, j])
+        self._plot_derivatives()
+        self.gui_csv.disabled = self.gui_json.disabled = False
+
+    def _plot_derivatives(self) -> None:
+        r = self.result
+        if r is None:
+            return
+        j = int(self.gui_joint.value) - 1
+        d = r.data
+        _, qd_hat, qdd_hat = r.states
+        self.gui_qd_plot.data = _thin(d.t, d.qd_true[:, j], qd_hat[:, j])
+        self.gui_qdd_plot.data = _thin(d.t, d.qdd_true[:, j], qdd_hat[:, j])
+
+    def _download_csv(self, event: viser.GuiEvent) -> None:
+        if self.result is not None and event.client is not None:
+            event.client.send_file_download("identification-data.csv", csv_text(self.result.data).encode())
+
+    def _download_json(self, event: viser.GuiEvent) -> None:
+        if self.result is not None and event.client is not None:
+            text = json.dumps(as_json(self.result), indent=2)
+            event.client.send_file_download("identification-results.json", text.encode())

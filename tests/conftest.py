@@ -1,0 +1,32 @@
+"""Fixtures shared by the app's server-side tests: one real server, one shared view."""
+
+from __future__ import annotations
+
+import socket
+
+import pytest
+
+from app.server import ArmView, start
+from app.state import ArmState
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="session")
+def app():
+    """The app in --shared mode: its one view is built on server.gui, drivable without a browser."""
+    a = start(port=free_port(), shared=True)
+    yield a
+    a.stop()
+
+
+@pytest.fixture
+def view(app) -> ArmView:
+    v = app.views[-1]
+    v.apply(ArmState())  # defaults before each test
+    assert v.session.wait_rendered()
+    return v
