@@ -28,6 +28,7 @@ from functools import cache
 import numpy as np
 
 from ._engine import Array
+from .linalg import tall_r
 from .models import parameter_names
 from .params import Params
 from .regressor import regressor, stack
@@ -127,8 +128,12 @@ def stacked_regressor(q: Array, qd: Array, qdd: Array, p: Params, model: str) ->
 
 
 def numerical_rank(W: Array) -> tuple[int, Array, float]:
-    """Rank of W with numpy's relative tolerance; also its singular values and that tolerance."""
-    sv = np.linalg.svd(W, compute_uv=False)
+    """Rank of W with numpy's relative tolerance; also its singular values and that tolerance.
+
+    The singular values are those of the R of W = QR (``dynamics.linalg.tall_r``): the same numbers,
+    without an SVD of the whole tall matrix.
+    """
+    sv = np.linalg.svd(tall_r(W), compute_uv=False) if W.size else np.zeros(0)
     tol = float(sv.max() * max(W.shape) * np.finfo(np.float64).eps) if sv.size else 0.0
     return int((sv > tol).sum()), sv, tol
 
@@ -144,16 +149,18 @@ def base_parameters_of(
     rank, sv, tol = numerical_rank(W)
     n = W.shape[1]
     if order == "pivoted":
-        _, R, piv = scipy.linalg.qr(W, mode="economic", pivoting=True)
+        _, _, piv = scipy.linalg.qr(W, mode="economic", pivoting=True)
         independent = tuple(int(i) for i in piv[:rank])
     else:
-        _, R = scipy.linalg.qr(W, mode="economic")
-        diag = np.abs(np.diag(R))
-        # A column is dependent on those before it when its part orthogonal to them is ~0.
-        keep = diag > max(W.shape) * np.finfo(np.float64).eps * diag.max()
-        independent = tuple(int(i) for i in np.flatnonzero(keep))
-        if len(independent) != rank:
-            raise np.linalg.LinAlgError(f"ordered QR found {len(independent)} columns, SVD rank {rank}")
+        # Keep a column when it raises the rank of the columns kept before it, judged with the very
+        # tolerance that gave the rank of W: so the count always comes out equal to that rank.
+        R = tall_r(W)
+        kept: list[int] = []
+        for j in range(n):
+            sv_j = np.linalg.svd(R[:, [*kept, j]], compute_uv=False)
+            if int((sv_j > tol).sum()) > len(kept):
+                kept.append(j)
+        independent = tuple(kept)
     dependent = tuple(i for i in range(n) if i not in independent)
     combination = np.zeros((rank, n))
     combination[np.arange(rank), list(independent)] = 1.0

@@ -119,3 +119,16 @@ def test_base_parameters_are_named_after_the_notes_regroupings():
     # with other gear ratios and lengths the numbers change, the names do not
     q = Params(n1=120.0, l1=0.4, mx1=0.15, zz1=0.06)
     assert base_parameters(q, "standard", order="note").describe(q)[:2][0].endswith("= Ja")
+
+
+def test_note_order_agrees_with_the_rank_on_a_motion_that_loses_it():
+    """Joint 2 still: its columns vanish or merge. The note-order choice keeps exactly rank columns."""
+    from dynamics.base_params import base_parameters_of
+
+    p = Params()
+    q, qd, qdd = random_states(200, RNG)
+    q[:, 1], qd[:, 1], qdd[:, 1] = 0.3, 0.0, 0.0
+    W = stacked_regressor(q, qd, qdd, p, "standard")
+    for order in ("note", "pivoted"):
+        b = base_parameters_of(W, parameter_names("standard"), order)
+        assert len(b.independent) == b.rank == numerical_rank(W)[0] < 11

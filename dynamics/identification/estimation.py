@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._engine import Array
+from ..linalg import tall_r
 from .excitation import normalised, normalised_cond
-from .linalg import tall_r
 from .preprocessing import System
 
 

@@ -158,12 +158,7 @@ def base_parameters_of_motion(
     """
     keep = slice(None, None, max(len(states[0]) // 200, 1))
     W = stack(regressor(*(s[keep] for s in states), p, "standard"))
-    base = base_of_data(W, p, "standard", "pivoted")
-    try:
-        note = base_of_data(W, p, "standard", "note")
-    except np.linalg.LinAlgError:
-        note = None
-    return base, note
+    return base_of_data(W, p, "standard", "pivoted"), base_of_data(W, p, "standard", "note")
 
 
 def identify(

@@ -1,4 +1,4 @@
-"""The R of a QR decomposition for the tall matrices of identification (2 × 10^4 rows, ~11 columns).
+"""The R of a QR decomposition for tall matrices: stacked regressors of 10^2-10^4 rows and ~11 columns.
 
 Why in blocks (TSQR: the R of each block of rows, then the R of those R's stacked): the result is the
 same R (up to the signs of its rows), but each LAPACK call stays small. On a machine whose cores are
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._engine import Array
+from ._engine import Array
 
 BLOCK = 256
 
