@@ -17,7 +17,8 @@ def test_python_examples_run():
 
 
 def test_ci_runs_the_readme_test_command():
-    commands = re.findall(r"```sh\n(.*?)\n```", README, flags=re.S)
+    section = README.split("## Two commands", 1)[1].split("\n## ", 1)[0]
+    commands = re.findall(r"```sh\n(.*?)\n```", section, flags=re.S)
     assert len(commands) == 2, "the README must show exactly two set-up commands"
     ci = (ROOT / ".ci" / "run").read_text()
     assert commands[1].strip() in ci
