@@ -29,12 +29,13 @@ class ParameterControls:
         self.boxes: dict[str, viser.GuiTextHandle] = {}
         self._errors: dict[str, str] = {}
         defaults = Params()
-        gui.add_markdown("SI units; hover a name for its meaning and its place in the note.")
+        gui.add_markdown("SI units. Hover a box for the parameter's place in the course note.")
         self.gui_message = gui.add_markdown("")
         for group, names in PARAM_GROUPS.items():
             with gui.add_folder(group.capitalize(), expand_by_default=group != "geometry"):
                 for name in names:
                     entry = GLOSSARY[name]
+                    gui.add_markdown(f"*{name}: {entry.meaning}*")
                     box = gui.add_text(
                         f"{name} [{entry.unit}]", initial_value=fmt(getattr(defaults, name)),
                         hint=f"{entry.meaning} (note: {entry.note})",
