@@ -97,6 +97,7 @@ class ArmView:
 
     def apply(self, state: ArmState) -> None:
         """Make ``state`` the session's and show it on every control (reset, presets, lessons)."""
+        self.motion.pause()  # a playing motion would take the arm straight back
         self.session.update(lambda _: state)
         self.parameters.show(state.params)
         self.controls.show(state)
@@ -109,7 +110,6 @@ class ArmView:
                 frame_camera(camera, self._vertical)
 
     def apply_preset(self, preset: Preset) -> None:
-        self.motion.pause()
         self.apply(preset.state)
         self.gui_preset_text.content = f"**{preset.title}.** {preset.point}"
 
