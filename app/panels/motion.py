@@ -42,6 +42,7 @@ class MotionPanel:
         self._plots: dict[str, tuple[np.ndarray, ...]] = {}
         self._clock = 0.0
         self._playing = threading.Event()
+        self._frame = threading.RLock()  # held while a frame is shown: pause() waits for it
         self._closed = threading.Event()
         self.gui_kind = gui.add_dropdown("Motion", (SINUSOID, RELEASE), initial_value=SINUSOID)
         self.gui_amplitude = [
@@ -139,7 +140,10 @@ class MotionPanel:
         self._playing.set()
 
     def pause(self) -> None:
+        """Stop playing; returns once no frame is being shown, so nothing overwrites the caller's state."""
         self._playing.clear()
+        with self._frame:
+            pass
 
     def close(self) -> None:
         self._closed.set()
@@ -172,7 +176,10 @@ class MotionPanel:
             if self._closed.is_set():
                 return
             start = time.monotonic()
-            self._show(self._clock, charts=frame % CHART_EVERY == 0)
+            with self._frame:
+                if not self._playing.is_set():  # paused while this frame waited
+                    continue
+                self._show(self._clock, charts=frame % CHART_EVERY == 0)
             frame += 1
             self._clock += 1.0 / FPS
             if self._clock > DURATION:

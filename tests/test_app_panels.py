@@ -1,0 +1,76 @@
+"""The motion player, the presets and the lessons panel, driven on the server without a browser."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from app.panels.motion import RELEASE, SINUSOID, with_cursor
+from app.presets import PRESETS
+from dynamics import Params
+from dynamics.simulation import sinusoid
+
+
+def test_playing_a_sinusoid_puts_its_states_in_the_session(view):
+    m = view.motion
+    m.gui_kind.value = SINUSOID
+    m.play()
+    time.sleep(0.5)
+    m.pause()
+    time.sleep(0.1)
+    clock = m._clock
+    st = view.session.state
+    expected = sinusoid([m.gui_time.value], [0, 0], np.deg2rad([40.0, 60.0]), [0.3, 0.5])
+    assert 0 < clock < 2
+    np.testing.assert_allclose(st.q, expected.q[0], atol=0.02)  # the time slider shows 2 decimals
+    assert view.session.wait_rendered()
+
+
+def test_release_of_a_singular_arm_is_explained(view):
+    singular = Params(zz1=0.0, mx1=0.0, Ia1=0.0, Ia2=0.0, zz2=0.036**2 / 0.26)
+    view.apply(view.session.state.__class__(params=singular, friction=False))
+    view.motion.gui_kind.value = RELEASE
+    view.motion.play()
+    assert "could not be integrated" in view.motion.gui_message.content
+    assert not view.motion._playing.is_set()
+
+
+def test_released_arm_falls_and_its_energy_is_plotted(view):
+    view.motion.gui_kind.value = RELEASE
+    view.motion.play()
+    view.motion.pause()
+    t, _, U, total = view.motion.gui_energy.data
+    assert len(t) > 100 and U[-1] < U[0]  # it fell
+    assert np.ptp(total) < np.ptp(U)  # E + U decays slowly (friction), U swings
+
+
+def test_the_chart_cursor_is_a_vertical_line_at_the_clock():
+    t = np.linspace(0, 10, 11)
+    data = with_cursor((t, t * 2, t * 3), 4.5)
+    x, *ys, cursor = data
+    i = int(np.flatnonzero(x == 4.5)[0])
+    assert x[i + 1] == 4.5 and cursor[i] == 0.0 and cursor[i + 1] == 1.0
+    assert ys[0][i] == pytest.approx(9.0) and (cursor[:i] < 0).all()
+
+
+@pytest.mark.parametrize("preset", PRESETS, ids=lambda p: p.title)
+def test_presets_set_their_state_and_say_what_to_watch(view, preset):
+    view.apply_preset(preset)
+    assert view.session.wait_rendered()
+    assert view.session.state == preset.state
+    assert preset.title in view.gui_preset_text.content
+    assert view.parameters.boxes["n1"].value == f"{preset.state.params.n1:.6g}"
+
+
+def test_a_lesson_sets_its_scene_and_checks_answers(view):
+    panel = view.lessons
+    panel.show(1)  # heights and U
+    panel.set_scene()
+    assert view.session.wait_rendered()
+    scene = panel.course[1].scene
+    np.testing.assert_allclose(view.session.state.q, np.deg2rad(scene.q))
+    assert "watch gravity" in panel.gui_watch.content
+    result = panel.progress.check("potential.zG2", "l1*sin(th1) + c2*sin(th1+th2)")
+    assert result.ok and panel.progress.status("potential.zG2") == "solved"
