@@ -47,6 +47,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--loads", type=int, default=3, help="fresh tabs to time the page load on (default 3)"
     )
+    parser.add_argument(
+        "--hide-canvas",
+        action="store_true",
+        help="hide the 3D canvas while timing the latency: what is left is the GUI's own path (on a "
+        "machine without a GPU the software-drawn scene takes most of each frame)",
+    )
     args = parser.parse_args(argv)
     if args.changes < 1 or args.loads < 1:
         parser.error("--changes and --loads must be positive")
@@ -77,6 +83,8 @@ def main(argv: list[str] | None = None) -> int:
             page = context.new_page()
             page.goto(url)
             page.wait_for_selector('[data-quantity="Gamma1"]', timeout=60_000)
+            if args.hide_canvas:
+                page.add_style_tag(content="canvas{display:none!important}")
             time.sleep(1.0)
             view = app.views[max(app.views)]  # the newest tab's
             view.session.render_seconds.clear()
@@ -97,7 +105,8 @@ def main(argv: list[str] | None = None) -> int:
         f"({len(loads)} tabs)"
     )
     print(
-        f"slider keydown -> torque text updated: median {statistics.median(latencies):.1f} ms, "
+        f"slider keydown -> torque text updated{' (3D canvas hidden)' if args.hide_canvas else ''}: "
+        f"median {statistics.median(latencies):.1f} ms, "
         f"p95 {percentile(latencies, 0.95):.1f} ms, max {max(latencies):.1f} ms ({len(latencies)} changes)"
     )
     print(
