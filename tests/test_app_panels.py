@@ -74,3 +74,6 @@ def test_a_lesson_sets_its_scene_and_checks_answers(view):
     assert "watch gravity" in panel.gui_watch.content
     result = panel.progress.check("potential.zG2", "l1*sin(th1) + c2*sin(th1+th2)")
     assert result.ok and panel.progress.status("potential.zG2") == "solved"
+    panel._update_progress()
+    assert "Solved **1 of 3** here" in panel.gui_progress.content
+    assert "2. Heights of G1 and G2, and the potential energy U: **1/3**" in panel.gui_course.content

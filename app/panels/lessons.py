@@ -68,6 +68,8 @@ class LessonPanel:
         titles = tuple(f"{lesson.number}. {lesson.title}" for lesson in self.course)
         self.gui_pick = gui.add_dropdown("Lesson", titles, initial_value=titles[0])
         self.gui_progress = gui.add_markdown("")
+        with gui.add_folder("Course progress", expand_by_default=False):
+            self.gui_course = gui.add_markdown("")
         with gui.add_folder("Lesson", expand_by_default=True) as self.folder:
             pass
         self.gui_pick.on_update(lambda _: self.show(titles.index(self.gui_pick.value)))
@@ -137,6 +139,10 @@ class LessonPanel:
         here = rows[self._current]
         self.gui_progress.content = (
             f"Solved **{here['solved']} of {here['total']}** here, **{solved} of {total}** in the course."
+        )
+        mark = lambda r: "✓" if r["solved"] == r["total"] else f"{r['solved']}/{r['total']}"  # noqa: E731
+        self.gui_course.content = "\n".join(
+            f"- {i + 1}. {r['title']}: **{mark(r)}**" for i, r in enumerate(rows)
         )
 
     def set_scene(self) -> None:
