@@ -70,8 +70,7 @@ class LessonPanel:
         self.gui_progress = gui.add_markdown("")
         with gui.add_folder("Course progress", expand_by_default=False):
             self.gui_course = gui.add_markdown("")
-        with gui.add_folder("Lesson", expand_by_default=True) as self.folder:
-            pass
+        self.folder = gui.add_folder("Lesson", expand_by_default=True)  # refilled by ``show``
         self.gui_pick.on_update(lambda _: self.show(titles.index(self.gui_pick.value)))
         self.show(0)
 
