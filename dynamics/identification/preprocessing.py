@@ -1,10 +1,15 @@
 """Step 3: from measured positions and torques to the linear system Y = W K that is solved.
 
 1. q̇ and q̈ from the quantised positions: a zero-phase low-pass (Butterworth, ``sosfiltfilt``, cutoff in
-   Hz with ``fs=`` so that it cannot be mistaken for a fraction of Nyquist) then central differences,
-   q̇_k = (q_k+1 - q_k-1) fs / 2 and q̈_k = (q_k+1 - 2 q_k + q_k-1) fs². Why filter: a difference
-   multiplies the noise at frequency f by 2πf, twice over for q̈, so without the filter q̈ is mostly noise.
-   ``filtfilt`` is -6 dB at the cutoff, hence a cutoff 5-10× the trajectory's bandwidth.
+   Hz with ``fs=`` so that it cannot be mistaken for a fraction of Nyquist) then central differences on
+   five points, q̇_k = (q_k-2 - 8 q_k-1 + 8 q_k+1 - q_k+2) fs / 12 and
+   q̈_k = (-q_k-2 + 16 q_k-1 - 30 q_k + 16 q_k+1 - q_k+2) fs² / 12. Why filter: a difference multiplies
+   the noise at frequency f by 2πf, twice over for q̈, so without the filter q̈ is mostly noise.
+   ``filtfilt`` is -6 dB at the cutoff, hence a cutoff 5-10× the trajectory's bandwidth. Why five
+   points: the three-point formulas (q_k+1 - q_k-1) fs / 2 and (q_k+1 - 2 q_k + q_k-1) fs² err by
+   (ωh)²/6 and (ωh)²/12 of each harmonic (1e-4 and 5e-5 at 4 Hz and 1 kHz), a systematic error that the
+   poorly determined offsets o_j amplify to 0.05-0.3 % on exact data; five points err by (ωh)⁴/30 and
+   (ωh)⁴/90.
 2. W(q, q̇, q̈) for every sample, stacked as eq. (29).
 3. Parallel filtering and decimation (Gautier, "Dynamic identification of robots with power model",
    ICRA 1997; Gautier & Poignet, "Extended Kalman filtering and weighted least squares dynamic
@@ -116,19 +121,23 @@ def lowpass(x: Array, cutoff: float, fs: float, order: int = 4) -> Array:
 
 
 def central_differences(q: Array, fs: float) -> tuple[Array, Array]:
-    """q̇ and q̈ by the three-point central formulas (one-sided at the two edges, which are trimmed).
+    """q̇ and q̈ by the five-point central formulas (three points next to the edges, one-sided at the two
+    ends: all trimmed later).
 
-    Exact on a parabola:
+    Exact on a quartic:
 
-    >>> t = np.arange(5) / 10.0
-    >>> qd, qdd = central_differences(np.column_stack([t**2, 3 * t**2]), 10.0)
-    >>> qd[2].round(12).tolist(), qdd[2].round(12).tolist()
-    ([0.4, 1.2], [2.0, 6.0])
+    >>> t = np.arange(7) / 10.0
+    >>> qd, qdd = central_differences(np.column_stack([t**4, t**2]), 10.0)
+    >>> qd[3].round(12).tolist(), qdd[3].round(12).tolist()  # 4 t³ and 12 t², 2 t and 2 at t = 0.3
+    ([0.108, 0.6], [1.08, 2.0])
     """
     qd = np.gradient(q, 1.0 / fs, axis=0, edge_order=2)
     qdd = np.empty_like(q)
     qdd[1:-1] = (q[2:] - 2 * q[1:-1] + q[:-2]) * fs**2
     qdd[0], qdd[-1] = qdd[1], qdd[-2]
+    if len(q) >= 5:
+        qd[2:-2] = (q[:-4] - 8 * q[1:-3] + 8 * q[3:-1] - q[4:]) * (fs / 12)
+        qdd[2:-2] = (-q[:-4] + 16 * q[1:-3] - 30 * q[2:-2] + 16 * q[3:-1] - q[4:]) * (fs**2 / 12)
     return qd, qdd
 
 
