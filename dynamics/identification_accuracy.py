@@ -6,8 +6,9 @@ against the noise floor, and the share of seeds meeting the issue's bounds (iner
 1.5 %). Then the figures of the lessons: exact data, the optimiser against random trajectories, the
 poor trajectories, the four pre-processing failures and the constrained fit.
 
-    python -m dynamics.identification_accuracy               # 200 seeds, about 15 s
+    python -m dynamics.identification_accuracy               # 200 seeds, about 12 s
     python -m dynamics.identification_accuracy --seeds 50 --criterion logdet
+    python -m dynamics.identification_accuracy --criterion cond --harmonics 5
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .identification import (
+    CRITERIA,
     POOR_KINDS,
     FilterConfig,
     LabConfig,
@@ -28,6 +30,7 @@ from .identification import (
     excitation_of,
     optimise_trajectory,
     poor_trajectory,
+    predicted_sigma_pct,
     random_trajectory,
     run,
     sample_times,
@@ -41,12 +44,13 @@ def _line(label: str, values: Sequence[float], fmt: str = "8.3f") -> str:
     return f"{label:<26}" + " ".join(format(v, fmt) for v in values)
 
 
-def statistics(seeds: int, criterion: str) -> None:
+def statistics(seeds: int, criterion: str, harmonics: int = OptimiserConfig().harmonics) -> None:
     t = sample_times(10.0, 1000.0)
     start = time.perf_counter()
-    trajectory = optimise_trajectory(t, config=OptimiserConfig(criterion=criterion)).trajectory
-    print(f"optimised trajectory ({criterion}) in {time.perf_counter() - start:.2f} s")
-    results = [run(LabConfig(seed=s), trajectory=trajectory) for s in range(seeds)]
+    config = OptimiserConfig(criterion=criterion, harmonics=harmonics)
+    trajectory = optimise_trajectory(t, config=config).trajectory
+    print(f"optimised trajectory ({criterion}, {harmonics} harmonics) in {time.perf_counter() - start:.2f} s")
+    results = [run(LabConfig(seed=s, optimiser=config), trajectory=trajectory) for s in range(seeds)]
     names = results[0].names
     err = np.array([np.abs(r.error_pct) for r in results])
     sig = np.array([r.estimate.sigma_pct for r in results])
@@ -57,6 +61,8 @@ def statistics(seeds: int, criterion: str) -> None:
     print(_line("max |error| %", err.max(axis=0)))
     print(_line("95th percentile |error| %", np.percentile(err, 95, axis=0)))
     print(_line("median σ %", np.median(sig, axis=0)))
+    kept = trajectory.evaluate(t[500:-500])  # the 9 s the default trim keeps
+    print(_line("predicted σ %, nominal", predicted_sigma_pct(*kept)))
     print(_line("share |error| <= 3σ", (np.abs(z) <= 3).mean(axis=0)))
     print(_line("RMS of error / σ", np.sqrt(np.mean(z**2, axis=0))))
     i_in = [names.index(n) for n in INERTIAL]
@@ -132,11 +138,24 @@ def lessons(trajectory, t) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dynamics.identification_accuracy", description=__doc__)
     ap.add_argument("--seeds", type=int, default=200, help="number of seeds (default 200)")
-    ap.add_argument("--criterion", default="cond", choices=["cond", "logdet"], help="optimiser criterion")
+    ap.add_argument(
+        "--criterion",
+        default=OptimiserConfig().criterion,
+        choices=list(CRITERIA),
+        help="optimiser criterion: precision (σ%% against the bounds), cond or logdet (default %(default)s)",
+    )
+    ap.add_argument(
+        "--harmonics",
+        type=int,
+        default=OptimiserConfig().harmonics,
+        help="harmonics of the optimised trajectory (default %(default)s)",
+    )
     a = ap.parse_args(argv)
     if a.seeds < 2:
         ap.error(f"--seeds must be at least 2, got {a.seeds}")
-    statistics(a.seeds, a.criterion)
+    if not 1 <= a.harmonics <= 20:
+        ap.error(f"--harmonics must be from 1 to 20, got {a.harmonics}")
+    statistics(a.seeds, a.criterion, a.harmonics)
     return 0
 
 

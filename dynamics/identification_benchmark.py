@@ -21,6 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from .identification import (
+    CRITERIA,
     FilterConfig,
     LabConfig,
     MeasurementConfig,
@@ -88,16 +89,18 @@ def pipeline(repeats: int) -> None:
 
 def optimiser(runs: int) -> None:
     t = sample_times(10.0, 1000.0)
-    print(f"trajectory optimiser (5 harmonics, 3 restarts, Powell), {runs} runs:")
-    for criterion in ("cond", "logdet"):
+    o = OptimiserConfig()
+    print(f"trajectory optimiser ({o.harmonics} harmonics, {o.restarts} restarts, Powell), {runs} runs:")
+    for criterion in CRITERIA:
         times, conds = [], []
         for _ in range(runs):
             start = time.perf_counter()
-            result = optimise_trajectory(t, config=OptimiserConfig(criterion=criterion))
+            config = OptimiserConfig(criterion=criterion)
+            result = optimise_trajectory(t, config=config)
             times.append(time.perf_counter() - start)
             conds.append(excitation_of(*result.trajectory.evaluate(t)).cond)
         print(
-            f"  {criterion:<7} best {min(times):5.2f} s   worst {max(times):5.2f} s   "
+            f"  {criterion:<9} best {min(times):5.2f} s   worst {max(times):5.2f} s   "
             f"normalised cond {conds[0]:.2f} ({result.evaluations} evaluations)"
         )
 

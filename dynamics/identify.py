@@ -59,10 +59,25 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument(
         "--trajectory", default="optimised", choices=list(TRAJECTORIES), help="(default %(default)s)"
     )
-    g.add_argument("--harmonics", type=int, default=5, help="harmonics of the Fourier series (default 5)")
-    g.add_argument("--base-frequency", type=float, default=0.5, help="base frequency, Hz (default 0.5)")
     g.add_argument(
-        "--criterion", default="cond", choices=list(CRITERIA), help="optimiser criterion (default cond)"
+        "--harmonics",
+        type=int,
+        default=OptimiserConfig().harmonics,
+        help="harmonics of the Fourier series (default %(default)s)",
+    )
+    g.add_argument(
+        "--base-frequency",
+        type=float,
+        default=OptimiserConfig().base_frequency,
+        help="base frequency, Hz (default %(default)s)",
+    )
+    g.add_argument(
+        "--criterion",
+        default=OptimiserConfig().criterion,
+        choices=list(CRITERIA),
+        help="optimiser criterion: precision (predicted σ%% of each parameter against the issue's bounds, "
+        "normalised cond kept <= 3.6), cond (normalised condition number) or logdet (D-optimality) "
+        "(default %(default)s)",
     )
     g.add_argument("--restarts", type=int, default=3, help="optimiser random starts (default 3)")
     g = ap.add_argument_group("measurement")

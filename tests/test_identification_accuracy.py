@@ -2,7 +2,8 @@
 noise, WLS, a perturbed true robot per seed) and on exact data.
 
 The full statistics (200 seeds) are printed by ``python -m dynamics.identification_accuracy``; these
-tests use 20 seeds, about 1 s.
+tests use 20 seeds (about 1 s), and the bounds of the issue the same 200 seeds as that command (estimates
+only, about 3 s).
 """
 
 from __future__ import annotations
@@ -17,10 +18,14 @@ from dynamics.identification import (
     LabConfig,
     MeasurementConfig,
     as_json,
+    identify,
+    measure,
     optimise_trajectory,
+    predicted_sigma_pct,
     run,
     sample_times,
 )
+from dynamics.identification.base import true_base_vector
 
 SEEDS = range(20)
 INERTIAL = ("Ja", "zz2", "mx2", "MXa", "Ia2")
@@ -35,6 +40,22 @@ def trajectory():
 @pytest.fixture(scope="module")
 def results(trajectory):
     return [run(LabConfig(seed=seed), trajectory=trajectory) for seed in SEEDS]
+
+
+@pytest.fixture(scope="module")
+def errors_200(trajectory):
+    """|error| % of every parameter for the 200 seeds of ``python -m dynamics.identification_accuracy``:
+    the same data and estimates as ``run(LabConfig(seed=s))``, without the validation and the reports."""
+    out = []
+    for seed in range(200):
+        config = LabConfig(seed=seed)
+        truth = config.robot
+        data = measure(trajectory, truth, config.measurement, np.random.default_rng(seed), config.model)
+        K = identify(config, data, truth)[3].K
+        true_K = true_base_vector(truth, config.model)
+        out.append(100 * np.abs(K - true_K) / np.abs(true_K))
+    names = run(LabConfig(), trajectory=trajectory).names
+    return names, np.array(out)
 
 
 @pytest.mark.parametrize("model", list(MODELS))
@@ -92,24 +113,51 @@ def test_validation_is_within_1_1_of_the_noise_floor_for_every_seed(results):
     assert all(r.consistency.physical for r in results)
 
 
+def _within_bounds(names, errors):
+    inertial = errors[:, [names.index(n) for n in INERTIAL]].max(axis=1) < 0.5
+    friction = errors[:, [names.index(n) for n in FRICTION]].max(axis=1) < 1.5
+    return inertial, friction
+
+
+def test_most_seeds_meet_the_issue_bounds(errors_200):
+    """The 'precision' trajectory: measured 96.5 % of the 200 seeds within both bounds (inertial 99 %,
+    friction 97.5 %), against 77 % for the former default ('cond', 5 harmonics)."""
+    inertial, friction = _within_bounds(*errors_200)
+    assert (inertial & friction).mean() >= 0.9
+    assert inertial.mean() >= 0.95 and friction.mean() >= 0.93
+
+
 @pytest.mark.xfail(
     strict=True,
-    reason="Out of reach at the default noise. Measured over 200 seeds: 77 % of seeds meet both bounds "
-    "(inertial 81 %, friction 95 %; max errors Ia2 0.88 %, Fs1 2.9 %). The Cramér-Rao bound stands in the "
-    "way: σ(Fs1) >= 0.05 N·m / √9000 = 0.44 % of Fs1 (0.55 % for a robot with Fs1 20 % low), so 1.5 % is "
-    "2.7-3.4 σ even for a perfect trajectory; the optimised one gives a median σ% of 0.64 (Fs1) and 0.32 "
-    "(Ia2, against 0.5 %). See python -m dynamics.identification_accuracy.",
+    reason="Out of reach at the default noise, for any trajectory. Measured over the 200 seeds: 193 meet "
+    "both bounds (inertial 99 %, friction 97.5 %; max errors Ia2 0.54 %, Fs1 1.9 %, Fs2 1.7 %); the "
+    "Cramér-Rao prediction of the design gives 6 failing seeds in 200. What stands in the way is joint 1's "
+    "friction: σ(Fs1) >= 0.05 N·m / √9000 = 0.44 % of Fs1 (0.55 % for a robot with Fs1 20 % low), and "
+    "telling Fs1 from Fv1 within |q̇1| <= 10 rad/s costs more: even the best conceivable speed profile "
+    "(|q̇1| = 0+ or 10 rad/s, nothing between) leaves 0.69 expected failures of Fs1 or Fv1 over these 200 "
+    "robots, P(no failure) <= 0.54. See dynamics/identification/README.md.",
 )
-def test_issue_accuracy_target_for_every_seed(results):
-    """Issue 4: inertial base parameters within 0.5 % and Fs_i, Fv_i within 1.5 %, for every seed."""
-    for r in results:
-        err = dict(zip(r.names, np.abs(r.error_pct)))
-        assert max(err[n] for n in INERTIAL) < 0.5 and max(err[n] for n in FRICTION) < 1.5, err
+def test_issue_accuracy_target_for_every_seed(errors_200):
+    """Issue 4: inertial base parameters within 0.5 % and Fs_i, Fv_i within 1.5 %, for every seed (the
+    200 seeds of the accuracy command)."""
+    names, errors = errors_200
+    inertial, friction = _within_bounds(names, errors)
+    failing = {int(s): dict(zip(names, errors[s].round(3))) for s in np.flatnonzero(~(inertial & friction))}
+    assert not failing, failing
+
+
+def test_predicted_sigma_is_what_the_pipeline_measures(trajectory, results):
+    """The Cramér-Rao σ% that 'precision' designs with (nominal robot, the 9 s kept) against the median
+    σ% of WLS over 20 robots: measured within 10 % (friction of a joint whose speed crosses zero often
+    loses a little more to the parallel filter)."""
+    predicted = predicted_sigma_pct(*trajectory.evaluate(sample_times(10.0, 1000.0)[500:-500]))
+    measured = np.median([r.estimate.sigma_pct for r in results], axis=0)
+    np.testing.assert_allclose(measured, predicted, rtol=0.2)
 
 
 def test_closed_loop_data_identify_as_well(trajectory):
     """The arm follows the reference only approximately under PD control; the identification uses the
-    motion measured, so it still works (measured: inertial errors within 2.6σ, validation × 1.02-1.05)."""
+    motion measured, so it still works (measured: inertial errors within 1σ, validation × 1.01-1.05)."""
     r = run(LabConfig(seed=2, measurement=MeasurementConfig(source="closed_loop")), trajectory=trajectory)
     q_ref, *_ = trajectory.evaluate(r.data.t)
     assert np.abs(r.data.q_true - q_ref).max() > 1e-4  # it did not follow the reference exactly

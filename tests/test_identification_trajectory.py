@@ -125,3 +125,33 @@ def test_optimiser_beats_the_median_random_trajectory():
     cond = excitation_of(*result.trajectory.evaluate(T)).cond
     assert cond < np.median(random_conds), (cond, np.median(random_conds))
     assert cond < min(random_conds)  # measured: 3.3 against 3.8-8.4
+
+
+def test_precision_design_lowers_the_worst_predicted_sigma_against_its_bound():
+    """The default criterion 'precision': the worst predicted σ% / bound (0.5 % inertial, 1.5 % friction)
+    of the optimised trajectory is below that of every one of 20 random feasible trajectories (measured
+    0.39 against 0.59-1.36), and it is designed for the nominal robot, not the hidden true one."""
+    from dynamics.identification.optimisation import BOUNDS_PCT, nominal_prior, predicted_sigma_pct
+    from dynamics.identification.truth import true_params
+
+    names = excitation_of(*random_trajectory(np.random.default_rng(0), T).evaluate(T)).names
+    bounds = np.array([BOUNDS_PCT.get(n, np.inf) for n in names])
+
+    def worst(traj):
+        return float(np.max(predicted_sigma_pct(*traj.evaluate(T)) / bounds))
+
+    rng = np.random.default_rng(2024)
+    random_worst = [worst(random_trajectory(rng, T)) for _ in range(20)]
+    assert OptimiserConfig().criterion == "precision"
+    best = worst(optimise_trajectory(T).trajectory)
+    assert best < min(random_worst), (best, min(random_worst))
+    assert nominal_prior(true_params(3)) == Params()
+
+
+def test_optimiser_config_rejects_nonsense():
+    with pytest.raises(ValueError, match="criterion must be one of precision, cond, logdet"):
+        OptimiserConfig(criterion="best")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="cond_max must be at least 1"):
+        OptimiserConfig(cond_max=0.5)
+    with pytest.raises(ValueError, match="sign_speed must be a non-negative speed"):
+        OptimiserConfig(sign_speed=-1.0)

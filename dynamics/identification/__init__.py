@@ -31,7 +31,7 @@ from .consistency import Consistency, check_consistency, constrained_fit
 from .estimation import Estimate, estimate, ols, wls
 from .excitation import Excitation, excitation_of, normalised_cond
 from .measurement import NOISE_LEVELS, MeasurementConfig, Measurements, measure, quantisation_step
-from .optimisation import Optimised, OptimiserConfig, optimise_trajectory
+from .optimisation import CRITERIA, Optimised, OptimiserConfig, optimise_trajectory, predicted_sigma_pct
 from .pipeline import (
     TRAJECTORIES,
     LabConfig,
@@ -58,6 +58,7 @@ from .truth import perturbed_params, true_params
 from .validation import Validation, predict, validate
 
 __all__ = [
+    "CRITERIA",
     "NOISE_LEVELS",
     "POOR_KINDS",
     "TRAJECTORIES",
@@ -94,6 +95,7 @@ __all__ = [
     "perturbed_params",
     "poor_trajectory",
     "predict",
+    "predicted_sigma_pct",
     "quantisation_step",
     "random_trajectory",
     "run",

@@ -129,7 +129,7 @@ class LabResult:
 def make_trajectory(config: LabConfig, t: Array, progress: Progress | None = None) -> FourierTrajectory:
     """Step 1: the trajectory ``config.trajectory`` names, feasible on the grid ``t``.
 
-    'optimised' runs the optimiser (about 2.5 s; ``progress`` is told after each restart); 'random'
+    'optimised' runs the optimiser (about 3 s; ``progress`` is told after each restart); 'random'
     draws from the session's seed; the poor kinds are fixed shapes.
     """
     kind, o = config.trajectory, config.optimiser
