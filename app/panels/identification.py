@@ -19,6 +19,7 @@ import viser.uplot
 
 from dynamics import MODELS
 from dynamics.identification import (
+    CRITERIA,
     FilterConfig,
     FourierTrajectory,
     LabConfig,
@@ -36,7 +37,7 @@ from dynamics.identification import (
 from ..inputs import parse_number
 
 TRAJECTORY_LABELS = {
-    "optimised": "optimised (Fourier, best condition number)",
+    "optimised": "optimised Fourier series",
     "random": "random Fourier series",
     "single_sine": "poor: a single sine",
     "one_joint_still": "poor: one joint still",
@@ -121,11 +122,16 @@ class IdentificationPanel:
             self.gui_kind = gui.add_dropdown(
                 "trajectory", tuple(TRAJECTORY_LABELS.values()), initial_value=TRAJECTORY_LABELS["optimised"]
             )
-            self.gui_harmonics = gui.add_slider("harmonics", min=1, max=8, step=1, initial_value=5)
+            o = OptimiserConfig()  # the lab's defaults, so that the tab and the command line agree
+            self.gui_harmonics = gui.add_slider("harmonics", min=1, max=12, step=1, initial_value=o.harmonics)
             self.gui_base = gui.add_slider(
-                "base frequency [Hz]", min=0.1, max=1.0, step=0.05, initial_value=0.5
+                "base frequency [Hz]", min=0.1, max=1.0, step=0.05, initial_value=o.base_frequency
             )
-            self.gui_criterion = gui.add_dropdown("optimise", ("cond", "logdet"), initial_value="cond")
+            self.gui_criterion = gui.add_dropdown(
+                "optimise", CRITERIA, initial_value=o.criterion,
+                hint="precision: the predicted σ% against the accuracy bounds; cond: the normalised "
+                "condition number; logdet: -log det(WᵀW), D-optimality",
+            )  # fmt: skip
             self.gui_amplitude = gui.add_slider(
                 "amplitude [% of design]", min=5, max=100, step=5, initial_value=100
             )
