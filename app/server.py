@@ -28,7 +28,7 @@ from .panels.parameters import ParameterControls
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
 from .presets import PRESETS, Preset
-from .readout import PARTS, Readout
+from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
 from .theme import PRESENTATION_CSS
@@ -48,6 +48,7 @@ class ArmView:
         scene: viser.SceneApi,
         session: Session,
         cameras: Callable[[], Iterable[viser.CameraHandle]] = tuple,
+        flush: Callable[[], None] = lambda: None,
     ) -> None:
         self.session = session
         self._cameras = cameras
@@ -58,10 +59,6 @@ class ArmView:
         with readouts.add_tab("Torques and equations", viser.Icon.MATH_FUNCTION):
             self.torques = TorquePanel(gui)
             self.equations = EquationPanel(gui)
-        with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
-            self.lessons = LessonPanel(gui, self.apply)
-        with readouts.add_tab("Identification lab", viser.Icon.FLASK):
-            self.identification = IdentificationPanel(gui)
         readouts.dock_left()
         readouts.set_width(540)
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm
@@ -82,7 +79,17 @@ class ArmView:
             self.motion = MotionPanel(gui, session, self.controls)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
+        # The controls and the numbers go out first, in a message batch of their own: a browser without
+        # a GPU takes most of a second to set up the 3D scene, and the page is usable meanwhile.
+        first = read(session.state)
+        self.torques.render(first)
+        self.equations.render(first)
+        flush()
         self.scene = ArmScene(scene)
+        with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
+            self.lessons = LessonPanel(gui, self.apply)
+        with readouts.add_tab("Identification lab", viser.Icon.FLASK):
+            self.identification = IdentificationPanel(gui)
         self.gui_style = gui.add_html("")  # presentation mode's CSS, when on
         self.gui_presentation.on_update(
             lambda _: setattr(
@@ -186,7 +193,9 @@ def start(host: str = "127.0.0.1", port: int = 8080, shared: bool = False, verbo
 
     def connect(client: viser.ClientHandle) -> None:
         frame_camera(client.camera)
-        view = ArmView(client.gui, client.scene, Session(flush=client.flush), lambda: [client.camera])
+        view = ArmView(
+            client.gui, client.scene, Session(flush=client.flush), lambda: [client.camera], client.flush
+        )
         with app.lock:
             app.views[client.client_id] = view
 
