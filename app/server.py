@@ -49,6 +49,7 @@ class ArmView:
         session: Session,
         cameras: Callable[[], Iterable[viser.CameraHandle]] = tuple,
         flush: Callable[[], None] = lambda: None,
+        storage: viser.LocalStorageHandle | None = None,
     ) -> None:
         self.session = session
         self._cameras = cameras
@@ -87,7 +88,7 @@ class ArmView:
         flush()
         self.scene = ArmScene(scene)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
-            self.lessons = LessonPanel(gui, self.apply)
+            self.lessons = LessonPanel(gui, self.apply, storage)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
             self.identification = IdentificationPanel(gui)
         self.gui_style = gui.add_html("")  # presentation mode's CSS, when on
@@ -194,7 +195,12 @@ def start(host: str = "127.0.0.1", port: int = 8080, shared: bool = False, verbo
     def connect(client: viser.ClientHandle) -> None:
         frame_camera(client.camera)
         view = ArmView(
-            client.gui, client.scene, Session(flush=client.flush), lambda: [client.camera], client.flush
+            client.gui,
+            client.scene,
+            Session(flush=client.flush),
+            lambda: [client.camera],
+            client.flush,
+            client.local_storage,  # each student's lesson progress stays in their own browser
         )
         with app.lock:
             app.views[client.client_id] = view

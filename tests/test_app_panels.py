@@ -77,3 +77,39 @@ def test_a_lesson_sets_its_scene_and_checks_answers(view):
     panel._update_progress()
     assert "Solved **1 of 3** here" in panel.gui_progress.content
     assert "2. Heights of G1 and G2, and the potential energy U: **1/3**" in panel.gui_course.content
+
+
+class FakeStorage:
+    """Stands in for a browser's localStorage: what a client sends is untrusted."""
+
+    def __init__(self, value):
+        self.value, self.saved = value, None
+
+    def get_item(self, key, timeout=None):
+        return self.value
+
+    def set_item(self, key, value):
+        self.saved = value
+
+
+@pytest.mark.parametrize(
+    "stored",
+    [
+        '{"solved": {"potential.zG2": 1, "no.such": 5}}',
+        "not json",
+        "x" * 1_000_000,
+        '{"solved": [1, 2]}',
+        None,
+    ],
+)
+def test_saved_progress_is_restored_and_junk_ignored(view, stored):
+    from app.panels.lessons import LessonPanel
+
+    storage = FakeStorage(stored)
+    panel = LessonPanel(view.lessons.gui, view.apply, storage)
+    panel._restore()
+    expected = {"potential.zG2"} if stored and stored.startswith('{"solved": {') else set()
+    assert set(panel.progress.solved) == expected
+    panel.progress.check("potential.zG2", "l1*sin(th1) + c2*sin(th1+th2)")
+    panel._save()
+    assert '"potential.zG2"' in storage.saved

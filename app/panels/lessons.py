@@ -2,12 +2,15 @@
 
 Content, checking and progress all come from the ``lessons`` package; this panel only lays them out.
 A lesson's handles live in one folder that is emptied and refilled when the student picks another
-lesson. Each tab keeps its own ``lessons.Progress`` (one student each).
+lesson. Each tab keeps its own ``lessons.Progress`` (one student each), saved in the browser's
+localStorage when the tab has one, so that a student who comes back finds their progress.
 """
 
 from __future__ import annotations
 
 import html
+import json
+import logging
 import threading
 from collections.abc import Callable
 
@@ -19,6 +22,10 @@ from dynamics.printing import mathml
 from ..readout import Readout
 from ..state import ArmState
 from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+
+log = logging.getLogger(__name__)
+STORAGE_KEY = "idm2r-lessons-progress"
+MAX_STORED = 100_000  # characters: a progress record is ~2 KB; anything far larger is not ours
 
 _VERDICT_STYLE = {
     "slip": "#fff4e5;border-left:4px solid #e8590c",
@@ -57,8 +64,13 @@ def result_html(r: lessons.Result) -> str:
 class LessonPanel:
     """Lesson picker, lesson content, scene button, exercises and progress for one session."""
 
-    def __init__(self, gui: viser.GuiApi, apply: Callable[[ArmState], None]) -> None:
-        self.gui, self._apply = gui, apply
+    def __init__(
+        self,
+        gui: viser.GuiApi,
+        apply: Callable[[ArmState], None],
+        storage: viser.LocalStorageHandle | None = None,
+    ) -> None:
+        self.gui, self._apply, self._storage = gui, apply, storage
         self.progress = lessons.Progress()
         self.course = lessons.catalog()
         self._handles: list = []
@@ -73,6 +85,28 @@ class LessonPanel:
         self.folder = gui.add_folder("Lesson", expand_by_default=True)  # refilled by ``show``
         self.gui_pick.on_update(lambda _: self.show(titles.index(self.gui_pick.value)))
         self.show(0)
+        if storage is not None:  # the browser answers later: do not hold up the page for it
+            threading.Thread(target=self._restore, name="lessons-restore", daemon=True).start()
+
+    def _restore(self) -> None:
+        """Load this browser's saved progress (untrusted: size-bounded, checked by Progress.from_dict)."""
+        try:
+            text = self._storage.get_item(STORAGE_KEY, timeout=10.0) if self._storage else None
+        except (RuntimeError, TimeoutError) as exc:
+            log.info("no saved progress: %s", exc)
+            return
+        if not text or len(text) > MAX_STORED:
+            return
+        try:
+            data = json.loads(text)
+        except ValueError:
+            return
+        self.progress = lessons.Progress.from_dict(data)
+        self._update_progress()
+
+    def _save(self) -> None:
+        if self._storage is not None:
+            self._storage.set_item(STORAGE_KEY, json.dumps(self.progress.to_dict()))
 
     def show(self, index: int) -> None:
         """Empty the lesson folder and lay out lesson ``index``."""
@@ -125,6 +159,7 @@ class LessonPanel:
                     f"<br><small>typed: <code>{html.escape(sol.text)}</code></small></div>"
                 )
             self._update_progress()
+            self._save()
 
         buttons.on_click(on_click)
 

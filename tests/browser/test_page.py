@@ -161,3 +161,7 @@ def test_a_student_answers_an_exercise_through_the_page(open_page):
     )
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "lesson.png"))
+    page.reload()  # the same browser comes back: its progress was kept in its localStorage
+    page.wait_for_selector(GAMMA1, timeout=30_000)
+    page.get_by_role("tab", name="Lessons").click()
+    page.wait_for_selector("text=1 of 47", timeout=15_000)
