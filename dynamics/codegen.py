@@ -164,7 +164,7 @@ class _Printer:
         return f"{self._paren(base)}**{self(exp)}"
 
 
-def _horner(terms: list[tuple[sp.Expr, Counter]], arrays: set[sp.Symbol]) -> sp.Expr:
+def _horner(terms: list[tuple[sp.Expr, Counter]]) -> sp.Expr:
     """Greedy multivariate Horner form of Σ coeff·monomial: factor out the array variable that
     occurs in the most terms, recurse on both halves."""
     if not terms:
@@ -181,7 +181,7 @@ def _horner(terms: list[tuple[sp.Expr, Counter]], arrays: set[sp.Symbol]) -> sp.
             with_v.append((coeff, +reduced))
         else:
             without.append((coeff, mono))
-    return var * _horner(with_v, arrays) + _horner(without, arrays)
+    return var * _horner(with_v) + _horner(without)
 
 
 def _split(expr: sp.Expr, arrays: set[sp.Symbol]) -> list[tuple[sp.Expr, Counter]]:
@@ -228,7 +228,7 @@ def _emit(kernel: Kernel) -> str:
             if coeff not in scalars_used:
                 scalars_used[coeff] = sp.Symbol(f"k{len(scalars_used)}", real=True)
             terms.append((scalars_used[coeff], mono))
-        body.append((name, _horner(terms, arrays)))
+        body.append((name, _horner(terms)))
 
     scalars = PARAM_SYMBOLS | set(scalars_used.values()) | constant_names
     pr = _Printer(scalars)

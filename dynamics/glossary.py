@@ -156,14 +156,3 @@ _ENTRIES = (
 )
 
 GLOSSARY: dict[str, Entry] = {entry.name: entry for entry in _ENTRIES}
-
-
-def latex_name(name: str) -> str:
-    """The note's display form of a code name, as LaTeX (``'Fs1'`` -> ``'F_{s1}'``)."""
-    return GLOSSARY[name].latex
-
-
-def label(name: str) -> str:
-    """A plain-text label with the unit, for GUI controls: ``'zz1 [kg·m²]'``."""
-    entry = GLOSSARY[name]
-    return f"{name} [{entry.unit}]"
