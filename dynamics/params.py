@@ -26,6 +26,7 @@ mean a negative inertia about the centre of mass) with one message listing every
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, fields, replace
 from typing import Any
@@ -64,6 +65,12 @@ class Params:
     Traceback (most recent call last):
     ...
     ValueError: invalid parameters: m2 = -1.0 kg: a mass must be positive
+
+    Any real number is taken and stored as a float, numpy's scalars included:
+
+    >>> import numpy as np
+    >>> Params(m2=np.float32(0.5), n1=np.int64(30)).n1
+    30.0
     """
 
     l1: float = 0.25
@@ -87,6 +94,10 @@ class Params:
     Fv2: float = 0.025
 
     def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if _real(value) and type(value) is not float and _finite(value):
+                object.__setattr__(self, f.name, float(value))  # 30, np.float32(0.5) -> plain floats
         found = problems(self)
         if found:
             raise ValueError("invalid parameters: " + "; ".join(found))
@@ -115,6 +126,18 @@ class Params:
         return cls(**converted)
 
 
+def _real(value: object) -> bool:
+    """A real number: int, float or numpy's scalars (which register as numbers.Real); not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _finite(value: numbers.Real) -> bool:
+    try:
+        return math.isfinite(value)
+    except OverflowError:  # an int beyond any float
+        return False
+
+
 def problems(p: Params | Mapping[str, float]) -> list[str]:
     """Every reason why these values cannot describe a real arm (empty when they can).
 
@@ -127,10 +150,11 @@ def problems(p: Params | Mapping[str, float]) -> list[str]:
         return GLOSSARY[name].unit
 
     for name, value in v.items():
-        if not isinstance(value, int | float) or isinstance(value, bool):
+        if not _real(value):
             out.append(f"{name} must be a number, got {value!r}")
-        elif not math.isfinite(value):
-            out.append(f"{name} = {value} is not a finite number")
+        elif not _finite(value):
+            shown = str(value) if len(str(value)) <= 24 else f"{str(value)[:8]}… ({len(str(value))} digits)"
+            out.append(f"{name} = {shown} is not a finite number")
     if out:
         return out
     for name in ("l1", "l2"):

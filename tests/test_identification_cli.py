@@ -55,7 +55,15 @@ def test_the_table_says_what_is_wrong_with_a_poor_trajectory():
         (["--cutoff", "800"], "--cutoff must be below the Nyquist frequency fs/2 = 500 Hz, got 800"),
         (["--fs", "0"], "--fs must be positive"),
         (["--model", "nope"], "invalid choice: 'nope'"),
-        (["--torque-noise", "-1", "0.02"], "--torque-noise must be two values >= 0"),
+        (["--torque-noise", "-1", "0.02"], "--torque-noise must be two values from 0 to 100 N·m"),
+        (["--torque-noise", "1e300", "0.02"], "--torque-noise must be two values from 0 to 100 N·m"),
+        (["--q-noise-deg", "1e300"], "--q-noise-deg must be from 0 to 10 (degrees), got 1e+300"),
+        (["--duration", "1e9"], "--duration × --fs must be at most 1,000,000 samples"),
+        (["--fs", "1e7"], "--duration × --fs must be at most 1,000,000 samples"),
+        (["--seed", "-1"], "--seed must be a whole number from 0 to 2**63 - 1, got -1"),
+        (["--robot-seed", "-1"], "--robot-seed must be a whole number from 0 to 2**63 - 1, got -1"),
+        (["--restarts", "1000000"], "--restarts must be from 1 to 100"),
+        (["--cutoff", "1e-300"], "--cutoff must be at least 0.01 Hz"),
         (["--trajectory", "random", "--duration", "1"], "trim = 0.5 s at each end leaves"),
         (["--seed", "x"], "invalid int value"),
     ],
@@ -64,6 +72,7 @@ def test_bad_options_exit_2_with_a_message_that_names_them(args, message):
     out = identify(*args)
     assert out.returncode == 2
     assert message in out.stderr, out.stderr
+    assert "Traceback" not in out.stderr
 
 
 def test_an_unwritable_csv_path_fails_cleanly(tmp_path):

@@ -75,3 +75,18 @@ def test_glossary_covers_every_parameter_and_model_name():
     assert sorted(n for g in PARAM_GROUPS.values() for n in g) == sorted(fields)
     for entry in GLOSSARY.values():
         assert entry.unit and entry.meaning and entry.latex and entry.note
+
+
+def test_numpy_scalars_are_taken_as_floats():
+    import numpy as np
+
+    p = Params(m2=np.float32(0.5), n1=np.int64(30), zz1=np.float64(0.03), l1=2)
+    assert (p.m2, p.n1, p.zz1, p.l1) == (0.5, 30.0, 0.03, 2.0)
+    assert all(type(v) is float for v in p.as_dict().values())
+    assert problems({**Params().as_dict(), "m2": np.float32(1.0)}) == []
+    with pytest.raises(ValueError, match="m2 = nan is not a finite number"):
+        Params(m2=np.float32("nan"))
+    with pytest.raises(ValueError, match=r"m2 must be a number, got np\.True_"):
+        Params(m2=np.bool_(True))
+    with pytest.raises(ValueError, match=r"m2 = 10000000… \(401 digits\) is not a finite number"):
+        Params(m2=10**400)

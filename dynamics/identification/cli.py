@@ -29,6 +29,12 @@ from .pipeline import TRAJECTORIES, LabConfig, run
 from .preprocessing import FilterConfig
 from .report import as_json, table, write_csv
 
+MAX_SAMPLES = 1_000_000  # --duration × --fs: 1000 s at 1 kHz; each sample costs ~1 kB along the pipeline
+MAX_SEED = 2**63 - 1
+MAX_RESTARTS = 100
+MIN_CUTOFF = 0.01  # Hz: below, the filters' trim alone exceeds any record
+MAX_Q_NOISE_DEG, MAX_TORQUE_NOISE = 10.0, 100.0  # beyond, the data are noise and the fit breaks down
+
 
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
@@ -135,24 +141,35 @@ def _check(ap: argparse.ArgumentParser, a: argparse.Namespace) -> None:
         if value is not None and not (np.isfinite(value) and value > 0):
             ap.error(f"{flag} must be positive{unit}, got {value:g}")
 
+    for flag, seed in (("--seed", a.seed), ("--robot-seed", a.robot_seed)):
+        if seed is not None and not 0 <= seed <= MAX_SEED:
+            ap.error(f"{flag} must be a whole number from 0 to 2**63 - 1, got {seed}")
     positive("--fs", a.fs, " (Hz)")
     positive("--duration", a.duration, " (s)")
     positive("--base-frequency", a.base_frequency, " (Hz)")
+    if a.duration * a.fs > MAX_SAMPLES:
+        ap.error(
+            f"--duration × --fs must be at most {MAX_SAMPLES:,} samples (e.g. 1000 s at 1000 Hz), "
+            f"got {a.duration:g} s × {a.fs:g} Hz = {a.duration * a.fs:.3g}"
+        )
     nyquist = a.fs / 2
     for flag, value in (("--cutoff", a.cutoff), ("--parallel-cutoff", a.parallel_cutoff)):
         positive(flag, value, " (Hz)")
+        if value is not None and value < MIN_CUTOFF:
+            ap.error(f"{flag} must be at least {MIN_CUTOFF:g} Hz, got {value:g}")
         if value is not None and value >= nyquist:
             ap.error(f"{flag} must be below the Nyquist frequency fs/2 = {nyquist:g} Hz, got {value:g}")
-    if a.q_noise_deg is not None and not (np.isfinite(a.q_noise_deg) and a.q_noise_deg >= 0):
-        ap.error(f"--q-noise-deg must be zero or positive (degrees), got {a.q_noise_deg:g}")
-    if a.torque_noise is not None and not all(np.isfinite(s) and s >= 0 for s in a.torque_noise):
-        ap.error(f"--torque-noise must be two values >= 0 (N·m), got {a.torque_noise}")
+    if a.q_noise_deg is not None and not 0 <= a.q_noise_deg <= MAX_Q_NOISE_DEG:
+        ap.error(f"--q-noise-deg must be from 0 to {MAX_Q_NOISE_DEG:g} (degrees), got {a.q_noise_deg:g}")
+    if a.torque_noise is not None and not all(0 <= s <= MAX_TORQUE_NOISE for s in a.torque_noise):
+        top = MAX_TORQUE_NOISE
+        ap.error(f"--torque-noise must be two values from 0 to {top:g} N·m, got {a.torque_noise}")
     if a.counts is not None and a.counts < 1:
         ap.error(f"--counts must be a positive number of counts per revolution, got {a.counts}")
     if not 1 <= a.harmonics <= 20:
         ap.error(f"--harmonics must be from 1 to 20, got {a.harmonics}")
-    if a.restarts < 1:
-        ap.error(f"--restarts must be at least 1, got {a.restarts}")
+    if not 1 <= a.restarts <= MAX_RESTARTS:
+        ap.error(f"--restarts must be from 1 to {MAX_RESTARTS}, got {a.restarts}")
     if not 0 <= a.spread < 1:
         ap.error(f"--spread must be in [0, 1) (0.2 = ±20 %), got {a.spread:g}")
     if a.trim is not None and not (np.isfinite(a.trim) and a.trim >= 0):
@@ -219,8 +236,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         result = run(config)
     except ValueError as exc:  # a setting that does not fit the others: the user's to change
         ap.error(str(exc))
-    except (FloatingPointError, RuntimeError) as exc:  # a simulation or a fit that failed
+    except (FloatingPointError, OverflowError, RuntimeError) as exc:  # a simulation or a fit that failed
         print(f"error: {exc}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("error: not enough memory for this run; lower --duration or --fs", file=sys.stderr)
         return 1
     if a.csv:
         try:
