@@ -1,0 +1,340 @@
+"""A hall of simulated students against one server, printed: ``python -m app.bench.load``.
+
+Each student is a lightweight websocket client (``app.bench.viser_client``), not a browser. The server
+runs in a process of its own (``python -m app``), so the clients' own decoding does not share its
+interpreter. Figures:
+
+- ``sliders``: N clients, each moving its θ1 slider at ``--rate`` Hz; round trip = from the send to the
+  torque table's update arriving back (p50/p95/max, and how many never came back within 5 s). The
+  server's memory (RSS) and threads before, with everyone connected (per client) and after all left.
+- ``heavy``: the same slider clients, then ``--heavy-clients`` others press "Design the trajectory"
+  (or "Run the identification", ``--heavy run``) together; the slider round trips are split into before
+  the press (the bare baseline of the same run) and while heavy jobs are in flight, with their ratio,
+  and each heavy job's time to its final message.
+
+    python -m app.bench.load --clients 10 50 100
+    python -m app.bench.load --scenario heavy --clients 20 --heavy-clients 10
+    python -m app.bench.load --scenario connect --cycles 300      # quick connect-and-close cycles
+
+``--app-dir`` serves another checkout (its ``python -m app``), e.g. to measure before and after a change.
+Loops are bounded: every scenario stops by itself.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import contextlib
+import os
+import random
+import subprocess
+import sys
+import time
+import urllib.request
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from .chromium import free_port
+from .viser_client import ViserClient
+
+REPO = Path(__file__).resolve().parents[2]
+TORQUE_TABLE = 'data-quantity="Gamma1"'
+THETA1 = "θ1 [deg]"
+HEAVY_BUTTONS = {"design": "Design the trajectory", "run": "Run the identification"}
+# Final messages of the lab (the panel's own words): a finished design, a finished run, a failure.
+HEAVY_DONE = ("Trajectory ready", "Done.", "⚠️")
+REPLY_TIMEOUT = 5.0
+
+
+def percentile(values: list[float], q: float) -> float:
+    ordered = sorted(values)
+    return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))] if ordered else float("nan")
+
+
+def summary(values_ms: list[float]) -> str:
+    if not values_ms:
+        return "no samples"
+    return (
+        f"p50 {percentile(values_ms, 0.5):6.1f} ms  p95 {percentile(values_ms, 0.95):6.1f} ms  "
+        f"max {max(values_ms):6.1f} ms  ({len(values_ms)} round trips)"
+    )
+
+
+# -- the server under test ----------------------------------------------------------------------------
+
+
+@dataclass
+class ServerProcess:
+    """``python -m app`` in a child process, on a free loopback port."""
+
+    process: subprocess.Popen
+    port: int
+
+    @property
+    def url(self) -> str:
+        return f"ws://127.0.0.1:{self.port}"
+
+    def status(self) -> dict[str, int]:
+        """RSS (kB) and threads of the server process, and the RSS of its child processes (job workers)."""
+        return {**_proc_status(self.process.pid), "children_rss_kb": _children_rss_kb(self.process.pid)}
+
+
+def _proc_status(pid: int) -> dict[str, int]:
+    out = {}
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            key, _, value = line.partition(":")
+            if key == "VmRSS":
+                out["rss_kb"] = int(value.split()[0])
+            elif key == "Threads":
+                out["threads"] = int(value)
+    return out
+
+
+def _children_rss_kb(pid: int) -> int:
+    total = 0
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        with contextlib.suppress(OSError):
+            for child in (task / "children").read_text().split():
+                with contextlib.suppress(OSError, KeyError):
+                    total += _proc_status(int(child))["rss_kb"] + _children_rss_kb(int(child))
+    return total
+
+
+@contextlib.contextmanager
+def serve(app_dir: Path = REPO, extra: tuple[str, ...] = ()) -> Iterator[ServerProcess]:
+    """Start ``python -m app`` from ``app_dir`` and wait until it answers; stop it on exit."""
+    port = free_port()
+    env = {**os.environ, "PYTHONPATH": str(app_dir)}
+    process = subprocess.Popen(
+        [sys.executable, "-m", "app", "--port", str(port), *extra],
+        cwd=app_dir,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            if process.poll() is not None:
+                raise RuntimeError(f"the server exited with status {process.returncode}")
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=1):
+                    break
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise RuntimeError("the server did not answer within 60 s") from None
+                time.sleep(0.2)
+        yield ServerProcess(process, port)
+    finally:
+        process.terminate()
+        try:
+            process.wait(10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
+# -- clients ------------------------------------------------------------------------------------------
+
+
+async def ready_client(url: str, timeout: float = 60.0) -> ViserClient:
+    """A connected client whose whole GUI has arrived (the torque table, and the lab built last)."""
+    client = ViserClient(url)
+    await client.connect()
+    await client.wait_for(lambda: _has(client, "GuiHtmlMessage", contains=TORQUE_TABLE), timeout)
+    await client.wait_for(lambda: _has(client, "GuiButtonMessage", label=HEAVY_BUTTONS["run"]), timeout)
+    await asyncio.sleep(0.5)  # the lab's callbacks are attached just after its last button is sent
+    return client
+
+
+def _has(client: ViserClient, kind: str, **which: str) -> bool:
+    try:
+        client.find(kind, **which)
+    except KeyError:
+        return False
+    return True
+
+
+async def connect_all(url: str, n: int, at_once: int = 4) -> list[ViserClient]:
+    """``n`` ready clients, ``at_once`` connecting at a time (as a hall arrives, not in one instant)."""
+    gate = asyncio.Semaphore(at_once)
+
+    async def one() -> ViserClient:
+        async with gate:
+            return await ready_client(url)
+
+    return list(await asyncio.gather(*(one() for _ in range(n))))
+
+
+async def close_all(clients: list[ViserClient]) -> None:
+    await asyncio.gather(*(c.close() for c in clients), return_exceptions=True)
+
+
+async def slider_round_trips(
+    client: ViserClient, rate: float, seconds: float, stamps: list[tuple[float, float]]
+) -> int:
+    """Move θ1 at ``rate`` Hz for ``seconds``; append (send time, round trip ms) to ``stamps``.
+
+    Returns the number of moves whose torque update did not come back within REPLY_TIMEOUT."""
+    slider = client.find("GuiSliderMessage", THETA1)
+    table = client.find("GuiHtmlMessage", contains=TORQUE_TABLE)
+    rng = random.Random(id(client))
+    await asyncio.sleep(rng.random() / rate)  # students do not move in step
+    lost, value, end = 0, 0.0, time.perf_counter() + seconds
+    while (start := time.perf_counter()) < end:
+        value = rng.choice([v for v in range(0, 171, 5) if v != value])  # cos θ1 is one-to-one here
+        is_reply = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
+        waiting = asyncio.ensure_future(client.wait_message(is_reply, REPLY_TIMEOUT))
+        await asyncio.sleep(0)  # the waiter is registered before the send
+        await client.send(slider, float(value))
+        try:
+            arrived = await waiting
+            stamps.append((start, 1e3 * (arrived - start)))
+        except (TimeoutError, ConnectionError):
+            lost += 1
+        await asyncio.sleep(max(0.0, start + 1.0 / rate - time.perf_counter()))
+    return lost
+
+
+async def press_heavy(client: ViserClient, which: str, timeout: float) -> float:
+    """Press the lab's design/run button; seconds until the lab's final message (nan if none came)."""
+    button = client.find("GuiButtonMessage", HEAVY_BUTTONS[which])
+    messages = [
+        uuid
+        for uuid, el in client.elements.items()
+        if el.kind == "GuiMarkdownMessage" or el.kind == "GuiHtmlMessage"
+    ]
+
+    def final(m: dict) -> bool:
+        if m.get("type") != "GuiUpdateMessage" or m.get("uuid") not in messages:
+            return False
+        updates = m.get("updates", {})
+        text = str(updates.get("content", updates.get("_markdown", "")))
+        return any(marker in text for marker in HEAVY_DONE)
+
+    start = time.perf_counter()
+    waiting = asyncio.ensure_future(client.wait_message(final, timeout))
+    await asyncio.sleep(0)
+    await client.send(button, True)
+    try:
+        return await waiting - start
+    except (TimeoutError, ConnectionError):
+        return float("nan")
+
+
+# -- scenarios ----------------------------------------------------------------------------------------
+
+
+def _mb(kb: int) -> float:
+    return kb / 1024
+
+
+async def sliders(server: ServerProcess, n: int, rate: float, seconds: float) -> None:
+    before = server.status()
+    t0 = time.perf_counter()
+    clients = await connect_all(server.url, n)
+    connected = time.perf_counter() - t0
+    await asyncio.sleep(1.0)
+    during = server.status()
+    stamps: list[tuple[float, float]] = []
+    lost = await asyncio.gather(*(slider_round_trips(c, rate, seconds, stamps) for c in clients))
+    await close_all(clients)
+    await asyncio.sleep(3.0)
+    after = server.status()
+    per_client = _mb(during["rss_kb"] - before["rss_kb"]) / n
+    print(
+        f"{n:4d} clients at {rate:g} Hz: {summary([ms for _, ms in stamps])}, "
+        f"{len(stamps) / seconds:5.0f} updates/s, {sum(lost)} lost"
+    )
+    print(
+        f"      connect {connected:5.1f} s; RSS {_mb(before['rss_kb']):.0f} -> "
+        f"{_mb(during['rss_kb']):.0f} MB "
+        f"({per_client:.2f} MB/client) -> {_mb(after['rss_kb']):.0f} MB after all left; threads "
+        f"{before['threads']} -> {during['threads']} -> {after['threads']}"
+    )
+
+
+async def heavy(
+    server: ServerProcess, n: int, heavy_clients: int, which: str, rate: float, seconds: float
+) -> None:
+    movers = await connect_all(server.url, n)
+    pressers = await connect_all(server.url, heavy_clients)
+    await asyncio.sleep(1.0)
+    stamps: list[tuple[float, float]] = []
+    warmup = 4.0
+    loops = [asyncio.ensure_future(slider_round_trips(c, rate, warmup + seconds, stamps)) for c in movers]
+    await asyncio.sleep(warmup)
+    pressed = time.perf_counter()
+    times = await asyncio.gather(*(press_heavy(c, which, seconds) for c in pressers))
+    finished = time.perf_counter()
+    lost = await asyncio.gather(*loops)
+    await close_all(movers + pressers)
+    base = [ms for t, ms in stamps if t < pressed]
+    busy = [ms for t, ms in stamps if pressed <= t < finished]
+    done = sorted(t for t in times if t == t)
+    print(f"{n} clients moving sliders at {rate:g} Hz, {heavy_clients} pressing {HEAVY_BUTTONS[which]!r}:")
+    print(f"  before the press     {summary(base)}")
+    print(f"  heavy jobs in flight {summary(busy)}")
+    if base and busy:
+        ratio = percentile(busy, 0.95) / percentile(base, 0.95)
+        print(f"  p95 ratio in flight / before: {ratio:.2f}; {sum(lost)} slider moves lost")
+    if done:
+        print(
+            f"  heavy jobs finished: {len(done)} of {heavy_clients}, first after {done[0]:.1f} s, "
+            f"median {percentile(done, 0.5):.1f} s, last {done[-1]:.1f} s"
+        )
+    else:
+        print(f"  no heavy job finished within {seconds:g} s")
+
+
+async def connect_cycles(server: ServerProcess, cycles: int) -> None:
+    """Open a tab and close it at once, ``cycles`` times in two halves: what is left behind?
+
+    A leak grows with each half; the first-use costs (viser's thread pool, caches) only come once."""
+    before = server.status()
+    after = []
+    for half in (cycles // 2, cycles - cycles // 2):
+        for _ in range(half):
+            client = ViserClient(server.url)
+            await client.connect()
+            await client.close()
+        await asyncio.sleep(8.0)  # let the server finish building (and freeing) the last views
+        after.append(server.status())
+    print(
+        f"{cycles} connect-and-close cycles, two halves: threads {before['threads']} -> "
+        f"{after[0]['threads']} -> {after[1]['threads']}, RSS {_mb(before['rss_kb']):.0f} -> "
+        f"{_mb(after[0]['rss_kb']):.0f} -> {_mb(after[1]['rss_kb']):.0f} MB"
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenario", choices=("sliders", "heavy", "connect"), default="sliders")
+    ap.add_argument("--clients", type=int, nargs="+", default=[10, 50, 100], help="slider clients")
+    ap.add_argument("--rate", type=float, default=5.0, help="slider moves per second per client (5)")
+    ap.add_argument("--seconds", type=float, default=10.0, help="length of each measurement, s (10)")
+    ap.add_argument("--heavy", choices=tuple(HEAVY_BUTTONS), default="design")
+    ap.add_argument("--heavy-clients", type=int, default=10)
+    ap.add_argument("--cycles", type=int, default=300, help="connect scenario: connect-and-close cycles")
+    ap.add_argument("--app-dir", type=Path, default=REPO, help="checkout whose `python -m app` is served")
+    ap.add_argument("--server-arg", action="append", default=[], help="extra argument for python -m app")
+    a = ap.parse_args(argv)
+    if any(n < 1 for n in a.clients) or a.rate <= 0 or a.seconds <= 0:
+        ap.error("--clients, --rate and --seconds must be positive")
+    print(f"server: python -m app from {a.app_dir} {' '.join(a.server_arg)}; {os.cpu_count()} cores")
+    for n in a.clients if a.scenario != "connect" else [0]:
+        with serve(a.app_dir, tuple(a.server_arg)) as server:
+            if a.scenario == "sliders":
+                asyncio.run(sliders(server, n, a.rate, a.seconds))
+            elif a.scenario == "heavy":
+                seconds = max(a.seconds, 60.0)
+                asyncio.run(heavy(server, n, a.heavy_clients, a.heavy, a.rate, seconds))
+            else:
+                asyncio.run(connect_cycles(server, a.cycles))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
