@@ -6,6 +6,7 @@ import argparse
 import sys
 import time
 
+from .jobs import default_workers
 from .server import start
 
 
@@ -25,23 +26,43 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         action="store_true",
         help="one arm for every tab: a lecture screen mirrored to the students' devices",
     )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=default_workers(),
+        help="processes for heavy work, e.g. the lab's trajectory design (default: cores - 1, at least 1)",
+    )
+    parser.add_argument(
+        "--job-threads",
+        action="store_true",
+        help="run heavy work in threads of the server instead (to measure what that costs the others)",
+    )
     parser.add_argument("--verbose", action="store_true", help="log viser's connections")  # fmt: skip
     args = parser.parse_args(argv)
     if not 1 <= args.port <= 65535:
         parser.error(f"--port must be between 1 and 65535, got {args.port}")
+    if not 1 <= args.workers <= 64:
+        parser.error(f"--workers must be between 1 and 64, got {args.workers}")
     return args
 
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
-        app = start(args.host, args.port, shared=args.shared, verbose=args.verbose)
+        app = start(
+            args.host, args.port, shared=args.shared, verbose=args.verbose,
+            workers=args.workers, job_processes=not args.job_threads,
+        )  # fmt: skip
     except OSError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     shown = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
     mode = "shared: every tab controls the same arm" if args.shared else "each tab has its own arm"
-    print(f"2R dynamics app on http://{shown}:{args.port}  ({mode}; Ctrl+C to stop)", flush=True)
+    jobs = f"{args.workers} {'thread' if args.job_threads else 'process'}{'es' * (args.workers > 1)}"
+    print(
+        f"2R dynamics app on http://{shown}:{args.port}  ({mode}; heavy work in {jobs}; Ctrl+C to stop)",
+        flush=True,
+    )
     try:
         while True:
             time.sleep(3600)

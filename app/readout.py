@@ -22,6 +22,11 @@ class Readout:
     total: np.ndarray  # (2,)
     H: np.ndarray  # (2, 2)
 
+    def finite(self) -> bool:
+        """Every number shown is finite (huge parameters can overflow to ∞ or NaN)."""
+        arrays = (*self.parts.values(), self.total, self.H)
+        return all(bool(np.isfinite(a).all()) for a in arrays)
+
 
 def read(state: ArmState) -> Readout:
     """Everything the panels display for ``state`` (one call into dynamics each)."""

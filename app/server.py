@@ -4,6 +4,12 @@ Per tab (the default), each client gets its own GUI and scene (``client.gui``, `
 its own ``Session``: a student's sliders move only their arm; leaving frees both. Shared, the panels are
 built once on ``server.gui`` / ``server.scene``, which viser mirrors to every client: the lecture screen
 and every student's device show and control the same arm.
+
+Every message of every client is checked before viser acts on it (``app.ingress``); heavy work runs in
+the job runner's worker processes, queued and limited per client (``app.jobs``). viser runs the connect
+and disconnect callbacks of a client in its thread pool, so a tab that closes while its view is being
+built sees its disconnect handled first: ``Views`` keeps the order straight, and that view is closed
+as soon as it is built.
 """
 
 from __future__ import annotations
@@ -11,14 +17,15 @@ from __future__ import annotations
 import logging
 import socket
 import threading
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 
 import viser
 
 import lessons
 
-from . import mathfont
+from . import ingress, mathfont
+from .jobs import JobRunner, Owner
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.identification import IdentificationPanel
@@ -50,8 +57,11 @@ class ArmView:
         cameras: Callable[[], Iterable[viser.CameraHandle]] = tuple,
         flush: Callable[[], None] = lambda: None,
         storage: viser.LocalStorageHandle | None = None,
+        *,
+        jobs: Owner,
     ) -> None:
         self.session = session
+        self.jobs = jobs  # heavy work of this view's panels goes through here
         self._cameras = cameras
         self._vertical = True
         gui.add_html(mathfont.css())
@@ -90,7 +100,7 @@ class ArmView:
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
             self.lessons = LessonPanel(gui, self.apply, storage)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
-            self.identification = IdentificationPanel(gui)
+            self.identification = IdentificationPanel(gui, self.jobs)
         self.gui_style = gui.add_html("")  # presentation mode's CSS, when on
         self.gui_presentation.on_update(
             lambda _: setattr(
@@ -102,6 +112,7 @@ class ArmView:
         for panel in (self.scene, self.torques, self.equations, self.lessons):
             session.subscribe(panel.render)
         session.subscribe(self._follow_plane)
+        session.on_refused(self._refused)
 
     def apply(self, state: ArmState) -> None:
         """Make ``state`` the session's and show it on every control (reset, presets, lessons)."""
@@ -109,6 +120,15 @@ class ArmView:
         self.session.update(lambda _: state)
         self.parameters.show(state.params)
         self.controls.show(state)
+
+    def _refused(self, tried: ArmState, kept: ArmState, why: str) -> None:
+        """A state could not be shown (e.g. huge parameters overflow): put the controls back and say so."""
+        self.motion.pause()
+        self.controls.show(kept)
+        if tried.params != kept.params:
+            self.parameters.show(kept.params)
+            self.parameters.refuse(tried.params, kept.params, why)
+        self.torques.warn(why, kept)
 
     def _follow_plane(self, r: Readout) -> None:
         """Turn the camera to face the plane the arm moves in, when that plane changes."""
@@ -122,24 +142,105 @@ class ArmView:
         self.gui_preset_text.content = f"**{preset.title}.** {preset.point}"
 
     def close(self) -> None:
+        self.jobs.cancel()
         self.motion.close()
         self.session.close()
 
 
+class Views:
+    """The views of the connected clients, whatever order viser's pool runs connect and disconnect in.
+
+    ``begin`` (connect starts) says whether to build at all; ``finish`` (built, or None if building
+    failed) returns a view to close when its client already left; ``leave`` (disconnect) returns the
+    view to close, if built. A client's id is remembered only between the two of its callbacks.
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._views: dict[int, ArmView] = {}
+        self._building: set[int] = set()
+        self._failed: set[int] = set()
+        self._gone: set[int] = set()  # left before their connect callback finished
+
+    def begin(self, client_id: int) -> bool:
+        with self._lock:
+            if client_id in self._gone:
+                self._gone.discard(client_id)
+                return False
+            self._building.add(client_id)
+            return True
+
+    def finish(self, client_id: int, view: ArmView | None) -> ArmView | None:
+        with self._lock:
+            self._building.discard(client_id)
+            if client_id in self._gone:
+                self._gone.discard(client_id)
+                return view
+            if view is None:
+                self._failed.add(client_id)
+            else:
+                self._views[client_id] = view
+            return None
+
+    def leave(self, client_id: int) -> ArmView | None:
+        with self._lock:
+            if client_id in self._views:
+                return self._views.pop(client_id)
+            if client_id in self._failed:
+                self._failed.discard(client_id)
+            else:  # connect has not started or not finished: it will close what it builds
+                self._gone.add(client_id)
+            return None
+
+    def add(self, client_id: int, view: ArmView) -> None:
+        with self._lock:
+            self._views[client_id] = view
+
+    def all(self) -> dict[int, ArmView]:
+        with self._lock:
+            return dict(self._views)
+
+    def pending(self) -> int:
+        """Ids remembered for a callback still to come (0 once every client's callbacks have run)."""
+        with self._lock:
+            return len(self._building) + len(self._failed) + len(self._gone)
+
+    def clear(self) -> list[ArmView]:
+        with self._lock:
+            views = list(self._views.values())
+            self._views.clear()
+            return views
+
+    def __len__(self) -> int:
+        with self._lock:
+            return len(self._views)
+
+    def __iter__(self) -> Iterator[int]:
+        return iter(self.all())
+
+    def __contains__(self, client_id: object) -> bool:
+        with self._lock:
+            return client_id in self._views
+
+    def __getitem__(self, client_id: int) -> ArmView:
+        with self._lock:
+            return self._views[client_id]
+
+
 @dataclass
 class App:
-    """The running server and the views it holds (one per client, or one shared)."""
+    """The running server, its gate and job runner, and the views it holds (one per client, or one)."""
 
     server: viser.ViserServer
     shared: bool
-    views: dict[int, ArmView] = field(default_factory=dict)
-    lock: threading.Lock = field(default_factory=threading.Lock)
+    jobs: JobRunner
+    gate: ingress.Gate
+    views: Views = field(default_factory=Views)
 
     def stop(self) -> None:
-        with self.lock:
-            for view in self.views.values():
-                view.close()
-            self.views.clear()
+        for view in self.views.clear():
+            view.close()
+        self.jobs.close()
         self.server.stop()
 
 
@@ -174,40 +275,62 @@ def warm_up() -> None:
     mathfont.css()
 
 
-def start(host: str = "127.0.0.1", port: int = 8080, shared: bool = False, verbose: bool = False) -> App:
-    """Start serving (returns at once; the server runs in background threads)."""
+def start(
+    host: str = "127.0.0.1",
+    port: int = 8080,
+    shared: bool = False,
+    verbose: bool = False,
+    workers: int | None = None,
+    limits: ingress.Limits | None = None,
+    job_processes: bool = True,
+) -> App:
+    """Start serving (returns at once; the server runs in background threads).
+
+    ``workers``: how many heavy jobs run at once (default: one core left for serving), in worker
+    processes unless ``job_processes`` is False (threads of this process, sharing its GIL)."""
     check_port_free(host, port)
     warm_up()
+    jobs = JobRunner(workers=workers, processes=job_processes)
+    jobs.warm_up()
     server = viser.ViserServer(host=host, port=port, label="2R dynamics", verbose=verbose)
+    gate = ingress.install(server, limits or ingress.Limits())
     if server.get_port() != port:
         server.stop()
+        jobs.close()
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
-    app = App(server, shared)
+    app = App(server, shared, jobs, gate)
 
     if shared:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
-        view = ArmView(server.gui, server.scene, Session(flush=server.flush), cameras)
-        app.views[-1] = view
+        session = Session(flush=server.flush)
+        view = ArmView(server.gui, server.scene, session, cameras, jobs=jobs.owner("shared"))
+        app.views.add(-1, view)
         server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
         return app
 
     def connect(client: viser.ClientHandle) -> None:
-        frame_camera(client.camera)
-        view = ArmView(
-            client.gui,
-            client.scene,
-            Session(flush=client.flush),
-            lambda: [client.camera],
-            client.flush,
-            client.local_storage,  # each student's lesson progress stays in their own browser
-        )
-        with app.lock:
-            app.views[client.client_id] = view
+        if not app.views.begin(client.client_id):
+            return  # the tab closed before we started
+        view = None
+        try:
+            frame_camera(client.camera)
+            view = ArmView(
+                client.gui,
+                client.scene,
+                Session(flush=client.flush),
+                lambda: [client.camera],
+                client.flush,
+                client.local_storage,  # each student's lesson progress stays in their own browser
+                jobs=jobs.owner(client.client_id),
+            )
+        finally:
+            stale = app.views.finish(client.client_id, view)
+            if stale is not None:  # the tab closed while its view was being built
+                stale.close()
 
     def disconnect(client: viser.ClientHandle) -> None:
-        with app.lock:
-            view = app.views.pop(client.client_id, None)
+        view = app.views.leave(client.client_id)
         if view is not None:
             view.close()
 

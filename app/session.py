@@ -5,6 +5,10 @@ here only *record* a change; one worker thread per session re-reads the latest s
 renders again if the state moved meanwhile. Whatever the burst of changes, the last render is of the
 last state. A callback that reads its handle's ``.value`` (set by viser before the callback is queued)
 records the latest value even when it runs late.
+
+Nothing a client sends may stop the worker: a state whose numbers cannot be computed or are not finite
+(huge parameters overflow) is not shown; the session goes back to the last state that could be, and
+tells its ``on_refused`` listeners why, so the page can say so and put its controls back.
 """
 
 from __future__ import annotations
@@ -21,6 +25,22 @@ from .state import ArmState
 
 log = logging.getLogger(__name__)
 Renderer = Callable[[Readout], None]
+Refused = Callable[[ArmState, ArmState, str], None]  # (the state refused, the state gone back to, why)
+
+
+class NotShown(ValueError):
+    """A state whose readout cannot be shown (not finite, or the computation failed)."""
+
+
+def checked_read(state: ArmState) -> Readout:
+    """``read(state)``, or NotShown saying why it cannot be shown."""
+    try:
+        r = read(state)
+    except Exception as exc:
+        raise NotShown(f"these values cannot be computed ({type(exc).__name__}: {exc})") from exc
+    if not r.finite():
+        raise NotShown("with these values the torques are too large to compute (they overflow)")
+    return r
 
 
 class Session:
@@ -32,6 +52,8 @@ class Session:
         self._version = 1
         self._rendered = 0
         self._renderers: list[Renderer] = []
+        self._refused: list[Refused] = []
+        self._valid = self._state  # the last state that could be shown
         self._flush = flush or (lambda: None)
         self._closed = False
         self.render_seconds: list[float] = []  # server-side time of each render, for the benchmark
@@ -61,6 +83,11 @@ class Session:
             self._version += 1
             self._cond.notify_all()
 
+    def on_refused(self, listener: Refused) -> None:
+        """Call ``listener(refused, kept, why)`` when a state could not be shown and ``kept`` replaced it."""
+        with self._cond:
+            self._refused.append(listener)
+
     def wait_rendered(self, timeout: float = 5.0) -> bool:
         """Block until the latest state has been rendered (tests, benchmarks)."""
         deadline = time.monotonic() + timeout
@@ -77,6 +104,7 @@ class Session:
         with self._cond:
             self._closed = True
             self._renderers.clear()
+            self._refused.clear()
             self._cond.notify_all()
 
     def _run(self) -> None:
@@ -86,17 +114,42 @@ class Session:
                     self._cond.wait()
                 if self._closed:
                     return
-                state, version, renderers = self._state, self._version, list(self._renderers)
-            start = time.perf_counter()
-            readout = read(state)  # state is always valid (panels refuse bad input), so this cannot fail
-            for render in renderers:
-                try:
-                    render(readout)
-                except Exception:  # a broken panel must not stop the others from updating
-                    log.exception("render failed in %s", getattr(render, "__qualname__", render))
-            self._flush()
-            self.render_seconds.append(time.perf_counter() - start)
-            del self.render_seconds[:-1000]
+                state, version = self._state, self._version
+                renderers, refused = list(self._renderers), list(self._refused)
+            try:
+                self._render(state, renderers)
+            except NotShown as exc:
+                self._go_back(state, str(exc), refused)
+            except Exception:  # a bug: logged; the worker goes on with the next state
+                log.exception("render of %r failed", state)
             with self._cond:
                 self._rendered = version
                 self._cond.notify_all()
+
+    def _render(self, state: ArmState, renderers: list[Renderer]) -> None:
+        start = time.perf_counter()
+        readout = checked_read(state)
+        for render in renderers:
+            try:
+                render(readout)
+            except Exception:  # a broken panel must not stop the others from updating
+                log.exception("render failed in %s", getattr(render, "__qualname__", render))
+        self._flush()
+        with self._cond:
+            self._valid = state
+        self.render_seconds.append(time.perf_counter() - start)
+        del self.render_seconds[:-1000]
+
+    def _go_back(self, state: ArmState, why: str, refused: list[Refused]) -> None:
+        """``state`` cannot be shown: make the last valid state current again and say why."""
+        with self._cond:
+            kept = self._valid
+            if self._state is state and kept is not state:  # newer states get their own check
+                self._state = kept
+                self._version += 1
+                self._cond.notify_all()
+        for listener in refused:
+            try:
+                listener(state, kept, why)
+            except Exception:
+                log.exception("refused-state listener failed")

@@ -134,27 +134,63 @@ class Progress:
             }
 
     @classmethod
-    def from_dict(cls, data: Any) -> Progress:
-        """Restore from ``to_dict`` data (from a browser: checked, unknown ids and bad values dropped)."""
+    def from_dict(cls, data: Any, dropped: list[str] | None = None) -> Progress:
+        """Restore from ``to_dict`` data, which may come from a browser: untrusted, so checked.
+
+        Whatever does not parse (unknown ids, counts that are not positive integers, tables of the
+        wrong type) is left out, and a line saying what is appended to ``dropped`` when it is given.
+
+        >>> dropped = []
+        >>> Progress.from_dict({"solved": {"potential.zG2": 1, "no.such": 2}}, dropped).solved
+        frozenset({'potential.zG2'})
+        >>> dropped
+        ['solved: 1 entry ignored']
+        """
         from .content import exercises
 
         known = set(exercises())
         p = cls()
+        notes: list[str] = []
         if not isinstance(data, dict):
-            return p
+            if data is not None:
+                notes.append(f"not a progress record ({type(data).__name__})")
+            data = {}
 
-        def counts(table: Any) -> dict[str, int]:
-            if not isinstance(table, dict):
+        def counts(name: str) -> dict[str, int]:
+            table = data.get(name)
+            if table is None:
                 return {}
-            return {
+            if not isinstance(table, dict):
+                notes.append(f"{name}: not a table ({type(table).__name__})")
+                return {}
+            kept = {
                 k: v
                 for k, v in table.items()
-                if k in known and isinstance(v, int) and not isinstance(v, bool) and 0 < v < 10**6
+                if isinstance(k, str)
+                and k in known
+                and isinstance(v, int)
+                and not isinstance(v, bool)
+                and 0 < v < 10**6
             }
+            _note(notes, name, len(table) - len(kept))
+            return kept
 
-        p._attempts = counts(data.get("attempts"))
-        p._solved = counts(data.get("solved"))
+        p._attempts = counts("attempts")
+        p._solved = counts("solved")
         revealed = data.get("revealed")
         if isinstance(revealed, list):
             p._revealed = {r for r in revealed if isinstance(r, str) and r in known}
+            _note(notes, "revealed", len(revealed) - len(p._revealed))
+        elif revealed is not None:
+            notes.append(f"revealed: not a list ({type(revealed).__name__})")
+        unknown = sorted(str(k)[:40] for k in data if k not in ("attempts", "solved", "revealed"))
+        if unknown:
+            notes.append(f"unknown field(s) ignored: {', '.join(unknown[:5])}")
+        if dropped is not None:
+            dropped.extend(notes)
         return p
+
+
+def _note(notes: list[str], name: str, ignored: int) -> None:
+    if ignored > 0:
+        notes.append(f"{name}: {ignored} {'entry' if ignored == 1 else 'entries'} ignored")

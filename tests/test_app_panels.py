@@ -33,7 +33,7 @@ def test_release_of_a_singular_arm_is_explained(view):
     view.apply(view.session.state.__class__(params=singular, friction=False))
     view.motion.gui_kind.value = RELEASE
     view.motion.play()
-    assert "could not be integrated" in view.motion.gui_message.content
+    assert "could not be integrated" in view.motion.notice.text
     assert not view.motion._playing.is_set()
 
 
@@ -113,3 +113,24 @@ def test_saved_progress_is_restored_and_junk_ignored(view, stored):
     panel.progress.check("potential.zG2", "l1*sin(th1) + c2*sin(th1+th2)")
     panel._save()
     assert '"potential.zG2"' in storage.saved
+
+
+@pytest.mark.parametrize(
+    ("stored", "said"),
+    [
+        (5, "not text of a sensible size"),  # a crafted answer: localStorage holds text
+        (["a"], "not text of a sensible size"),
+        ("[" * 40_000 + "]" * 40_000, "not readable JSON"),  # nested beyond what json reads
+        ('{"solved": {"potential.zG2": 1, "no.such": 5}}', "solved: 1 entry ignored"),
+        ('{"attempts": {"potential.zG2": "many"}, "x": 1}', "unknown field(s) ignored: x"),
+        ("[1, 2]", "not a progress record (list)"),
+    ],
+)
+def test_unreadable_saved_progress_is_left_out_and_the_student_told(view, stored, said):
+    from app.panels.lessons import LessonPanel
+
+    panel = LessonPanel(view.lessons.gui, view.apply, FakeStorage(stored))
+    panel._restore()  # raises nothing, whatever the browser sent
+    assert said in panel.restore_notice.text
+    assert "could not be read and was left out" in panel.restore_notice.text
+    assert panel.progress.check("potential.zG2", "l1*sin(th1) + c2*sin(th1+th2)").ok  # and it still works

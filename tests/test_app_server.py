@@ -160,3 +160,34 @@ def test_cli_reports_a_busy_port_and_bad_flags(app):
     assert run("--port", "abc").returncode == 2
     helped = run("--help")
     assert helped.returncode == 0 and "--shared" in helped.stdout
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_a_slider_value_that_is_not_finite_does_not_stop_the_worker(view, bad):
+    """The ingress refuses such values from a page (tests/test_app_ingress.py); behind it, the worker
+    must survive one anyway: it goes back to the last valid state and says so."""
+    view.controls.sliders["q", 0].value = 20.0
+    assert view.session.wait_rendered()
+    view.controls.sliders["q", 0].value = bad
+    assert view.session.wait_rendered()
+    assert view.session.state.q[0] == pytest.approx(np.deg2rad(20.0))
+    assert "cannot be computed" in view.torques.notice.text
+    assert view.controls.sliders["q", 0].value == 20.0  # the slider shows the state kept
+    view.controls.sliders["q", 0].value = 30.0  # and the worker still renders what comes next
+    assert view.session.wait_rendered()
+    assert shown(view, "Gamma1") == pytest.approx(
+        idm(np.deg2rad([30, 0]), [0, 0], [0, 0], Params())[0], abs=5e-5
+    )
+    assert view.torques.notice.text == ""
+
+
+def test_parameters_so_large_that_the_torques_overflow_are_refused_with_a_message(view):
+    view.parameters.boxes["m2"].value = "1e308"  # finite, and a valid arm for Params...
+    assert view.session.wait_rendered()
+    assert view.session.state.params.m2 == Params().m2  # ...but its torques are ∞: the previous value kept
+    assert (
+        "too large to compute" in view.parameters.message and "keeping m2 = 0.26" in view.parameters.message
+    )
+    assert "too large to compute" in view.torques.notice.text
+    assert np.isfinite(shown(view, "Gamma1"))
+    assert view.parameters.boxes["m2"].value == "0.26"

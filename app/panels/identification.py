@@ -1,17 +1,18 @@
 """The identification lab: design a trajectory, generate data on a hidden robot, estimate, judge.
 
-Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig``, runs the
-pipeline in a thread of its own (the optimiser takes seconds) with a progress bar, and shows the
-results: the trajectory and its condition number, true vs estimated q̇/q̈, the table of estimates,
-the base parameters, the validation and the downloads. A bad knob is explained and nothing runs.
+Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig`` and
+hands the work (seconds of CPU: the optimiser, the pipeline) to the server's job runner (``app.jobs``),
+which runs it in a worker process, queues it behind other students' and reports progress. The panel
+shows the place in line, the progress bar and the results: the trajectory and its condition number,
+true vs estimated q̇/q̈, the table of estimates, the base parameters, the validation and the downloads.
+A bad knob is explained and nothing runs; a failed run says why and leaves the panel usable.
 """
 
 from __future__ import annotations
 
-import html
 import json
-import threading
-from dataclasses import replace
+import logging
+from dataclasses import dataclass, replace
 
 import numpy as np
 import viser
@@ -35,6 +36,10 @@ from dynamics.identification import (
 )
 
 from ..inputs import parse_number
+from ..jobs import Job, JobRefused, Owner, Progress
+from ..safe_text import Notice, text_html
+
+log = logging.getLogger(__name__)
 
 TRAJECTORY_LABELS = {
     "optimised": "optimised Fourier series",
@@ -45,6 +50,8 @@ TRAJECTORY_LABELS = {
 }
 PLOT_POINTS = 400
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
+KIND_FROM_LABEL = {label: kind for kind, label in TRAJECTORY_LABELS.items()}
+PARALLEL = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
 
 
 def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
@@ -79,7 +86,7 @@ def results_html(r: LabResult) -> str:
         )
     v = r.validation
     ratio = ", ".join("–" if x is None else f"{x:.3f}" for x in v.ratio)
-    problems = "".join(f"<li>{html.escape(p)}</li>" for p in r.consistency.problems)
+    problems = "".join(f"<li>{text_html(p)}</li>" for p in r.consistency.problems)
     verdict = (
         "physically consistent"
         if r.consistency.physical
@@ -106,13 +113,66 @@ def results_html(r: LabResult) -> str:
     )
 
 
+def design_key(config: LabConfig) -> LabConfig:
+    """What the designed trajectory depends on: the config without the knobs of later steps."""
+    return replace(config, seed=0, robot_seed=0, estimator="wls", constrained=False)
+
+
+@dataclass(frozen=True)
+class LabOutcome:
+    """What a lab job sends back: the designed trajectory (kept for the next run), what to show of it,
+    and the pipeline's result (None for a design only)."""
+
+    designed: FourierTrajectory
+    trajectory: FourierTrajectory  # the designed one scaled by the amplitude knob: the one measured
+    excitation: str
+    plot: tuple[np.ndarray, ...]  # t, θ1 [deg], θ2 [deg], thinned
+    result: LabResult | None
+
+
+def lab_job(
+    config: LabConfig,
+    amplitude: float,
+    designed: FourierTrajectory | None,
+    design_only: bool,
+    progress: Progress,
+) -> LabOutcome:
+    """The lab's heavy work, run by a job worker: design (unless ``designed`` is given), then run."""
+    t = sample_times(config.measurement.duration, config.measurement.fs)
+    if designed is None:
+        designed = make_trajectory(config, t, progress)
+    trajectory = scaled(designed, amplitude)
+    q, qd, qdd = trajectory.evaluate(t)
+    excitation = excitation_of(q, qd, qdd, config.robot, config.model).summary()
+    plot = _thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
+    result = None if design_only else run(config, trajectory=trajectory, progress=progress)
+    return LabOutcome(designed, trajectory, excitation, plot, result)
+
+
+def failure_message(exc: BaseException) -> str:
+    """What went wrong, in words a student can act on."""
+    if isinstance(exc, MemoryError):
+        return "not enough memory for this run: choose a shorter duration or a lower sampling rate"
+    if isinstance(exc, ValueError | FloatingPointError | np.linalg.LinAlgError | JobRefused):
+        return str(exc)
+    return f"the computation failed ({type(exc).__name__}: {exc}); change a knob and try again"
+
+
+def _choice(handle: viser.GuiDropdownHandle, mapping: dict[str, str], what: str) -> str:
+    try:
+        return mapping[handle.value]
+    except KeyError:
+        raise ValueError(f"{what}: choose one of the list") from None
+
+
 class IdentificationPanel:
     """The lab's knobs, runner and results for one session (a tab, or everyone with --shared)."""
 
-    def __init__(self, gui: viser.GuiApi) -> None:
-        self.gui = gui
-        self._lock = threading.Lock()  # one run at a time per session
+    def __init__(self, gui: viser.GuiApi, jobs: Owner) -> None:
+        self.gui, self.jobs = gui, jobs
+        self._job: Job | None = None
         self._designed: tuple[LabConfig, FourierTrajectory] | None = None
+        self.trajectory: FourierTrajectory | None = None  # the last one shown (and measured)
         self.result: LabResult | None = None
         gui.add_markdown(
             "Identify the base parameters of a hidden robot from data you generate. The defaults are the "
@@ -174,7 +234,7 @@ class IdentificationPanel:
             self.gui_constrained = gui.add_checkbox("also a physically constrained fit", initial_value=False)
             self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
             self.gui_progress = gui.add_progress_bar(0.0, animated=False)
-            self.gui_message = gui.add_markdown("")
+            self.notice = Notice(gui)  # may quote what was typed: plain text
         with gui.add_folder("Results"):
             self.gui_results = gui.add_html("")
             self.gui_base_params = gui.add_markdown("")
@@ -213,7 +273,7 @@ class IdentificationPanel:
 
     def config(self) -> LabConfig:
         """The LabConfig the knobs describe (ValueError, in words, for a bad one)."""
-        kind = next(k for k, label in TRAJECTORY_LABELS.items() if label == self.gui_kind.value)
+        kind = _choice(self.gui_kind, KIND_FROM_LABEL, "trajectory")
         seed = int(parse_number("noise seed", self.gui_seed.value, "", 0, 2**31 - 1))
         robot_seed = int(parse_number("robot seed", self.gui_robot_seed.value, "", 0, 2**31 - 1))
         counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e7))
@@ -230,9 +290,7 @@ class IdentificationPanel:
             ),
             source="idm" if self.gui_source.value.startswith("the IDM") else "closed_loop",
         )
-        parallel = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}[
-            self.gui_parallel.value
-        ]
+        parallel = _choice(self.gui_parallel, PARALLEL, "parallel filter")
         filters = FilterConfig(
             cutoff=cutoff,
             filter_positions=self.gui_filter.value,
@@ -260,55 +318,69 @@ class IdentificationPanel:
 
     # -- running ---------------------------------------------------------------------------------------
 
+    @property
+    def busy(self) -> bool:
+        """A design or a run of this panel is queued or running."""
+        return self._job is not None and self._job.state in ("queued", "running")
+
     def _start(self, design_only: bool) -> None:
         try:
             config = self.config()
-        except ValueError as exc:
-            self.gui_message.content = f"⚠️ {exc}"
+        except Exception as exc:  # a bad knob (ValueError) or a crafted one: said, nothing runs
+            self.notice.text = f"⚠️ {failure_message(exc)}"
             return
-        if not self._lock.acquire(blocking=False):
-            self.gui_message.content = "Already running: wait for the bar to fill."
-            return
-        self.gui_run.disabled = self.gui_design.disabled = True
-        threading.Thread(target=self._work, args=(config, design_only), daemon=True, name="lab").start()
+        designed = None
+        if self._designed is not None and self._designed[0] == design_key(config):
+            designed = self._designed[1]
+        amplitude = float(self.gui_amplitude.value) / 100
+        self.gui_run.disabled = self.gui_design.disabled = True  # before: the job may end at once
+        self.gui_progress.value = 0.0
+        try:
+            self._job = self.jobs.submit(
+                lab_job, config, amplitude, designed, design_only,
+                on_queued=self._queued, on_start=self._started, on_progress=self._progress,
+                on_done=lambda outcome: self._done(config, outcome, design_only), on_error=self._failed,
+            )  # fmt: skip
+        except JobRefused as exc:
+            self.notice.text = f"⚠️ {exc}"
+            self.gui_run.disabled = self.gui_design.disabled = False
+
+    def _queued(self, place: int) -> None:
+        self.notice.text = f"Queued: number {place} in line for the server's lab workers…"
+
+    def _started(self) -> None:
+        self.notice.text = "Starting…"
 
     def _progress(self, step: str, fraction: float) -> None:
         self.gui_progress.value = round(100 * fraction, 1)
-        self.gui_message.content = f"{step}…"
+        self.notice.text = f"{step}…"
 
-    def trajectory_for(self, config: LabConfig) -> FourierTrajectory:
-        """The designed trajectory for ``config``'s trajectory knobs (re-designed only when they change)."""
-        key = replace(config, seed=0, robot_seed=0, estimator="wls", constrained=False)
-        if self._designed is None or self._designed[0] != key:
-            t = sample_times(config.measurement.duration, config.measurement.fs)
-            self._designed = (key, make_trajectory(config, t, self._progress))
-        return scaled(self._designed[1], self.gui_amplitude.value / 100)
-
-    def _work(self, config: LabConfig, design_only: bool) -> None:
+    def _done(self, config: LabConfig, outcome: LabOutcome, design_only: bool) -> None:
         try:
-            trajectory = self.trajectory_for(config)
-            self._show_trajectory(config, trajectory)
-            if design_only:
-                self.gui_progress.value = 100.0
-                self.gui_message.content = "Trajectory ready: run the identification."
-                return
-            self.result = run(config, trajectory=trajectory, progress=self._progress)
-            self._show_result(self.result)
-            self.gui_message.content = "Done. Change a knob and run again to compare."
-        except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
-            self.gui_message.content = f"⚠️ {exc}"
+            self._designed = (design_key(config), outcome.designed)
+            self.trajectory = outcome.trajectory
+            self.gui_excitation.content = outcome.excitation
+            self.gui_traj_plot.data = outcome.plot
+            if outcome.result is not None:
+                self.result = outcome.result
+                self._show_result(outcome.result)
+            self.gui_progress.value = 100.0
+            self.notice.text = (
+                "Trajectory ready: run the identification."
+                if design_only
+                else "Done. Change a knob and run again to compare."
+            )
+        except Exception as exc:  # showing failed: say so, keep the panel usable
+            log.exception("showing the lab's result failed")
+            self.notice.text = f"⚠️ {failure_message(exc)}"
         finally:
             self.gui_run.disabled = self.gui_design.disabled = False
-            self._lock.release()
+
+    def _failed(self, exc: BaseException) -> None:
+        self.notice.text = f"⚠️ {failure_message(exc)}"
+        self.gui_run.disabled = self.gui_design.disabled = False
 
     # -- showing ---------------------------------------------------------------------------------------
-
-    def _show_trajectory(self, config: LabConfig, trajectory: FourierTrajectory) -> None:
-        t = sample_times(config.measurement.duration, config.measurement.fs)
-        q, qd, qdd = trajectory.evaluate(t)
-        ex = excitation_of(q, qd, qdd, config.robot, config.model)
-        self.gui_excitation.content = ex.summary()
-        self.gui_traj_plot.data = _thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
 
     def _show_result(self, r: LabResult) -> None:
         self.gui_results.content = results_html(r)

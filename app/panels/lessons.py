@@ -20,6 +20,7 @@ import lessons
 from dynamics.printing import mathml
 
 from ..readout import Readout
+from ..safe_text import Notice, text_html
 from ..state import ArmState
 from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
 
@@ -58,7 +59,7 @@ def block_html(block: lessons.Block) -> str:
 def result_html(r: lessons.Result) -> str:
     color = _KIND_COLOR.get(r.kind, "#495057")
     read = f'<div style="color:#666">read as: {mathml(r.latex, display=False)}</div>' if r.latex else ""
-    return f'<div data-result="{r.kind}" style="color:{color}">{html.escape(r.message)}</div>{read}'
+    return f'<div data-result="{r.kind}" style="color:{color}">{text_html(r.message)}</div>{read}'
 
 
 class LessonPanel:
@@ -80,6 +81,7 @@ class LessonPanel:
         titles = tuple(f"{lesson.number}. {lesson.title}" for lesson in self.course)
         self.gui_pick = gui.add_dropdown("Lesson", titles, initial_value=titles[0])
         self.gui_progress = gui.add_markdown("")
+        self.restore_notice = Notice(gui, style="font-size:0.8em;color:#666")
         with gui.add_folder("Course progress", expand_by_default=False):
             self.gui_course = gui.add_markdown("")
         self.folder = gui.add_folder("Lesson", expand_by_default=True)  # refilled by ``show``
@@ -89,19 +91,32 @@ class LessonPanel:
             threading.Thread(target=self._restore, name="lessons-restore", daemon=True).start()
 
     def _restore(self) -> None:
-        """Load this browser's saved progress (untrusted: size-bounded, checked by Progress.from_dict)."""
+        """Load this browser's saved progress: untrusted (any type, any size, any depth), so checked;
+        what cannot be read is left out and the student is told."""
         try:
             text = self._storage.get_item(STORAGE_KEY, timeout=10.0) if self._storage else None
         except (RuntimeError, TimeoutError) as exc:
             log.info("no saved progress: %s", exc)
             return
-        if not text or len(text) > MAX_STORED:
+        if text is None or text == "":
             return
-        try:
-            data = json.loads(text)
-        except ValueError:
-            return
-        self.progress = lessons.Progress.from_dict(data)
+        dropped: list[str] = []
+        if not isinstance(text, str) or len(text) > MAX_STORED:
+            dropped.append("the saved record is not text of a sensible size")
+            data = None
+        else:
+            try:
+                data = json.loads(text)
+            except (ValueError, RecursionError):  # not JSON, or nested too deep to read
+                dropped.append("the saved record is not readable JSON")
+                data = None
+        self.progress = lessons.Progress.from_dict(data, dropped)
+        if dropped:
+            self.restore_notice.text = (
+                "Part of the progress saved in this browser could not be read and was left out ("
+                + "; ".join(dropped)
+                + ")."
+            )
         self._update_progress()
 
     def _save(self) -> None:
@@ -156,7 +171,7 @@ class LessonPanel:
                 sol = self.progress.reveal(ex.id)
                 out.content = (
                     f'<div data-result="solution">Solution: {mathml(sol.latex, display=False)}'
-                    f"<br><small>typed: <code>{html.escape(sol.text)}</code></small></div>"
+                    f"<br><small>typed: <code>{text_html(sol.text)}</code></small></div>"
                 )
             self._update_progress()
             self._save()

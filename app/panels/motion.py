@@ -20,6 +20,7 @@ from dynamics import breakdown
 from dynamics.simulation import Motion, SimulationError, release, sinusoid
 
 from ..readout import PARTS
+from ..safe_text import Notice
 from ..session import Session
 from ..theme import PART_COLORS, TOTAL_COLOR
 from .controls import JointControls
@@ -58,9 +59,7 @@ class MotionPanel:
             self.gui_pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, color="gray")
             self.gui_loop = gui.add_checkbox("Loop", initial_value=True)
             self.gui_time = gui.add_slider("time [s]", min=0.0, max=DURATION, step=0.01, initial_value=0.0)
-            self.gui_message = gui.add_markdown(
-                "Press Play: the sliders of the Arm tab give the centre of the motion."
-            )
+            self.notice = Notice(gui, "Press Play: the sliders of the Arm tab give the centre of the motion.")
         self.gui_plot = [self._chart(gui, f"Γ{j + 1} and its parts [N·m]") for j in (0, 1)]
         self.gui_energy = gui.add_uplot(
             (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
@@ -129,13 +128,14 @@ class MotionPanel:
     def play(self) -> None:
         try:
             self.compute()
-        except (SimulationError, ValueError) as exc:
-            self.gui_message.content = f"⚠️ {exc}"
+        except (SimulationError, ValueError, FloatingPointError) as exc:
+            self.notice.text = f"⚠️ {exc}"
+            return
+        except Exception as exc:  # whatever else: said, and the player stays usable
+            self.notice.text = f"⚠️ the motion could not be computed ({type(exc).__name__}: {exc})"
             return
         kind = "the released arm (Γ = 0)" if self.gui_kind.value == RELEASE else "the sinusoid"
-        self.gui_message.content = (
-            f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop."
-        )
+        self.notice.text = f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop."
         self._clock = 0.0
         self._playing.set()
 

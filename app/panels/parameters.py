@@ -14,6 +14,7 @@ import viser
 from dynamics import GLOSSARY, PARAM_GROUPS, Params, problems
 
 from ..inputs import parse_number
+from ..safe_text import Notice
 from ..session import Session
 
 
@@ -30,7 +31,7 @@ class ParameterControls:
         self._errors: dict[str, str] = {}
         defaults = Params()
         gui.add_markdown("SI units. Hover a box for the parameter's place in the course note.")
-        self.gui_message = gui.add_markdown("")
+        self.notice = Notice(gui)  # quotes what was typed: plain text, never Markdown
         for group, names in PARAM_GROUPS.items():
             with gui.add_folder(group.capitalize(), expand_by_default=group != "geometry"):
                 for name in names:
@@ -70,12 +71,20 @@ class ParameterControls:
 
         return _
 
+    def refuse(self, tried: Params, kept: Params, why: str) -> None:
+        """Say why the parameters ``tried`` could not be used (the session went back to ``kept``)."""
+        for name in self.boxes:
+            value, previous = getattr(tried, name), getattr(kept, name)
+            if value != previous:
+                self._errors[name] = f"{name} = {fmt(value)}: {why} — keeping {name} = {fmt(previous)}"
+        self._show_errors()
+
     def _show_errors(self) -> None:
-        self.gui_message.content = "\n".join(f"⚠️ {m}" for m in self._errors.values())
+        self.notice.text = "\n".join(f"⚠️ {m}" for m in self._errors.values())
 
     @property
     def message(self) -> str:
-        return self.gui_message.content
+        return self.notice.text
 
     def show(self, p: Params) -> None:
         """Put ``p`` in the boxes (reset, presets) and clear the messages."""

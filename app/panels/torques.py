@@ -9,6 +9,8 @@ from __future__ import annotations
 import viser
 
 from ..readout import PARTS, Readout
+from ..safe_text import Notice
+from ..state import ArmState
 from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
 
 BAR_PX = 70  # half-width of a bar for |Γ| = scale
@@ -55,11 +57,20 @@ def table_html(r: Readout) -> str:
 
 
 class TorquePanel:
-    """Owns the breakdown's HTML element of one session."""
+    """Owns the breakdown's HTML element of one session, and the line that says when a state was refused."""
 
     def __init__(self, gui: viser.GuiApi) -> None:
         with gui.add_folder("Torque breakdown"):
+            self.notice = Notice(gui, style="font-size:0.85em;color:#c92a2a")
             self.gui_table = gui.add_html("")
+        self._warned: ArmState | None = None
+
+    def warn(self, why: str, kept: ArmState) -> None:
+        """Say why the last change was not shown; the message stays while ``kept`` is on screen."""
+        self._warned = kept
+        self.notice.text = f"⚠️ {why}: the previous values are kept."
 
     def render(self, r: Readout) -> None:
+        if self._warned is not None and r.state != self._warned:
+            self._warned, self.notice.text = None, ""
         self.gui_table.content = table_html(r)

@@ -1,0 +1,281 @@
+"""Every message a client sends, checked on the server before viser acts on it.
+
+The page is not a guard: anyone can open the websocket and send what they like. In viser 1.1.1 every
+incoming message of a client is read by one loop (``infra._message_consumer``) that awaits
+``connection.recv()`` and hands each message to the handlers. :func:`install` wraps that ``recv`` of
+each connection as it opens (an infra-level connect callback runs before the loop starts), so every
+message passes here first, whichever panel it is for:
+
+- a message type the app does not use is refused: viser's share-tunnel request among them (a
+  classroom server never publishes itself), file uploads, forms, scene clicks;
+- a GUI update may only carry a ``value``, for an input the page can edit and that is not disabled,
+  checked against the handle's own bounds: a number finite and within ``min``/``max`` (an integer
+  where the value is one), a choice among ``options``, text of at most ``Limits.max_text`` characters,
+  a button's ``True``. viser itself would set any attribute named in the message;
+- numbers in a camera message are finite; a localStorage answer is text;
+- each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
+  wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
+  its connection (websockets' own limit, lowered from viser's 50 MB);
+- a browser page from another origin (its ``Origin`` header is not this server's ``Host``) may not
+  connect: another site open in a student's browser cannot drive the app.
+
+Refused messages are dropped, counted and logged (a few per client): a real page never sends them.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import math
+import time
+from collections import Counter, deque
+from dataclasses import dataclass
+from typing import Any
+from urllib.parse import urlsplit
+
+import msgspec.msgpack
+import viser
+from viser import _messages
+
+log = logging.getLogger(__name__)
+
+# What the page sends in this app (anything else is refused).
+CAMERA = "ViewerCameraMessage"
+GUI_UPDATE = "GuiUpdateMessage"
+STORAGE_ANSWER = "LocalStorageGetItemResponseMessage"
+ALLOWED = frozenset({CAMERA, GUI_UPDATE, STORAGE_ANSWER})
+# The inputs a page lets a person change (a progress bar or an upload button is not edited by a value).
+EDITABLE = (
+    viser.GuiCheckboxHandle, viser.GuiTextHandle, viser.GuiNumberHandle, viser.GuiSliderHandle,
+    viser.GuiMultiSliderHandle, viser.GuiRgbHandle, viser.GuiRgbaHandle, viser.GuiVector2Handle,
+    viser.GuiVector3Handle, viser.GuiButtonHandle, viser.GuiButtonGroupHandle, viser.GuiDropdownHandle,
+)  # fmt: skip
+LOGGED_PER_CLIENT = 20
+
+
+@dataclass(frozen=True)
+class Limits:
+    """What one client may send. The page sends at most 20 input messages a second per panel (its own
+    throttle) and 50 camera messages a second; these leave it room."""
+
+    max_message_bytes: int = 256 * 1024  # a saved lesson progress is ~2 KB; no message of ours is near
+    max_text: int = 2000  # characters in a text box (a lesson answer is refused beyond 500 with a message)
+    input_rate: float = 40.0  # input messages per second, sustained...
+    input_burst: float = 80.0  # ...and in a burst
+    camera_rate: float = 100.0
+    camera_burst: float = 200.0
+
+
+class TokenBucket:
+    """``delay()`` takes one token and says how long to wait until it was there (0 when it was)."""
+
+    def __init__(self, rate: float, burst: float) -> None:
+        self.rate, self.burst = rate, burst
+        self.tokens, self.last = burst, time.monotonic()
+
+    def delay(self, cost: float = 1.0, now: float | None = None) -> float:
+        now = time.monotonic() if now is None else now
+        self.tokens = min(self.burst, self.tokens + (now - self.last) * self.rate)
+        self.last = now
+        self.tokens -= cost
+        return 0.0 if self.tokens >= 0 else -self.tokens / self.rate
+
+
+# -- checks (pure functions: the tests call them on real handles) --------------------------------------
+
+
+def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str | None:
+    """Why this GUI update must not be applied to ``handle`` (None: it may)."""
+    if not isinstance(updates, dict) or list(updates) != ["value"]:
+        shown = sorted(str(k)[:20] for k in updates)[:4] if isinstance(updates, dict) else type(updates)
+        return f"only a value may be sent, not {shown}"
+    if not isinstance(handle, EDITABLE):
+        return f"{type(handle).__name__} is not edited from the page"
+    if handle._impl.removed:
+        return "removed"
+    if handle.disabled:
+        return "disabled"
+    new = updates["value"]
+    if isinstance(handle, viser.GuiButtonHandle):
+        return None if new is True else "a button sends true"
+    return value_refusal(handle, handle._impl.value, new, limits)
+
+
+def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | None:
+    """Why ``new`` cannot replace ``current`` as the value of ``handle`` (None: it can)."""
+    options = getattr(handle, "options", None)
+    if isinstance(current, bool):
+        return None if isinstance(new, bool) else "expected true or false"
+    if isinstance(current, str):
+        if not isinstance(new, str):
+            return "expected text"
+        if options is not None:
+            return None if new in options else "not one of the options"
+        return None if len(new) <= limits.max_text else f"text longer than {limits.max_text} characters"
+    low, high = getattr(handle, "min", None), getattr(handle, "max", None)
+    if isinstance(handle, viser.GuiRgbHandle | viser.GuiRgbaHandle):
+        low, high = 0, 255
+    if isinstance(current, int | float):
+        return number_refusal(new, low, high, integer=isinstance(current, int))
+    if isinstance(current, tuple):
+        if not isinstance(new, list | tuple) or len(new) != len(current):
+            return f"expected {len(current)} numbers"
+        for i, (c, v) in enumerate(zip(current, new)):
+            why = number_refusal(v, _at(low, i), _at(high, i), integer=isinstance(c, int))
+            if why is not None:
+                return f"[{i}]: {why}"
+        return None
+    return f"values of type {type(current).__name__} are not accepted"
+
+
+def number_refusal(value: Any, low: Any = None, high: Any = None, integer: bool = False) -> str | None:
+    """Why ``value`` is not a finite number within [low, high] (an integer if ``integer``)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return "expected a number"
+    try:
+        x = float(value)
+    except OverflowError:
+        return "not a finite number"
+    if not math.isfinite(x):
+        return "not a finite number"
+    if integer and not x.is_integer():
+        return "expected a whole number"
+    if (low is not None and x < low) or (high is not None and x > high):
+        return f"{x:g} is outside [{low}, {high}]"
+    return None
+
+
+def _at(bound: Any, i: int) -> Any:
+    return bound[i] if isinstance(bound, tuple | list) else bound
+
+
+def _finite_numbers(obj: Any) -> bool:
+    if isinstance(obj, bool) or obj is None or isinstance(obj, str):
+        return True
+    if isinstance(obj, int | float):
+        return number_refusal(obj) is None
+    if isinstance(obj, list | tuple):
+        return all(_finite_numbers(x) for x in obj)
+    return False
+
+
+def same_origin(origin: str | None, host: str | None) -> bool:
+    """A page's websocket may connect only from this server's own pages (``Origin`` == ``Host``).
+
+    No ``Origin`` header: not a browser (browsers always send it), which no other site can use.
+
+    >>> same_origin("http://10.0.0.5:8080", "10.0.0.5:8080")
+    True
+    >>> same_origin("http://evil.example", "10.0.0.5:8080"), same_origin("null", "10.0.0.5:8080")
+    (False, False)
+    """
+    if origin is None:
+        return True
+    parts = urlsplit(origin)
+    return parts.scheme in ("http", "https") and host is not None and parts.netloc.lower() == host.lower()
+
+
+# -- the gate -----------------------------------------------------------------------------------------
+
+
+class Gate:
+    """The checks installed on one server (see :func:`install`); counts what it refused."""
+
+    def __init__(self, server: viser.ViserServer, limits: Limits, check_origin: bool) -> None:
+        self.server, self.limits, self.check_origin = server, limits, check_origin
+        self.refused: Counter[str] = Counter()  # reason kind -> count
+        self.recent: deque[tuple[int, str, str]] = deque(maxlen=200)  # (client, kind, reason)
+        self._logged: Counter[int] = Counter()
+
+    async def on_connect(self, conn: Any) -> None:
+        """Runs for each new websocket before viser reads its first message."""
+        client_id = conn.client_id
+        connection = self.server._websock_server._live_connections.get(client_id)
+        if connection is None:
+            return
+        headers = connection.request.headers
+        if self.check_origin and not same_origin(headers.get("Origin"), headers.get("Host")):
+            self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
+            await connection.close(1008, "this page's origin may not connect")
+            return
+        connection.protocol.max_message_size = self.limits.max_message_bytes
+        inputs = TokenBucket(self.limits.input_rate, self.limits.input_burst)
+        camera = TokenBucket(self.limits.camera_rate, self.limits.camera_burst)
+        receive = connection.recv
+
+        async def checked_recv(*args: Any, **kwargs: Any) -> Any:
+            while True:
+                raw = await receive(*args, **kwargs)
+                kind, why = self.check(client_id, raw)
+                bucket = camera if kind == CAMERA else inputs
+                wait = bucket.delay(1.0 + len(raw) / 65536)
+                if wait > 0:
+                    await asyncio.sleep(wait)
+                if why is None:
+                    return raw
+                self._refuse(client_id, kind, why)
+
+        connection.recv = checked_recv
+
+    def check(self, client_id: int, raw: Any) -> tuple[str, str | None]:
+        """(message type, why it is refused or None) for one raw message of ``client_id``."""
+        if not isinstance(raw, bytes):
+            return "text", "not a binary message"
+        try:
+            mapping = msgspec.msgpack.decode(raw)
+        except Exception:  # not msgpack, or nested beyond what the decoder takes
+            return "?", "not msgpack"
+        kind = str(mapping.get("type"))[:60] if isinstance(mapping, dict) else "?"
+        if kind not in ALLOWED:
+            return kind, "not a message this app accepts"
+        try:
+            message = _messages.Message.deserialize(raw)
+        except Exception as exc:  # missing or unknown fields, wrong shapes: viser's own decoder says no
+            return kind, f"malformed ({type(exc).__name__})"
+        if kind == GUI_UPDATE:
+            handle = self._handle(client_id, message.uuid)
+            if handle is None:
+                return kind, "no such input"
+            return kind, update_refusal(handle, message.updates, self.limits)
+        if kind == CAMERA:
+            fields = (message.wxyz, message.position, message.fov, message.near, message.far)
+            fields += (message.look_at, message.up_direction, message.image_height, message.image_width)
+            return kind, None if _finite_numbers(list(fields)) else "camera numbers must be finite"
+        ok = all(isinstance(x, str | None) for x in (message.value, message.error, message.request_uuid))
+        return kind, None if ok else "localStorage answers are text"
+
+    def _handle(self, client_id: int, uuid: Any) -> Any:
+        if not isinstance(uuid, str):
+            return None
+        apis = [self.server.gui]
+        client = self.server._connected_clients.get(client_id)
+        if client is not None:
+            apis.append(client.gui)
+        for api in apis:
+            handle = api._gui_input_handle_from_uuid.get(uuid)
+            if handle is not None:
+                return handle
+        return None
+
+    async def on_disconnect(self, conn: Any) -> None:
+        self._logged.pop(conn.client_id, None)
+
+    def _refuse(self, client_id: int, kind: str, why: str) -> None:
+        self.refused[kind] += 1
+        self.recent.append((client_id, kind, why))
+        self._logged[client_id] += 1
+        n = self._logged[client_id]
+        if n <= LOGGED_PER_CLIENT or n % 1000 == 0:
+            log.warning("client %d: refused %s (%s); %d refused from this client", client_id, kind, why, n)
+
+
+def install(server: viser.ViserServer, limits: Limits = Limits(), check_origin: bool = True) -> Gate:
+    """Check every message of every client of ``server`` from now on (call before clients connect)."""
+    gate = Gate(server, limits, check_origin)
+    ws = server._websock_server
+    ws.on_client_connect(gate.on_connect)  # after viser's own: they run before any message is read
+    ws.on_client_disconnect(gate.on_disconnect)
+    for share in (_messages.ShareUrlRequest, _messages.ShareUrlDisconnect):
+        if share in ws._incoming_handlers:  # refused above already; and nothing left to answer it
+            ws.unregister_handler(share)
+    return gate

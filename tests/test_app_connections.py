@@ -1,0 +1,109 @@
+"""Tabs that come and go: a tab closed right after it connects leaves nothing behind (no view, no
+session or player thread, no client handle), whatever order viser runs the two callbacks in."""
+
+from __future__ import annotations
+
+import asyncio
+import gc
+import threading
+import time
+
+import pytest
+import viser
+
+from app.bench.chromium import free_port
+from app.bench.viser_client import ViserClient
+from app.server import ArmView, Views, start
+from app.session import Session
+
+OURS = ("session-render", "motion-player", "lessons-restore")
+
+
+@pytest.fixture(scope="module")
+def served():
+    a = start(port=free_port())
+    yield a
+    a.stop()
+
+
+def our_threads() -> list[str]:
+    return [t.name for t in threading.enumerate() if t.name in OURS]
+
+
+def alive(kind: type) -> int:
+    gc.collect()
+    return sum(isinstance(o, kind) for o in gc.get_objects())
+
+
+def settle(app, threads: int = 0, timeout: float = 60.0) -> None:
+    """Until every connect and disconnect callback has run and only ``threads`` of ours are left
+    (other tests' servers may hold views of their own)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if len(app.views) == 0 and app.views.pending() == 0 and len(our_threads()) <= threads:
+            return
+        time.sleep(0.1)
+
+
+# The tabs close while their views are built: viser warns that it drops what is queued for them.
+@pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+def test_quick_connect_and_close_cycles_leave_nothing_behind(served):
+    settle(served, threads=len(our_threads()))
+    baseline = {
+        "threads": sorted(our_threads()),
+        "views": alive(ArmView),
+        "sessions": alive(Session),
+        "clients": alive(viser.ClientHandle),
+    }
+
+    async def cycles(n: int) -> None:
+        for i in range(n):
+            client = ViserClient(f"ws://127.0.0.1:{served.server.get_port()}")
+            await client.connect()  # the camera message: viser now calls our connect callback...
+            if i % 3:
+                await asyncio.sleep(0.02 * (i % 5))  # ...and the tab closes at various points of the build
+            await client.close()
+
+    asyncio.run(cycles(30))
+    settle(served, threads=len(baseline["threads"]))
+    assert len(served.views) == 0 and served.views.pending() == 0
+    assert sorted(our_threads()) == baseline["threads"]
+    assert alive(ArmView) == baseline["views"] and alive(Session) == baseline["sessions"]
+    assert alive(viser.ClientHandle) <= baseline["clients"]
+
+
+class _View:
+    """Stands in for an ArmView: records whether it was closed."""
+
+    def __init__(self) -> None:
+        self.closed = False
+
+    def close(self) -> None:
+        self.closed = True
+
+
+@pytest.mark.parametrize(
+    "order",
+    [
+        ("begin", "finish", "leave"),  # the usual order
+        ("begin", "leave", "finish"),  # the tab closed while its view was being built
+        ("leave", "begin", "finish"),  # the disconnect callback ran before the connect callback
+    ],
+)
+def test_views_close_each_built_view_exactly_once_in_any_order(order):
+    views, built, closed = Views(), _View(), []
+    building = True
+    for step in order:
+        if step == "begin":
+            building = views.begin(7)
+        elif step == "finish":
+            if building:
+                stale = views.finish(7, built)
+                if stale is not None:
+                    closed.append(stale)
+        else:
+            left = views.leave(7)
+            if left is not None:
+                closed.append(left)
+    assert closed in ([built], []) and (closed == [built]) == building
+    assert len(views) == 0 and views.pending() == 0

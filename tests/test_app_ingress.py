@@ -1,0 +1,204 @@
+"""Crafted messages over a real websocket, as anyone can send them: the server checks every value against
+the bounds and options the page shows, caps what one client may send, refuses the share tunnel and
+pages from other origins -- and keeps serving the others."""
+
+from __future__ import annotations
+
+import asyncio
+import math
+import time
+
+import pytest
+
+from app.bench.load import TORQUE_TABLE, ready_client
+from app.bench.viser_client import ViserClient
+from app.server import start
+
+
+@pytest.fixture(scope="module")
+def served():
+    """The app, one arm per tab (the default mode), on a free port."""
+    from app.bench.chromium import free_port
+
+    a = start(port=free_port())
+    yield a
+    a.stop()
+
+
+def url(app) -> str:
+    return f"ws://127.0.0.1:{app.server.get_port()}"
+
+
+async def connect(app) -> tuple[ViserClient, object]:
+    """A client with its whole GUI, and the server's view of it."""
+    known = set(app.views)
+    client = await ready_client(url(app))
+    deadline = time.monotonic() + 10
+    while not (set(app.views) - known) and time.monotonic() < deadline:
+        await asyncio.sleep(0.02)
+    (view_id,) = set(app.views) - known
+    return client, app.views[view_id]
+
+
+async def round_trip(client: ViserClient, value: float) -> None:
+    """Move θ1 and wait for the torque table to come back: every earlier message has been handled."""
+    slider = client.find("GuiSliderMessage", "θ1 [deg]")
+    table = client.find("GuiHtmlMessage", contains=TORQUE_TABLE)
+    waiting = asyncio.ensure_future(
+        client.wait_message(lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table, 10)
+    )
+    await asyncio.sleep(0)
+    await client.send(slider, value)
+    await waiting
+
+
+CRAFTED = [
+    # (label of the input, message type, updates): each one the page could never send.
+    ("duration [s]", "GuiSliderMessage", {"value": 10000.0}),  # the lab would allocate gigabytes
+    ("duration [s]", "GuiSliderMessage", {"value": -3.0}),
+    ("duration [s]", "GuiSliderMessage", {"value": "10"}),
+    ("duration [s]", "GuiSliderMessage", {"max": 1e6}),  # widen the bounds, then...
+    ("duration [s]", "GuiSliderMessage", {"value": 20.0, "update_cb": []}),  # ...or unhook the panel
+    ("harmonics", "GuiSliderMessage", {"value": 7.5}),
+    ("θ2 [deg]", "GuiSliderMessage", {"value": math.nan}),
+    ("θ2 [deg]", "GuiSliderMessage", {"value": math.inf}),
+    ("θ̇1 [rad/s]", "GuiSliderMessage", {"value": 1e9}),
+    ("trajectory", "GuiDropdownMessage", {"value": "<img src=x onerror=alert(1)>"}),
+    ("noise seed", "GuiTextMessage", {"value": "7" * 100_000}),
+    ("Vertical plane (gravity)", "GuiCheckboxMessage", {"value": "yes"}),
+]
+
+
+def _value(view, label: str):
+    handles = {
+        "duration [s]": view.identification.gui_duration,
+        "harmonics": view.identification.gui_harmonics,
+        "θ2 [deg]": view.controls.sliders["q", 1],
+        "θ̇1 [rad/s]": view.controls.sliders["qd", 0],
+        "trajectory": view.identification.gui_kind,
+        "noise seed": view.identification.gui_seed,
+        "Vertical plane (gravity)": view.controls.gui_vertical,
+    }
+    h = handles[label]
+    return h.value, getattr(h, "max", None), len(h._impl.update_cb)
+
+
+def test_values_outside_what_the_page_offers_are_refused(served):
+    async def main():
+        client, view = await connect(served)
+        try:
+            for i, (label, kind, updates) in enumerate(CRAFTED):
+                before = _value(view, label)
+                uuid = client.find(kind, label)
+                await client.send_raw({"type": "GuiUpdateMessage", "uuid": uuid, "updates": updates})
+                await round_trip(client, 5.0 * (i + 1))  # handled in order: the crafted one came first
+                assert _value(view, label) == before, (label, updates)
+            assert view.session.state.qd[0] == 0.0 and math.isfinite(view.session.state.q[1])
+            refused = [why for _, kind, why in served.gate.recent if kind == "GuiUpdateMessage"]
+            assert len(refused) >= len(CRAFTED)
+            assert any("outside [2.0, 30.0]" in why for why in refused)
+            assert any("only a value may be sent" in why for why in refused)
+            assert any("not one of the options" in why for why in refused)
+        finally:
+            await client.close()
+
+    asyncio.run(main())
+
+
+def test_a_disabled_button_cannot_be_pressed(served):
+    async def main():
+        client, view = await connect(served)
+        try:
+            lab = view.identification
+            lab.gui_run.disabled = True  # as while a run is in flight
+            await client.send(client.find("GuiButtonMessage", "Run the identification"), True)
+            await round_trip(client, 12.0)
+            assert not lab.busy
+        finally:
+            await client.close()
+
+    asyncio.run(main())
+
+
+def test_the_share_tunnel_is_refused(served):
+    asked = []
+    served.server.request_share_url = lambda *a, **k: asked.append(a)  # what viser's handler would call
+
+    async def main():
+        client, _ = await connect(served)
+        try:
+            await client.send_raw({"type": "ShareUrlRequest"})
+            await round_trip(client, 14.0)
+            await asyncio.sleep(0.5)  # viser's handler runs in its thread pool
+        finally:
+            await client.close()
+
+    try:
+        asyncio.run(main())
+    finally:
+        del served.server.request_share_url
+    assert asked == [] and served.server._share_tunnel is None
+    assert served.gate.refused["ShareUrlRequest"] >= 1
+
+
+def test_one_flooding_client_is_slowed_and_the_others_keep_being_served(served):
+    limits = served.gate.limits
+
+    async def main():
+        flooder, flooded = await connect(served)
+        other, _ = await connect(served)
+        try:
+            seen = []
+            flooded.session.subscribe(lambda r: seen.append(r.state.q[0]))
+            slider = flooder.find("GuiSliderMessage", "θ1 [deg]")
+            start = time.monotonic()
+            for i in range(2000):  # 2000 distinct values, as fast as the socket takes them
+                await flooder.send(slider, float(-170 + (i % 340)))
+            await round_trip(other, 20.0)  # served meanwhile
+            elapsed = time.monotonic() - start
+            accepted = flooded.session._version
+            return accepted, elapsed
+        finally:
+            await asyncio.gather(flooder.close(), other.close())
+
+    accepted, elapsed = asyncio.run(main())
+    # Each accepted update bumps the session's version once; a few more come from building the view.
+    assert accepted <= limits.input_burst + limits.input_rate * elapsed + 20
+
+
+def test_a_huge_message_closes_only_its_sender(served):
+    async def main():
+        sender, view = await connect(served)
+        other, _ = await connect(served)
+        try:
+            box = sender.find("GuiTextMessage", "noise seed")
+            before = view.identification.gui_seed.value
+            await sender.send(box, "9" * 1_000_000)
+            await sender.wait_for(lambda: sender.closed_reason is not None, 10)
+            assert sender.closed_reason.startswith("1009")  # websockets: message too big
+            assert view.identification.gui_seed.value == before
+            await round_trip(other, 25.0)
+        finally:
+            await asyncio.gather(sender.close(), other.close())
+
+    asyncio.run(main())
+
+
+def test_a_page_from_another_origin_cannot_connect(served):
+    port = served.server.get_port()
+
+    async def main():
+        views = len(served.views)
+        evil = ViserClient(url(served), origin="http://evil.example")
+        await evil.connect()
+        await evil.wait_for(lambda: evil.closed_reason is not None, 10)
+        assert evil.closed_reason.startswith("1008")
+        await asyncio.sleep(0.5)
+        assert len(served.views) == views and not evil.elements
+        own = ViserClient(url(served), origin=f"http://127.0.0.1:{port}")
+        await own.connect()
+        await own.wait_for(lambda: any(TORQUE_TABLE in e.text for e in own.elements.values()), 30)
+        await asyncio.sleep(2.0)  # let its view finish building before it leaves
+        await own.close()
+
+    asyncio.run(main())

@@ -1,0 +1,144 @@
+"""The job runner: heavy work in worker processes, bounded per server and per client, queued in order,
+reporting progress, results and failures through the panel's callbacks."""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+
+import pytest
+
+from app.jobs import JobRefused, JobRunner
+
+
+def slow_square(x: float, seconds: float, progress) -> float:
+    """A job: reports progress, takes ``seconds``, returns x² and the worker's pid."""
+    for i in range(4):
+        progress("working", i / 4)
+        time.sleep(seconds / 4)
+    return x * x, os.getpid()
+
+
+def fail_with(kind: str, progress) -> None:
+    if kind == "memory":
+        raise MemoryError
+    raise ValueError("no such motion")
+
+
+class Recorder:
+    """The callbacks of one job, recorded in the order they came."""
+
+    def __init__(self) -> None:
+        self.events: list[tuple] = []
+        self.finished = threading.Event()
+
+    def callbacks(self) -> dict:
+        return {
+            "on_queued": lambda place: self.events.append(("queued", place)),
+            "on_start": lambda: self.events.append(("start",)),
+            "on_progress": lambda step, f: self.events.append(("progress", step, f)),
+            "on_done": self._done,
+            "on_error": self._error,
+        }
+
+    def _done(self, result) -> None:
+        self.events.append(("done", result))
+        self.finished.set()
+
+    def _error(self, exc) -> None:
+        self.events.append(("error", exc))
+        self.finished.set()
+
+    def kinds(self) -> list[str]:
+        return [e[0] for e in self.events]
+
+
+@pytest.fixture(scope="module")
+def processes():
+    runner = JobRunner(workers=1, per_owner=1)
+    yield runner
+    runner.close()
+
+
+def test_a_job_runs_in_a_worker_process_and_reports_progress_then_its_result(processes):
+    rec = Recorder()
+    processes.owner("a").submit(slow_square, 3.0, 0.2, **rec.callbacks())
+    assert rec.finished.wait(60)
+    (kind, (value, pid)) = rec.events[-1]
+    assert kind == "done" and value == 9.0
+    assert pid != os.getpid()  # not in the server's interpreter: the GIL is not shared
+    assert rec.kinds()[0] == "start" and "progress" in rec.kinds()
+
+
+def test_failures_reach_the_panel_as_exceptions(processes):
+    for kind, expected in (("memory", MemoryError), ("value", ValueError)):
+        rec = Recorder()
+        processes.owner("a").submit(fail_with, kind, **rec.callbacks())
+        assert rec.finished.wait(60)
+        assert rec.events[-1][0] == "error" and isinstance(rec.events[-1][1], expected)
+
+
+def test_one_job_per_client_and_the_queue_says_each_place():
+    runner = JobRunner(workers=1, per_owner=1, processes=False)
+    try:
+        recs = [Recorder() for _ in range(4)]
+        for i, rec in enumerate(recs):
+            runner.owner(i).submit(slow_square, float(i), 0.2, **rec.callbacks())
+        with pytest.raises(JobRefused, match="already have a computation"):
+            runner.owner(2).submit(slow_square, 1.0, 0.0)
+        assert runner.stats() == {"running": 1, "queued": 3, "workers": 1}
+        for rec in recs:
+            assert rec.finished.wait(30)
+        # Client 3 waited third in line, then second, then first, then ran.
+        places = [e[1] for e in recs[3].events if e[0] == "queued"]
+        assert places == [3, 2, 1]
+        assert recs[0].events[0] == ("start",) and recs[3].kinds()[-1] == "done"
+        finished_order = sorted(range(4), key=lambda i: recs[i].events[-1][1][0])  # results are i²
+        assert finished_order == [0, 1, 2, 3]
+    finally:
+        runner.close()
+
+
+def test_the_server_bound_holds_and_a_full_queue_is_refused():
+    runner = JobRunner(workers=2, per_owner=1, max_queued=2, processes=False)
+    try:
+        running = []
+        lock = threading.Lock()
+        peak = [0]
+
+        def counted(progress):
+            with lock:
+                running.append(1)
+                peak[0] = max(peak[0], len(running))
+            time.sleep(0.2)
+            with lock:
+                running.pop()
+
+        recs = [Recorder() for _ in range(4)]
+        for i, rec in enumerate(recs):
+            runner.owner(i).submit(counted, **rec.callbacks())
+        with pytest.raises(JobRefused, match="busy"):
+            runner.owner(99).submit(counted)
+        for rec in recs:
+            assert rec.finished.wait(30)
+        assert peak[0] == 2
+    finally:
+        runner.close()
+
+
+def test_a_client_that_leaves_has_its_queued_jobs_dropped():
+    runner = JobRunner(workers=1, per_owner=1, processes=False)
+    try:
+        first, second = Recorder(), Recorder()
+        runner.owner("stays").submit(slow_square, 1.0, 0.3, **first.callbacks())
+        runner.owner("leaves").submit(slow_square, 2.0, 0.0, **second.callbacks())
+        runner.owner("leaves").cancel()
+        assert first.finished.wait(30)
+        time.sleep(0.2)
+        assert "start" not in second.kinds() and not second.finished.is_set()
+        assert runner.stats()["queued"] == 0
+        runner.owner("leaves").submit(slow_square, 2.0, 0.0, **second.callbacks())  # may come back
+        assert second.finished.wait(30)
+    finally:
+        runner.close()
