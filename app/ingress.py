@@ -56,12 +56,13 @@ LOGGED_PER_CLIENT = 20
 @dataclass(frozen=True)
 class Limits:
     """What one client may send. The page sends at most 20 input messages a second per panel (its own
-    throttle) and 50 camera messages a second; these leave it room."""
+    throttle: a slider dragged without pause) and 50 camera messages a second; a person drives one
+    control at a time. A page never waits; a flood costs the server what 20 inputs a second cost."""
 
     max_message_bytes: int = 256 * 1024  # a saved lesson progress is ~2 KB; no message of ours is near
     max_text: int = 2000  # characters in a text box (a lesson answer is refused beyond 500 with a message)
-    input_rate: float = 40.0  # input messages per second, sustained...
-    input_burst: float = 80.0  # ...and in a burst
+    input_rate: float = 20.0  # input messages per second, sustained...
+    input_burst: float = 60.0  # ...and in a burst
     camera_rate: float = 100.0
     camera_burst: float = 200.0
 
@@ -120,7 +121,7 @@ def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | 
     if isinstance(current, tuple):
         if not isinstance(new, list | tuple) or len(new) != len(current):
             return f"expected {len(current)} numbers"
-        for i, (c, v) in enumerate(zip(current, new)):
+        for i, (c, v) in enumerate(zip(current, new, strict=True)):
             why = number_refusal(v, _at(low, i), _at(high, i), integer=isinstance(c, int))
             if why is not None:
                 return f"[{i}]: {why}"
@@ -191,7 +192,7 @@ class Gate:
         """Runs for each new websocket before viser reads its first message."""
         client_id = conn.client_id
         connection = self.server._websock_server._live_connections.get(client_id)
-        if connection is None:
+        if connection is None or connection.request is None:
             return
         headers = connection.request.headers
         if self.check_origin and not same_origin(headers.get("Origin"), headers.get("Host")):
@@ -232,17 +233,21 @@ class Gate:
             message = _messages.Message.deserialize(raw)
         except Exception as exc:  # missing or unknown fields, wrong shapes: viser's own decoder says no
             return kind, f"malformed ({type(exc).__name__})"
-        if kind == GUI_UPDATE:
+        if isinstance(message, _messages.GuiUpdateMessage):
             handle = self._handle(client_id, message.uuid)
             if handle is None:
                 return kind, "no such input"
             return kind, update_refusal(handle, message.updates, self.limits)
-        if kind == CAMERA:
-            fields = (message.wxyz, message.position, message.fov, message.near, message.far)
-            fields += (message.look_at, message.up_direction, message.image_height, message.image_width)
-            return kind, None if _finite_numbers(list(fields)) else "camera numbers must be finite"
-        ok = all(isinstance(x, str | None) for x in (message.value, message.error, message.request_uuid))
-        return kind, None if ok else "localStorage answers are text"
+        if isinstance(message, _messages.ViewerCameraMessage):
+            m = message
+            numbers = [m.wxyz, m.position, m.fov, m.near, m.far, m.look_at, m.up_direction]
+            numbers += [m.image_height, m.image_width]
+            return kind, None if _finite_numbers(numbers) else "camera numbers must be finite"
+        if isinstance(message, _messages.LocalStorageGetItemResponseMessage):
+            texts = (message.value, message.error, message.request_uuid)
+            ok = all(isinstance(x, str | None) for x in texts)
+            return kind, None if ok else "localStorage answers are text"
+        return kind, "not a message this app accepts"
 
     def _handle(self, client_id: int, uuid: Any) -> Any:
         if not isinstance(uuid, str):

@@ -7,6 +7,7 @@ every other tab's slider to a crawl), and reports progress through a callback. T
 - runs at most ``workers`` jobs at once on the server, at most ``per_owner`` for one owner (a client,
   or everyone together with ``--shared``); more is refused with a message, not queued for ever;
 - keeps the others in a first-come queue and tells each queued job its place in line;
+- runs its workers at a lower priority (``nice``): when the cores are busy, serving comes first;
 - calls the panel's callbacks from one thread of its own, never from the worker: ``on_queued(place)``,
   ``on_start()``, ``on_progress(step, fraction)``, then exactly one of ``on_done(result)`` or
   ``on_error(exception)``;
@@ -45,6 +46,7 @@ from typing import Any
 log = logging.getLogger(__name__)
 Progress = Callable[[str, float], None]
 PROGRESS_EVERY = 0.1  # s: at most ten progress reports a second per job cross the process boundary
+WORKER_NICENESS = 10  # worker processes yield the CPU to the serving process when both want it
 
 
 class JobRefused(Exception):
@@ -103,6 +105,8 @@ _progress_queue: Any = None  # set in each worker process by _init_worker
 def _init_worker(progress_queue: Any) -> None:
     global _progress_queue
     _progress_queue = progress_queue
+    if hasattr(os, "nice"):
+        os.nice(WORKER_NICENESS)
 
 
 def _run_in_worker(job_id: int, fn: Callable[..., Any], args: tuple[Any, ...]) -> Any:

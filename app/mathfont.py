@@ -2,7 +2,7 @@
 
 Browsers render MathML natively but bring no math font: without one, brackets and accents do not
 stretch. The full STIX Two Math is 1.5 MB, and viser takes seconds to carry a message that large to a new
-tab (measured: a 2 MB HTML element delayed the first torques by 3-4 s). So the app ships a subset --
+tab (the first torques of the page waited for it). So the app ships a subset --
 Latin, Greek, the mathematical italic letters Chromium draws <mi> with, operators and fences with
 their stretchy variants (the MATH table is kept) -- of ~100 KB.
 
@@ -62,6 +62,14 @@ def css() -> str:
         "math{font-family:'STIX Two Math',math;font-size:1.05em}"
         ".idm-eq{overflow-x:auto;padding:2px 0}"
         ".idm-values{font-family:ui-monospace,monospace;font-size:0.85em;margin:0 0 6px 0}"
+        # Formulas and their values in two elements, rows of one height: the values' table is pulled
+        # up over the formulas' last column by its own height (viser stacks two HTML elements with no gap).
+        ".idm-rows{border-collapse:collapse;width:100%;--idm-row:2.2em}"
+        ".idm-rows tr{height:var(--idm-row)}.idm-rows td{padding:0 2px;white-space:nowrap}"
+        ".idm-slot{width:6.5em}"
+        ".idm-overlay{pointer-events:none;"
+        "margin-top:calc(-1*var(--idm-n)*var(--idm-row))}"
+        ".idm-overlay td{text-align:right}"
         "</style>"
     )
 
@@ -74,7 +82,7 @@ def make_subset(source: Path, target: Path = SUBSET) -> int:
     options.layout_features = ["ssty", "flac", "dtls", "kern", "mark", "mkmk", "ccmp"]  # what MathML asks for
     options.hinting = False  # screens do without, and it halves the size
     options.drop_tables = [t for t in options.drop_tables if t != "MATH"]
-    options.name_IDs = ["*"]  # keep the copyright and licence records
+    options.set(name_IDs=["*"])  # keep the copyright and licence records
     options.notdef_outline = True
     font = subset.load_font(str(source), options)
     subsetter = subset.Subsetter(options)

@@ -188,13 +188,13 @@ def test_a_page_from_another_origin_cannot_connect(served):
     port = served.server.get_port()
 
     async def main():
-        views = len(served.views)
+        before = set(served.views)
         evil = ViserClient(url(served), origin="http://evil.example")
         await evil.connect()
         await evil.wait_for(lambda: evil.closed_reason is not None, 10)
         assert evil.closed_reason.startswith("1008")
         await asyncio.sleep(0.5)
-        assert len(served.views) == views and not evil.elements
+        assert not set(served.views) - before and not evil.elements  # no view was built for it
         own = ViserClient(url(served), origin=f"http://127.0.0.1:{port}")
         await own.connect()
         await own.wait_for(lambda: any(TORQUE_TABLE in e.text for e in own.elements.values()), 30)

@@ -41,7 +41,7 @@ def test_a_run_shows_the_pipelines_own_estimates(lab):
     config = lab.config()
     expected = run(config, trajectory=lab.trajectory)
     html = lab.gui_results.content
-    for name, value in zip(expected.names, expected.estimate.K):
+    for name, value in zip(expected.names, expected.estimate.K, strict=True):
         shown = float(re.search(rf'data-estimate="{name}">([-+0-9.e]+)<', html).group(1))
         assert shown == pytest.approx(value, rel=1e-4)
     assert "Done" in lab.notice.text
@@ -96,7 +96,7 @@ def test_downloads_carry_the_data_and_the_results(lab):
 def test_a_choice_the_page_does_not_offer_is_explained_and_the_panel_stays_usable(lab):
     lab.gui_kind._impl.value = "no such trajectory"  # past the ingress checks, as a bug could let it
     lab._start(design_only=True)
-    assert "trajectory: choose one of the list" in lab.notice.text
+    assert "trajectory must be one of" in lab.notice.text
     assert not lab.busy and not lab.gui_run.disabled
     lab.gui_kind.value = TRAJECTORY_LABELS["random"]
     lab._start(design_only=True)

@@ -310,7 +310,8 @@ async def connect_cycles(server: ServerProcess, cycles: int) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=__doc__.split("\n\n")[0])
+    title = (__doc__ or "").split("\n\n")[0]
+    ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=title)
     ap.add_argument("--scenario", choices=("sliders", "heavy", "connect"), default="sliders")
     ap.add_argument("--clients", type=int, nargs="+", default=[10, 50, 100], help="slider clients")
     ap.add_argument("--rate", type=float, default=5.0, help="slider moves per second per client (5)")

@@ -18,15 +18,18 @@ import numpy as np
 import viser
 import viser.uplot
 
-from dynamics import MODELS
+from dynamics import MODELS, STANDARD_NAMES
+from dynamics.choices import one_of
 from dynamics.identification import (
     CRITERIA,
+    ESTIMATORS,
     FilterConfig,
     FourierTrajectory,
     LabConfig,
     LabResult,
     MeasurementConfig,
     OptimiserConfig,
+    Parallel,
     as_json,
     csv_text,
     excitation_of,
@@ -38,6 +41,14 @@ from dynamics.identification import (
 from ..inputs import parse_number
 from ..jobs import Job, JobRefused, Owner, Progress
 from ..safe_text import Notice, text_html
+from ..theme import (
+    ESTIMATE_COLOR,
+    JOINT_COLORS,
+    MEASURED_COLOR,
+    PREDICTED_COLOR,
+    TRUE_COLOR,
+    WARNING_COLOR,
+)
 
 log = logging.getLogger(__name__)
 
@@ -48,10 +59,10 @@ TRAJECTORY_LABELS = {
     "one_joint_still": "poor: one joint still",
     "one_sign_speeds": "poor: speeds of one sign",
 }
+PARALLEL_MODES: dict[str, Parallel] = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
 PLOT_POINTS = 400
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
 KIND_FROM_LABEL = {label: kind for kind, label in TRAJECTORY_LABELS.items()}
-PARALLEL = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
 
 
 def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
@@ -66,20 +77,14 @@ def _thin(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
     return tuple(np.ascontiguousarray(a[::step], dtype=np.float64) for a in arrays)
 
 
-def scaled(trajectory: FourierTrajectory, fraction: float) -> FourierTrajectory:
-    """The same motion with ``fraction`` of its amplitude about q0 (speeds and accelerations follow)."""
-    return FourierTrajectory(
-        trajectory.base_frequency, trajectory.a * fraction, trajectory.b * fraction, trajectory.q0
-    )
-
-
 def results_html(r: LabResult) -> str:
     """The table of estimates: true, estimate, error, σ%; an error beyond 3σ is shown in red."""
     e = r.estimate
     rows = []
-    for name, true, est, err, sig, spct in zip(r.names, r.true_K, e.K, r.error_pct, e.sigma, e.sigma_pct):
-        beyond = abs(est - true) > 3 * sig
-        style = ' style="color:#c92a2a"' if beyond else ""
+    for name, true, est, err, spct, beyond in zip(
+        r.names, r.true_K, e.K, r.error_pct, e.sigma_pct, r.beyond_3sigma, strict=True
+    ):
+        style = f' style="color:{WARNING_COLOR}"' if beyond else ""
         rows.append(
             f'<tr{style}><td>{name}</td><td>{true:.5g}</td><td data-estimate="{name}">{est:.5g}</td>'
             f"<td>{err:+.3f}</td><td>{spct:.3f}</td></tr>"
@@ -90,7 +95,7 @@ def results_html(r: LabResult) -> str:
     verdict = (
         "physically consistent"
         if r.consistency.physical
-        else f"<b style='color:#c92a2a'>not physically possible</b>:<ul>{problems}</ul>"
+        else f"<b style='color:{WARNING_COLOR}'>not physically possible</b>:<ul>{problems}</ul>"
     )
     constrained = ""
     if r.constrained_validation is not None:
@@ -141,7 +146,7 @@ def lab_job(
     t = sample_times(config.measurement.duration, config.measurement.fs)
     if designed is None:
         designed = make_trajectory(config, t, progress)
-    trajectory = scaled(designed, amplitude)
+    trajectory = designed.scaled((amplitude, amplitude))  # of the amplitude about q0; speeds follow
     q, qd, qdd = trajectory.evaluate(t)
     excitation = excitation_of(q, qd, qdd, config.robot, config.model).summary()
     plot = _thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
@@ -156,13 +161,6 @@ def failure_message(exc: BaseException) -> str:
     if isinstance(exc, ValueError | FloatingPointError | np.linalg.LinAlgError | JobRefused):
         return str(exc)
     return f"the computation failed ({type(exc).__name__}: {exc}); change a knob and try again"
-
-
-def _choice(handle: viser.GuiDropdownHandle, mapping: dict[str, str], what: str) -> str:
-    try:
-        return mapping[handle.value]
-    except KeyError:
-        raise ValueError(f"{what}: choose one of the list") from None
 
 
 class IdentificationPanel:
@@ -197,7 +195,7 @@ class IdentificationPanel:
             )
             self.gui_design = gui.add_button("Design the trajectory", icon=viser.Icon.WAVE_SINE)
             self.gui_excitation = gui.add_markdown("")
-            angles = _series(("θ1 [deg]", "#1f77b4"), ("θ2 [deg]", "#ff7f0e"))
+            angles = _series(("θ1 [deg]", JOINT_COLORS[0]), ("θ2 [deg]", JOINT_COLORS[1]))
             self.gui_traj_plot = gui.add_uplot(
                 (np.zeros(2),) * 3, angles, title="reference trajectory", scales=_X, aspect=2.2
             )
@@ -224,13 +222,13 @@ class IdentificationPanel:
                 "cutoff [Hz]", initial_value="auto", hint="auto: 5 × the bandwidth"
             )
             self.gui_parallel = gui.add_dropdown(
-                "parallel filter", ("Γ and W alike", "Γ only (wrong)", "none"), initial_value="Γ and W alike"
+                "parallel filter", tuple(PARALLEL_MODES), initial_value="Γ and W alike"
             )
             self.gui_decimate = gui.add_checkbox("decimate", initial_value=True)
             self.gui_exact = gui.add_checkbox("exact q̇, q̈ (no measurement)", initial_value=False)
         with gui.add_folder("4. Estimate"):
             self.gui_model = gui.add_dropdown("model", tuple(MODELS), initial_value="vertical_friction")
-            self.gui_estimator = gui.add_dropdown("estimator", ("wls", "ols"), initial_value="wls")
+            self.gui_estimator = gui.add_dropdown("estimator", ESTIMATORS, initial_value="wls")
             self.gui_constrained = gui.add_checkbox("also a physically constrained fit", initial_value=False)
             self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
             self.gui_progress = gui.add_progress_bar(0.0, animated=False)
@@ -240,17 +238,17 @@ class IdentificationPanel:
             self.gui_base_params = gui.add_markdown("")
             self.gui_joint = gui.add_dropdown("derivatives of joint", ("1", "2"), initial_value="1")
             self.gui_qd_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, _series(("true θ̇", "#222222"), ("estimated θ̇", "#d62728")),
+                (np.zeros(2),) * 3, _series(("true θ̇", TRUE_COLOR), ("estimated θ̇", ESTIMATE_COLOR)),
                 title="θ̇ [rad/s]: true vs estimated", scales=_X, aspect=2.2,
             )  # fmt: skip
             self.gui_qdd_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, _series(("true θ̈", "#222222"), ("estimated θ̈", "#d62728")),
+                (np.zeros(2),) * 3, _series(("true θ̈", TRUE_COLOR), ("estimated θ̈", ESTIMATE_COLOR)),
                 title="θ̈ [rad/s²]: true vs estimated", scales=_X, aspect=2.2,
             )  # fmt: skip
             self.gui_val_plot = [
                 gui.add_uplot(
                     (np.zeros(2),) * 3,
-                    _series(("measured", "#adb5bd"), ("predicted with K̂", "#1f77b4")),
+                    _series(("measured", MEASURED_COLOR), ("predicted with K̂", PREDICTED_COLOR)),
                     title=f"validation Γ{j + 1} [N·m]",
                     scales=_X,
                     aspect=2.2,
@@ -273,7 +271,7 @@ class IdentificationPanel:
 
     def config(self) -> LabConfig:
         """The LabConfig the knobs describe (ValueError, in words, for a bad one)."""
-        kind = _choice(self.gui_kind, KIND_FROM_LABEL, "trajectory")
+        kind = KIND_FROM_LABEL[one_of("trajectory", self.gui_kind.value, tuple(KIND_FROM_LABEL))]
         seed = int(parse_number("noise seed", self.gui_seed.value, "", 0, 2**31 - 1))
         robot_seed = int(parse_number("robot seed", self.gui_robot_seed.value, "", 0, 2**31 - 1))
         counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e7))
@@ -290,7 +288,7 @@ class IdentificationPanel:
             ),
             source="idm" if self.gui_source.value.startswith("the IDM") else "closed_loop",
         )
-        parallel = _choice(self.gui_parallel, PARALLEL, "parallel filter")
+        parallel = PARALLEL_MODES[one_of("parallel filter", self.gui_parallel.value, tuple(PARALLEL_MODES))]
         filters = FilterConfig(
             cutoff=cutoff,
             filter_positions=self.gui_filter.value,
@@ -300,7 +298,7 @@ class IdentificationPanel:
         optimiser = OptimiserConfig(
             harmonics=int(self.gui_harmonics.value),
             base_frequency=float(self.gui_base.value),
-            criterion=self.gui_criterion.value,
+            criterion=one_of("optimise", self.gui_criterion.value, CRITERIA),
         )
         return LabConfig(
             model=self.gui_model.value,
@@ -312,7 +310,7 @@ class IdentificationPanel:
             measurement=measurement,
             filters=filters,
             derivatives="exact" if self.gui_exact.value else "estimated",
-            estimator=self.gui_estimator.value,
+            estimator=one_of("estimator", self.gui_estimator.value, ESTIMATORS),
             constrained=self.gui_constrained.value,
         )
 
@@ -384,7 +382,8 @@ class IdentificationPanel:
 
     def _show_result(self, r: LabResult) -> None:
         self.gui_results.content = results_html(r)
-        text = [f"**Base parameters of the standard model on this motion** (rank {r.base.rank} of 14).", ""]
+        rank = f"rank {r.base.rank} of {len(STANDARD_NAMES)}"
+        text = [f"**Base parameters of the standard model on this motion** ({rank}).", ""]
         text += ["QR with column pivoting (the largest column first):"]
         text += [f"- `{line}`" for line in r.base.describe(r.truth)]
         if r.base_note is not None:

@@ -78,6 +78,7 @@ class LessonPanel:
         self._lock = threading.Lock()  # two quick picks must not refill the folder at once
         self._watch: str | None = None
         self._current = 0
+        self._wanted: int | None = None  # the latest pick not laid out yet
         titles = tuple(f"{lesson.number}. {lesson.title}" for lesson in self.course)
         self.gui_pick = gui.add_dropdown("Lesson", titles, initial_value=titles[0])
         self.gui_progress = gui.add_markdown("")
@@ -124,9 +125,22 @@ class LessonPanel:
             self._storage.set_item(STORAGE_KEY, json.dumps(self.progress.to_dict()))
 
     def show(self, index: int) -> None:
-        """Empty the lesson folder and lay out lesson ``index``."""
-        with self._lock:
-            self._show(index)
+        """Empty the lesson folder and lay out lesson ``index``.
+
+        Picks that come while a lesson is being laid out are not laid out one after the other: the
+        thread laying out goes on with the latest pick, the others return (a burst costs one or two)."""
+        self._wanted = index
+        while self._lock.acquire(blocking=False):
+            try:
+                wanted = self._wanted
+                if wanted is None:
+                    return
+                self._wanted = None
+                self._show(wanted)
+            finally:
+                self._lock.release()
+            if self._wanted is None:
+                return
 
     def _show(self, index: int) -> None:
         for handle in self._handles:
