@@ -6,8 +6,7 @@ import argparse
 import sys
 import time
 
-from .jobs import default_workers
-from .server import start
+from .jobs import default_workers  # light: worker processes import this module again
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -47,6 +46,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from .server import start  # here, not at the top: a spawned job worker imports this module
+
     args = parse_args(argv)
     try:
         app = start(

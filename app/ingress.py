@@ -17,7 +17,9 @@ message passes here first, whichever panel it is for:
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
   its connection (websockets' own limit, lowered from viser's 50 MB);
 - a browser page from another origin (its ``Origin`` header is not this server's ``Host``) may not
-  connect: another site open in a student's browser cannot drive the app.
+  connect: another site open in a student's browser cannot drive the app. (viser calls
+  ``websockets.serve`` itself, with no way to pass ``origins=`` or a second ``process_request``; the
+  check runs in the connect callback instead, before any message is read, and closes with 1008.)
 
 Refused messages are dropped, counted and logged (a few per client): a real page never sends them.
 """

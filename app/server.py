@@ -287,7 +287,8 @@ def start(
     """Start serving (returns at once; the server runs in background threads).
 
     ``workers``: how many heavy jobs run at once (default: one core left for serving), in worker
-    processes unless ``job_processes`` is False (threads of this process, sharing its GIL)."""
+    processes unless ``job_processes`` is False (threads of this process, sharing its GIL). The
+    workers are spawned: a script that calls ``start`` needs ``if __name__ == "__main__":``."""
     check_port_free(host, port)
     warm_up()
     jobs = JobRunner(workers=workers, processes=job_processes)

@@ -14,6 +14,10 @@ from app.bench.load import TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
 from app.server import start
 
+# Clients here leave abruptly (a closed flooder, a refused origin): viser warns when something is still
+# queued for them, and says it drops it.
+pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+
 
 @pytest.fixture(scope="module")
 def served():

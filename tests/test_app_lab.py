@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from app.jobs import JobRunner
-from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel, lab_job
+from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
+from app.panels.lab_work import lab_job
 from dynamics.identification import run
 
 
@@ -118,7 +119,7 @@ def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkey
 
     runner = JobRunner(workers=1, processes=False)  # in this process, so that the patch reaches the job
     monkeypatch.setattr(lab, "jobs", runner.owner("test"))
-    monkeypatch.setattr("app.panels.identification.run", fails)
+    monkeypatch.setattr("app.panels.lab_work.run", fails)
     try:
         lab._start(design_only=False)
         finish(lab)

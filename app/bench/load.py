@@ -269,6 +269,7 @@ async def heavy(
     pressed = time.perf_counter()
     times = await asyncio.gather(*(press_heavy(c, which, seconds) for c in pressers))
     finished = time.perf_counter()
+    workers_mb = _mb(server.status()["children_rss_kb"])
     lost = await asyncio.gather(*loops)
     await close_all(movers + pressers)
     base = [ms for t, ms in stamps if t < pressed]
@@ -287,6 +288,7 @@ async def heavy(
         )
     else:
         print(f"  no heavy job finished within {seconds:g} s")
+    print(f"  job worker processes: {workers_mb:.0f} MB RSS in all")
 
 
 async def connect_cycles(server: ServerProcess, cycles: int) -> None:
@@ -326,6 +328,8 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--clients, --rate and --seconds must be positive")
     print(f"server: python -m app from {a.app_dir} {' '.join(a.server_arg)}; {os.cpu_count()} cores")
     for n in a.clients if a.scenario != "connect" else [0]:
+        # Other programs on the machine take cores too: their load is printed beside each figure.
+        print(f"  (load average before: {os.getloadavg()[0]:.1f})")
         with serve(a.app_dir, tuple(a.server_arg)) as server:
             if a.scenario == "sliders":
                 asyncio.run(sliders(server, n, a.rate, a.seconds))

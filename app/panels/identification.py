@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import logging
-from dataclasses import dataclass, replace
 
 import numpy as np
 import viser
@@ -32,14 +31,10 @@ from dynamics.identification import (
     Parallel,
     as_json,
     csv_text,
-    excitation_of,
-    make_trajectory,
-    run,
-    sample_times,
 )
 
 from ..inputs import parse_number
-from ..jobs import Job, JobRefused, Owner, Progress
+from ..jobs import Job, JobRefused, Owner
 from ..safe_text import Notice, text_html
 from ..theme import (
     ESTIMATE_COLOR,
@@ -49,6 +44,7 @@ from ..theme import (
     TRUE_COLOR,
     WARNING_COLOR,
 )
+from .lab_work import LabOutcome, design_key, lab_job, thin
 
 log = logging.getLogger(__name__)
 
@@ -60,7 +56,6 @@ TRAJECTORY_LABELS = {
     "one_sign_speeds": "poor: speeds of one sign",
 }
 PARALLEL_MODES: dict[str, Parallel] = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
-PLOT_POINTS = 400
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
 KIND_FROM_LABEL = {label: kind for kind, label in TRAJECTORY_LABELS.items()}
 
@@ -70,11 +65,6 @@ def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
         viser.uplot.Series(label="t [s]"),
         *(viser.uplot.Series(label=label, stroke=color, width=1.5) for label, color in labels_colors),
     )
-
-
-def _thin(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
-    step = max(1, len(arrays[0]) // PLOT_POINTS)
-    return tuple(np.ascontiguousarray(a[::step], dtype=np.float64) for a in arrays)
 
 
 def results_html(r: LabResult) -> str:
@@ -116,42 +106,6 @@ def results_html(r: LabResult) -> str:
         f"{v.noise_floor[1]:.4f} N·m (ratio {ratio}){constrained}<br>estimate {verdict}. "
         "Red rows: error beyond 3σ (σ% does not tell the truth there).</div>"
     )
-
-
-def design_key(config: LabConfig) -> LabConfig:
-    """What the designed trajectory depends on: the config without the knobs of later steps."""
-    return replace(config, seed=0, robot_seed=0, estimator="wls", constrained=False)
-
-
-@dataclass(frozen=True)
-class LabOutcome:
-    """What a lab job sends back: the designed trajectory (kept for the next run), what to show of it,
-    and the pipeline's result (None for a design only)."""
-
-    designed: FourierTrajectory
-    trajectory: FourierTrajectory  # the designed one scaled by the amplitude knob: the one measured
-    excitation: str
-    plot: tuple[np.ndarray, ...]  # t, θ1 [deg], θ2 [deg], thinned
-    result: LabResult | None
-
-
-def lab_job(
-    config: LabConfig,
-    amplitude: float,
-    designed: FourierTrajectory | None,
-    design_only: bool,
-    progress: Progress,
-) -> LabOutcome:
-    """The lab's heavy work, run by a job worker: design (unless ``designed`` is given), then run."""
-    t = sample_times(config.measurement.duration, config.measurement.fs)
-    if designed is None:
-        designed = make_trajectory(config, t, progress)
-    trajectory = designed.scaled((amplitude, amplitude))  # of the amplitude about q0; speeds follow
-    q, qd, qdd = trajectory.evaluate(t)
-    excitation = excitation_of(q, qd, qdd, config.robot, config.model).summary()
-    plot = _thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
-    result = None if design_only else run(config, trajectory=trajectory, progress=progress)
-    return LabOutcome(designed, trajectory, excitation, plot, result)
 
 
 def failure_message(exc: BaseException) -> str:
@@ -392,7 +346,7 @@ class IdentificationPanel:
         self.gui_base_params.content = "\n".join(text)
         v = r.validation
         for j, handle in enumerate(self.gui_val_plot):
-            handle.data = _thin(v.t, v.measured[:, j], v.predicted[:, j])
+            handle.data = thin(v.t, v.measured[:, j], v.predicted[:, j])
         self._plot_derivatives()
         self.gui_csv.disabled = self.gui_json.disabled = False
 
@@ -403,8 +357,8 @@ class IdentificationPanel:
         j = int(self.gui_joint.value) - 1
         d = r.data
         _, qd_hat, qdd_hat = r.states
-        self.gui_qd_plot.data = _thin(d.t, d.qd_true[:, j], qd_hat[:, j])
-        self.gui_qdd_plot.data = _thin(d.t, d.qdd_true[:, j], qdd_hat[:, j])
+        self.gui_qd_plot.data = thin(d.t, d.qd_true[:, j], qd_hat[:, j])
+        self.gui_qdd_plot.data = thin(d.t, d.qdd_true[:, j], qdd_hat[:, j])
 
     def _download_csv(self, event: viser.GuiEvent) -> None:
         if self.result is not None and event.client is not None:
