@@ -94,19 +94,21 @@ def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str 
         return f"only a value may be sent, not {shown}"
     if not isinstance(handle, EDITABLE):
         return f"{type(handle).__name__} is not edited from the page"
-    if handle._impl.removed:
+    impl = handle._impl
+    if impl.removed:
         return "removed"
-    if handle.disabled:
+    if impl.props.disabled:  # the props themselves: the handle's own attribute lookup is much slower
         return "disabled"
     new = updates["value"]
     if isinstance(handle, viser.GuiButtonHandle):
         return None if new is True else "a button sends true"
-    return value_refusal(handle, handle._impl.value, new, limits)
+    return value_refusal(handle, impl.value, new, limits)
 
 
 def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | None:
     """Why ``new`` cannot replace ``current`` as the value of ``handle`` (None: it can)."""
-    options = getattr(handle, "options", None)
+    props = handle._impl.props
+    options = getattr(props, "options", None)
     if isinstance(current, bool):
         return None if isinstance(new, bool) else "expected true or false"
     if isinstance(current, str):
@@ -115,7 +117,7 @@ def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | 
         if options is not None:
             return None if new in options else "not one of the options"
         return None if len(new) <= limits.max_text else f"text longer than {limits.max_text} characters"
-    low, high = getattr(handle, "min", None), getattr(handle, "max", None)
+    low, high = getattr(props, "min", None), getattr(props, "max", None)
     if isinstance(handle, viser.GuiRgbHandle | viser.GuiRgbaHandle):
         low, high = 0, 255
     if isinstance(current, int | float):
@@ -231,15 +233,17 @@ class Gate:
         kind = str(mapping.get("type"))[:60] if isinstance(mapping, dict) else "?"
         if kind not in ALLOWED:
             return kind, "not a message this app accepts"
+        if kind == GUI_UPDATE:  # the frequent one: checked on the decoded mapping, as viser will read it
+            if set(mapping) != {"type", "uuid", "updates"}:
+                return kind, "malformed (fields)"
+            handle = self._handle(client_id, mapping["uuid"])
+            if handle is None:
+                return kind, "no such input"
+            return kind, update_refusal(handle, mapping["updates"], self.limits)
         try:
             message = _messages.Message.deserialize(raw)
         except Exception as exc:  # missing or unknown fields, wrong shapes: viser's own decoder says no
             return kind, f"malformed ({type(exc).__name__})"
-        if isinstance(message, _messages.GuiUpdateMessage):
-            handle = self._handle(client_id, message.uuid)
-            if handle is None:
-                return kind, "no such input"
-            return kind, update_refusal(handle, message.updates, self.limits)
         if isinstance(message, _messages.ViewerCameraMessage):
             m = message
             numbers = [m.wxyz, m.position, m.fov, m.near, m.far, m.look_at, m.up_direction]

@@ -79,6 +79,14 @@ class ServerProcess:
         """RSS (kB) and threads of the server process, and the RSS of its child processes (job workers)."""
         return {**_proc_status(self.process.pid), "children_rss_kb": _children_rss_kb(self.process.pid)}
 
+    def cpu_seconds(self) -> float:
+        """CPU time the server process has used so far (user + system), its job workers not included.
+
+        Unlike a latency, it does not grow when other programs take the cores: the figure to compare."""
+        with open(f"/proc/{self.process.pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
 
 def _proc_status(pid: int) -> dict[str, int]:
     out = {}
@@ -239,14 +247,17 @@ async def sliders(server: ServerProcess, n: int, rate: float, seconds: float) ->
     await asyncio.sleep(1.0)
     during = server.status()
     stamps: list[tuple[float, float]] = []
+    cpu = server.cpu_seconds()
     lost = await asyncio.gather(*(slider_round_trips(c, rate, seconds, stamps) for c in clients))
+    cpu = server.cpu_seconds() - cpu
     await close_all(clients)
     await asyncio.sleep(3.0)
     after = server.status()
     per_client = _mb(during["rss_kb"] - before["rss_kb"]) / n
     print(
         f"{n:4d} clients at {rate:g} Hz: {summary([ms for _, ms in stamps])}, "
-        f"{len(stamps) / seconds:5.0f} updates/s, {sum(lost)} lost"
+        f"{len(stamps) / seconds:5.0f} updates/s, {sum(lost)} lost; "
+        f"server CPU {1e3 * cpu / max(1, len(stamps)):.2f} ms per update"
     )
     print(
         f"      connect {connected:5.1f} s; RSS {_mb(before['rss_kb']):.0f} -> "
@@ -266,9 +277,9 @@ async def heavy(
     warmup = 4.0
     loops = [asyncio.ensure_future(slider_round_trips(c, rate, warmup + seconds, stamps)) for c in movers]
     await asyncio.sleep(warmup)
-    pressed = time.perf_counter()
+    pressed, cpu = time.perf_counter(), server.cpu_seconds()
     times = await asyncio.gather(*(press_heavy(c, which, seconds) for c in pressers))
-    finished = time.perf_counter()
+    finished, cpu = time.perf_counter(), server.cpu_seconds() - cpu
     workers_mb = _mb(server.status()["children_rss_kb"])
     lost = await asyncio.gather(*loops)
     await close_all(movers + pressers)
@@ -288,7 +299,10 @@ async def heavy(
         )
     else:
         print(f"  no heavy job finished within {seconds:g} s")
-    print(f"  job worker processes: {workers_mb:.0f} MB RSS in all")
+    print(
+        f"  server process CPU while jobs were in flight: {cpu:.1f} s in {finished - pressed:.1f} s "
+        f"(job worker processes: {workers_mb:.0f} MB RSS in all)"
+    )
 
 
 async def connect_cycles(server: ServerProcess, cycles: int) -> None:
