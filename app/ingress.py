@@ -95,8 +95,6 @@ def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str 
     if not isinstance(handle, EDITABLE):
         return f"{type(handle).__name__} is not edited from the page"
     impl = handle._impl
-    if impl.removed:
-        return "removed"
     if impl.props.disabled:  # the props themselves: the handle's own attribute lookup is much slower
         return "disabled"
     new = updates["value"]
@@ -234,11 +232,11 @@ class Gate:
         if kind not in ALLOWED:
             return kind, "not a message this app accepts"
         if kind == GUI_UPDATE:  # the frequent one: checked on the decoded mapping, as viser will read it
-            if set(mapping) != {"type", "uuid", "updates"}:
+            if set(mapping) != {"type", "uuid", "updates"} or not isinstance(mapping["uuid"], str):
                 return kind, "malformed (fields)"
             handle = self._handle(client_id, mapping["uuid"])
-            if handle is None:
-                return kind, "no such input"
+            if handle is None or handle._impl.removed:  # e.g. typed as its lesson closed: viser drops it
+                return kind, None
             return kind, update_refusal(handle, mapping["updates"], self.limits)
         try:
             message = _messages.Message.deserialize(raw)

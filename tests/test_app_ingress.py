@@ -9,6 +9,7 @@ import math
 import time
 
 import pytest
+import viser
 
 from app.bench.load import TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
@@ -206,3 +207,42 @@ def test_a_page_from_another_origin_cannot_connect(served):
         await own.close()
 
     asyncio.run(main())
+
+
+@pytest.fixture(scope="module")
+def gui(served):
+    """Inputs of kinds the app does not use yet: the checks are generic, from each handle's own props."""
+    return served.server.gui
+
+
+@pytest.mark.parametrize(
+    ("make", "good", "bad"),
+    [
+        (lambda g: g.add_button_group("g", ("Check", "Hint")), "Hint", ["Solution", True]),
+        (lambda g: g.add_number("n", 1.0, min=0.0), 1e6, [-1.0, math.nan, "1", [1.0]]),
+        (lambda g: g.add_number("i", 3, min=0, max=10, step=1), 7, [7.5, 11, True]),
+        (
+            lambda g: g.add_vector3("v", (0.0, 0.0, 0.0), min=(-1, -1, -1), max=(1, 1, 1)),
+            [0.5, 0, -1],
+            [[2, 0, 0], [0, 0]],
+        ),
+        (lambda g: g.add_rgb("c", (10, 20, 30)), [255, 0, 0], [[256, 0, 0], [1.5, 0, 0]]),
+        (lambda g: g.add_multi_slider("m", 0, 10, 1, (2, 5)), [3, 4], [[3, 40], [3]]),
+        (lambda g: g.add_progress_bar(10.0), None, [50.0]),
+        (lambda g: g.add_upload_button("u"), None, [{"name": "x"}]),
+    ],
+)
+def test_each_kind_of_input_is_checked_against_its_own_props(gui, make, good, bad):
+    from app.ingress import update_refusal
+
+    handle = make(gui)
+    try:
+        if good is not None:
+            assert update_refusal(handle, {"value": good}) is None
+        for value in bad:
+            assert update_refusal(handle, {"value": value}) is not None, value
+        if good is not None and not isinstance(handle, viser.GuiButtonGroupHandle):  # those cannot be
+            handle.disabled = True
+            assert update_refusal(handle, {"value": good}) == "disabled"
+    finally:
+        handle.remove()

@@ -348,7 +348,7 @@ def main(argv: list[str] | None = None) -> int:
             if a.scenario == "sliders":
                 asyncio.run(sliders(server, n, a.rate, a.seconds))
             elif a.scenario == "heavy":
-                seconds = max(a.seconds, 60.0)
+                seconds = max(a.seconds, 30.0)  # long enough for some designs to finish
                 asyncio.run(heavy(server, n, a.heavy_clients, a.heavy, a.rate, seconds))
             else:
                 asyncio.run(connect_cycles(server, a.cycles))
