@@ -13,11 +13,16 @@ interpreter. Figures:
   and each heavy job's time to its final message.
 
     python -m app.bench.load --clients 10 50 100
-    python -m app.bench.load --scenario heavy --clients 20 --heavy-clients 10
+    python -m app.bench.load --scenario heavy --clients 20 --heavy-clients 10 --seconds 30
+    python -m app.bench.load --scenario heavy --server-arg=--job-threads   # heavy work in the server
     python -m app.bench.load --scenario connect --cycles 300      # quick connect-and-close cycles
 
 ``--app-dir`` serves another checkout (its ``python -m app``), e.g. to measure before and after a change.
-Loops are bounded: every scenario stops by itself.
+Loops are bounded: every scenario stops by itself. Latencies move with whatever else runs on the machine
+(its load average is printed before each figure); the server's CPU time per update does much less so.
+
+The pieces are meant to be reused by other scenarios: :func:`serve`, :func:`connect_all`,
+:func:`slider_round_trips`, :func:`press_heavy` and ``app.bench.viser_client.ViserClient``.
 """
 
 from __future__ import annotations
