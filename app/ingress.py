@@ -7,12 +7,15 @@ each connection as it opens (an infra-level connect callback runs before the loo
 message passes here first, whichever panel it is for:
 
 - a message type the app does not use is refused: viser's share-tunnel request among them (a
-  classroom server never publishes itself), file uploads, forms, scene clicks;
+  classroom server never publishes itself), forms, scene clicks;
 - a GUI update may only carry a ``value``, for an input the page can edit and that is not disabled,
   checked against the handle's own bounds: a number finite and within ``min``/``max`` (an integer
   where the value is one), a choice among ``options``, text of at most ``Limits.max_text`` characters,
   a button's ``True``. viser itself would set any attribute named in the message;
 - numbers in a camera message are finite; a localStorage answer is text;
+- an upload is for an upload button the page shows (not disabled), of a declared size within
+  ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client (a button's own,
+  smaller limit is ``app.uploads``');
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
   its connection (websockets' own limit, lowered from viser's 50 MB);
@@ -45,7 +48,9 @@ log = logging.getLogger(__name__)
 CAMERA = "ViewerCameraMessage"
 GUI_UPDATE = "GuiUpdateMessage"
 STORAGE_ANSWER = "LocalStorageGetItemResponseMessage"
-ALLOWED = frozenset({CAMERA, GUI_UPDATE, STORAGE_ANSWER})
+UPLOAD_START, UPLOAD_PART = "FileTransferStartUpload", "FileTransferPart"
+ALLOWED = frozenset({CAMERA, GUI_UPDATE, STORAGE_ANSWER, UPLOAD_START, UPLOAD_PART})
+UPLOAD_CHUNK = 512 * 1024  # what the page sends an upload in (viser 1.1.1's client)
 # The inputs a page lets a person change (a progress bar or an upload button is not edited by a value).
 EDITABLE = (
     viser.GuiCheckboxHandle, viser.GuiTextHandle, viser.GuiNumberHandle, viser.GuiSliderHandle,
@@ -61,12 +66,15 @@ class Limits:
     throttle: a slider dragged without pause) and 50 camera messages a second; a person drives one
     control at a time. A page never waits; a flood costs the server what 20 inputs a second cost."""
 
-    max_message_bytes: int = 256 * 1024  # a saved lesson progress is ~2 KB; no message of ours is near
+    max_message_bytes: int = UPLOAD_CHUNK + 64 * 1024  # an upload's part is the largest message
     max_text: int = 2000  # characters in a text box (a lesson answer is refused beyond 500 with a message)
     input_rate: float = 20.0  # input messages per second, sustained...
     input_burst: float = 60.0  # ...and in a burst
     camera_rate: float = 100.0
     camera_burst: float = 200.0
+    max_upload_bytes: int = 50_000_000  # one upload, declared; each button has its own limit below it
+    upload_rate: float = 32.0  # 64 KiB units per second: 2 MB/s sustained...
+    upload_burst: float = 160.0  # ...10 MB in a burst
 
 
 class TokenBucket:
@@ -95,7 +103,7 @@ def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str 
     if not isinstance(handle, EDITABLE):
         return f"{type(handle).__name__} is not edited from the page"
     impl = handle._impl
-    if impl.props.disabled:  # the props themselves: the handle's own attribute lookup is much slower
+    if getattr(impl.props, "disabled", False):  # the props: the handle's own lookup is much slower
         return "disabled"
     new = updates["value"]
     if isinstance(handle, viser.GuiButtonHandle):
@@ -204,13 +212,14 @@ class Gate:
         connection.protocol.max_message_size = self.limits.max_message_bytes
         inputs = TokenBucket(self.limits.input_rate, self.limits.input_burst)
         camera = TokenBucket(self.limits.camera_rate, self.limits.camera_burst)
+        uploads = TokenBucket(self.limits.upload_rate, self.limits.upload_burst)
         receive = connection.recv
 
         async def checked_recv(*args: Any, **kwargs: Any) -> Any:
             while True:
                 raw = await receive(*args, **kwargs)
                 kind, why = self.check(client_id, raw)
-                bucket = camera if kind == CAMERA else inputs
+                bucket = camera if kind == CAMERA else uploads if kind == UPLOAD_PART else inputs
                 wait = bucket.delay(1.0 + len(raw) / 65536)
                 if wait > 0:
                     await asyncio.sleep(wait)
@@ -247,24 +256,60 @@ class Gate:
             numbers = [m.wxyz, m.position, m.fov, m.near, m.far, m.look_at, m.up_direction]
             numbers += [m.image_height, m.image_width]
             return kind, None if _finite_numbers(numbers) else "camera numbers must be finite"
+        if isinstance(message, _messages.FileTransferStartUpload):
+            return kind, self._upload_refusal(client_id, message)
+        if isinstance(message, _messages.FileTransferPart):  # of an unknown transfer: viser drops it
+            ok = isinstance(message.content, bytes) and len(message.content) <= UPLOAD_CHUNK
+            ok = ok and isinstance(message.part_index, int) and isinstance(message.transfer_uuid, str)
+            return kind, None if ok else "an upload's part is at most the page's part size"
         if isinstance(message, _messages.LocalStorageGetItemResponseMessage):
             texts = (message.value, message.error, message.request_uuid)
             ok = all(isinstance(x, str | None) for x in texts)
             return kind, None if ok else "localStorage answers are text"
         return kind, "not a message this app accepts"
 
-    def _handle(self, client_id: int, uuid: Any) -> Any:
-        if not isinstance(uuid, str):
-            return None
+    def _upload_refusal(self, client_id: int, m: _messages.FileTransferStartUpload) -> str | None:
+        handle = self._handle(client_id, m.source_component_uuid)
+        if not isinstance(handle, viser.GuiUploadButtonHandle) or handle.disabled:
+            return "not an upload button of this page"
+        texts = (m.transfer_uuid, m.filename, m.mime_type)
+        if not all(isinstance(x, str) and len(x) <= 255 for x in texts):
+            return "names of at most 255 characters"
+        sizes = (m.size_bytes, m.part_count)
+        if not all(isinstance(x, int) and not isinstance(x, bool) and x >= 0 for x in sizes):
+            return "sizes are whole numbers"
+        if m.size_bytes > self.limits.max_upload_bytes:
+            return f"an upload of {m.size_bytes} bytes (at most {self.limits.max_upload_bytes})"
+        if m.part_count != -(-m.size_bytes // UPLOAD_CHUNK):
+            return "parts of the page's size"
+        if self._transfers(client_id):
+            return "one upload at a time"
+        return None
+
+    def _apis(self, client_id: int) -> list[viser.GuiApi]:
         apis = [self.server.gui]
         client = self.server._connected_clients.get(client_id)
         if client is not None:
             apis.append(client.gui)
-        for api in apis:
+        return apis
+
+    def _handle(self, client_id: int, uuid: Any) -> Any:
+        if not isinstance(uuid, str):
+            return None
+        for api in self._apis(client_id):
             handle = api._gui_input_handle_from_uuid.get(uuid)
             if handle is not None:
                 return handle
         return None
+
+    def _transfers(self, client_id: int) -> set[str]:
+        """The uploads this client has in flight (viser's own record of them)."""
+        return {
+            transfer
+            for api in self._apis(client_id)
+            for transfer, state in list(api._current_file_upload_states.items())
+            if state.get("client_id") == client_id
+        }
 
     async def on_disconnect(self, conn: Any) -> None:
         self._logged.pop(conn.client_id, None)

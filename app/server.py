@@ -18,6 +18,7 @@ import logging
 import socket
 import threading
 from collections.abc import Callable, Iterable, Iterator
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, field
 
 import viser
@@ -31,7 +32,9 @@ from .panels.equations import EquationPanel, inertia_mathml, note_comparison_htm
 from .panels.identification import IdentificationPanel
 from .panels.lessons import LessonPanel
 from .panels.motion import MotionPanel
+from .panels.newton_euler import NewtonEulerPanel, step_mathml
 from .panels.parameters import ParameterControls
+from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
 from .presets import PRESETS, Preset
@@ -57,6 +60,7 @@ class ArmView:
         cameras: Callable[[], Iterable[viser.CameraHandle]] = tuple,
         flush: Callable[[], None] = lambda: None,
         storage: viser.LocalStorageHandle | None = None,
+        atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
         *,
         jobs: Owner,
     ) -> None:
@@ -97,6 +101,10 @@ class ArmView:
         self.equations.render(first)
         flush()
         self.scene = ArmScene(scene)
+        with readouts.add_tab("Newton–Euler", viser.Icon.ROUTE):  # beside "Torques and equations"
+            self.newton_euler = NewtonEulerPanel(gui, atomic)
+        with readouts.add_tab("Properties", viser.Icon.SCALE):
+            self.properties = PropertiesPanel(gui, atomic)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
             self.lessons = LessonPanel(gui, self.apply, storage)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
@@ -109,7 +117,14 @@ class ArmView:
         )
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
-        for panel in (self.scene, self.torques, self.equations, self.lessons):
+        for panel in (
+            self.scene,
+            self.torques,
+            self.equations,
+            self.newton_euler,
+            self.properties,
+            self.lessons,
+        ):
             session.subscribe(panel.render)
         session.subscribe(self._follow_plane)
         session.on_refused(self._refused)
@@ -271,6 +286,9 @@ def warm_up() -> None:
             part_mathml(part, joint)
     inertia_mathml()
     note_comparison_html()
+    step_mathml()
+    formula_mathml()
+    balance_mathml()
     lessons.warm()
     mathfont.css()
 
@@ -305,7 +323,9 @@ def start(
     if shared:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
         session = Session(flush=server.flush)
-        view = ArmView(server.gui, server.scene, session, cameras, jobs=jobs.owner("shared"))
+        view = ArmView(
+            server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared")
+        )
         app.views.add(-1, view)
         server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
         return app
@@ -323,6 +343,7 @@ def start(
                 lambda: [client.camera],
                 client.flush,
                 client.local_storage,  # each student's lesson progress stays in their own browser
+                client.atomic,
                 jobs=jobs.owner(client.client_id),
             )
         finally:

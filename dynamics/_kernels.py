@@ -15,6 +15,18 @@ LAYOUTS = {
     'idm': ((2,), (((0,),), ((1,),))),
     'ddm': ((2,), (((0,),), ((1,),))),
     'energies': ((2,), (((0,),), ((1,),))),
+    'four_solids_idm': ((2,), (((0,),), ((1,),))),
+    'four_solids_ddm': ((2,), (((0,),), ((1,),))),
+    'inertia_rate': ((2, 2), (((0, 0),), ((0, 1), (1, 0)), ((1, 1),))),
+    'coriolis_matrix_alt': ((2, 2), (((0, 0),), ((0, 1),), ((1, 0),), ((1, 1),))),
+    'power_terms': ((3,), (((0,),), ((1,),), ((2,),))),
+    'energy_regressor_horizontal': ((4,), (((0,),), ((1,),), ((2,),), ((3,),))),
+    'energy_regressor_horizontal_friction': ((10,), (((0,),), ((1,),), ((2,),), ((3,),))),
+    'friction_power_horizontal_friction': ((10,), (((4,),), ((5,),), ((6,),), ((7,),), ((8,),), ((9,),))),
+    'energy_regressor_vertical_friction': ((11,), (((0,),), ((1,),), ((2,),), ((3,),), ((4,),))),
+    'friction_power_vertical_friction': ((11,), (((5,),), ((6,),), ((7,),), ((8,),), ((9,),), ((10,),))),
+    'energy_regressor_standard': ((14,), (((0,),), ((1,),), ((3,),), ((4,),), ((5,),), ((6,),), ((7,),))),
+    'friction_power_standard': ((14,), (((8,),), ((9,),), ((10,),), ((11,),), ((12,),), ((13,),))),
     'regressor_horizontal': ((2, 4), (((0, 0),), ((0, 1),), ((0, 2),), ((1, 1),), ((1, 2),), ((1, 3),))),
     'regressor_horizontal_friction': ((2, 10), (((0, 0),), ((0, 1),), ((0, 2),), ((0, 4),), ((0, 5),), ((0, 6),), ((1, 1),), ((1, 2),), ((1, 3),), ((1, 7),), ((1, 8),), ((1, 9),))),
     'regressor_vertical_friction': ((2, 11), (((0, 0),), ((0, 1),), ((0, 2),), ((0, 3),), ((0, 5),), ((0, 6),), ((0, 7),), ((1, 1),), ((1, 2),), ((1, 4),), ((1, 8),), ((1, 9),), ((1, 10),))),
@@ -36,6 +48,105 @@ def regrouping_coefficients(p):
         'Ja': {'zz1': 1, 'Ia1': n1*n1, 'm2': l1*l1},
         'MXa': {'mx1': 1, 'm2': l1},
     }
+
+# W of each model, exactly: (row, exponents of the function of the state (see
+# dynamics.derivation.state_terms), column, (num, den) of the rational coefficient, exponents of
+# (l1, n1, n2, g)).
+W_STRUCTURE = {
+    'horizontal': (
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 0, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 1, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 1, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 1, 0, 0, 0, 0, 1, 1, 0, 0), 2, (-2, 1), (1, 0, 0, 0)),
+        (0, (0, 1, 0, 0, 0, 0, 0, 2, 0, 0), 2, (-1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 2, (2, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 0, 1), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 1, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 1, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 1, 0, 0, 0, 0, 2, 0, 0, 0), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 3, (1, 1), (0, 0, 2, 0)),
+    ),
+    'horizontal_friction': (
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 0, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 1, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 1, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 1, 0, 0, 0, 0, 1, 1, 0, 0), 2, (-2, 1), (1, 0, 0, 0)),
+        (0, (0, 1, 0, 0, 0, 0, 0, 2, 0, 0), 2, (-1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 2, (2, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 0, 1), 2, (1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 1, 0, 0, 0, 0, 0), 4, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 5, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 1, 0, 0, 0), 6, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 1, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 1, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 1, 0, 0, 0, 0, 2, 0, 0, 0), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 3, (1, 1), (0, 0, 2, 0)),
+        (1, (0, 0, 0, 0, 0, 1, 0, 0, 0, 0), 7, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 8, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 1, 0, 0), 9, (1, 1), (0, 0, 0, 0)),
+    ),
+    'vertical_friction': (
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 0, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 1, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 1, (1, 1), (0, 0, 0, 0)),
+        (0, (1, 1, 0, 0, 0, 0, 0, 0, 0, 0), 2, (-1, 1), (0, 0, 0, 1)),
+        (0, (0, 1, 0, 0, 0, 0, 1, 1, 0, 0), 2, (-2, 1), (1, 0, 0, 0)),
+        (0, (0, 1, 0, 0, 0, 0, 0, 2, 0, 0), 2, (-1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 1, 1, 0, 0, 0, 0, 0, 0), 2, (1, 1), (0, 0, 0, 1)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 2, (2, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 0, 1), 2, (1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 1, 0, 0, 0, 0, 0, 0, 0), 3, (1, 1), (0, 0, 0, 1)),
+        (0, (0, 0, 0, 0, 1, 0, 0, 0, 0, 0), 5, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 6, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 1, 0, 0, 0), 7, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 1, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 1, (1, 1), (0, 0, 0, 0)),
+        (1, (1, 1, 0, 0, 0, 0, 0, 0, 0, 0), 2, (-1, 1), (0, 0, 0, 1)),
+        (1, (0, 1, 0, 0, 0, 0, 2, 0, 0, 0), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 1, 1, 0, 0, 0, 0, 0, 0), 2, (1, 1), (0, 0, 0, 1)),
+        (1, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 2, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 4, (1, 1), (0, 0, 2, 0)),
+        (1, (0, 0, 0, 0, 0, 1, 0, 0, 0, 0), 8, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 9, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 1, 0, 0), 10, (1, 1), (0, 0, 0, 0)),
+    ),
+    'standard': (
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 0, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 1, 0, 0, 0, 0, 0, 0, 0), 1, (1, 1), (0, 0, 0, 1)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 3, (1, 1), (0, 2, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 4, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 4, (1, 1), (0, 0, 0, 0)),
+        (0, (1, 1, 0, 0, 0, 0, 0, 0, 0, 0), 5, (-1, 1), (0, 0, 0, 1)),
+        (0, (0, 1, 0, 0, 0, 0, 1, 1, 0, 0), 5, (-2, 1), (1, 0, 0, 0)),
+        (0, (0, 1, 0, 0, 0, 0, 0, 2, 0, 0), 5, (-1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 1, 1, 0, 0, 0, 0, 0, 0), 5, (1, 1), (0, 0, 0, 1)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 5, (2, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 0, 1, 0, 0, 0, 0, 0, 1), 5, (1, 1), (1, 0, 0, 0)),
+        (0, (0, 0, 1, 0, 0, 0, 0, 0, 0, 0), 6, (1, 1), (1, 0, 0, 1)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 6, (1, 1), (2, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 1, 0, 0, 0, 0, 0), 8, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 9, (1, 1), (0, 0, 0, 0)),
+        (0, (0, 0, 0, 0, 0, 0, 1, 0, 0, 0), 10, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 1, 0), 4, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 4, (1, 1), (0, 0, 0, 0)),
+        (1, (1, 1, 0, 0, 0, 0, 0, 0, 0, 0), 5, (-1, 1), (0, 0, 0, 1)),
+        (1, (0, 1, 0, 0, 0, 0, 2, 0, 0, 0), 5, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 1, 1, 0, 0, 0, 0, 0, 0), 5, (1, 1), (0, 0, 0, 1)),
+        (1, (0, 0, 0, 1, 0, 0, 0, 0, 1, 0), 5, (1, 1), (1, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 1), 7, (1, 1), (0, 0, 2, 0)),
+        (1, (0, 0, 0, 0, 0, 1, 0, 0, 0, 0), 11, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 12, (1, 1), (0, 0, 0, 0)),
+        (1, (0, 0, 0, 0, 0, 0, 0, 1, 0, 0), 13, (1, 1), (0, 0, 0, 0)),
+    ),
+}
+
+# Ja and MXa, eqs. (28), (34): {standard parameter: ((num, den), exponents)}.
+REGROUPED_STRUCTURE = {
+    'Ja': {'zz1': ((1, 1), (0, 0, 0, 0)), 'Ia1': ((1, 1), (0, 2, 0, 0)), 'm2': ((1, 1), (2, 0, 0, 0))},
+    'MXa': {'mx1': ((1, 1), (0, 0, 0, 0)), 'm2': ((1, 1), (1, 0, 0, 0))},
+}
 
 
 def inertia_matrix(q1, q2, p):
@@ -221,10 +332,10 @@ def ddm(q1, q2, qd1, qd2, Gamma1, Gamma2, p):
     H12 = k2*c2 + zz2
     H22 = zz2 + Ia2*n2*n2
     inv_det = 1/(-H12*H12 + H22*H11)
-    r1 = Gamma1 + x0 + k6*c1 + k4*sgn1 + k5*qd1 + qd2*s2*(k1*qd1 + k2*qd2) + k3
-    r2 = Gamma2 + x0 + k10*qd2 + k9*sgn2 + k11*s2*qd1*qd1 + k8
-    qdd1 = inv_det*(-H12*r2 + H22*r1)
-    qdd2 = inv_det*(H11*r2 - H12*r1)
+    res1 = Gamma1 + x0 + k6*c1 + k4*sgn1 + k5*qd1 + qd2*s2*(k1*qd1 + k2*qd2) + k3
+    res2 = Gamma2 + x0 + k10*qd2 + k9*sgn2 + k11*s2*qd1*qd1 + k8
+    qdd1 = inv_det*(-H12*res2 + H22*res1)
+    qdd2 = inv_det*(H11*res2 - H12*res1)
     return (qdd1, qdd2,)
 
 
@@ -259,6 +370,318 @@ def energies(q1, q2, qd1, qd2, p):
     E = k1*qd2*qd2 + qd1*(qd1*(x0 + k0) + qd2*(x0 + zz2))
     U = k3*s1 + k4*s12
     return (E, U,)
+
+
+def four_solids_idm(q1, q2, qd1, qd2, qdd1, qdd2, p):
+    """Γ of the four solids of the appendix (rotor 2 of mass mr2 at r1 on link 1), with friction."""
+    l1 = p.l1
+    g = p.g
+    n1 = p.n1
+    n2 = p.n2
+    zz1 = p.zz1
+    mx1 = p.mx1
+    Ia1 = p.Ia1
+    zz2 = p.zz2
+    mx2 = p.mx2
+    m2 = p.m2
+    Ia2 = p.Ia2
+    Fs1 = p.Fs1
+    o1 = p.o1
+    Fv1 = p.Fv1
+    Fs2 = p.Fs2
+    o2 = p.o2
+    Fv2 = p.Fv2
+    mr2 = p.mr2
+    r1 = p.r1
+    k0 = Ia2 + zz1 + zz2 + Ia1*n1*n1 + m2*l1*l1 + mr2*r1*r1
+    k1 = zz2 + Ia2*n2
+    k2 = g*(mx1 + m2*l1 + mr2*r1)
+    k3 = mx2*g
+    k4 = mx2*l1
+    k5 = -mx2*l1
+    k6 = 2*mx2*l1
+    k7 = -2*mx2*l1
+    k8 = zz2 + Ia2*n2*n2
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
+    sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
+    sgn2 = sign(qd2)
+    x0 = k3*c12
+    x1 = k4*c2 + k1
+    Gamma1 = x0 + Fs1*sgn1 + Fv1*qd1 + k2*c1 + qdd1*(k6*c2 + k0) + qdd2*x1 + qd2*s2*(k5*qd2 + k7*qd1) + o1
+    Gamma2 = x0 + Fs2*sgn2 + Fv2*qd2 + k8*qdd2 + qdd1*x1 + k4*s2*qd1*qd1 + o2
+    return (Gamma1, Gamma2,)
+
+
+def four_solids_ddm(q1, q2, qd1, qd2, Gamma1, Gamma2, p):
+    """q̈ of the four solids of the appendix, for joint torques Γ."""
+    l1 = p.l1
+    g = p.g
+    n1 = p.n1
+    n2 = p.n2
+    zz1 = p.zz1
+    mx1 = p.mx1
+    Ia1 = p.Ia1
+    zz2 = p.zz2
+    mx2 = p.mx2
+    m2 = p.m2
+    Ia2 = p.Ia2
+    Fs1 = p.Fs1
+    o1 = p.o1
+    Fv1 = p.Fv1
+    Fs2 = p.Fs2
+    o2 = p.o2
+    Fv2 = p.Fv2
+    mr2 = p.mr2
+    r1 = p.r1
+    k0 = Ia2 + zz1 + zz2 + Ia1*n1*n1 + m2*l1*l1 + mr2*r1*r1
+    k1 = 2*mx2*l1
+    k2 = zz2 + Ia2*n2
+    k3 = mx2*l1
+    k4 = -o1
+    k5 = -Fs1
+    k6 = -Fv1
+    k7 = -g*(mx1 + m2*l1 + mr2*r1)
+    k8 = -mx2*g
+    k9 = -o2
+    k10 = -Fs2
+    k11 = -Fv2
+    k12 = -mx2*l1
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
+    sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
+    sgn2 = sign(qd2)
+    x0 = k8*c12
+    H11 = k1*c2 + k0
+    H12 = k3*c2 + k2
+    H22 = zz2 + Ia2*n2*n2
+    inv_det = 1/(-H12*H12 + H22*H11)
+    res1 = Gamma1 + x0 + k7*c1 + k5*sgn1 + k6*qd1 + qd2*s2*(k1*qd1 + k3*qd2) + k4
+    res2 = Gamma2 + x0 + k10*sgn2 + k11*qd2 + k12*s2*qd1*qd1 + k9
+    qdd1 = inv_det*(-H12*res2 + H22*res1)
+    qdd2 = inv_det*(H11*res2 - H12*res1)
+    return (qdd1, qdd2,)
+
+
+def inertia_rate(q1, q2, qd1, qd2, p):
+    """Ḣ(q, q̇): Hdot11, Hdot12, Hdot22."""
+    l1 = p.l1
+    mx2 = p.mx2
+    k0 = -2*mx2*l1
+    k1 = -mx2*l1
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    x0 = qd2*s2
+    Hdot11 = k0*x0
+    Hdot12 = k1*x0
+    Hdot22 = 0
+    return (Hdot11, Hdot12, Hdot22,)
+
+
+def coriolis_matrix_alt(q1, q2, qd1, qd2, p):
+    """A second C with the same C q̇ (not Christoffel's): C11, C12, C21, C22."""
+    l1 = p.l1
+    mx2 = p.mx2
+    k0 = -2*mx2*l1
+    k1 = -mx2*l1
+    k2 = mx2*l1
+    k3 = -0.5*mx2*l1
+    k4 = 0.5*mx2*l1
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    x0 = qd2*s2
+    C11 = k0*x0
+    C12 = k1*x0
+    C21 = s2*(k2*qd1 + k3*qd2)
+    C22 = k4*qd1*s2
+    return (C11, C12, C21, C22,)
+
+
+def power_terms(q1, q2, qd1, qd2, qdd1, qdd2, p):
+    """dE/dt, dU/dt and the friction power q̇ᵀF."""
+    l1 = p.l1
+    g = p.g
+    n1 = p.n1
+    n2 = p.n2
+    zz1 = p.zz1
+    mx1 = p.mx1
+    Ia1 = p.Ia1
+    zz2 = p.zz2
+    mx2 = p.mx2
+    m2 = p.m2
+    Ia2 = p.Ia2
+    Fs1 = p.Fs1
+    o1 = p.o1
+    Fv1 = p.Fv1
+    Fs2 = p.Fs2
+    o2 = p.o2
+    Fv2 = p.Fv2
+    k0 = zz1 + zz2 + Ia1*n1*n1 + m2*l1*l1
+    k1 = zz2 + Ia2*n2*n2
+    k2 = mx2*l1
+    k3 = -mx2*l1
+    k4 = 2*mx2*l1
+    k5 = g*(mx1 + m2*l1)
+    k6 = mx2*g
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    c12 = c1*c2 - s1*s2  # cos(q1 + q2), no extra call
+    sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
+    sgn2 = sign(qd2)
+    x0 = k2*c2 + zz2
+    x1 = k6*c12
+    dE_dt = qd1*(qdd1*(k4*c2 + k0) + qdd2*x0 + qd2*s2*(k3*qd1 + k3*qd2)) + qd2*(k1*qdd2 + qdd1*x0)
+    dU_dt = qd1*(x1 + k5*c1) + qd2*x1
+    P_friction = qd1*(Fs1*sgn1 + Fv1*qd1 + o1) + qd2*(Fs2*sgn2 + Fv2*qd2 + o2)
+    return (dE_dt, dU_dt, P_friction,)
+
+
+def energy_regressor_horizontal(q1, q2, qd1, qd2, p):
+    """Non-zero entries of h for the 'horizontal' model."""
+    l1 = p.l1
+    n2 = p.n2
+    k0 = 0.5*n2*n2
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    x0 = 0.5*qd1*qd1
+    h_1 = x0
+    h_2 = x0 + qd2*(qd1 + 0.5*qd2)
+    h_3 = c2*qd1*(l1*qd1 + l1*qd2)
+    h_4 = k0*qd2*qd2
+    return (h_1, h_2, h_3, h_4,)
+
+
+def energy_regressor_horizontal_friction(q1, q2, qd1, qd2, p):
+    """Non-zero entries of h for the 'horizontal_friction' model."""
+    l1 = p.l1
+    n2 = p.n2
+    k0 = 0.5*n2*n2
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    x0 = 0.5*qd1*qd1
+    h_1 = x0
+    h_2 = x0 + qd2*(qd1 + 0.5*qd2)
+    h_3 = c2*qd1*(l1*qd1 + l1*qd2)
+    h_4 = k0*qd2*qd2
+    return (h_1, h_2, h_3, h_4,)
+
+
+def friction_power_horizontal_friction(qd1, qd2, p):
+    """Non-zero entries of pi for the 'horizontal_friction' model."""
+    sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
+    sgn2 = sign(qd2)
+    pi_5 = qd1*sgn1
+    pi_6 = qd1
+    pi_7 = qd1*qd1
+    pi_8 = qd2*sgn2
+    pi_9 = qd2
+    pi_10 = qd2*qd2
+    return (pi_5, pi_6, pi_7, pi_8, pi_9, pi_10,)
+
+
+def energy_regressor_vertical_friction(q1, q2, qd1, qd2, p):
+    """Non-zero entries of h for the 'vertical_friction' model."""
+    l1 = p.l1
+    g = p.g
+    n2 = p.n2
+    k0 = 0.5*n2*n2
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    s12 = s1*c2 + c1*s2  # sin(q1 + q2), no extra call
+    x0 = 0.5*qd1*qd1
+    h_1 = x0
+    h_2 = x0 + qd2*(qd1 + 0.5*qd2)
+    h_3 = g*s12 + c2*qd1*(l1*qd1 + l1*qd2)
+    h_4 = g*s1
+    h_5 = k0*qd2*qd2
+    return (h_1, h_2, h_3, h_4, h_5,)
+
+
+def friction_power_vertical_friction(qd1, qd2, p):
+    """Non-zero entries of pi for the 'vertical_friction' model."""
+    sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
+    sgn2 = sign(qd2)
+    pi_6 = qd1*sgn1
+    pi_7 = qd1
+    pi_8 = qd1*qd1
+    pi_9 = qd2*sgn2
+    pi_10 = qd2
+    pi_11 = qd2*qd2
+    return (pi_6, pi_7, pi_8, pi_9, pi_10, pi_11,)
+
+
+def energy_regressor_standard(q1, q2, qd1, qd2, p):
+    """Non-zero entries of h for the 'standard' model."""
+    l1 = p.l1
+    g = p.g
+    n1 = p.n1
+    n2 = p.n2
+    k0 = 0.5*n1*n1
+    k1 = 0.5*l1*l1
+    k2 = g*l1
+    k3 = 0.5*n2*n2
+    h1 = tan(0.5*q1)  # half-angle tangent: sin and cos of q1 from one call
+    u1 = 1/(1 + h1*h1)
+    s1 = (h1 + h1)*u1  # sin(q1)
+    c1 = (1 - h1*h1)*u1  # cos(q1)
+    h2 = tan(0.5*q2)
+    u2 = 1/(1 + h2*h2)
+    s2 = (h2 + h2)*u2  # sin(q2)
+    c2 = (1 - h2*h2)*u2  # cos(q2)
+    s12 = s1*c2 + c1*s2  # sin(q1 + q2), no extra call
+    x0 = qd1*qd1
+    x1 = 0.5*x0
+    h_1 = x1
+    h_2 = g*s1
+    h_4 = k0*x0
+    h_5 = x1 + qd2*(qd1 + 0.5*qd2)
+    h_6 = g*s12 + c2*qd1*(l1*qd1 + l1*qd2)
+    h_7 = k1*x0 + k2*s1
+    h_8 = k3*qd2*qd2
+    return (h_1, h_2, h_4, h_5, h_6, h_7, h_8,)
+
+
+def friction_power_standard(qd1, qd2, p):
+    """Non-zero entries of pi for the 'standard' model."""
+    sgn1 = sign(qd1)  # sgn(0) = 0, as in eq. (24)
+    sgn2 = sign(qd2)
+    pi_9 = qd1*sgn1
+    pi_10 = qd1
+    pi_11 = qd1*qd1
+    pi_12 = qd2*sgn2
+    pi_13 = qd2
+    pi_14 = qd2*qd2
+    return (pi_9, pi_10, pi_11, pi_12, pi_13, pi_14,)
 
 
 def regressor_horizontal(q1, q2, qd1, qd2, qdd1, qdd2, p):
@@ -464,3 +887,15 @@ def parameter_vector_standard(p):
     zz1 = p.zz1
     zz2 = p.zz2
     return (zz1, mx1, m1, Ia1, zz2, mx2, m2, Ia2, Fs1, o1, Fv1, Fs2, o2, Fv2,)
+
+
+def four_solids_primed(p):
+    """zz1p, mx1p, zz2p, Ia2p of eq. (45) and the weight of rotor 2 (§4)."""
+    Ia2 = p.Ia2
+    mr2 = p.mr2
+    mx1 = p.mx1
+    n2 = p.n2
+    r1 = p.r1
+    zz1 = p.zz1
+    zz2 = p.zz2
+    return (Ia2 + zz1 - Ia2*n2 + mr2*r1*r1, mx1 + mr2*r1, zz2 + Ia2*n2, Ia2 - Ia2/n2,)

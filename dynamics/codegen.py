@@ -27,7 +27,8 @@ import sympy as sp
 from sympy import cos, sign, sin
 
 from . import symbols as s
-from .derivation import derive
+from .derivation import appendix, derive, state_terms
+from .energy_form import energy_regressor, friction_power_regressor
 from .glossary import PARTS
 from .linear_form import REGROUPED, K_in_standard, regressor, torque
 from .linear_models import MODELS
@@ -36,7 +37,9 @@ from .symbols import Sym
 
 TARGET = Path(__file__).with_name("_kernels.py")
 
-PARAM_NAMES = tuple(Params.__dataclass_fields__)
+# What the kernels read from ``p``: the fields of Params, and the appendix's rotor 2 for the four-solid
+# kernels (``dynamics.four_solids`` passes both).
+PARAM_NAMES = (*Params.__dataclass_fields__, *(sym.name for sym in s.appendix))
 PARAM_SYMBOLS = {s.by_name[n] for n in PARAM_NAMES if n in s.by_name}
 
 # Array symbols standing for the trigonometric functions of the joint angles.
@@ -305,30 +308,9 @@ def _kernels() -> list[Kernel]:
             _vector(2),
         ),
     ]
-    # Direct dynamic model, eq. (2): q̈ = H⁻¹ (Γ - C q̇ - G - F), by Cramer's rule on the 2 x 2 H.
+    # Direct dynamic model, eq. (2): q̈ = H⁻¹ (Γ - C q̇ - G - F).
     n = [d["coriolis"][j] + d["gravity"][j] + d["friction"][j] for j in range(2)]
-    H11, H12, H22, inv_det = sp.symbols("H11 H12 H22 inv_det", real=True)
-    r1, r2, G1, G2 = sp.symbols("r1 r2 Gamma1 Gamma2", real=True)
-    out.append(
-        Kernel(
-            "ddm",
-            ("q1", "q2", "qd1", "qd2", "Gamma1", "Gamma2"),
-            "q̈ of the direct dynamic model, eq. (2), for joint torques Γ.",
-            [
-                ("H11", H[0, 0]),
-                ("H12", H[0, 1]),
-                ("H22", H[1, 1]),
-                ("inv_det", 1 / (H11 * H22 - H12**2)),
-                ("r1", G1 - n[0]),
-                ("r2", G2 - n[1]),
-                ("qdd1", inv_det * (H22 * r1 - H12 * r2)),
-                ("qdd2", inv_det * (H11 * r2 - H12 * r1)),
-            ],
-            ("qdd1", "qdd2"),
-            (2,),
-            _vector(2),
-        )
-    )
+    out.append(_ddm("ddm", H, n, "q̈ of the direct dynamic model, eq. (2), for joint torques Γ."))
     out.append(
         Kernel(
             "energies",
@@ -340,6 +322,7 @@ def _kernels() -> list[Kernel]:
             _vector(2),
         )
     )
+    out += _four_solid_kernels() + _property_kernels() + _energy_kernels()
     for name, model in MODELS.items():
         W = regressor(name)
         entries = [(i, j) for i in range(2) for j in range(W.shape[1]) if W[i, j] != 0]
@@ -355,6 +338,127 @@ def _kernels() -> list[Kernel]:
             )
         )
     return out
+
+
+def _property_kernels() -> list[Kernel]:
+    """Ḣ, the second C and the power balance's terms (``dynamics.properties_form``)."""
+    from .properties_form import properties
+
+    d = properties()
+    speeds = ("q1", "q2", "qd1", "qd2")
+    Hd, Ca = d["Hdot"], d["C_alt"]
+    return [
+        Kernel(
+            "inertia_rate",
+            speeds,
+            "Ḣ(q, q̇): Hdot11, Hdot12, Hdot22.",
+            [(f"Hdot{i + 1}{j + 1}", Hd[i, j]) for i, j in ((0, 0), (0, 1), (1, 1))],
+            ("Hdot11", "Hdot12", "Hdot22"),
+            (2, 2),
+            (((0, 0),), ((0, 1), (1, 0)), ((1, 1),)),  # Ḣ is symmetric, as H is
+        ),
+        Kernel(
+            "coriolis_matrix_alt",
+            speeds,
+            "A second C with the same C q̇ (not Christoffel's): C11, C12, C21, C22.",
+            [(f"C{i + 1}{j + 1}", Ca[i, j]) for i in range(2) for j in range(2)],
+            ("C11", "C12", "C21", "C22"),
+            (2, 2),
+            tuple(((i, j),) for i in range(2) for j in range(2)),
+        ),
+        Kernel(
+            "power_terms",
+            (*speeds, "qdd1", "qdd2"),
+            "dE/dt, dU/dt and the friction power q̇ᵀF.",
+            [("dE_dt", d["dE_dt"]), ("dU_dt", d["dU_dt"]), ("P_friction", d["P_friction"])],
+            ("dE_dt", "dU_dt", "P_friction"),
+            (3,),
+            _vector(3),
+        ),
+    ]
+
+
+def _energy_kernels() -> list[Kernel]:
+    """h with E + U = h K, and π with q̇ᵀF = π K, for each model: their non-zero entries (a model
+    without friction has no π kernel)."""
+    out = []
+    for name in MODELS:
+        for kind, prefix, row, inputs in (
+            ("energy_regressor", "h", energy_regressor(name), ("q1", "q2", "qd1", "qd2")),
+            ("friction_power", "pi", friction_power_regressor(name), ("qd1", "qd2")),
+        ):
+            entries = [j for j in range(row.shape[1]) if row[0, j] != 0]
+            if entries:
+                out.append(
+                    Kernel(
+                        f"{kind}_{name}",
+                        inputs,
+                        f"Non-zero entries of {prefix} for the '{name}' model.",
+                        [(f"{prefix}_{j + 1}", row[0, j]) for j in entries],
+                        tuple(f"{prefix}_{j + 1}" for j in entries),
+                        (row.shape[1],),
+                        tuple(((j,),) for j in entries),
+                    )
+                )
+    return out
+
+
+def _ddm(name: str, H: sp.Matrix, rest: list[sp.Expr], doc: str) -> Kernel:
+    """q̈ = H⁻¹ (Γ - rest) by Cramer's rule on the 2 x 2 H (rest: what Γ holds besides H q̈)."""
+    H11, H12, H22, inv_det = sp.symbols("H11 H12 H22 inv_det", real=True)
+    res1, res2, G1, G2 = sp.symbols("res1 res2 Gamma1 Gamma2", real=True)
+    return Kernel(
+        name,
+        ("q1", "q2", "qd1", "qd2", "Gamma1", "Gamma2"),
+        doc,
+        [
+            ("H11", H[0, 0]),
+            ("H12", H[0, 1]),
+            ("H22", H[1, 1]),
+            ("inv_det", 1 / (H11 * H22 - H12**2)),
+            ("res1", G1 - rest[0]),
+            ("res2", G2 - rest[1]),
+            ("qdd1", inv_det * (H22 * res1 - H12 * res2)),
+            ("qdd2", inv_det * (H11 * res2 - H12 * res1)),
+        ],
+        ("qdd1", "qdd2"),
+        (2,),
+        _vector(2),
+    )
+
+
+def _four_solid_kernels() -> list[Kernel]:
+    """The appendix's arm, rotor 2 a solid of its own (§4): its IDM and DDM, from its own Lagrangian."""
+    a = appendix()
+    H, Gamma = a["H_prime"], a["Gamma_prime"]
+    qdd = sp.Matrix(s.qdd)
+    rest = [sp.expand(Gamma[j] - (H * qdd)[j]) for j in range(2)]
+    return [
+        Kernel(
+            "four_solids_idm",
+            ("q1", "q2", "qd1", "qd2", "qdd1", "qdd2"),
+            "Γ of the four solids of the appendix (rotor 2 of mass mr2 at r1 on link 1), with friction.",
+            [("Gamma1", Gamma[0]), ("Gamma2", Gamma[1])],
+            ("Gamma1", "Gamma2"),
+            (2,),
+            _vector(2),
+        ),
+        _ddm("four_solids_ddm", H, rest, "q̈ of the four solids of the appendix, for joint torques Γ."),
+    ]
+
+
+def _primed_values() -> str:
+    """The appendix's reinterpreted parameters, as the numbers the note's model needs (one function)."""
+    regroup = {eq.lhs: eq.rhs for eq in appendix()["regroup"]}
+    pr = _Printer(set())
+    needed = sorted({str(v) for e in regroup.values() for v in e.free_symbols})
+    body = ", ".join(pr(regroup[p]) for p in s.primed)
+    return (
+        "def four_solids_primed(p):\n"
+        f'    """{", ".join(p.name for p in s.primed)} of eq. (45) and the weight of rotor 2 (§4)."""\n'
+        + "".join(f"    {v} = p.{v}\n" for v in needed)
+        + f"    return ({body},)"
+    )
 
 
 def _layouts(kernels: list[Kernel]) -> str:
@@ -407,6 +511,52 @@ def _regroupings() -> str:
     return "\n".join(out)
 
 
+# The known constants the coefficients of W are monomials of, in the order of their exponents below.
+STRUCTURE_CONSTANTS = (s.l1, s.n1, s.n2, s.g)
+
+
+def _monomial(coeff: sp.Expr) -> tuple[tuple[int, int], tuple[int, ...]]:
+    """c l1^a n1^b n2^c g^d as ((numerator, denominator) of c, (a, b, c, d)); ValueError otherwise."""
+    c, rest = sp.expand(coeff).as_coeff_Mul()
+    powers = rest.as_powers_dict() if rest != 1 else {}
+    if not c.is_Rational or not set(powers) <= set(STRUCTURE_CONSTANTS):
+        raise ValueError(f"{coeff} is not a rational times a product of powers of l1, n1, n2, g")
+    exps = tuple(int(powers.get(k, 0)) for k in STRUCTURE_CONSTANTS)
+    if any(powers.get(k, 0) != e for k, e in zip(STRUCTURE_CONSTANTS, exps, strict=True)):
+        raise ValueError(f"{coeff}: exponents must be whole numbers")
+    return (int(c.p), int(c.q)), exps
+
+
+def _structure_tables() -> str:
+    """W of each model as Σ (monomial of l1, n1, n2, g) × (function of the state), entry by entry, and
+    what Ja and MXa stand for in the same terms: the exact structure the rank test's labels come from."""
+    lines = [
+        "# W of each model, exactly: (row, exponents of the function of the state (see",
+        "# dynamics.derivation.state_terms), column, (num, den) of the rational coefficient, exponents of",
+        "# (l1, n1, n2, g)).",
+        "W_STRUCTURE = {",
+    ]
+    for name in MODELS:
+        W = regressor(name)
+        entries = []
+        for i in range(W.shape[0]):
+            for j in range(W.shape[1]):
+                for monomial, coeff in state_terms(W[i, j]):
+                    if coeff != 0:
+                        entries.append((i, monomial, j, *_monomial(coeff)))
+        lines.append(f"    {name!r}: (")
+        lines += [f"        {e!r}," for e in entries]
+        lines.append("    ),")
+    lines += ["}", "", "# Ja and MXa, eqs. (28), (34): {standard parameter: ((num, den), exponents)}."]
+    lines.append("REGROUPED_STRUCTURE = {")
+    for k, expr in REGROUPED.items():
+        parts = sp.Poly(expr, *s.standard).terms()
+        items = ", ".join(f"{s.standard[m.index(1)].name!r}: {_monomial(c)!r}" for m, c in parts)
+        lines.append(f"    {k.name!r}: {{{items}}},")
+    lines.append("}")
+    return "\n".join(lines)
+
+
 def _parameter_vectors() -> str:
     pr = _Printer(set())
     out = []
@@ -435,7 +585,8 @@ def generate() -> str:
     )
     kernels = _kernels()
     body = "\n\n\n".join(_emit(k) for k in kernels)
-    return f"{header}\n{_layouts(kernels)}\n\n{_regroupings()}\n\n\n{body}\n\n\n{_parameter_vectors()}\n"
+    tables = f"{_layouts(kernels)}\n\n{_regroupings()}\n\n{_structure_tables()}"
+    return f"{header}\n{tables}\n\n\n{body}\n\n\n{_parameter_vectors()}\n\n\n{_primed_values()}\n"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -16,7 +16,10 @@ from typing import Literal
 
 from ._kernels import REGROUPED_TEXT  # generated from dynamics.linear_form.REGROUPED
 
-Kind = Literal["state", "parameter", "constant", "regrouped", "derived"]
+# state: the joint variables; constant: known, not identified; parameter: of the robot, to identify;
+# regrouped: combinations of parameters (§3, and the appendix's reinterpreted ones); appendix: of the
+# four-solid model of §4 only; derived: quantities computed from the others (no symbol of their own).
+Kind = Literal["state", "parameter", "constant", "regrouped", "appendix", "newton_euler", "derived"]
 
 # The physical parts of Γ, in this order everywhere (the derivation's steps, the breakdown, the page):
 # inertial H(q) q̈, Coriolis/centrifugal C(q, q̇) q̇, gravity ∂U/∂q, friction Fs sgn(q̇) + o + Fv q̇.
@@ -144,9 +147,59 @@ _ENTRIES = (
         "eq. (34)",
         "regrouped",
     ),
+    # Where the centres of mass are, before the note writes mx_j = m_j c_j.
+    _e("c1", r"c_{1}", "distance O1G1 along x1 (mx1 = m1·c1)", "m", "§2.2, Fig. 2", "parameter"),
+    _e("c2", r"c_{2}", "distance O2G2 along x2 (mx2 = m2·c2)", "m", "§2.2, Fig. 2", "parameter"),
+    # The appendix (§4): rotor 2 as a solid of its own, and the parameters the note's model then holds.
+    _e(
+        "mr2",
+        r"m_{r2}",
+        "mass of the rotor of motor 2, a solid of its own on link 1",
+        "kg",
+        "§4, eq. (42)",
+        "appendix",
+    ),
+    _e(
+        "r1",
+        r"r_{1}",
+        "distance from O1 to the axis of rotor 2, along x1 (r1 = l1 on this arm)",
+        "m",
+        "§4, eq. (42)",
+        "appendix",
+    ),
+    _e(
+        "zz1p",
+        r"\mathit{zz}'_{1}",
+        "zz1 as the note's model sees the four-solid arm (rotor 2 included)",
+        "kg·m²",
+        "§4, eq. (45)",
+        "regrouped",
+    ),
+    _e(
+        "mx1p",
+        r"\mathit{mx}'_{1}",
+        "mx1 as the note's model sees the four-solid arm (rotor 2's weight included)",
+        "kg·m",
+        "§4 (missing from eq. (45))",
+        "regrouped",
+    ),
+    _e(
+        "zz2p",
+        r"\mathit{zz}'_{2}",
+        "zz2 as the note's model sees the four-solid arm",
+        "kg·m²",
+        "§4, eq. (45)",
+        "regrouped",
+    ),
+    _e(
+        "Ia2p",
+        r"\mathit{Ia}'_{2}",
+        "Ia2 as the note's model sees the four-solid arm",
+        "kg·m²",
+        "§4, eq. (45)",
+        "regrouped",
+    ),
     # Derived quantities shown by the lessons and the app.
-    _e("c1", r"c_{1}", "distance O1G1 along x1 (mx1 = m1·c1)", "m", "§2.2, Fig. 2", "derived"),
-    _e("c2", r"c_{2}", "distance O2G2 along x2 (mx2 = m2·c2)", "m", "§2.2, Fig. 2", "derived"),
     _e(
         "U",
         r"U",
@@ -160,6 +213,23 @@ _ENTRIES = (
     _e("H11", r"H_{11}", "inertia matrix entry (1,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
     _e("H12", r"H_{12}", "inertia matrix entry (1,2) = (2,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
     _e("H22", r"H_{22}", "inertia matrix entry (2,2), constant", "kg·m²", "eq. (17)", "derived"),
+    # The Newton–Euler route (dynamics.newton_euler): the joint moments' components along the axes.
+    _e(
+        "n1z",
+        r"n_{1z}",
+        "moment about z1 that the base exerts on link 1 at O1 (Newton–Euler)",
+        "N·m",
+        "Newton–Euler, backward recursion",
+        "newton_euler",
+    ),
+    _e(
+        "n2z",
+        r"n_{2z}",
+        "moment about z2 that link 1 exerts on link 2 at O2 (Newton–Euler)",
+        "N·m",
+        "Newton–Euler, backward recursion",
+        "newton_euler",
+    ),
 )
 
 GLOSSARY: dict[str, Entry] = {entry.name: entry for entry in _ENTRIES}

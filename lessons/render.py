@@ -6,10 +6,12 @@ A line of the Markdown body that holds only a placeholder becomes a block of its
 ``{{eq: derive:zG2}}``                         the step, with its default left-hand side and equation number
 ``{{eq: derive:H[1,2] | H_{12}(\theta_2)}}``   an entry, with the left-hand side given (LaTeX)
 ``{{model: horizontal}}``                      Γ = W K of that model, as a table of W's columns
-``{{note: (36)}}``                             the remarks of ``dynamics.note`` on that printed equation
-``{{slip: §3.2}}``                             a slip of the note's prose (``dynamics.note.TEXT_SLIPS``)
+``{{note: (36)}}``                             the remarks of ``dynamics.note_forms`` on printed equation
+``{{slip: §3.2}}``                             a slip of the note's prose (``note_forms.TEXT_SLIPS``)
 ``{{glossary: q1 qd1 zz1 ...}}``               a table of symbols: what to type, meaning, unit, default
 ``{{base: standard}}``                         the rank test on that model: rank and base parameters
+``{{energy: vertical_friction}}``              E + U = h K and q̇ᵀF = π K of that model, as a table
+``{{cost: 4}}``                                operations per Γ of both routes for arms of 1 to 4 joints
 ``{{math: \\Gamma = ...}}``                   a formula written by hand (for definitions, not results)
 =============================================  ===========================================================
 
@@ -20,11 +22,22 @@ Unicode in the prose, and put formulas in placeholders). References are those of
 from __future__ import annotations
 
 import re
+from dataclasses import fields
 
 import sympy as sp
 
+from dynamics import Params, base_parameters
+from dynamics.derivation import appendix, derive
+from dynamics.glossary import GLOSSARY
+from dynamics.linear_form import regressor
+from dynamics.linear_models import MODELS, parameter_names
+from dynamics.note_forms import TEXT_SLIPS, by_equation
+from dynamics.printing import latex, note_latex
+from dynamics.symbols import Sym
+
 from .content import Block, ContentError, LessonSource
-from .refs import ReferenceError_, resolve
+from .names import typed_of, unicode_of
+from .refs import ReferenceError_, resolve, route_steps
 
 # Left-hand sides of the derivation's steps, as the note writes them.
 LHS: dict[str, str] = {
@@ -63,42 +76,58 @@ LHS: dict[str, str] = {
     "H_links": r"H(\theta_2)",
     "Er1": r"E_{r1}",
     "Er2": r"E_{r2}",
+    "E_prime": r"E'",
     "H_prime": r"H'(\theta_2)",
+    "Ur2": r"U_{r2}",
+    "U_prime": r"U'",
+    "Gamma_prime_rigid": r"\Gamma'",
+    "Gamma_prime": r"\Gamma'",
     "H_regrouped": r"H'(\theta_2)",
+    "Gamma_regrouped": r"\Gamma",
 }
-_PRIMED = {"zz1p": r"\mathit{zz}'_{1}", "zz2p": r"\mathit{zz}'_{2}", "Ia2p": r"\mathit{Ia}'_{2}"}
 
 _PLACEHOLDER = re.compile(r"^\s*\{\{\s*(?P<kind>[a-z]+)\s*:\s*(?P<arg>.*?)\s*\}\}\s*$")
 
 
-def _entry_latex(e: sp.Basic) -> str:
-    """An expression in the note's form; the appendix's primed parameters written zz'1, zz'2, Ia'2."""
-    from dynamics.printing import latex, note_latex
-
+def _entry_latex(e: Sym) -> str:
+    """An expression in the note's form (an equation of the appendix's primed parameters too)."""
     try:
-        text = note_latex(e)
+        return note_latex(e)
     except (TypeError, AttributeError):
-        text = latex(e)
-    return re.sub(r"\b(zz1p|zz2p|Ia2p)\b", lambda m: _PRIMED[m.group(1)], text)
+        return latex(e)
 
 
-def matrix_latex(m: sp.MatrixBase) -> str:
+def matrix_latex(m: Sym) -> str:
     """A matrix with each entry in the note's form."""
     rows = [" & ".join(_entry_latex(m[i, j]) for j in range(m.shape[1])) for i in range(m.shape[0])]
     return r"\begin{bmatrix} " + r" \\ ".join(rows) + r" \end{bmatrix}"
 
 
+def _default_lhs(kind: str, target: str) -> str | None:
+    """The left-hand side a step is shown with when the lesson gives none."""
+    if kind == "newton":
+        from dynamics.newton_euler.steps import BY_KEY
+
+        extra = {"Gamma_n": r"\Gamma", "R10": r"{}^{1}A_{0}", "R21": r"{}^{2}A_{1}", "P2": r"{}^{1}P_{2}"}
+        return BY_KEY[target].latex if target in BY_KEY else extra.get(target)
+    if kind == "property":
+        from dynamics.properties_form import LATEX
+
+        return LATEX.get(target)
+    return LHS.get(target)
+
+
 def _label_of(ref: str) -> str:
     kind, _, rest = ref.partition(":")
     target = re.split(r"\[", rest)[0]
+    if kind in ("newton", "property"):
+        return route_steps(kind).step(target).eq
+    if kind in ("energy", "power"):
+        return "energy model"
     if kind in ("derive", "appendix"):
-        from dynamics.derivation import appendix, derive
-
         steps = derive() if kind == "derive" else appendix()
         return steps.step(target).eq
     if kind in ("regressor", "linear", "params"):
-        from dynamics.linear_models import MODELS
-
         return f"eq. {MODELS[target].eq}"
     return ""
 
@@ -109,25 +138,22 @@ def eq_block(arg: str, where: str) -> Block:
         value = resolve(ref)
     except ReferenceError_ as err:
         raise ContentError(f"{where}: {err}") from None
+    kind = ref.partition(":")[0]
     target, _, index = ref.partition(":")[2].partition("[")
     if isinstance(value, sp.Tuple):  # the appendix's regrouped parameters: one line each
-        lines = [rf"{_entry_latex(eq.lhs)} & = & {_entry_latex(eq.rhs)}" for eq in value]
+        lines = [rf"{_entry_latex(lhs)} & = & {_entry_latex(rhs)}" for lhs, rhs in (eq.args for eq in value)]
         body = r"\begin{array}{rcl} " + r" \\ ".join(lines) + r" \end{array}"
         return Block("math", latex=body, label=_label_of(ref))
     if not lhs:
-        if index or target not in LHS:
+        lhs = None if index else _default_lhs(kind, target)
+        if lhs is None:
             raise ContentError(f"{where}: give the left-hand side: {{{{eq: {ref} | LaTeX}}}}")
-        lhs = LHS[target]
     rhs = matrix_latex(value) if isinstance(value, sp.MatrixBase) else _entry_latex(value)
     return Block("math", latex=f"{lhs} = {rhs}", label=_label_of(ref))
 
 
 def model_block(model: str, where: str) -> Block:
     """Γ = W K as a table: one row per parameter of K, its column of W for Γ1 and Γ2."""
-    from dynamics.glossary import GLOSSARY
-    from dynamics.linear_form import regressor
-    from dynamics.linear_models import MODELS, parameter_names
-
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
     W = regressor(model)
@@ -138,14 +164,43 @@ def model_block(model: str, where: str) -> Block:
     return Block("math", latex=table + r" \end{array}", label=f"eq. {MODELS[model].eq}")
 
 
-def note_blocks(eq: str, where: str) -> list[Block]:
-    from dynamics.note_forms import by_equation
-    from dynamics.printing import latex
+def energy_block(model: str, where: str) -> Block:
+    """E + U = h K and q̇ᵀF = π K as a table: one row per parameter of K, its entry of h and of π."""
+    from dynamics.energy_form import energy_regressor, friction_power_regressor
+    from dynamics.glossary import GLOSSARY
+    from dynamics.linear_models import MODELS, parameter_names
 
+    if model not in MODELS:
+        raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
+    h, pi = energy_regressor(model), friction_power_regressor(model)
+    rows = [r"K & \text{in } E + U \; (h) & \text{in } \dot{q}^{T} F \; (\pi)"]
+    for j, name in enumerate(parameter_names(model)):
+        rows.append(f"{GLOSSARY[name].latex} & {_entry_latex(h[0, j])} & {_entry_latex(pi[0, j])}")
+    table = r"\begin{array}{l|ll} " + rows[0] + r" \\ \hline " + r" \\ ".join(rows[1:])
+    return Block("math", latex=table + r" \end{array}", label="energy model")
+
+
+def cost_block(arg: str, where: str) -> Block:
+    """Operations per Γ of both routes for planar arms of 1 to N joints (``dynamics.newton_euler.cost``)."""
+    from dynamics.newton_euler.cost import lagrange_cost, newton_euler_cost
+
+    if not arg.isdigit() or not 1 <= int(arg) <= 5:
+        raise ContentError(f"{where}: cost takes a number of joints from 1 to 5, got {arg!r}")
+    lines = [
+        "| joints | Newton–Euler: ×, + | Lagrange closed form: ×, + |",
+        "| --- | --- | --- |",
+    ]
+    for n in range(1, int(arg) + 1):
+        ne, lg = newton_euler_cost(n), lagrange_cost(n)
+        lines.append(f"| {n} | {ne.multiplications}, {ne.additions} | {lg.multiplications}, {lg.additions} |")
+    return Block("text", text="\n".join(lines))
+
+
+def note_blocks(eq: str, where: str) -> list[Block]:
     entries = by_equation().get(eq)
     if not entries:
         raise ContentError(
-            f"{where}: dynamics.note has no printed equation {eq}; known: {', '.join(by_equation())}"
+            f"{where}: dynamics.note_forms has no printed equation {eq}; known: {', '.join(by_equation())}"
         )
     out: list[Block] = []
     for e in entries:
@@ -180,8 +235,6 @@ def _stack(a: str, b: str) -> str:
 
 
 def slip_block(section: str, where: str) -> Block:
-    from dynamics.note_forms import TEXT_SLIPS
-
     for key, text in TEXT_SLIPS:
         if key == section:
             return Block("remark", text=text, label=key, verdict="prose")
@@ -189,13 +242,6 @@ def slip_block(section: str, where: str) -> Block:
 
 
 def glossary_block(names: str, where: str) -> Block:
-    from dataclasses import fields
-
-    from dynamics.glossary import GLOSSARY
-    from dynamics.params import Params
-
-    from .names import typed_of, unicode_of
-
     defaults = {f.name: getattr(Params(), f.name) for f in fields(Params)}
     lines = ["| type | in the note | meaning | unit | default |", "| --- | --- | --- | --- | --- |"]
     for name in names.split():
@@ -210,9 +256,6 @@ def glossary_block(names: str, where: str) -> Block:
 
 
 def base_block(model: str, where: str) -> Block:
-    from dynamics import Params, base_parameters
-    from dynamics.linear_models import MODELS
-
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}")
     b = base_parameters(Params(), model)
@@ -261,11 +304,16 @@ def render(lesson: LessonSource) -> tuple[Block, ...]:
             blocks.append(glossary_block(arg, where))
         elif kind == "base":
             blocks.append(base_block(arg, where))
+        elif kind == "energy":
+            blocks.append(energy_block(arg, where))
+        elif kind == "cost":
+            blocks.append(cost_block(arg, where))
         elif kind == "math":
             blocks.append(Block("math", latex=arg))
         else:
             raise ContentError(
-                f"{where}: unknown placeholder {kind!r}; known: eq, model, note, slip, glossary, base, math"
+                f"{where}: unknown placeholder {kind!r}; "
+                "known: eq, model, energy, cost, note, slip, glossary, base, math"
             )
     flush()
     return tuple(blocks)

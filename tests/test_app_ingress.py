@@ -246,3 +246,47 @@ def test_each_kind_of_input_is_checked_against_its_own_props(gui, make, good, ba
             assert update_refusal(handle, {"value": good}) == "disabled"
     finally:
         handle.remove()
+
+
+def test_an_upload_as_the_page_sends_it_arrives_and_crafted_ones_do_not(served):
+    from app.ingress import UPLOAD_CHUNK
+
+    async def start(client, uuid: str, transfer: str, size: int, parts: int) -> None:
+        await client.send_raw({
+            "type": "FileTransferStartUpload", "source_component_uuid": uuid, "transfer_uuid": transfer,
+            "filename": f"{transfer}.csv", "mime_type": "text/csv", "part_count": parts, "size_bytes": size,
+        })  # fmt: skip
+
+    async def upload(client, uuid: str, transfer: str, content: bytes) -> None:
+        n = -(-len(content) // UPLOAD_CHUNK)
+        await start(client, uuid, transfer, len(content), n)
+        for i in range(n):
+            part = content[i * UPLOAD_CHUNK : (i + 1) * UPLOAD_CHUNK]
+            await client.send_raw({
+                "type": "FileTransferPart", "source_component_uuid": uuid, "transfer_uuid": transfer,
+                "part_index": i, "content": part,
+            })  # fmt: skip
+
+    async def main():
+        client, view = await connect(served)
+        try:
+            button = client.find("GuiUploadButtonMessage", "Upload a recording (CSV)")
+            box = client.find("GuiTextMessage", "noise seed")
+            uploaded = view.identification.recording.gui_upload
+            content = b"t_s,q1_rad\n" + b"0.0,0.0\n" * 80_000  # 640 kB: two parts, as the page cuts it
+            await start(client, button, "crafted-parts", len(content), 100_000)  # parts of 6 bytes
+            await upload(client, box, "not-a-button", content)
+            await upload(client, button, "fine", content)
+            await round_trip(client, 33.0)
+            deadline = time.monotonic() + 10
+            while (
+                uploaded.value is None or uploaded.value.name != "fine.csv"
+            ) and time.monotonic() < deadline:
+                await asyncio.sleep(0.05)
+            assert uploaded.value is not None and uploaded.value.content == content
+            refused = [why for _, kind, why in served.gate.recent if kind == "FileTransferStartUpload"]
+            assert "parts of the page's size" in refused and "not an upload button of this page" in refused
+        finally:
+            await client.close()
+
+    asyncio.run(main())

@@ -33,6 +33,7 @@ def lab(view) -> IdentificationPanel:
     lab.gui_cutoff.value = "auto"
     for knob, text in (("gui_robot_seed", "0"), ("gui_counts", "4096"), ("gui_noise1", "0.05")):
         getattr(lab, knob).value = text  # a test before may have left a bad one
+    lab.gui_interval.value = "0.03"
     return lab
 
 
@@ -50,6 +51,26 @@ def test_a_run_shows_the_pipelines_own_estimates(lab):
     assert "= Ja/n1²" in base and "= Ja`" in base and "= MXa`" in base  # pivoted, and the note's order
 
 
+def test_the_energy_estimator_runs_in_the_tab_beside_the_idm_route(lab):
+    lab.gui_estimator.value = "energy"
+    try:
+        lab._start(design_only=False)
+        finish(lab)
+        config = lab.config()
+        assert config.estimator == "energy"
+        expected = run(config, trajectory=lab.trajectory)
+        html = lab.gui_results.content
+        assert "ENERGY" in html and "IDM (OLS) error %" in html
+        for name, value, idm in zip(expected.names, expected.estimate.K, expected.ols.K, strict=True):
+            shown = float(re.search(rf'data-estimate="{name}">([-+0-9.e]+)<', html).group(1))
+            assert shown == pytest.approx(value, rel=1e-4)
+            idm_err = float(re.search(rf'data-idm-error="{name}">([-+0-9.e]+)<', html).group(1))
+            true = expected.true_K[expected.names.index(name)]
+            assert idm_err == pytest.approx(100 * (idm - true) / abs(true), abs=1e-3)
+    finally:
+        lab.gui_estimator.value = "wls"
+
+
 def test_a_poor_trajectory_is_flagged_with_its_reason(lab):
     lab.gui_kind.value = TRAJECTORY_LABELS["one_joint_still"]
     lab._start(design_only=True)
@@ -64,14 +85,62 @@ def test_a_poor_trajectory_is_flagged_with_its_reason(lab):
         ("gui_cutoff", "800", "cutoff must be below the Nyquist frequency fs/2 = 500 Hz"),
         ("gui_noise1", "-1", "torque noise σ1 must be between 0 and 100"),
         ("gui_counts", "1e99", "encoder must be between"),
+        ("gui_torque1", "strong", "torque limit Γ1: 'strong' is not a number"),
+        ("gui_torque2", "2", "torque limits: give both Γ1 and Γ2"),
+        ("gui_interval", "0", "energy interval must be between"),
     ],
 )
 def test_bad_knobs_are_explained_and_nothing_runs(lab, knob, text, message):
     before = lab.gui_results.content
-    getattr(lab, knob).value = text
+    handle = getattr(lab, knob)
+    good, handle.value = handle.value, text
+    try:
+        lab._start(design_only=False)
+        assert message in lab.notice.text
+        assert not lab.busy and lab.gui_results.content == before
+    finally:
+        handle.value = good
+
+
+def test_torque_limits_shape_the_design_and_the_plot_shows_them(lab):
+    lab.gui_torque1.value, lab.gui_torque2.value = "3", "1"
+    try:
+        lab._start(design_only=True)
+        finish(lab)
+        assert "|Γ1| of the nominal robot reaches its limit 3 N·m" in lab.gui_excitation.content
+        _, G1, G2, up1, down1, up2, down2 = lab.gui_torque_plot.data
+        assert np.abs(G1).max() == pytest.approx(3.0, rel=1e-3) and np.abs(G2).max() <= 1.0
+        assert set(up1) == {3.0} and set(down1) == {-3.0} and set(up2) == {1.0} and set(down2) == {-1.0}
+        assert all(s.get("show") for s in lab.gui_torque_plot.series[3:])
+        lab.gui_torque1.value = "1.5"  # below the 2.1 N·m that holding the arm horizontal takes
+        lab._start(design_only=True)
+        finish(lab)
+        assert "torque limit of joint 1, 1.5 N·m, is below" in lab.notice.text
+    finally:
+        lab.gui_torque1.value = lab.gui_torque2.value = "none"
+
+
+def test_monte_carlo_in_the_lab_shows_the_table_and_the_histogram(lab):
+    lab.monte_carlo.gui_repetitions.value = "12"
+    lab._start(job="monte_carlo")
+    finish(lab)
+    assert "Monte Carlo done: 12 runs" in lab.notice.text
+    html = lab.monte_carlo.gui_table.content
+    assert 'data-monte-carlo="12"' in html and 'data-ratio="Ja"' in html
+    centres, density, normal = lab.monte_carlo.gui_histogram.data
+    assert len(centres) == len(density) == len(normal) == 48 and density.sum() > 0
+    assert lab.gui_progress.value == lab.monte_carlo.gui_progress.value == 100.0
+    lab.monte_carlo.gui_repetitions.value = "1"
+    lab._start(job="monte_carlo")
+    assert "repetitions must be between 2 and" in lab.notice.text and not lab.busy
+    lab.monte_carlo.gui_repetitions.value = "100"
+
+
+def test_a_run_shows_the_essential_parameters_beside_the_full_model(lab):
     lab._start(design_only=False)
-    assert message in lab.notice.text
-    assert not lab.busy and lab.gui_results.content == before
+    finish(lab)
+    assert "Essential parameters" in lab.gui_essential.content
+    assert 'data-essential="11"' in lab.gui_essential.content  # every parameter of this robot matters
 
 
 def test_downloads_carry_the_data_and_the_results(lab):
@@ -139,7 +208,7 @@ def test_ten_students_queue_and_each_sees_its_place(app):
         config = type(config)(**{**config.__dict__, "trajectory": "random"})
         for i in range(10):
             runner.owner(i).submit(
-                lab_job, config, 1.0, None, True,
+                lab_job, config, 1.0, None, "design", 0,
                 on_queued=places[i].append, on_done=lambda outcome, i=i: done.append(i),
             )  # fmt: skip
         deadline = time.monotonic() + 120
@@ -149,3 +218,50 @@ def test_ten_students_queue_and_each_sees_its_place(app):
         assert places[0] == [] and places[9] == list(range(9, 0, -1))
     finally:
         runner.close()
+
+
+def test_the_closed_loop_comparison_runs_in_the_worker_and_refuses_open_loop_data(lab):
+    lab._start(job="compare")
+    finish(lab)
+    assert "IV and DIDIM need closed-loop data" in lab.notice.text and not lab.busy
+    lab.gui_source.value = "a PD tracking loop"
+    lab.gui_cutoff.value = "200"
+    try:
+        lab._start(job="compare")
+        finish(lab, timeout=240)
+        html = lab.closed_loop.gui_table.content
+        assert 'data-dwh="biased"' in html and 'data-error="iv-Ja"' in html, lab.notice.text
+        assert lab.closed_loop.gui_progress.value == 100.0 and "Compared" in lab.notice.text
+        lab.gui_estimator.value = "iv"
+        lab._start(design_only=False)
+        finish(lab, timeout=240)
+        assert lab.result is not None and lab.result.estimate.method == "iv"
+    finally:
+        lab.gui_source.value = "the IDM (open loop)"
+        lab.gui_estimator.value = "wls"
+        lab.gui_cutoff.value = "auto"
+
+
+def test_iv_on_open_loop_data_is_explained(lab):
+    lab.gui_estimator.value = "didim"
+    try:
+        lab._start(design_only=False)
+        assert "needs closed-loop data" in lab.notice.text and not lab.busy
+    finally:
+        lab.gui_estimator.value = "wls"
+
+
+def test_the_data_can_come_from_the_four_solids_and_the_page_says_so(lab):
+    from app.panels.identification import TRUE_MODEL_LABELS
+
+    lab.gui_true_model.value = TRUE_MODEL_LABELS["appendix"]
+    try:
+        assert lab.config().true_model == "appendix"
+        lab._start(design_only=False)
+        finish(lab)
+        assert 'data-true-model="appendix"' in lab.gui_results.content
+        assert "four solids of the appendix" in lab.gui_results.content
+        assert lab.result is not None and lab.result.config.true_model == "appendix"
+    finally:
+        lab.gui_true_model.value = TRUE_MODEL_LABELS["note"]
+    assert lab.config().true_model == "note"

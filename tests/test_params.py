@@ -90,3 +90,10 @@ def test_numpy_scalars_are_taken_as_floats():
         Params(m2=np.bool_(True))
     with pytest.raises(ValueError, match=r"m2 = 10000000… \(401 digits\) is not a finite number"):
         Params(m2=10**400)
+
+
+def test_every_symbol_of_the_derivation_is_a_glossary_entry_and_back():
+    """The glossary is the list of names: each entry that is not a derived quantity has its sympy symbol."""
+    from dynamics import symbols as s
+
+    assert set(s.by_name) == {n for n, e in GLOSSARY.items() if e.kind != "derived"}

@@ -1,17 +1,20 @@
 """The identification lab: design a trajectory, generate data on a hidden robot, estimate, judge.
 
 Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig`` and
-hands the work (seconds of CPU: the optimiser, the pipeline) to the server's job runner (``app.jobs``),
-which runs it in a worker process, queues it behind other students' and reports progress. The panel
-shows the place in line, the progress bar and the results: the trajectory and its condition number,
-true vs estimated q̇/q̈, the table of estimates, the base parameters, the validation and the downloads.
-A bad knob is explained and nothing runs; a failed run says why and leaves the panel usable.
+hands the work (seconds of CPU: the optimiser, the pipeline, a Monte Carlo) to the server's job runner
+(``app.jobs``), which runs it in a worker process (``lab_work``), queues it behind other students' and
+reports progress. The panel shows the place in line, the progress bar and the results: the trajectory and
+its condition number, true vs estimated q̇/q̈, the table of estimates, the base parameters, the
+validation and the downloads. A bad knob is explained and nothing runs; a failed job says why and leaves
+the panel usable.
 """
 
 from __future__ import annotations
 
 import json
 import logging
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import viser
@@ -23,7 +26,7 @@ from dynamics.identification import (
     CRITERIA,
     ESTIMATORS,
     FilterConfig,
-    FourierTrajectory,
+    JointLimits,
     LabConfig,
     LabResult,
     MeasurementConfig,
@@ -31,7 +34,12 @@ from dynamics.identification import (
     Parallel,
     as_json,
     csv_text,
+    data_from,
 )
+from dynamics.identification.energy import INTERVAL
+from dynamics.identification.essential import Essential, essential_of
+from dynamics.identification.truth import TrueModel
+from dynamics.identification.validation import Validation
 
 from ..inputs import parse_number
 from ..jobs import Job, JobRefused, Owner
@@ -44,7 +52,10 @@ from ..theme import (
     TRUE_COLOR,
     WARNING_COLOR,
 )
-from .lab_work import LabOutcome, design_key, lab_job, thin
+from .closed_loop import ClosedLoopSection
+from .lab_work import FourierTrajectory, LabJob, LabOutcome, design_key, lab_job, thin
+from .monte_carlo import MonteCarloSection
+from .recording import RecordingSection, Settings
 
 log = logging.getLogger(__name__)
 
@@ -54,6 +65,11 @@ TRAJECTORY_LABELS = {
     "single_sine": "poor: a single sine",
     "one_joint_still": "poor: one joint still",
     "one_sign_speeds": "poor: speeds of one sign",
+}
+# The physics of the data: the note's model, or the four solids of the appendix (its lesson is the last).
+TRUE_MODEL_LABELS: dict[TrueModel, str] = {
+    "note": "the note's model",
+    "appendix": "the four solids (appendix)",
 }
 PARALLEL_MODES: dict[str, Parallel] = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
@@ -70,15 +86,19 @@ def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
 def results_html(r: LabResult) -> str:
     """The table of estimates: true, estimate, error, σ%; an error beyond 3σ is shown in red."""
     e = r.estimate
+    energy = e.method == "energy"  # then the IDM route on the same data is shown beside it
+    idm_err = 100 * (r.ols.K - r.true_K) / abs(r.true_K)
     rows = []
-    for name, true, est, err, spct, beyond in zip(
-        r.names, r.true_K, e.K, r.error_pct, e.sigma_pct, r.beyond_3sigma, strict=True
+    for i, (name, true, est, err, spct, beyond) in enumerate(
+        zip(r.names, r.true_K, e.K, r.error_pct, e.sigma_pct, r.beyond_3sigma, strict=True)
     ):
         style = f' style="color:{WARNING_COLOR}"' if beyond else ""
+        extra = f'<td data-idm-error="{name}">{idm_err[i]:+.3f}</td>' if energy else ""
         rows.append(
             f'<tr{style}><td>{name}</td><td>{true:.5g}</td><td data-estimate="{name}">{est:.5g}</td>'
-            f"<td>{err:+.3f}</td><td>{spct:.3f}</td></tr>"
+            f"<td>{err:+.3f}</td><td>{spct:.3f}</td>{extra}</tr>"
         )
+    extra_head = "<th>IDM (OLS) error %</th>" if energy else ""
     v = r.validation
     ratio = ", ".join("–" if x is None else f"{x:.3f}" for x in v.ratio)
     problems = "".join(f"<li>{text_html(p)}</li>" for p in r.consistency.problems)
@@ -96,8 +116,12 @@ def results_html(r: LabResult) -> str:
             f"({'physically consistent' if ok else 'still inconsistent'})"
         )
     return (
+        f'<div style="font-size:0.85em" data-true-model="{r.config.true_model}">data from '
+        f"{text_html(data_from(r.config))}.</div>"
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
-        "<tr><th align=left>K</th><th>true</th><th>estimate</th><th>error %</th><th>σ %</th></tr>"
+        "<tr><th align=left>K</th><th>true</th><th>estimate</th><th>error %</th><th>σ %</th>"
+        + extra_head
+        + "</tr>"
         + "".join(rows)
         + "</table>"
         f'<div style="font-size:0.85em">{e.method.upper()}: rank {e.rank}, normalised cond {e.cond:.3g}, '
@@ -105,6 +129,16 @@ def results_html(r: LabResult) -> str:
         f"validation RMS {v.rms[0]:.4f}, {v.rms[1]:.4f} N·m; noise floor {v.noise_floor[0]:.4f}, "
         f"{v.noise_floor[1]:.4f} N·m (ratio {ratio}){constrained}<br>estimate {verdict}. "
         "Red rows: error beyond 3σ (σ% does not tell the truth there).</div>"
+    )
+
+
+def essential_html(e: Essential, reduced: Validation, full: Validation) -> str:
+    """The essential parameters and the reduced model's validation beside the full one's."""
+    return (
+        f'<div style="font-size:0.85em" data-essential="{len(e.kept)}"><b>Essential parameters</b> '
+        f"(Pham &amp; Gautier): {text_html(e.summary())}.<br>validation RMS, full model "
+        f"{full.rms[0]:.4f}, {full.rms[1]:.4f} N·m; reduced ({len(e.kept)} parameters) "
+        f"{reduced.rms[0]:.4f}, {reduced.rms[1]:.4f} N·m</div>"
     )
 
 
@@ -147,14 +181,36 @@ class IdentificationPanel:
             self.gui_amplitude = gui.add_slider(
                 "amplitude [% of design]", min=5, max=100, step=5, initial_value=100
             )
+            self.gui_torque1 = gui.add_text(
+                "torque limit Γ1 [N·m]", initial_value="none", hint="none, or the most the drive gives"
+            )
+            self.gui_torque2 = gui.add_text(
+                "torque limit Γ2 [N·m]", initial_value="none", hint="checked on the nominal robot"
+            )
             self.gui_design = gui.add_button("Design the trajectory", icon=viser.Icon.WAVE_SINE)
             self.gui_excitation = gui.add_markdown("")
             angles = _series(("θ1 [deg]", JOINT_COLORS[0]), ("θ2 [deg]", JOINT_COLORS[1]))
             self.gui_traj_plot = gui.add_uplot(
                 (np.zeros(2),) * 3, angles, title="reference trajectory", scales=_X, aspect=2.2
             )
+            torques = _series(
+                ("Γ1 [N·m]", JOINT_COLORS[0]), ("Γ2 [N·m]", JOINT_COLORS[1]),
+                ("+limit Γ1", JOINT_COLORS[0]), ("−limit Γ1", JOINT_COLORS[0]),
+                ("+limit Γ2", JOINT_COLORS[1]), ("−limit Γ2", JOINT_COLORS[1]),
+            )  # fmt: skip
+            for limit_series in torques[3:]:
+                limit_series["dash"] = (6.0, 4.0)
+            self.gui_torque_plot = gui.add_uplot(
+                (np.zeros(2),) * 7, torques, title="nominal robot's torque along it [N·m]", scales=_X,
+                aspect=2.2,
+            )  # fmt: skip
         with gui.add_folder("2. True robot and measurements", expand_by_default=False):
             self.gui_truth = gui.add_dropdown("true robot", ("hidden ±20 % perturbation", "the defaults"))
+            self.gui_true_model = gui.add_dropdown(
+                "data from", tuple(TRUE_MODEL_LABELS.values()), initial_value=TRUE_MODEL_LABELS["note"],
+                hint="the four solids: rotor 2 a solid of its own (the appendix lesson); identified with the "
+                "note's model, the estimates are then the primed parameters",
+            )  # fmt: skip
             self.gui_robot_seed = gui.add_text("robot seed", initial_value="0", hint="a class shares a robot")
             self.gui_seed = gui.add_text("noise seed", initial_value="0")
             self.gui_duration = gui.add_slider(
@@ -182,13 +238,23 @@ class IdentificationPanel:
             self.gui_exact = gui.add_checkbox("exact q̇, q̈ (no measurement)", initial_value=False)
         with gui.add_folder("4. Estimate"):
             self.gui_model = gui.add_dropdown("model", tuple(MODELS), initial_value="vertical_friction")
-            self.gui_estimator = gui.add_dropdown("estimator", ESTIMATORS, initial_value="wls")
+            self.gui_estimator = gui.add_dropdown(
+                "estimator", ESTIMATORS, initial_value="wls",
+                hint="wls, ols: least squares on the IDM Γ = W K; energy: the energy model, the power "
+                "integrated over intervals, no q̈; iv, didim: closed-loop data only (folder 2), seconds a run",
+            )  # fmt: skip
+            self.gui_interval = gui.add_text(
+                "energy interval [s]",
+                initial_value=f"{INTERVAL:g}",
+                hint="the energy model's integration interval",
+            )
             self.gui_constrained = gui.add_checkbox("also a physically constrained fit", initial_value=False)
             self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
             self.gui_progress = gui.add_progress_bar(0.0, animated=False)
             self.notice = Notice(gui)  # may quote what was typed: plain text
         with gui.add_folder("Results"):
             self.gui_results = gui.add_html("")
+            self.gui_essential = gui.add_html("")
             self.gui_base_params = gui.add_markdown("")
             self.gui_joint = gui.add_dropdown("derivatives of joint", ("1", "2"), initial_value="1")
             self.gui_qd_plot = gui.add_uplot(
@@ -215,6 +281,14 @@ class IdentificationPanel:
             self.gui_json = gui.add_button(
                 "Download the results (JSON)", icon=viser.Icon.DOWNLOAD, disabled=True
             )
+        with gui.add_folder("5. Is σ honest? Monte Carlo", expand_by_default=False):
+            self.monte_carlo = MonteCarloSection(gui, lambda: self._start(job="monte_carlo"))
+        with gui.add_folder("6. Your own data, and a real robot", expand_by_default=False):
+            self.recording = RecordingSection(gui, self.submit, self.recording_settings, self.say)
+        with gui.add_folder(
+            "7. Closed-loop estimators and the Durbin-Wu-Hausman test", expand_by_default=False
+        ):
+            self.closed_loop = ClosedLoopSection(gui, lambda: self._start(job="compare"))
         self.gui_design.on_click(lambda _: self._start(design_only=True))
         self.gui_run.on_click(lambda _: self._start(design_only=False))
         self.gui_joint.on_update(lambda _: self._plot_derivatives())
@@ -229,8 +303,6 @@ class IdentificationPanel:
         seed = int(parse_number("noise seed", self.gui_seed.value, "", 0, 2**31 - 1))
         robot_seed = int(parse_number("robot seed", self.gui_robot_seed.value, "", 0, 2**31 - 1))
         counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e7))
-        cutoff_text = self.gui_cutoff.value.strip().lower()
-        cutoff = None if cutoff_text in ("", "auto") else parse_number("cutoff", cutoff_text, "Hz", 0.01, 1e5)
         measurement = MeasurementConfig(
             fs=float(self.gui_fs.value),
             duration=float(self.gui_duration.value),
@@ -242,13 +314,11 @@ class IdentificationPanel:
             ),
             source="idm" if self.gui_source.value.startswith("the IDM") else "closed_loop",
         )
-        parallel = PARALLEL_MODES[one_of("parallel filter", self.gui_parallel.value, tuple(PARALLEL_MODES))]
-        filters = FilterConfig(
-            cutoff=cutoff,
-            filter_positions=self.gui_filter.value,
-            parallel=parallel,
-            decimate=self.gui_decimate.value,
-        )
+        filters = self.filters()
+        T1, T2 = (self._torque_limit(j) for j in (1, 2))
+        if (T1 is None) != (T2 is None):
+            raise ValueError("torque limits: give both Γ1 and Γ2 (N·m), or 'none' in both")
+        Gamma_max = None if T1 is None or T2 is None else (T1, T2)
         optimiser = OptimiserConfig(
             harmonics=int(self.gui_harmonics.value),
             base_frequency=float(self.gui_base.value),
@@ -256,86 +326,175 @@ class IdentificationPanel:
         )
         return LabConfig(
             model=self.gui_model.value,
+            limits=JointLimits(Gamma_max=Gamma_max),
             seed=seed,
             robot_seed=robot_seed,
             true_robot="perturbed" if self.gui_truth.value.startswith("hidden") else "defaults",
+            true_model=self._true_model(),
             trajectory=kind,
             optimiser=optimiser,
             measurement=measurement,
             filters=filters,
             derivatives="exact" if self.gui_exact.value else "estimated",
             estimator=one_of("estimator", self.gui_estimator.value, ESTIMATORS),
+            energy_interval=parse_number("energy interval", self.gui_interval.value, "s", 0.002, 1.0),
             constrained=self.gui_constrained.value,
         )
+
+    def filters(self) -> FilterConfig:
+        """The pre-processing knobs (folder 3), for generated data and recordings alike."""
+        cutoff_text = self.gui_cutoff.value.strip().lower()
+        cutoff = None if cutoff_text in ("", "auto") else parse_number("cutoff", cutoff_text, "Hz", 0.01, 1e5)
+        parallel = PARALLEL_MODES[one_of("parallel filter", self.gui_parallel.value, tuple(PARALLEL_MODES))]
+        return FilterConfig(
+            cutoff=cutoff,
+            filter_positions=self.gui_filter.value,
+            parallel=parallel,
+            decimate=self.gui_decimate.value,
+        )
+
+    def recording_settings(self) -> Settings:
+        """Model, estimator and filters for a recording (the closed-loop estimators need the lab's loop)."""
+        estimator = self.gui_estimator.value
+        if estimator not in ("ols", "wls"):
+            raise ValueError(
+                f"estimator {estimator} needs the lab's own controller and reference: choose ols or wls "
+                "for a recording"
+            )
+        return Settings(self.gui_model.value, estimator, self.filters())
+
+    def _torque_limit(self, joint: int) -> float | None:
+        text = (self.gui_torque1 if joint == 1 else self.gui_torque2).value.strip().lower()
+        if text in ("", "none"):
+            return None
+        return parse_number(f"torque limit Γ{joint}", text, "N·m", 0.01, 1000)
+
+    def _true_model(self) -> TrueModel:
+        """The physics the "data from" dropdown names (a ValueError, in words, for one it never offered)."""
+        label = one_of("data from", self.gui_true_model.value, tuple(TRUE_MODEL_LABELS.values()))
+        return next(model for model, shown in TRUE_MODEL_LABELS.items() if shown == label)
 
     # -- running ---------------------------------------------------------------------------------------
 
     @property
     def busy(self) -> bool:
-        """A design or a run of this panel is queued or running."""
+        """A job of this panel is queued or running."""
         return self._job is not None and self._job.state in ("queued", "running")
 
-    def _start(self, design_only: bool) -> None:
+    def _start(self, design_only: bool = False, job: LabJob | None = None) -> None:
+        """Check the knobs and submit a job: 'design', 'run', 'monte_carlo' or 'compare' (LS, IV, DIDIM
+        and the DWH test)."""
+        job = job or ("design" if design_only else "run")
         try:
             config = self.config()
+            repetitions = self.monte_carlo.repetitions() if job == "monte_carlo" else 0
+            if job == "compare" and config.measurement.source != "closed_loop":
+                raise ValueError(
+                    "IV and DIDIM need closed-loop data: choose 'a PD tracking loop' under 'torques from' "
+                    "in folder 2"
+                )
         except Exception as exc:  # a bad knob (ValueError) or a crafted one: said, nothing runs
-            self.notice.text = f"⚠️ {failure_message(exc)}"
+            self.say(f"⚠️ {failure_message(exc)}")
             return
         designed = None
         if self._designed is not None and self._designed[0] == design_key(config):
             designed = self._designed[1]
         amplitude = float(self.gui_amplitude.value) / 100
-        self.gui_run.disabled = self.gui_design.disabled = True  # before: the job may end at once
-        self.gui_progress.value = 0.0
+        sections = {"monte_carlo": self.monte_carlo, "compare": self.closed_loop}
+        bar = sections[job].gui_progress if job in sections else None
+        self.submit(
+            lab_job, config, amplitude, designed, job, repetitions,
+            on_done=lambda outcome: self._done(config, outcome, job), bar=bar,
+        )  # fmt: skip
+
+    def submit(
+        self, fn: Callable[..., Any], *args: Any, on_done: Callable[[Any], None], bar: Any = None
+    ) -> None:
+        """Run ``fn(*args, progress=...)`` as this client's job (one at a time; the buttons are disabled
+        meanwhile); ``on_done(result)`` shows it. A failure, of the job or of showing it, is said."""
+        bars = (self.gui_progress,) if bar is None else (self.gui_progress, bar)
+
+        def progress(step: str, fraction: float) -> None:
+            for b in bars:
+                b.value = round(100 * fraction, 1)
+            self.say(f"{step}…")
+
+        def done(result: Any) -> None:
+            try:
+                on_done(result)
+                for b in bars:
+                    b.value = 100.0
+            except Exception as exc:  # showing failed: say so, keep the panel usable
+                log.exception("showing a lab result failed")
+                self.say(f"⚠️ {failure_message(exc)}")
+            finally:
+                self._set_busy(False)
+
+        def failed(exc: BaseException) -> None:
+            self.say(f"⚠️ {failure_message(exc)}")
+            self._set_busy(False)
+
+        self._set_busy(True)  # before: the job may end at once
+        for b in bars:
+            b.value = 0.0
         try:
             self._job = self.jobs.submit(
-                lab_job, config, amplitude, designed, design_only,
-                on_queued=self._queued, on_start=self._started, on_progress=self._progress,
-                on_done=lambda outcome: self._done(config, outcome, design_only), on_error=self._failed,
+                fn, *args, on_queued=self._queued, on_start=lambda: self.say("Starting…"),
+                on_progress=progress, on_done=done, on_error=failed,
             )  # fmt: skip
         except JobRefused as exc:
-            self.notice.text = f"⚠️ {exc}"
-            self.gui_run.disabled = self.gui_design.disabled = False
+            self.say(f"⚠️ {exc}")
+            self._set_busy(False)
+
+    def say(self, text: str) -> None:
+        """The status line under the run button: plain text, shown as is (it may quote what was typed)."""
+        self.notice.text = text
 
     def _queued(self, place: int) -> None:
-        self.notice.text = f"Queued: number {place} in line for the server's lab workers…"
+        self.say(f"Queued: number {place} in line for the server's lab workers…")
 
-    def _started(self) -> None:
-        self.notice.text = "Starting…"
+    def _set_busy(self, busy: bool) -> None:
+        buttons = (self.gui_run, self.gui_design, self.monte_carlo.gui_run, self.closed_loop.gui_run)
+        for button in (*buttons, self.recording.gui_identify, self.recording.gui_load):
+            button.disabled = busy
 
-    def _progress(self, step: str, fraction: float) -> None:
-        self.gui_progress.value = round(100 * fraction, 1)
-        self.notice.text = f"{step}…"
-
-    def _done(self, config: LabConfig, outcome: LabOutcome, design_only: bool) -> None:
-        try:
-            self._designed = (design_key(config), outcome.designed)
-            self.trajectory = outcome.trajectory
-            self.gui_excitation.content = outcome.excitation
-            self.gui_traj_plot.data = outcome.plot
-            if outcome.result is not None:
-                self.result = outcome.result
-                self._show_result(outcome.result)
-            self.gui_progress.value = 100.0
-            self.notice.text = (
-                "Trajectory ready: run the identification."
-                if design_only
-                else "Done. Change a knob and run again to compare."
-            )
-        except Exception as exc:  # showing failed: say so, keep the panel usable
-            log.exception("showing the lab's result failed")
-            self.notice.text = f"⚠️ {failure_message(exc)}"
-        finally:
-            self.gui_run.disabled = self.gui_design.disabled = False
-
-    def _failed(self, exc: BaseException) -> None:
-        self.notice.text = f"⚠️ {failure_message(exc)}"
-        self.gui_run.disabled = self.gui_design.disabled = False
+    def _done(self, config: LabConfig, outcome: LabOutcome, job: LabJob) -> None:
+        self._designed = (design_key(config), outcome.designed)
+        self.trajectory = outcome.trajectory
+        self._show_trajectory(outcome)
+        if outcome.result is not None:
+            self.result = outcome.result
+            self._show_result(outcome.result)
+        if outcome.monte_carlo is not None:
+            self.monte_carlo.show(outcome.monte_carlo)
+            self.say(f"Monte Carlo done: {outcome.monte_carlo.summary()}.")
+        elif outcome.comparison is not None:
+            self.closed_loop.show(outcome.comparison)
+            self.say(f"Compared: {outcome.comparison.dwh.summary()}")
+        elif job == "design":
+            self.say("Trajectory ready: run the identification.")
+        else:
+            self.say("Done. Change a knob and run again to compare.")
 
     # -- showing ---------------------------------------------------------------------------------------
 
+    def _show_trajectory(self, outcome: LabOutcome) -> None:
+        view = outcome.view
+        self.gui_excitation.content = view.summary
+        self.gui_traj_plot.data = view.angles
+        series = list(self.gui_torque_plot.series)
+        for i in range(3, 7):  # the ±limit lines: hidden (and out of the scale) without a limit
+            series[i] = {**series[i], "show": view.limited}
+        self.gui_torque_plot.series = tuple(series)
+        self.gui_torque_plot.data = view.torques
+
     def _show_result(self, r: LabResult) -> None:
         self.gui_results.content = results_html(r)
+        try:
+            e, reduced = essential_of(r)
+            self.gui_essential.content = essential_html(e, reduced, r.validation)
+        except ValueError as exc:  # a lost rank: no essential set to look for
+            self.gui_essential.content = f'<div style="font-size:0.85em">{text_html(str(exc))}</div>'
         rank = f"rank {r.base.rank} of {len(STANDARD_NAMES)}"
         text = [f"**Base parameters of the standard model on this motion** ({rank}).", ""]
         text += ["QR with column pivoting (the largest column first):"]

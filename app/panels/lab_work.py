@@ -1,12 +1,15 @@
-"""The lab's heavy work, as a job for ``app.jobs``: the function a worker process runs, and what it returns.
+"""The lab's heavy work, as jobs for ``app.jobs``: the functions a worker process runs, and what they return.
 
-Kept apart from the panel so that a worker imports only ``dynamics`` (not viser, not the other panels):
-the panel submits :func:`lab_job`, the worker designs and runs, the panel shows the :class:`LabOutcome`.
+Kept apart from the panels so that a worker imports only ``dynamics`` (not viser, not the other panels):
+a panel submits :func:`lab_job` or :func:`recording_job` with plain, picklable arguments; the worker
+designs, generates, identifies; the panel shows the outcome. Everything a panel shows of a trajectory
+(its excitation, the limits it reaches, its plots) is computed here too: the server only lays it out.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Literal
 
 import numpy as np
 
@@ -18,11 +21,28 @@ from dynamics.identification import (
     make_trajectory,
     run,
     sample_times,
+    violations,
 )
+from dynamics.identification.closed_loop_methods import Comparison, compare
+from dynamics.identification.double_pendulum import RECORDINGS
+from dynamics.identification.energy import INTERVAL
+from dynamics.identification.monte_carlo import MonteCarlo, monte_carlo
+from dynamics.identification.recording import (
+    Recording,
+    RecordingConfig,
+    RecordingResult,
+    cross_validate,
+    identify_recording,
+    parse_recording,
+    read_recording,
+)
+from dynamics.identification.trajectory import binding_limits
+from dynamics.identification.validation import Validation
 
 from ..jobs import Progress
 
 PLOT_POINTS = 400
+LabJob = Literal["design", "run", "monte_carlo", "compare"]
 
 
 def thin(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -33,35 +53,114 @@ def thin(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
 
 def design_key(config: LabConfig) -> LabConfig:
     """What the designed trajectory depends on: the config without the knobs of later steps."""
-    return replace(config, seed=0, robot_seed=0, estimator="wls", constrained=False)
+    return replace(
+        config, seed=0, robot_seed=0, estimator="wls", energy_interval=INTERVAL, constrained=False,
+        true_model="note",
+    )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class TrajectoryView:
+    """What the lab shows of a trajectory: excitation and limits (Markdown of the server's own words),
+    the angles' plot and the nominal torque's plot with its ±limit lines."""
+
+    summary: str
+    angles: tuple[np.ndarray, ...]  # t, θ1 [deg], θ2 [deg]
+    torques: tuple[np.ndarray, ...]  # t, Γ1, Γ2, +L1, −L1, +L2, −L2
+    limited: bool  # whether there are torque limits to draw
+
+
+def trajectory_view(config: LabConfig, trajectory: FourierTrajectory) -> TrajectoryView:
+    t = sample_times(config.measurement.duration, config.measurement.fs)
+    q, qd, qdd = trajectory.evaluate(t)
+    ex = excitation_of(q, qd, qdd, config.robot, config.model)
+    torque, limits = config.nominal_torque, config.limits
+    binding = "; ".join(str(b) for b in binding_limits(trajectory, limits, t, torque)) or "none"
+    broken = "".join(f"\n- ⚠️ {v}" for v in violations(trajectory, limits, t, torque))
+    G = torque(q, qd, qdd)
+    L1, L2 = limits.Gamma_max if limits.Gamma_max is not None else (0.0, 0.0)
+    lines = tuple(np.full(len(t), v) for v in (L1, -L1, L2, -L2))
+    return TrajectoryView(
+        f"{ex.summary()}\n\nLimits reached: {binding}.{broken}",
+        thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1])),
+        thin(t, G[:, 0], G[:, 1], *lines),
+        limits.Gamma_max is not None,
+    )
 
 
 @dataclass(frozen=True)
 class LabOutcome:
-    """What a lab job sends back: the designed trajectory (kept for the next run), what to show of it,
-    and the pipeline's result (None for a design only)."""
+    """What a lab job sends back: the designed trajectory (kept for the next job), the one measured
+    (scaled by the amplitude knob) and its view, and the job's own result."""
 
     designed: FourierTrajectory
-    trajectory: FourierTrajectory  # the designed one scaled by the amplitude knob: the one measured
-    excitation: str
-    plot: tuple[np.ndarray, ...]  # t, θ1 [deg], θ2 [deg], thinned
-    result: LabResult | None
+    trajectory: FourierTrajectory
+    view: TrajectoryView
+    result: LabResult | None = None  # run, compare
+    monte_carlo: MonteCarlo | None = None
+    comparison: Comparison | None = None
 
 
 def lab_job(
     config: LabConfig,
     amplitude: float,
     designed: FourierTrajectory | None,
-    design_only: bool,
+    job: LabJob,
+    repetitions: int,
     progress: Progress,
 ) -> LabOutcome:
-    """The lab's heavy work, run by a job worker: design (unless ``designed`` is given), then run."""
+    """The lab's heavy work, run by a job worker: design (unless ``designed`` is given), then the job.
+
+    'design' stops there; 'run' identifies; 'monte_carlo' repeats the lab ``repetitions`` times with
+    new noise; 'compare' identifies closed-loop data by LS, then IV and DIDIM, and the DWH test."""
     t = sample_times(config.measurement.duration, config.measurement.fs)
     if designed is None:
         designed = make_trajectory(config, t, progress)
     trajectory = designed.scaled((amplitude, amplitude))  # of the amplitude about q0; speeds follow
-    q, qd, qdd = trajectory.evaluate(t)
-    excitation = excitation_of(q, qd, qdd, config.robot, config.model).summary()
-    plot = thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
-    result = None if design_only else run(config, trajectory=trajectory, progress=progress)
-    return LabOutcome(designed, trajectory, excitation, plot, result)
+    done = LabOutcome(designed, trajectory, trajectory_view(config, trajectory))
+    if job == "design":
+        return done
+    if job == "monte_carlo":
+        return replace(done, monte_carlo=monte_carlo(config, repetitions, trajectory, progress=progress))
+    if job == "compare":
+        ls = replace(config, estimator="wls" if config.estimator not in ("ols", "wls") else config.estimator)
+        result = run(ls, trajectory=trajectory, progress=lambda s, f: progress(s, 0.2 * f))
+        comparison = compare(result, progress=lambda s, f: progress(s, 0.2 + 0.8 * f))
+        return replace(done, result=result, comparison=comparison)
+    return replace(done, result=run(config, trajectory=trajectory, progress=progress))
+
+
+# -- a recording ---------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class RecordingOutcome:
+    recording: Recording
+    result: RecordingResult
+    cross: tuple[str, Validation] | None  # an example's estimate predicting the other example
+
+
+def recording_job(
+    source: tuple[str, object], config: RecordingConfig, progress: Progress
+) -> RecordingOutcome:
+    """Read a recording and identify it: ``source`` is ("example", key), ("upload", (bytes, name))
+    or ("loaded", Recording)."""
+    kind, what = source
+    progress("Reading the recording", 0.0)
+    if kind == "example":
+        rec = read_recording(RECORDINGS[str(what)])
+    elif kind == "upload":
+        content, name = what  # type: ignore[misc]
+        rec = parse_recording(content, name)  # a RecordingError (a ValueError) says what is wrong
+    else:
+        assert isinstance(what, Recording)
+        rec = what
+    progress("Identifying", 0.5)
+    result = identify_recording(rec, config)
+    names = {p.name: key for key, p in RECORDINGS.items()}
+    key = names.get(result.recording.name)
+    cross = None
+    if key is not None:
+        other = next(p for k, p in RECORDINGS.items() if k != key)
+        cross = (other.name, cross_validate(result, read_recording(other)))
+    return RecordingOutcome(rec, result, cross)

@@ -21,16 +21,19 @@ import numpy as np
 
 from ..arrays import Array
 from ..base_params import BaseParameters
+from ..four_solids import Rotor2
 from ..linear_models import MODELS, model_spec
 from ..params import Params
 from ..regressor import regressor, stack
-from .base_set import base_of_data, identifiable, true_base_vector
+from .base_set import base_of_data, identifiable
 from .consistency import Consistency, check_consistency, constrained_fit
+from .energy import INTERVAL, energy_estimate, energy_system
 from .estimation import Estimate, estimate, ols
 from .excitation import Excitation, excitation_of
 from .measurement import MeasurementConfig, Measurements, measure
 from .optimisation import OptimiserConfig, optimise_trajectory
-from .preprocessing import FilterConfig, System, build_system, system_from_states
+from .preprocessing import FilterConfig, System, build_system, system_from_states, trim_slice
+from .torque_limits import NominalTorque
 from .trajectory import (
     POOR_KINDS,
     FourierTrajectory,
@@ -39,11 +42,12 @@ from .trajectory import (
     random_trajectory,
     sample_times,
 )
-from .truth import true_params
+from .truth import TrueModel, check_true_model, recoverable, true_params
 from .validation import Validation, validate
 
 Progress = Callable[[str, float], None]
-Estimator = Literal["wls", "ols"]
+# 'energy': the energy model, no q̈ (``energy``); 'iv', 'didim': closed-loop data only
+Estimator = Literal["wls", "ols", "energy", "iv", "didim"]
 ESTIMATORS: tuple[Estimator, ...] = get_args(Estimator)
 TRAJECTORIES: tuple[str, ...] = ("optimised", "random", *POOR_KINDS)
 
@@ -57,6 +61,8 @@ class LabConfig:
     seed: int = 0
     robot_seed: int | None = None  # None: the same as seed
     true_robot: Literal["perturbed", "defaults"] = "perturbed"
+    true_model: TrueModel = "note"  # or "appendix": the data from the four solids of §4 (rotor 2 a solid)
+    rotor: Rotor2 = field(default_factory=Rotor2)  # rotor 2 of the four solids
     spread: float = 0.2  # relative perturbation of the true robot
     trajectory: str = "optimised"  # or 'random', 'single_sine', 'one_joint_still', 'one_sign_speeds'
     optimiser: OptimiserConfig = field(default_factory=OptimiserConfig)
@@ -65,18 +71,27 @@ class LabConfig:
     filters: FilterConfig = field(default_factory=FilterConfig)
     derivatives: Literal["estimated", "exact"] = "estimated"
     estimator: Estimator = "wls"
+    energy_interval: float = INTERVAL  # s, the integration interval of the energy model
     constrained: bool = False  # also fit under the physical constraints
 
     def __post_init__(self) -> None:
         model_spec(self.model)
         if self.true_robot not in ("perturbed", "defaults"):
             raise ValueError(f"true_robot must be 'perturbed' or 'defaults', got {self.true_robot!r}")
+        check_true_model(self.true_model)
         if self.trajectory not in TRAJECTORIES:
             raise ValueError(f"trajectory must be one of {', '.join(TRAJECTORIES)}, got {self.trajectory!r}")
         if self.derivatives not in ("estimated", "exact"):
             raise ValueError(f"derivatives must be 'estimated' or 'exact', got {self.derivatives!r}")
-        if self.estimator not in ("ols", "wls"):
-            raise ValueError(f"estimator must be 'ols' or 'wls', got {self.estimator!r}")
+        if self.estimator not in ESTIMATORS:
+            raise ValueError(f"estimator must be one of {', '.join(ESTIMATORS)}, got {self.estimator!r}")
+        if self.estimator in ("iv", "didim") and self.measurement.source != "closed_loop":
+            raise ValueError(
+                f"estimator {self.estimator!r} needs closed-loop data (source 'closed_loop'): it simulates "
+                "the lab's PD tracking loop with each new estimate"
+            )
+        if not (np.isfinite(self.energy_interval) and 0 < self.energy_interval <= 1):
+            raise ValueError(f"energy_interval must be in (0, 1] s, got {self.energy_interval}")
         if not 0 <= self.spread < 1:
             raise ValueError(f"spread must be in [0, 1) (0.2 = ±20%), got {self.spread}")
         fs = self.measurement.fs
@@ -86,6 +101,11 @@ class LabConfig:
                 raise ValueError(
                     f"{name} must be below the Nyquist frequency fs/2 = {fs / 2:g} Hz, got {value:g}"
                 )
+
+    @property
+    def nominal_torque(self) -> NominalTorque:
+        """The robot the torque limits are checked on: the nominal one, with the model's physics."""
+        return NominalTorque.for_model(Params(), self.model)
 
     @property
     def robot(self) -> Params:
@@ -108,7 +128,7 @@ class LabResult:
     system: System
     base: BaseParameters  # of the standard model on this motion, pivoted QR
     base_note: BaseParameters | None  # the same in the note's column order (Ja, MXa appear); see below
-    true_K: Array  # the true values of ``names``
+    true_K: Array  # the true values of ``names`` (for the four solids, those of the primed parameters)
     ols: Estimate
     estimate: Estimate  # the chosen estimator's
     consistency: Consistency
@@ -144,15 +164,16 @@ def make_trajectory(config: LabConfig, t: Array, progress: Progress | None = Non
     draws from the session's seed; the poor kinds are fixed shapes.
     """
     kind, o = config.trajectory, config.optimiser
+    torque = config.nominal_torque
     if kind == "optimised":
         noise = config.measurement.torque_noise
         return optimise_trajectory(
-            t, config.robot, config.model, config.limits, o, noise, progress
+            t, config.robot, config.model, config.limits, o, noise, progress, torque=torque
         ).trajectory
     if kind == "random":
         rng = np.random.default_rng([config.seed, 1])
-        return random_trajectory(rng, t, o.harmonics, o.base_frequency, config.limits)
-    return poor_trajectory(kind, t, config.limits, o.base_frequency)
+        return random_trajectory(rng, t, o.harmonics, o.base_frequency, config.limits, torque)
+    return poor_trajectory(kind, t, config.limits, o.base_frequency, torque)
 
 
 def base_parameters_of_motion(
@@ -177,17 +198,42 @@ def identify(
     config: LabConfig,
     data: Measurements,
     truth: Params,
+    progress: Progress | None = None,
 ) -> tuple[System, tuple[Array, Array, Array], Estimate, Estimate]:
-    """Steps 3 and 5 on one data set: the system, the states it came from, OLS and the chosen estimate."""
+    """Steps 3 and 5 on one data set: the system, the states it came from, OLS and the chosen estimate.
+
+    The IDM's system and OLS are always built (validation and the residuals judge every estimator on
+    them); 'energy' then identifies from the same estimated q, q̇ and the measured torques, on the same
+    samples, by the energy model; 'iv' and 'didim' start from WLS and go through the simulated closed
+    loop (``progress`` is told of their simulations).
+    """
     if config.derivatives == "exact":
         states = (data.q_true, data.qd_true, data.qdd_true)
         system = system_from_states(data.t, *states, data.Gamma, truth, config.model)
+        keep = slice(None)
     else:
         system, states = build_system(
             data.t, data.q, data.Gamma, data.fs, data.reference.bandwidth, truth, config.model, config.filters
         )
+        f = config.filters
+        keep = trim_slice(len(data.t), data.fs, f.trim_for(*f.cutoffs(data.reference.bandwidth, data.fs)))
     first = ols(system)
-    chosen = first if config.estimator == "ols" else estimate(system, config.estimator)
+    if config.estimator == "energy":  # the same states and torques, integrated instead of differentiated
+        es = energy_system(
+            data.t, states[0], states[1], data.Gamma, truth, config.model, system.columns, system.names, keep,
+            config.energy_interval,
+        )  # fmt: skip
+        return system, states, first, energy_estimate(es, system)
+    if config.estimator in ("iv", "didim"):  # from WLS, through the simulated closed loop
+        from .closed_loop_methods import closed_loop_estimate
+
+        start = estimate(system, "wls")
+        method, filters = config.estimator, config.filters
+        chosen = closed_loop_estimate(
+            method, data, system, start, truth, config.model, filters, progress
+        ).estimate
+    else:
+        chosen = first if config.estimator == "ols" else estimate(system, config.estimator)
     return system, states, first, chosen
 
 
@@ -220,23 +266,29 @@ def run(
 
     report("measure", 0.6)
     rng = np.random.default_rng(config.seed)
-    data = measure(trajectory, truth, m, rng, config.model)
+    data = measure(trajectory, truth, m, rng, config.model, config.true_model, config.rotor)
 
     report("pre-process and estimate", 0.7)
-    system, states, first, chosen = identify(config, data, truth)
+    sub = None if progress is None else (lambda step, f: progress(step, 0.7 + 0.1 * f))
+    system, states, first, chosen = identify(config, data, truth, sub)
 
     report("base parameters", 0.8)
     base, base_note = base_parameters_of_motion(ref_states, truth)
 
-    true_K = true_base_vector(truth, config.model)
+    true_K = recoverable(truth, config.model, config.true_model, config.rotor)
     consistency = check_consistency(chosen.names, chosen.K, truth.l1)
 
     report("validate", 0.9)
     o = config.optimiser
     val_traj = random_trajectory(
-        np.random.default_rng([config.seed, 2]), t, o.harmonics, o.base_frequency, config.limits
+        np.random.default_rng([config.seed, 2]),
+        t,
+        o.harmonics,
+        o.base_frequency,
+        config.limits,
+        config.nominal_torque,
     )
-    val_data = measure(val_traj, truth, m, rng, config.model)
+    val_data = measure(val_traj, truth, m, rng, config.model, config.true_model, config.rotor)
     exact = config.derivatives == "exact"
     columns = system.columns
     val = validate(chosen.K, columns, val_data, truth, config.model, config.filters, exact)
@@ -247,7 +299,7 @@ def run(
     )  # fmt: skip
     if config.constrained:
         report("constrained fit", 0.95)
-        c = constrained_fit(system, truth.l1, None if config.estimator == "wls" else np.ones(2))
+        c = constrained_fit(system, truth.l1, None if config.estimator != "ols" else np.ones(2))
         result = replace(
             result,
             constrained=c,

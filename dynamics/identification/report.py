@@ -16,7 +16,8 @@ import numpy as np
 
 from ..glossary import GLOSSARY
 from .measurement import Measurements, quantisation_step
-from .pipeline import LabResult
+from .pipeline import LabConfig, LabResult
+from .trajectory import binding_limits, sample_times
 
 CSV_HEADER = "t_s,q1_rad,q2_rad,Gamma1_Nm,Gamma2_Nm"
 
@@ -40,7 +41,10 @@ def as_json(result: LabResult) -> dict[str, Any]:
         "seed": c.seed,
         "robot_seed": c.robot_seed if c.robot_seed is not None else c.seed,
         "true_robot": c.true_robot,
+        "true_model": c.true_model,
+        "data_from": data_from(c),
         "estimator": e.method,
+        "energy_interval": c.energy_interval if c.estimator == "energy" else None,
         "names": list(result.names),
         "units": [GLOSSARY[n].unit if n in GLOSSARY else "" for n in result.names],
         "true": _nums(result.true_K),
@@ -75,6 +79,7 @@ def as_json(result: LabResult) -> dict[str, Any]:
             "a": result.trajectory.a.tolist(),
             "b": result.trajectory.b.tolist(),
             "q0": result.trajectory.q0.tolist(),
+            **_limits_json(result),
         },
         "measurement": {
             "fs": m.fs,
@@ -105,6 +110,34 @@ def as_json(result: LabResult) -> dict[str, Any]:
     return out
 
 
+def _bindings(result: LabResult) -> tuple:
+    m = result.config.measurement
+    t = sample_times(m.duration, m.fs)
+    return binding_limits(result.trajectory, result.config.limits, t, result.config.nominal_torque)
+
+
+def _limits_json(result: LabResult) -> dict[str, Any]:
+    """The torque limits and what binds: which limits the reference reaches."""
+    limit = result.config.limits.Gamma_max
+    return {
+        "torque_limit": None if limit is None else list(limit),
+        "binding": [
+            {"joint": b.joint, "limit": b.quantity, "bound": b.bound, "unit": b.unit, "text": str(b)}
+            for b in _bindings(result)
+        ],
+    }
+
+
+def data_from(c: LabConfig) -> str:
+    """Which physics generated the data, in words (the table, the JSON and the app's page say it)."""
+    if c.true_model == "appendix":
+        return (
+            f"the four solids of the appendix (rotor 2 a solid of its own: {c.rotor.mr2:g} kg at r1 = "
+            f"{c.rotor.r1:g} m); the true values are those of zz1', mx1', zz2', Ia2'"
+        )
+    return "the note's model (rotor 2 turning at n2 θ̇2, its mass in link 1)"
+
+
 def _fmt(x: float | None, spec: str) -> str:
     return "—" if x is None or not math.isfinite(x) else format(x, spec)
 
@@ -120,8 +153,16 @@ def table(result: LabResult) -> str:
     lines = [
         f"Identification of the 2R arm: model {c.model}, {e.method.upper()}, seed {c.seed} "
         f"(true robot: {c.true_robot}" + (f", robot seed {robot})" if c.true_robot == "perturbed" else ")"),
+        f"data from {data_from(c)}",
         f"trajectory: {c.trajectory}, {result.trajectory.harmonics} harmonics on "
         f"{result.trajectory.base_frequency:g} Hz; {result.excitation.summary()}",
+        "limits reached: "
+        + ("; ".join(str(b) for b in _bindings(result)) or "none")
+        + (
+            ""
+            if c.limits.Gamma_max is None
+            else f" (torque limits {c.limits.Gamma_max[0]:g} / {c.limits.Gamma_max[1]:g} N·m, nominal robot)"
+        ),
         f"data: {m.duration:g} s at {m.fs:g} Hz ({m.source}), {enc}, q noise {np.rad2deg(m.q_noise):.3g}°, "
         f"torque noise {m.torque_noise[0]:g} / {m.torque_noise[1]:g} N·m",
         "processing: "
@@ -131,7 +172,8 @@ def table(result: LabResult) -> str:
             else f"cutoff {_fmt(s.cutoff, 'g')} Hz, parallel filter {_fmt(s.parallel_cutoff, 'g')} Hz, "
             f"decimation {s.decimation}"
         )
-        + f" -> {s.W.shape[0]} rows",
+        + f" -> {s.W.shape[0]} rows"
+        + (f"; energy model on intervals of {c.energy_interval:g} s" if c.estimator == "energy" else ""),
         "",
         f"{'param':<6} {'unit':<10} {'true':>12} {'estimate':>12} {'error %':>9} {'σ %':>8}",
     ]
