@@ -45,15 +45,29 @@ HARMLESS = {
     "ran": None, "images": 0, "ids": 0, "styles": 0, "links": 0, "svg": 0, "iframes": 0, "markdown": 0,
     "hidden": False,
 }  # fmt: skip
-LAB_BOXES = {  # label -> (name in its message, the value to put back so the next box's message shows)
-    "robot seed": ("robot seed", "0"),
-    "noise seed": ("noise seed", "0"),
-    "encoder [counts/motor rev]": ("encoder", "4096"),
-    "cutoff [Hz]": ("cutoff", "auto"),
-    "position noise [deg]": ("position noise", "1e-3"),
-    "torque noise σ1 [N·m]": ("torque noise σ1", "0.05"),
-    "torque noise σ2 [N·m]": ("torque noise σ2", "0.02"),
+DESIGN, MONTE_CARLO, IDENTIFY = "Design the trajectory", "Run the Monte Carlo", "Identify the recording"
+# label -> (name in its message, the value to put back so that the next box's message shows, the button)
+LAB_BOXES = {
+    "torque limit Γ1 [N·m]": ("torque limit Γ1", "none", DESIGN),
+    "torque limit Γ2 [N·m]": ("torque limit Γ2", "none", DESIGN),
+    "robot seed": ("robot seed", "0", DESIGN),
+    "noise seed": ("noise seed", "0", DESIGN),
+    "encoder [counts/motor rev]": ("encoder", "4096", DESIGN),
+    "cutoff [Hz]": ("cutoff", "auto", DESIGN),
+    "position noise [deg]": ("position noise", "1e-3", DESIGN),
+    "torque noise σ1 [N·m]": ("torque noise σ1", "0.05", DESIGN),
+    "torque noise σ2 [N·m]": ("torque noise σ2", "0.02", DESIGN),
+    "energy interval [s]": ("energy interval", "0.03", DESIGN),
+    "repetitions": ("repetitions", "100", MONTE_CARLO),
+    "l1 [m]": ("l1", "0.25", IDENTIFY),  # the recording's constants (after the example is loaded)
+    "g [m/s²]": ("g", "9.81", IDENTIFY),
+    "n1 (gear ratio)": ("n1", "50", IDENTIFY),
+    "n2 (gear ratio)": ("n2", "50", IDENTIFY),
 }
+LAB_FOLDERS = (
+    "2. True robot and measurements", "3. From measurements to W", "5. Is σ honest? Monte Carlo",
+    "6. Your own data, and a real robot",
+)  # fmt: skip
 
 
 def assert_harmless(page) -> None:
@@ -70,6 +84,16 @@ def shown_as_text(page, messages: list[str]) -> None:
     """Each message, payload included, is on the page as text (so the test saw what it checks)."""
     text = page.evaluate("() => document.body.textContent")
     assert all(m in text for m in messages), [m for m in messages if m not in text]
+
+
+def visible_input(page, label: str):
+    """The text box of a label among those on screen (the lab's l1 and the Parameters tab's share one)."""
+    return (
+        page.locator("label:visible", has_text=label)
+        .locator("xpath=ancestor::div[.//input][1]")
+        .locator("input")
+        .first
+    )
 
 
 def open_tab(page, name: str) -> None:
@@ -94,15 +118,20 @@ def type_into_every_box(page, others: list) -> None:
         messages.append(f"{name}: '{payload}' is not a number")
     assert_harmless(page)
     shown_as_text(page, messages)
-    # The lab: each knob's message quotes it when a run is asked for.
+    open_tab(page, "Arm")
+    page.get_by_role("button", name="Reset to defaults").click()  # clears those messages
+    page.wait_for_function("() => !document.body.textContent.includes('⚠️ m2:')")
+    # The lab: each knob's message quotes it when a job is asked for (one folder of knobs at a time).
     page.get_by_role("tab", name="Identification lab").click()
-    expand(page, "2. True robot and measurements")
-    expand(page, "3. From measurements to W")
-    for i, (label, (name, good)) in enumerate(LAB_BOXES.items()):
+    for folder in LAB_FOLDERS:
+        expand(page, folder)
+    page.get_by_role("button", name="Load the real-robot example").click()  # its constants' boxes next
+    shown(page, "Recording identified")
+    for i, (label, (name, good, button)) in enumerate(LAB_BOXES.items()):
         payload = PAYLOADS[(i + 3) % len(PAYLOADS)]
-        box = input_labelled(page, label)
+        box = visible_input(page, label)
         box.fill(payload)
-        page.get_by_role("button", name="Design the trajectory").click()
+        page.get_by_role("button", name=button).click()
         shown(page, f"⚠️ {name}: '")
         assert_harmless(page)
         shown_as_text(page, [f"{name}: '{payload}' is not a number"])
@@ -152,11 +181,14 @@ def test_typed_markup_is_shown_as_text_in_every_tab_when_shared(browser, shared)
         pages.append(late)
         late.goto(f"http://127.0.0.1:{shared.server.get_port()}")
         late.wait_for_selector(GAMMA1, timeout=30_000)
-        late.get_by_role("tab", name="Parameters").click()
-        shown(late, "⚠️ m2: '")
+        late.add_style_tag(content=HIDE_NOTIFICATIONS)
+        open_tab(late, "Identification lab")  # the lab's last message is still there for it
+        expand(late, LAB_FOLDERS[-1])
+        last = len(LAB_BOXES) - 1
+        name = list(LAB_BOXES.values())[last][0]
+        shown(late, f"⚠️ {name}: '")
         assert_harmless(late)
-        names = [name for group in PARAM_GROUPS.values() for name in group]
-        shown_as_text(late, [f"m2: '{PAYLOADS[names.index('m2') % len(PAYLOADS)]}' is not a number"])
+        shown_as_text(late, [f"{name}: '{PAYLOADS[(last + 3) % len(PAYLOADS)]}' is not a number"])
     finally:
         for page in pages:
             page.context.close()
