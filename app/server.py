@@ -29,10 +29,10 @@ from .panels.lessons import LessonPanel
 from .panels.motion import MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
 from .panels.parameters import ParameterControls
+from .panels.presets import PresetPanel
 from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
-from .presets import PRESETS, Preset
 from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
@@ -78,10 +78,7 @@ class ArmView:
                 self.gui_presentation = gui.add_checkbox(
                     "Presentation mode (larger text)", initial_value=False
                 )
-                self.gui_preset_text = gui.add_markdown("")
-                for preset in PRESETS:
-                    button = gui.add_button(preset.title)
-                    button.on_click(lambda _, preset=preset: self.apply_preset(preset))
+                self.presets = PresetPanel(gui, self.apply)
         with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
@@ -145,10 +142,6 @@ class ArmView:
             self._vertical = r.state.gravity
             for camera in self._cameras():
                 frame_camera(camera, self._vertical)
-
-    def apply_preset(self, preset: Preset) -> None:
-        self.apply(preset.state)
-        self.gui_preset_text.content = f"**{preset.title}.** {preset.point}"
 
     def close(self) -> None:
         self.motion.close()

@@ -46,6 +46,7 @@ from .result import Result
 if TYPE_CHECKING:  # for the type checker; at run time ``__getattr__`` imports them when first asked for
     from .course import Lesson, catalog, lesson, validate, warm
     from .judge import Solution, solution
+    from .lecture_presets import Preset, presets
 
 # Public names whose modules need the maths (sympy): imported when first asked for.
 _LAZY = {
@@ -56,6 +57,8 @@ _LAZY = {
     "warm": "course",
     "Solution": "judge",
     "solution": "judge",
+    "Preset": "lecture_presets",
+    "presets": "lecture_presets",
 }
 
 __all__ = [
@@ -64,6 +67,7 @@ __all__ = [
     "ControlSetup",
     "Exercise",
     "Lesson",
+    "Preset",
     "Progress",
     "Result",
     "Scene",
@@ -73,6 +77,7 @@ __all__ = [
     "check",
     "exercise",
     "lesson",
+    "presets",
     "solution",
     "validate",
     "warm",

@@ -300,7 +300,8 @@ def _pair(table: dict, key: str, where: str) -> tuple[float, float]:
     return (float(value[0]), float(value[1]))
 
 
-def _scene(table: dict, where: str) -> Scene:
+def scene_from_table(table: dict, where: str) -> Scene:
+    """A ``Scene`` from its TOML table (a lesson's [scene], a preset's): every key checked, by name."""
     known = {"q", "qd", "qdd", "params", "gravity", "friction", "watch", "sliders", "caption"}
     unknown = set(table) - known
     if unknown:
@@ -450,7 +451,7 @@ def parse_lesson(text: str, filename: str) -> LessonSource:
         title=_need(meta, "title", str, filename),
         source=_need(meta, "source", str, filename, ""),
         body=parts[2].strip("\n"),
-        scene=_scene(_need(meta, "scene", dict, filename, {}), f"{filename} [scene]"),
+        scene=scene_from_table(_need(meta, "scene", dict, filename, {}), f"{filename} [scene]"),
         exercises=exercises,
         file=filename,
         controls=tuple(

@@ -72,6 +72,12 @@ def validate() -> list[str]:
         sources = lesson_sources()
     except ContentError as err:
         return [str(err)]
+    from .lecture_presets import presets  # they render like lessons: checked with them
+
+    try:
+        presets()
+    except ContentError as err:
+        problems.append(str(err))
     hints = mistake_hints()
     for name in rules():
         if name not in hints:

@@ -7,8 +7,8 @@ import time
 import numpy as np
 import pytest
 
+import lessons
 from app.panels.motion import RELEASE, SINUSOID, with_cursor
-from app.presets import PRESETS
 from dynamics import Params
 from dynamics.simulation import sinusoid
 
@@ -72,13 +72,22 @@ def test_the_chart_cursor_is_a_vertical_line_at_the_clock():
     assert ys[0][i] == pytest.approx(9.0) and (cursor[:i] < 0).all()
 
 
-@pytest.mark.parametrize("preset", PRESETS, ids=lambda p: p.title)
+@pytest.mark.parametrize("preset", lessons.presets(), ids=lambda p: p.id)
 def test_presets_set_their_state_and_say_what_to_watch(view, preset):
-    view.apply_preset(preset)
+    view.presets.apply(preset)
     assert view.session.wait_rendered()
-    assert view.session.state == preset.state
-    assert preset.title in view.gui_preset_text.content
-    assert view.parameters.boxes["n1"].value == f"{preset.state.params.n1:.6g}"
+    si = preset.scene.as_si()
+    st = view.session.state
+    assert (st.q, st.qd, st.qdd, st.params, st.gravity, st.friction) == (
+        si["q"],
+        si["qd"],
+        si["qdd"],
+        si["params"],
+        si["gravity"],
+        si["friction"],
+    )
+    assert preset.title in view.presets.text and "<math" in view.presets.text  # the point, with its equation
+    assert view.parameters.boxes["n1"].value == f"{st.params.n1:.6g}"
 
 
 def test_a_lesson_sets_its_scene_and_checks_answers(view):
