@@ -27,6 +27,8 @@ import lessons
 
 from . import ingress, mathfont
 from .jobs import JobRunner, Owner
+from .panels.control import ControlPanel
+from .panels.control import warm as warm_control
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.identification import IdentificationPanel
@@ -34,10 +36,10 @@ from .panels.lessons import LessonPanel
 from .panels.motion import MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
 from .panels.parameters import ParameterControls
+from .panels.presets import PresetPanel
 from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
-from .presets import PRESETS, Preset
 from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
@@ -79,17 +81,14 @@ class ArmView:
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm
         tabs = gui.add_tab_group()
         with tabs.add_tab("Arm", viser.Icon.ROBOT):
-            self.controls = JointControls(gui, session, on_user_input=lambda: self.motion.pause())
+            self.controls = JointControls(gui, session, on_user_input=self._user_input)
             self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
             self.gui_reset = gui.add_button("Reset to defaults", icon=viser.Icon.REFRESH)
             with gui.add_folder("Lecture presets"):
                 self.gui_presentation = gui.add_checkbox(
                     "Presentation mode (larger text)", initial_value=False
                 )
-                self.gui_preset_text = gui.add_markdown("")
-                for preset in PRESETS:
-                    button = gui.add_button(preset.title)
-                    button.on_click(lambda _, preset=preset: self.apply_preset(preset))
+                self.presets = PresetPanel(gui, self.apply)
         with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
@@ -106,9 +105,16 @@ class ArmView:
         with readouts.add_tab("Properties", viser.Icon.SCALE):
             self.properties = PropertiesPanel(gui, atomic)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
-            self.lessons = LessonPanel(gui, self.apply, storage)
+            self.lessons = LessonPanel(
+                gui, self.apply, storage, lambda setup: self.control.apply_setup(setup)
+            )
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
-            self.identification = IdentificationPanel(gui, self.jobs)
+            self.identification = IdentificationPanel(
+                gui, self.jobs, lambda result: self.control.use_estimate(result)
+            )
+        with readouts.add_tab("Control", viser.Icon.STEERING_WHEEL):
+            self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show)
+        self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
         self.gui_style = gui.add_html("")  # presentation mode's CSS, when on
         self.gui_presentation.on_update(
             lambda _: setattr(
@@ -129,9 +135,16 @@ class ArmView:
         session.subscribe(self._follow_plane)
         session.on_refused(self._refused)
 
+    def _user_input(self) -> None:
+        """A student moved a joint slider: the players let go of the arm."""
+        self.motion.pause()
+        if hasattr(self, "control"):
+            self.control.stop()
+
     def apply(self, state: ArmState) -> None:
         """Make ``state`` the session's and show it on every control (reset, presets, lessons)."""
         self.motion.pause()  # a playing motion would take the arm straight back
+        self.control.stop()
         self.session.update(lambda _: state)
         self.parameters.show(state.params)
         self.controls.show(state)
@@ -152,13 +165,10 @@ class ArmView:
             for camera in self._cameras():
                 frame_camera(camera, self._vertical)
 
-    def apply_preset(self, preset: Preset) -> None:
-        self.apply(preset.state)
-        self.gui_preset_text.content = f"**{preset.title}.** {preset.point}"
-
     def close(self) -> None:
         self.jobs.cancel()
         self.motion.close()
+        self.control.close()
         self.session.close()
 
 
@@ -311,6 +321,8 @@ def start(
     warm_up()
     jobs = JobRunner(workers=workers, processes=job_processes)
     jobs.warm_up()
+    # The control lab's reference and compiled loop: seconds, off the serving path.
+    threading.Thread(target=warm_control, name="control-warm-up", daemon=True).start()
     server = viser.ViserServer(host=host, port=port, label="2R dynamics", verbose=verbose)
     gate = ingress.install(server, limits or ingress.Limits())
     if server.get_port() != port:

@@ -39,13 +39,14 @@ from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
 from .checker import check
-from .content import Block, ContentError, Exercise, Scene, WrongAnswer, exercise
+from .content import Block, ContentError, ControlSetup, Exercise, Scene, WrongAnswer, exercise
 from .progress import Progress
 from .result import Result
 
 if TYPE_CHECKING:  # for the type checker; at run time ``__getattr__`` imports them when first asked for
     from .course import Lesson, catalog, lesson, validate, warm
     from .judge import Solution, solution
+    from .lecture_presets import Preset, presets
 
 # Public names whose modules need the maths (sympy): imported when first asked for.
 _LAZY = {
@@ -56,13 +57,17 @@ _LAZY = {
     "warm": "course",
     "Solution": "judge",
     "solution": "judge",
+    "Preset": "lecture_presets",
+    "presets": "lecture_presets",
 }
 
 __all__ = [
     "Block",
     "ContentError",
+    "ControlSetup",
     "Exercise",
     "Lesson",
+    "Preset",
     "Progress",
     "Result",
     "Scene",
@@ -72,6 +77,7 @@ __all__ = [
     "check",
     "exercise",
     "lesson",
+    "presets",
     "solution",
     "validate",
     "warm",

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from functools import cache
 
 from .checker import check
-from .content import Block, ContentError, Exercise, Scene, lesson_sources, mistake_hints
+from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
 from .judge import answer_key, solution
 from .mistakes import GENERIC, rules
 from .render import render, to_markdown
@@ -27,6 +27,7 @@ class Lesson:
     blocks: tuple[Block, ...]
     scene: Scene
     exercises: tuple[Exercise, ...]
+    controls: tuple[ControlSetup, ...] = ()  # set-ups of the Control tab, one button each
 
     def markdown(self) -> str:
         """The lesson as Markdown with $$ math $$ (a notebook shows it with IPython.display.Markdown)."""
@@ -37,7 +38,7 @@ class Lesson:
 def catalog() -> tuple[Lesson, ...]:
     """The lessons in the course's order, equations rendered (about a second the first time; cached)."""
     return tuple(
-        Lesson(src.id, src.number, src.title, src.source, render(src), src.scene, src.exercises)
+        Lesson(src.id, src.number, src.title, src.source, render(src), src.scene, src.exercises, src.controls)
         for src in lesson_sources()
     )
 
@@ -71,6 +72,12 @@ def validate() -> list[str]:
         sources = lesson_sources()
     except ContentError as err:
         return [str(err)]
+    from .lecture_presets import presets  # they render like lessons: checked with them
+
+    try:
+        presets()
+    except ContentError as err:
+        problems.append(str(err))
     hints = mistake_hints()
     for name in rules():
         if name not in hints:

@@ -80,6 +80,12 @@ _NORMALISE = (
     ("θ\u0308", "thdd"),
     ("q\u0307", "qd"),
     ("q\u0308", "qdd"),
+    ("e\u0307", "ed"),  # the control lab's ė, ë, combining or precomposed, and ω, ζ
+    ("e\u0308", "edd"),
+    ("\u0117", "ed"),
+    ("\u00eb", "edd"),
+    ("ω", "omega"),
+    ("ζ", "zeta"),
     ("θ", "th"),
     ("ϑ", "th"),
     ("π", "pi"),

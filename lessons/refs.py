@@ -18,6 +18,8 @@ A reference is ``kind:target[index]``; indices are 1-based, as in the note (H12 
 ``property:KEY[...]``               a step of ``dynamics.properties_form.properties()`` (``N[1,2]``)
 ``energy:MODEL[PARAM]``             the entry of h (E + U = h K) of that model under ``PARAM``
 ``power:MODEL[PARAM]``              the entry of the power model's row ḣ + π (q̇ᵀΓ = (ḣ + π) K)
+``control:KEY[...]``                a step of ``dynamics.control.derivation.closed_loop()`` (the control
+                                    lab: ``error[1]``, ``Kp``, ``Kv``, ``computed_torque[2]``, ``pd_share``)
 ==================================  ====================================================================
 
 An exercise's answer is a formula in the students' syntax whose names may be references in braces:
@@ -33,6 +35,7 @@ import sympy as sp
 
 from dynamics import Params, base_parameters, minimum_samples, parameter_names
 from dynamics import symbols as s
+from dynamics.control.derivation import closed_loop
 from dynamics.derivation import appendix, derive
 from dynamics.linear_form import REGROUPED, K_symbols, regressor
 from dynamics.linear_models import MODELS
@@ -61,6 +64,7 @@ KINDS = (
     "property",
     "energy",
     "power",
+    "control",
 )
 
 
@@ -107,8 +111,8 @@ def resolve(ref: str) -> Sym:
     if not m:
         raise ReferenceError_(f"{ref!r} is not a reference (kind:target[index]); kinds: {', '.join(KINDS)}")
     kind, target, index = m["kind"], m["target"], _indices(m["index"])
-    if kind in ("derive", "appendix"):
-        steps = derive() if kind == "derive" else appendix()
+    if kind in ("derive", "appendix", "control"):
+        steps = {"derive": derive, "appendix": appendix, "control": closed_loop}[kind]()
         if target not in steps:
             raise ReferenceError_(f"{ref}: no step {target!r}; steps: {', '.join(steps)}")
         return _pick(steps[target], index, ref)

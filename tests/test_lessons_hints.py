@@ -21,6 +21,7 @@ import sympy as sp
 
 import lessons
 from dynamics import symbols as s
+from dynamics.control.derivation import closed_loop
 from dynamics.derivation import appendix, ddt, derive, rot_z
 from dynamics.linear_form import regressor
 from dynamics.newton_euler import derive as newton_euler
@@ -35,6 +36,7 @@ from lessons.parse import parse
 D = derive()
 U, E, L, H = D["U"], D["E"], D["L"], D["H"]
 NE, P = newton_euler(), properties()  # the second route's steps, the properties' (their own derivations)
+CT = closed_loop()  # computed torque: v and the error equation
 REGROUP = {eq.lhs: eq.rhs for eq in appendix()["regroup"]}
 alpha = sp.Symbol("alpha", real=True)
 
@@ -149,6 +151,13 @@ SPECIAL: list[tuple[str, Callable[[], bool]]] = [
     (
         "it is −2 sin(θ2) θ̇1 θ̇2",
         lambda: part_of(-2 * s.l1 * sp.sin(s.q2) * s.qd1 * s.qd2, regressor("standard")[0, 5]),
+    ),
+    # e = θr − θ, so ë1 = θ̈r1 − θ̈1; computed torque makes θ̈1 = v1: ë1 = θ̈r1 − v1.
+    ("ë1 = θ̈r1 − θ̈1", lambda: sp.expand(CT["error"][0] - (s.qddr1 - CT["v"][0])) == 0),
+    ("θ̈r1 − v1", lambda: sp.expand(CT["error"][0] - (s.qddr1 - CT["v"][0])) == 0),
+    (
+        "the correction v1 − θ̈r1",
+        lambda: sp.expand(CT["v"][0] - s.qddr1 - s.Kp1 * s.e1 - s.Kv1 * s.ed1) == 0,
     ),
     (
         "+∂U/∂θ1: the gravity part of the torque",

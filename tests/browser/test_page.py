@@ -9,7 +9,6 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import pytest
 
 from app.theme import torque
 from dynamics import Params, idm
@@ -65,9 +64,14 @@ def test_moving_a_slider_updates_the_torques_to_the_idm(open_page):
     expected = idm(np.deg2rad([15.0, 0.0]), [0.0, 1.0], [0.0, 0.0], p)
     wait_for_text(page, GAMMA1, torque(expected[0]))
     wait_for_text(page, GAMMA2, torque(expected[1]))
-    # The arm turned too: link 1's node holds the rotation θ1 about z.
-    z = page.evaluate("() => window.__viserMutable.nodeRefFromName['/arm/link1'].quaternion.z")
-    assert z == pytest.approx(np.sin(np.deg2rad(15.0) / 2), abs=1e-6)
+    # The arm turned too: link 1's node holds the rotation θ1 about z (the scene's messages may be applied
+    # a frame after the text's, so wait for it rather than read it once).
+    expected_z = float(np.sin(np.deg2rad(15.0) / 2))
+    page.wait_for_function(
+        "(z) => Math.abs(window.__viserMutable.nodeRefFromName['/arm/link1'].quaternion.z - z) < 1e-6",
+        arg=expected_z,
+        timeout=10_000,
+    )
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "app.png"))
 
