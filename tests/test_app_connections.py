@@ -15,6 +15,7 @@ from app.bench.chromium import free_port
 from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views, start
 from app.session import Session
+from tests.aio import run_async
 
 OURS = ("session-render", "motion-player", "lessons-restore")
 
@@ -64,7 +65,7 @@ def test_quick_connect_and_close_cycles_leave_nothing_behind(served):
                 await asyncio.sleep(0.02 * (i % 5))  # ...and the tab closes at various points of the build
             await client.close()
 
-    asyncio.run(cycles(30))
+    run_async(cycles(30))
     settle(served, threads=len(baseline["threads"]))
     assert len(served.views) == 0 and served.views.pending() == 0
     assert sorted(our_threads()) == baseline["threads"]

@@ -14,6 +14,7 @@ import viser
 from app.bench.load import TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
 from app.server import start
+from tests.aio import run_async
 
 # Clients here leave abruptly (a closed flooder, a refused origin): viser warns when something is still
 # queued for them, and says it drops it.
@@ -107,7 +108,7 @@ def test_values_outside_what_the_page_offers_are_refused(served):
         finally:
             await client.close()
 
-    asyncio.run(main())
+    run_async(main())
 
 
 def test_a_disabled_button_cannot_be_pressed(served):
@@ -122,7 +123,7 @@ def test_a_disabled_button_cannot_be_pressed(served):
         finally:
             await client.close()
 
-    asyncio.run(main())
+    run_async(main())
 
 
 def test_the_share_tunnel_is_refused(served):
@@ -139,7 +140,7 @@ def test_the_share_tunnel_is_refused(served):
             await client.close()
 
     try:
-        asyncio.run(main())
+        run_async(main())
     finally:
         del served.server.request_share_url
     assert asked == [] and served.server._share_tunnel is None
@@ -166,7 +167,7 @@ def test_one_flooding_client_is_slowed_and_the_others_keep_being_served(served):
         finally:
             await asyncio.gather(flooder.close(), other.close())
 
-    accepted, elapsed = asyncio.run(main())
+    accepted, elapsed = run_async(main())
     # Each accepted update bumps the session's version once; a few more come from building the view.
     assert accepted <= limits.input_burst + limits.input_rate * elapsed + 20
 
@@ -186,7 +187,7 @@ def test_a_huge_message_closes_only_its_sender(served):
         finally:
             await asyncio.gather(sender.close(), other.close())
 
-    asyncio.run(main())
+    run_async(main())
 
 
 def test_a_page_from_another_origin_cannot_connect(served):
@@ -206,7 +207,7 @@ def test_a_page_from_another_origin_cannot_connect(served):
         await asyncio.sleep(2.0)  # let its view finish building before it leaves
         await own.close()
 
-    asyncio.run(main())
+    run_async(main())
 
 
 @pytest.fixture(scope="module")
@@ -289,4 +290,4 @@ def test_an_upload_as_the_page_sends_it_arrives_and_crafted_ones_do_not(served):
         finally:
             await client.close()
 
-    asyncio.run(main())
+    run_async(main())
