@@ -17,10 +17,16 @@ from dynamics.identification import run
 
 
 def finish(lab: IdentificationPanel, timeout: float = 60.0) -> None:
+    """Until the job is over and the panel shows it: every button enabled again (they are set one by
+    one after the job ends)."""
     deadline = time.monotonic() + timeout
-    while (lab.busy or lab.gui_run.disabled) and time.monotonic() < deadline:
+
+    def idle() -> bool:
+        return not lab.busy and not lab.gui_run.disabled and not lab.gui_design.disabled
+
+    while not idle() and time.monotonic() < deadline:
         time.sleep(0.02)
-    assert not lab.busy and not lab.gui_run.disabled, "the lab did not finish"
+    assert idle(), "the lab did not finish"
 
 
 @pytest.fixture

@@ -462,9 +462,9 @@ class IdentificationPanel:
         self.say(f"Queued: number {place} in line for the server's lab workers…")
 
     def _set_busy(self, busy: bool) -> None:
-        buttons = (self.gui_run, self.gui_design, self.monte_carlo.gui_run, self.closed_loop.gui_run)
-        for button in (*buttons, self.recording.gui_identify, self.recording.gui_load):
-            button.disabled = busy
+        buttons = (self.gui_design, self.monte_carlo.gui_run, self.closed_loop.gui_run)
+        for button in (*buttons, self.recording.gui_identify, self.recording.gui_load, self.gui_run):
+            button.disabled = busy  # the run button last: once it is enabled, all of them are
 
     def _done(self, config: LabConfig, outcome: LabOutcome, job: LabJob) -> None:
         self._designed = (design_key(config), outcome.designed)
