@@ -21,9 +21,9 @@ from dynamics.control.lab import run_lab
 def finish(panel, timeout: float = 60.0) -> None:
     deadline = time.monotonic() + timeout
     time.sleep(0.01)
-    while panel._lock.locked() and time.monotonic() < deadline:
+    while (panel.busy or panel.gui_run.disabled) and time.monotonic() < deadline:
         time.sleep(0.02)
-    assert not panel._lock.locked(), "the run did not finish"
+    assert not panel.busy and not panel.gui_run.disabled, "the run did not finish"
 
 
 @pytest.fixture
@@ -60,7 +60,7 @@ def test_a_run_shows_the_labs_own_numbers_and_joins_the_table(control):
     finish(control)
     pd, ct = rms_in_table(control, before + 1), rms_in_table(control, before + 2)  # both rows kept
     assert max(ct) < min(pd) / 100
-    assert "Done" in control.gui_message.content and "computed torque" in control.gui_summary.content
+    assert "Done" in control.message.text and "computed torque" in control.gui_summary.content
 
 
 def test_the_run_plays_in_the_scene_with_the_ghost_of_the_reference(control, view):
@@ -91,7 +91,7 @@ def test_the_run_plays_in_the_scene_with_the_ghost_of_the_reference(control, vie
         ("gui_saturation", "3", "torque limits: type two numbers"),
         ("gui_percent", "many", "perturbation: 'many' is not a number"),
         ("gui_counts", "-5", "encoder must be between 0 and 1e+09"),
-        ("gui_robot", "<b>1</b>", "robot seed: '&lt;b&gt;1&lt;/b&gt;' is not a number"),
+        ("gui_robot", "<b>1</b>", "robot seed: '<b>1</b>' is not a number"),
     ],
 )
 def test_bad_knobs_are_explained_and_the_previous_result_kept(control, knob, text, message):
@@ -100,7 +100,8 @@ def test_bad_knobs_are_explained_and_the_previous_result_kept(control, knob, tex
     table, summary = control.gui_history.content, control.gui_summary.content
     getattr(control, knob).value = text
     control.start()
-    assert message in control.gui_message.content
+    assert message in control.message.text
+    assert "<b>" not in control.message.handle.content  # shown as text, never as markup
     assert not control._lock.locked()
     assert control.gui_history.content == table and control.gui_summary.content == summary
     getattr(control, knob).value = {"gui_robot": "0", "gui_zeta": "1", "gui_omega": "100"}.get(knob, "0")
@@ -110,14 +111,14 @@ def test_negative_gains_are_refused(control):
     control.gui_own_gains.value = True
     control.gui_kp.value, control.gui_kv.value = "-1, 2", "1, 1"
     control.start()
-    assert "Kp must be two gains between 0" in control.gui_message.content
+    assert "Kp must be two gains between 0" in control.message.text
 
 
 def test_the_identified_model_needs_an_estimate_first(control):
     control._estimate = None
     control.gui_model.value = MODEL_LABELS["identified"]
     control.start()
-    assert "no estimate yet: run the identification lab" in control.gui_message.content
+    assert "no estimate yet: run the identification lab" in control.message.text
 
 
 def test_the_identification_labs_estimate_carries_over(control, view):
@@ -129,9 +130,9 @@ def test_the_identification_labs_estimate_carries_over(control, view):
     finish(lab)
     assert not lab.gui_to_control.disabled
     lab._hand_over()
-    assert "Carried over" in lab.gui_message.content
+    assert "Carried over" in lab.notice.text
     assert control.gui_model.value == MODEL_LABELS["identified"] and control.gui_robot.value == "3"
-    assert "identified (seed 3)" in control.gui_estimate.content
+    assert "identified (seed 3)" in control.estimate_notice.text
     control.start()
     finish(control)
     assert 'data-model="identified (seed 3)"' in control.gui_history.content
@@ -186,9 +187,9 @@ def test_an_estimate_from_the_appendixs_arm_carries_that_arm_over(control, view)
     finally:
         lab.gui_true_model.value = TRUE_MODEL_LABELS["note"]
     _, arm, _ = control._estimate
-    assert isinstance(arm, FourSolidArm) and "four solids" in control.gui_estimate.content
+    assert isinstance(arm, FourSolidArm) and "four solids" in control.estimate_notice.text
     control.start()
     finish(control)
-    assert control.result.four_solids and "Done" in control.gui_message.content
+    assert control.result.four_solids and "Done" in control.message.text
     true = run_lab(replace(control.settings()[0], model="true"), None, arm)
     assert control.result.rms_error.max() < 3 * true.rms_error.max()  # the primed estimate as it is

@@ -10,15 +10,23 @@ import time
 import numpy as np
 import pytest
 
+from app.jobs import JobRunner
 from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
+from app.panels.lab_work import lab_job
 from dynamics.identification import run
 
 
 def finish(lab: IdentificationPanel, timeout: float = 60.0) -> None:
+    """Until the job is over and the panel shows it: every button enabled again (they are set one by
+    one after the job ends)."""
     deadline = time.monotonic() + timeout
-    while lab._lock.locked() and time.monotonic() < deadline:
+
+    def idle() -> bool:
+        return not lab.busy and not lab.gui_run.disabled and not lab.gui_design.disabled
+
+    while not idle() and time.monotonic() < deadline:
         time.sleep(0.02)
-    assert not lab._lock.locked(), "the lab did not finish"
+    assert idle(), "the lab did not finish"
 
 
 @pytest.fixture
@@ -29,7 +37,8 @@ def lab(view) -> IdentificationPanel:
     lab.gui_duration.value = 4.0
     lab.gui_seed.value = "3"
     lab.gui_cutoff.value = "auto"
-    lab.gui_counts.value, lab.gui_noise1.value = "4096", "0.05"  # a bad-knob test may have left them
+    for knob, text in (("gui_robot_seed", "0"), ("gui_counts", "4096"), ("gui_noise1", "0.05")):
+        getattr(lab, knob).value = text  # a test before may have left a bad one
     lab.gui_interval.value = "0.03"
     return lab
 
@@ -38,12 +47,12 @@ def test_a_run_shows_the_pipelines_own_estimates(lab):
     lab._start(design_only=False)
     finish(lab)
     config = lab.config()
-    expected = run(config, trajectory=lab.trajectory_for(config))
+    expected = run(config, trajectory=lab.trajectory)
     html = lab.gui_results.content
     for name, value in zip(expected.names, expected.estimate.K, strict=True):
         shown = float(re.search(rf'data-estimate="{name}">([-+0-9.e]+)<', html).group(1))
         assert shown == pytest.approx(value, rel=1e-4)
-    assert "Done" in lab.gui_message.content
+    assert "Done" in lab.notice.text
     base = lab.gui_base_params.content
     assert "= Ja/n1²" in base and "= Ja`" in base and "= MXa`" in base  # pivoted, and the note's order
 
@@ -55,7 +64,7 @@ def test_the_energy_estimator_runs_in_the_tab_beside_the_idm_route(lab):
         finish(lab)
         config = lab.config()
         assert config.estimator == "energy"
-        expected = run(config, trajectory=lab.trajectory_for(config))
+        expected = run(config, trajectory=lab.trajectory)
         html = lab.gui_results.content
         assert "ENERGY" in html and "IDM (OLS) error %" in html
         for name, value, idm in zip(expected.names, expected.estimate.K, expected.ols.K, strict=True):
@@ -93,8 +102,8 @@ def test_bad_knobs_are_explained_and_nothing_runs(lab, knob, text, message):
     good, handle.value = handle.value, text
     try:
         lab._start(design_only=False)
-        assert message in lab.gui_message.content
-        assert not lab._lock.locked() and lab.gui_results.content == before
+        assert message in lab.notice.text
+        assert not lab.busy and lab.gui_results.content == before
     finally:
         handle.value = good
 
@@ -112,7 +121,7 @@ def test_torque_limits_shape_the_design_and_the_plot_shows_them(lab):
         lab.gui_torque1.value = "1.5"  # below the 2.1 N·m that holding the arm horizontal takes
         lab._start(design_only=True)
         finish(lab)
-        assert "torque limit of joint 1, 1.5 N·m, is below" in lab.gui_message.content
+        assert "torque limit of joint 1, 1.5 N·m, is below" in lab.notice.text
     finally:
         lab.gui_torque1.value = lab.gui_torque2.value = "none"
 
@@ -121,7 +130,7 @@ def test_monte_carlo_in_the_lab_shows_the_table_and_the_histogram(lab):
     lab.monte_carlo.gui_repetitions.value = "12"
     lab._start(job="monte_carlo")
     finish(lab)
-    assert "Monte Carlo done: 12 runs" in lab.gui_message.content
+    assert "Monte Carlo done: 12 runs" in lab.notice.text
     html = lab.monte_carlo.gui_table.content
     assert 'data-monte-carlo="12"' in html and 'data-ratio="Ja"' in html
     centres, density, normal = lab.monte_carlo.gui_histogram.data
@@ -129,7 +138,7 @@ def test_monte_carlo_in_the_lab_shows_the_table_and_the_histogram(lab):
     assert lab.gui_progress.value == lab.monte_carlo.gui_progress.value == 100.0
     lab.monte_carlo.gui_repetitions.value = "1"
     lab._start(job="monte_carlo")
-    assert "repetitions must be between 2 and" in lab.gui_message.content and not lab._lock.locked()
+    assert "repetitions must be between 2 and" in lab.notice.text and not lab.busy
     lab.monte_carlo.gui_repetitions.value = "100"
 
 
@@ -160,18 +169,75 @@ def test_downloads_carry_the_data_and_the_results(lab):
     assert {"names", "true", "estimate", "sigma_pct", "rank", "cond", "validation_rms"} <= set(results)
 
 
+def test_a_choice_the_page_does_not_offer_is_explained_and_the_panel_stays_usable(lab):
+    lab.gui_kind._impl.value = "no such trajectory"  # past the ingress checks, as a bug could let it
+    lab._start(design_only=True)
+    assert "trajectory must be one of" in lab.notice.text
+    assert not lab.busy and not lab.gui_run.disabled
+    lab.gui_kind.value = TRAJECTORY_LABELS["random"]
+    lab._start(design_only=True)
+    finish(lab)
+    assert "Trajectory ready" in lab.notice.text
+
+
+@pytest.mark.parametrize(
+    ("error", "said"),
+    [
+        (MemoryError(), "not enough memory for this run"),
+        (StopIteration(), "the computation failed (StopIteration"),
+        (np.linalg.LinAlgError("SVD did not converge"), "SVD did not converge"),
+    ],
+)
+def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkeypatch, error, said):
+    def fails(*args, **kwargs):
+        raise error
+
+    runner = JobRunner(workers=1, processes=False)  # in this process, so that the patch reaches the job
+    monkeypatch.setattr(lab, "jobs", runner.owner("test"))
+    monkeypatch.setattr("app.panels.lab_work.run", fails)
+    try:
+        lab._start(design_only=False)
+        finish(lab)
+        assert said in lab.notice.text and lab.notice.text.startswith("⚠️")
+        assert not lab.gui_run.disabled and not lab.gui_design.disabled
+    finally:
+        runner.close()
+
+
+def test_ten_students_queue_and_each_sees_its_place(app):
+    """Ten labs share the server's workers: each one is told its place in line, all of them finish."""
+    runner = JobRunner(workers=1, processes=False)
+    try:
+        places: dict[int, list[int]] = {i: [] for i in range(10)}
+        done = []
+        config = app.views[-1].identification.config()
+        config = type(config)(**{**config.__dict__, "trajectory": "random"})
+        for i in range(10):
+            runner.owner(i).submit(
+                lab_job, config, 1.0, None, "design", 0,
+                on_queued=places[i].append, on_done=lambda outcome, i=i: done.append(i),
+            )  # fmt: skip
+        deadline = time.monotonic() + 120
+        while len(done) < 10 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert sorted(done) == list(range(10)) and done == sorted(done)  # first come, first served
+        assert places[0] == [] and places[9] == list(range(9, 0, -1))
+    finally:
+        runner.close()
+
+
 def test_the_closed_loop_comparison_runs_in_the_worker_and_refuses_open_loop_data(lab):
     lab._start(job="compare")
     finish(lab)
-    assert "IV and DIDIM need closed-loop data" in lab.gui_message.content
+    assert "IV and DIDIM need closed-loop data" in lab.notice.text and not lab.busy
     lab.gui_source.value = "a PD tracking loop"
     lab.gui_cutoff.value = "200"
     try:
         lab._start(job="compare")
         finish(lab, timeout=240)
         html = lab.closed_loop.gui_table.content
-        assert 'data-dwh="biased"' in html and 'data-error="iv-Ja"' in html, lab.gui_message.content
-        assert lab.closed_loop.gui_progress.value == 100.0 and "Compared" in lab.gui_message.content
+        assert 'data-dwh="biased"' in html and 'data-error="iv-Ja"' in html, lab.notice.text
+        assert lab.closed_loop.gui_progress.value == 100.0 and "Compared" in lab.notice.text
         lab.gui_estimator.value = "iv"
         lab._start(design_only=False)
         finish(lab, timeout=240)
@@ -186,7 +252,7 @@ def test_iv_on_open_loop_data_is_explained(lab):
     lab.gui_estimator.value = "didim"
     try:
         lab._start(design_only=False)
-        assert "needs closed-loop data" in lab.gui_message.content and not lab._lock.locked()
+        assert "needs closed-loop data" in lab.notice.text and not lab.busy
     finally:
         lab.gui_estimator.value = "wls"
 

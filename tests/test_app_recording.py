@@ -22,9 +22,9 @@ from dynamics.identification.recording import RecordingConfig, identify_recordin
 
 def finish(lab, timeout: float = 60.0) -> None:
     deadline = time.monotonic() + timeout
-    while lab._lock.locked() and time.monotonic() < deadline:
+    while (lab.busy or lab.gui_run.disabled) and time.monotonic() < deadline:
         time.sleep(0.02)
-    assert not lab._lock.locked(), "the lab did not finish"
+    assert not lab.busy and not lab.gui_run.disabled, "the lab did not finish"
 
 
 @pytest.fixture
@@ -52,7 +52,7 @@ def test_the_real_robot_example_shows_the_librarys_estimates(section):
     html = rec.gui_results.content
     assert "resampled" in html and "What looks wrong" in html and "condition number" in html
     assert "predicting double_pendulum_C0_trajectory_03.csv" in html  # validated on the other one
-    assert "Recording identified" in lab.gui_message.content
+    assert "Recording identified" in lab.notice.text
     t, measured, predicted = rec.gui_plots[0].data
     assert len(t) == len(measured) == len(predicted) > 100
 
@@ -83,7 +83,7 @@ def test_a_bad_upload_is_explained_and_the_last_result_stays(section, content, m
     rec.gui_upload._impl.value = UploadedFile("<b>bad</b>.csv", content)
     rec.uploaded()
     finish(lab)
-    assert message in lab.gui_message.content
+    assert message in lab.notice.text
     assert rec.gui_results.content == before
 
 
@@ -94,7 +94,7 @@ def test_a_bad_constant_is_explained_and_nothing_runs(section):
     rec.gui_l1.value = "long"
     try:
         rec.identify()
-        assert "l1: 'long' is not a number" in lab.gui_message.content and not lab._lock.locked()
+        assert "l1: 'long' is not a number" in lab.notice.text and not lab.busy
     finally:
         rec.gui_l1.value = "0.2"
 
@@ -116,7 +116,7 @@ def test_an_oversized_upload_is_dropped_as_it_arrives(section, app):
     start = _messages.FileTransferStartUpload(uuid, "t1", "huge.csv", "text/csv", 30, UPLOAD_BYTES + 1)
     deliver(start)
     assert "t1" not in gui._current_file_upload_states
-    assert "huge.csv is 5.0 MB" in lab.gui_message.content and "Nothing was loaded" in lab.gui_message.content
+    assert "huge.csv is 5.0 MB" in lab.notice.text and "Nothing was loaded" in lab.notice.text
     # A client that declares a small file and sends more: dropped once the bytes pass the limit.
     lab.say("")
     deliver(_messages.FileTransferStartUpload(uuid, "t2", "liar.csv", "text/csv", 3, 10))
@@ -124,4 +124,4 @@ def test_an_oversized_upload_is_dropped_as_it_arrives(section, app):
     chunk = b"x" * (UPLOAD_BYTES // 2 + 1)
     for i in range(2):
         deliver(_messages.FileTransferPart(uuid, "t2", i, chunk))
-    assert "t2" not in gui._current_file_upload_states and "liar.csv" in lab.gui_message.content
+    assert "t2" not in gui._current_file_upload_states and "liar.csv" in lab.notice.text

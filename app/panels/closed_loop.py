@@ -7,13 +7,13 @@ progress bar; it needs closed-loop data (folder 2: torques from a PD tracking lo
 
 from __future__ import annotations
 
-import html
 from collections.abc import Callable
 
 import viser
 
 from dynamics.identification.closed_loop_methods import Comparison
 
+from ..safe_text import text_html
 from ..theme import WARNING_COLOR
 
 
@@ -30,14 +30,14 @@ def comparison_html(c: Comparison) -> str:
             cells.append(
                 f'<td{style} data-error="{key}-{name}">{err:+.3f}</td><td>{est.sigma_pct[i]:.3f}</td>'
             )
-        rows.append(f"<tr><td>{html.escape(name)}</td>{''.join(cells)}</tr>")
+        rows.append(f"<tr><td>{text_html(name)}</td>{''.join(cells)}</tr>")
     verdict = "biased" if c.dwh.biased else "fine"
     return (
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
         f"<tr><th align=left>K</th>{head}</tr>{''.join(rows)}</table>"
         f'<div style="font-size:0.85em" data-dwh="{verdict}">IV: {c.iv.iterations} simulations, DIDIM: '
         f"{c.didim.iterations}; LS, IV and DIDIM {'agree within 3σ' if c.agree() else 'disagree'}.<br>"
-        f"{html.escape(c.dwh.summary())}</div>"
+        f"{text_html(c.dwh.summary())}</div>"
     )
 
 

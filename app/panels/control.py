@@ -11,7 +11,6 @@ over with ``use_estimate``; a lesson sets the knobs up with ``apply_setup``.
 
 from __future__ import annotations
 
-import html
 import logging
 import re
 import threading
@@ -40,6 +39,7 @@ from dynamics.simulation import SimulationError
 
 from ..inputs import parse_number
 from ..readout import PARTS
+from ..safe_text import Notice, text_html
 from ..session import Session
 from ..state import ArmState
 from ..theme import PART_COLORS, TOTAL_COLOR
@@ -98,11 +98,6 @@ def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
     )
 
 
-def _text(value: object) -> str:
-    """Text for viser's Markdown (rendered as HTML): <, > and & escaped, quotes kept (no attribute)."""
-    return html.escape(str(value), quote=False)
-
-
 def _fmt(x: np.ndarray, spec: str = ".3g") -> str:
     return ", ".join(f"{v:{spec}}" for v in x)
 
@@ -117,8 +112,8 @@ def history_html(rows: list[dict]) -> str:
     for r in rows:
         cells = [
             f'<td data-run="{r["number"]}">{r["number"]}</td>',
-            f"<td>{html.escape(r['controller'])}</td>",
-            f'<td data-model="{html.escape(r["model"])}">{html.escape(r["model"])}</td>',
+            f"<td>{text_html(r['controller'])}</td>",
+            f'<td data-model="{text_html(r["model"])}">{text_html(r["model"])}</td>',
             *(
                 f'<td data-{key.replace("_", "-")}="{_fmt(r[key], ".6g")}">{_fmt(r[key], fmt)}</td>'
                 for key, fmt in (("rms_error", ".2e"), ("max_error", ".2e"), ("rms_torque", ".3f"))
@@ -224,10 +219,11 @@ class ControlPanel:
                 "arm: the lab's robot seed", initial_value="0",
                 hint="the identification lab's hidden robot for this seed, or 'defaults'",
             )  # fmt: skip
-            self.gui_estimate = gui.add_markdown(
-                "*No estimate yet: run the identification lab, then press 'Use this estimate in the "
-                "control lab'.*"
-            )
+            self.estimate_notice = Notice(
+                gui,
+                "No estimate yet: run the identification lab, then press 'Use this estimate in the "
+                "control lab'.",
+            )  # names what the lab's knobs held: plain text
         with gui.add_folder("Hardware", expand_by_default=False):
             self.gui_rate = gui.add_dropdown("control rate [Hz]", RATES, initial_value="1000")
             self.gui_delay = gui.add_checkbox("torque applied one period late", initial_value=False)
@@ -238,7 +234,7 @@ class ControlPanel:
                 "torque limits Γ1, Γ2 [N·m]", initial_value="none", hint="e.g. 3, 1; none: no limit"
             )
         self.gui_run = gui.add_button("Run", icon=viser.Icon.PLAYER_PLAY)
-        self.gui_message = gui.add_markdown("")
+        self.message = Notice(gui)  # may quote what was typed: plain text
         with gui.add_folder("Result"):
             self.gui_summary = gui.add_markdown("")
             self.gui_replay = gui.add_button("Play the run again", icon=viser.Icon.REPEAT, disabled=True)
@@ -347,7 +343,7 @@ class ControlPanel:
             model = estimate_model(result)
             check_physical(model)
         except (TypeError, ValueError) as exc:
-            self.gui_estimate.content = f"⚠️ {_text(exc)}"
+            self.estimate_notice.text = f"⚠️ {exc}"
             return f"⚠️ Not carried over: {exc}"
         config = result.config  # type: ignore[attr-defined]
         robot = (
@@ -361,9 +357,9 @@ class ControlPanel:
         self.gui_model.value = MODEL_LABELS["identified"]
         rows = ", ".join(f"{n} = {v:.4g}" for n, v in zip(model.names, model.K, strict=True))
         solids = " (its four solids, the appendix's model)" if isinstance(arm, FourSolidArm) else ""
-        self.gui_estimate.content = (
-            f"**Estimate carried over**: {_text(model.label)}, {config.model} model, the arm of robot "
-            f"{_text(robot)}{solids}.<br><small>{_text(rows)}</small>"
+        self.estimate_notice.text = (
+            f"Estimate carried over: {model.label}, {config.model} model, the arm of robot "
+            f"{robot}{solids}.\n{rows}"
         )
         return "Carried over: open the Control tab and press Run."
 
@@ -388,35 +384,40 @@ class ControlPanel:
 
     # -- running ---------------------------------------------------------------------------------------
 
+    @property
+    def busy(self) -> bool:
+        """A run of this panel is under way."""
+        return self._lock.locked()
+
     def start(self) -> None:
         """Run with the knobs' settings in a thread of this session (bad knobs: a message, nothing runs)."""
         try:
             job = self.settings()
         except ValueError as exc:
-            self.gui_message.content = f"⚠️ {_text(exc)}"
+            self.message.text = f"⚠️ {exc}"
             return
         if not self._lock.acquire(blocking=False):
-            self.gui_message.content = "Already running: wait for it to finish."
+            self.message.text = "Already running: wait for it to finish."
             return
         self.gui_run.disabled = True
-        self.gui_message.content = "Running…"
+        self.message.text = "Running…"
         threading.Thread(target=self._work, args=job, daemon=True, name="control-lab").start()
 
     def _work(self, settings: LabSettings, arm: Params | FourSolidArm, estimate: LinearArm | None) -> None:
         try:
             if settings.reference == "fourier":
-                self.gui_message.content = "Designing the reference (once, a few seconds)…"
+                self.message.text = "Designing the reference (once, a few seconds)…"
             run = run_lab(settings, estimate, arm)
             self._show(run)
-            self.gui_message.content = (
+            self.message.text = (
                 f"Done: {len(run.t)} control periods simulated in {run.seconds * 1e3:.1f} ms. "
                 "Change a knob and run again: the table keeps the last runs."
             )
         except (SimulationError, ValueError) as exc:  # the previous result stays on the page
-            self.gui_message.content = f"⚠️ {_text(exc)}"
+            self.message.text = f"⚠️ {exc}"
         except Exception:
             log.exception("control lab run failed")
-            self.gui_message.content = "⚠️ The run failed unexpectedly; the previous result is kept."
+            self.message.text = "⚠️ The run failed unexpectedly; the previous result is kept."
         finally:
             self.gui_run.disabled = False
             self._lock.release()
@@ -427,7 +428,7 @@ class ControlPanel:
         self.pause()
         c, g = run.controller, run.gains
         self.gui_summary.content = (
-            f"**{_text(c.describe())}**, believing **{_text(run.label)}**: RMS error "
+            f"**{text_html(c.describe())}**, believing **{text_html(run.label)}**: RMS error "
             f"{_fmt(run.rms_error)} rad, max {_fmt(run.max_error)} rad; RMS Γ {_fmt(run.rms_torque)} N·m; "
             f"at the limits {_fmt(run.saturated_s, '.2f')} s. Gains Kp = {_fmt(np.array(g.Kp), '.4g')}, "
             f"Kv = {_fmt(np.array(g.Kv), '.4g')}; simulated in {run.seconds * 1e3:.1f} ms."

@@ -1,18 +1,20 @@
 """The identification lab: design a trajectory, generate data on a hidden robot, estimate, judge.
 
-Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig``, runs the
-pipeline in a thread of its own (the optimiser takes seconds) with a progress bar, and shows the
-results: the trajectory and its condition number, true vs estimated q̇/q̈, the table of estimates,
-the base parameters, the validation and the downloads. A bad knob is explained and nothing runs.
+Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig`` and
+hands the work (seconds of CPU: the optimiser, the pipeline, a Monte Carlo) to the server's job runner
+(``app.jobs``), which runs it in a worker process (``lab_work``), queues it behind other students' and
+reports progress. The panel shows the place in line, the progress bar and the results: the trajectory and
+its condition number, true vs estimated q̇/q̈, the table of estimates, the base parameters, the
+validation and the downloads. A bad knob is explained and nothing runs; a failed job says why and leaves
+the panel usable.
 """
 
 from __future__ import annotations
 
-import html
 import json
-import threading
+import logging
 from collections.abc import Callable
-from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import viser
@@ -24,7 +26,6 @@ from dynamics.identification import (
     CRITERIA,
     ESTIMATORS,
     FilterConfig,
-    FourierTrajectory,
     JointLimits,
     LabConfig,
     LabResult,
@@ -34,21 +35,15 @@ from dynamics.identification import (
     as_json,
     csv_text,
     data_from,
-    excitation_of,
-    make_trajectory,
-    run,
-    sample_times,
-    violations,
 )
-from dynamics.identification.closed_loop_methods import compare
 from dynamics.identification.energy import INTERVAL
 from dynamics.identification.essential import Essential, essential_of
-from dynamics.identification.monte_carlo import monte_carlo
-from dynamics.identification.trajectory import binding_limits
 from dynamics.identification.truth import TrueModel
 from dynamics.identification.validation import Validation
 
 from ..inputs import parse_number
+from ..jobs import Job, JobRefused, Owner
+from ..safe_text import Notice, text_html
 from ..theme import (
     ESTIMATE_COLOR,
     JOINT_COLORS,
@@ -58,8 +53,11 @@ from ..theme import (
     WARNING_COLOR,
 )
 from .closed_loop import ClosedLoopSection
+from .lab_work import FourierTrajectory, LabJob, LabOutcome, design_key, lab_job, thin
 from .monte_carlo import MonteCarloSection
 from .recording import RecordingSection, Settings
+
+log = logging.getLogger(__name__)
 
 TRAJECTORY_LABELS = {
     "optimised": "optimised Fourier series",
@@ -74,8 +72,8 @@ TRUE_MODEL_LABELS: dict[TrueModel, str] = {
     "appendix": "the four solids (appendix)",
 }
 PARALLEL_MODES: dict[str, Parallel] = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
-PLOT_POINTS = 400
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
+KIND_FROM_LABEL = {label: kind for kind, label in TRAJECTORY_LABELS.items()}
 
 
 def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
@@ -83,11 +81,6 @@ def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
         viser.uplot.Series(label="t [s]"),
         *(viser.uplot.Series(label=label, stroke=color, width=1.5) for label, color in labels_colors),
     )
-
-
-def _thin(*arrays: np.ndarray) -> tuple[np.ndarray, ...]:
-    step = max(1, len(arrays[0]) // PLOT_POINTS)
-    return tuple(np.ascontiguousarray(a[::step], dtype=np.float64) for a in arrays)
 
 
 def results_html(r: LabResult) -> str:
@@ -108,7 +101,7 @@ def results_html(r: LabResult) -> str:
     extra_head = "<th>IDM (OLS) error %</th>" if energy else ""
     v = r.validation
     ratio = ", ".join("–" if x is None else f"{x:.3f}" for x in v.ratio)
-    problems = "".join(f"<li>{html.escape(p)}</li>" for p in r.consistency.problems)
+    problems = "".join(f"<li>{text_html(p)}</li>" for p in r.consistency.problems)
     verdict = (
         "physically consistent"
         if r.consistency.physical
@@ -124,7 +117,7 @@ def results_html(r: LabResult) -> str:
         )
     return (
         f'<div style="font-size:0.85em" data-true-model="{r.config.true_model}">data from '
-        f"{html.escape(data_from(r.config))}.</div>"
+        f"{text_html(data_from(r.config))}.</div>"
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
         "<tr><th align=left>K</th><th>true</th><th>estimate</th><th>error %</th><th>σ %</th>"
         + extra_head
@@ -143,20 +136,32 @@ def essential_html(e: Essential, reduced: Validation, full: Validation) -> str:
     """The essential parameters and the reduced model's validation beside the full one's."""
     return (
         f'<div style="font-size:0.85em" data-essential="{len(e.kept)}"><b>Essential parameters</b> '
-        f"(Pham &amp; Gautier): {html.escape(e.summary())}.<br>validation RMS, full model "
+        f"(Pham &amp; Gautier): {text_html(e.summary())}.<br>validation RMS, full model "
         f"{full.rms[0]:.4f}, {full.rms[1]:.4f} N·m; reduced ({len(e.kept)} parameters) "
         f"{reduced.rms[0]:.4f}, {reduced.rms[1]:.4f} N·m</div>"
     )
 
 
+def failure_message(exc: BaseException) -> str:
+    """What went wrong, in words a student can act on."""
+    if isinstance(exc, MemoryError):
+        return "not enough memory for this run: choose a shorter duration or a lower sampling rate"
+    if isinstance(exc, ValueError | FloatingPointError | np.linalg.LinAlgError | JobRefused):
+        return str(exc)
+    return f"the computation failed ({type(exc).__name__}: {exc}); change a knob and try again"
+
+
 class IdentificationPanel:
     """The lab's knobs, runner and results for one session (a tab, or everyone with --shared)."""
 
-    def __init__(self, gui: viser.GuiApi, use_estimate: Callable[[LabResult], str] | None = None) -> None:
-        self.gui = gui
+    def __init__(
+        self, gui: viser.GuiApi, jobs: Owner, use_estimate: Callable[[LabResult], str] | None = None
+    ) -> None:
+        self.gui, self.jobs = gui, jobs
+        self._job: Job | None = None
         self._use_estimate = use_estimate  # hands the estimate to the control lab; returns a message
-        self._lock = threading.Lock()  # one run at a time per session
         self._designed: tuple[LabConfig, FourierTrajectory] | None = None
+        self.trajectory: FourierTrajectory | None = None  # the last one shown (and measured)
         self.result: LabResult | None = None
         gui.add_markdown(
             "Identify the base parameters of a hidden robot from data you generate. The defaults are the "
@@ -249,7 +254,7 @@ class IdentificationPanel:
             self.gui_constrained = gui.add_checkbox("also a physically constrained fit", initial_value=False)
             self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
             self.gui_progress = gui.add_progress_bar(0.0, animated=False)
-            self.gui_message = gui.add_markdown("")
+            self.notice = Notice(gui)  # may quote what was typed: plain text
         with gui.add_folder("Results"):
             self.gui_results = gui.add_html("")
             self.gui_essential = gui.add_html("")
@@ -286,7 +291,7 @@ class IdentificationPanel:
         with gui.add_folder("5. Is σ honest? Monte Carlo", expand_by_default=False):
             self.monte_carlo = MonteCarloSection(gui, lambda: self._start(job="monte_carlo"))
         with gui.add_folder("6. Your own data, and a real robot", expand_by_default=False):
-            self.recording = RecordingSection(gui, self.exclusive, self.recording_settings, self.say)
+            self.recording = RecordingSection(gui, self.submit, self.recording_settings, self.say)
         with gui.add_folder(
             "7. Closed-loop estimators and the Durbin-Wu-Hausman test", expand_by_default=False
         ):
@@ -302,7 +307,7 @@ class IdentificationPanel:
 
     def config(self) -> LabConfig:
         """The LabConfig the knobs describe (ValueError, in words, for a bad one)."""
-        kind = next(k for k, label in TRAJECTORY_LABELS.items() if label == self.gui_kind.value)
+        kind = KIND_FROM_LABEL[one_of("trajectory", self.gui_kind.value, tuple(KIND_FROM_LABEL))]
         seed = int(parse_number("noise seed", self.gui_seed.value, "", 0, 2**31 - 1))
         robot_seed = int(parse_number("robot seed", self.gui_robot_seed.value, "", 0, 2**31 - 1))
         counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e7))
@@ -379,134 +384,117 @@ class IdentificationPanel:
 
     # -- running ---------------------------------------------------------------------------------------
 
-    def _start(self, design_only: bool = False, job: str | None = None) -> None:
-        """Check the knobs and start a job in the lab's worker: 'design', 'run', 'monte_carlo' or
-        'compare' (LS, IV, DIDIM and the DWH test)."""
+    @property
+    def busy(self) -> bool:
+        """A job of this panel is queued or running."""
+        return self._job is not None and self._job.state in ("queued", "running")
+
+    def _start(self, design_only: bool = False, job: LabJob | None = None) -> None:
+        """Check the knobs and submit a job: 'design', 'run', 'monte_carlo' or 'compare' (LS, IV, DIDIM
+        and the DWH test)."""
         job = job or ("design" if design_only else "run")
         try:
             config = self.config()
-            extra = self.monte_carlo.repetitions() if job == "monte_carlo" else None
-        except ValueError as exc:
-            self.say(f"⚠️ {html.escape(str(exc), quote=False)}")
+            repetitions = self.monte_carlo.repetitions() if job == "monte_carlo" else 0
+            if job == "compare" and config.measurement.source != "closed_loop":
+                raise ValueError(
+                    "IV and DIDIM need closed-loop data: choose 'a PD tracking loop' under 'torques from' "
+                    "in folder 2"
+                )
+        except Exception as exc:  # a bad knob (ValueError) or a crafted one: said, nothing runs
+            self.say(f"⚠️ {failure_message(exc)}")
             return
-        if not self.exclusive(lambda: self._work(config, job, extra)):
-            self.say("Already running: wait for the bar to fill.")
-
-    def say(self, text: str) -> None:
-        """A status line under the run button (``text`` must already be escaped)."""
-        self.gui_message.content = text
-
-    def exclusive(self, work: Callable[[], None]) -> bool:
-        """Run ``work`` in the lab's worker thread, one job at a time per session (False: one is running).
-
-        A ValueError and the other failures of a step are shown as the message; the buttons are disabled
-        while it runs.
-        """
-        if not self._lock.acquire(blocking=False):
-            return False
-        self._set_busy(True)
-
-        def guarded() -> None:
-            try:
-                work()
-            except (ValueError, FloatingPointError, RuntimeError, np.linalg.LinAlgError) as exc:
-                self.say(f"⚠️ {html.escape(str(exc), quote=False)}")
-            finally:
-                self._set_busy(False)
-                self._lock.release()
-
-        threading.Thread(target=guarded, daemon=True, name="lab").start()
-        return True
-
-    def _set_busy(self, busy: bool) -> None:
-        buttons = (self.gui_run, self.gui_design, self.monte_carlo.gui_run, self.closed_loop.gui_run)
-        for button in (*buttons, self.recording.gui_identify, self.recording.gui_load):
-            button.disabled = busy
-
-    def _progress(self, step: str, fraction: float) -> None:
-        self.gui_progress.value = round(100 * fraction, 1)
-        self.gui_message.content = f"{step}…"
-
-    def trajectory_for(self, config: LabConfig) -> FourierTrajectory:
-        """The designed trajectory for ``config``'s trajectory knobs (re-designed only when they change)."""
-        key = replace(
-            config, seed=0, robot_seed=0, estimator="wls", energy_interval=INTERVAL, constrained=False,
-            true_model="note",
+        designed = None
+        if self._designed is not None and self._designed[0] == design_key(config):
+            designed = self._designed[1]
+        amplitude = float(self.gui_amplitude.value) / 100
+        sections = {"monte_carlo": self.monte_carlo, "compare": self.closed_loop}
+        bar = sections[job].gui_progress if job in sections else None
+        self.submit(
+            lab_job, config, amplitude, designed, job, repetitions,
+            on_done=lambda outcome: self._done(config, outcome, job), bar=bar,
         )  # fmt: skip
-        if self._designed is None or self._designed[0] != key:
-            t = sample_times(config.measurement.duration, config.measurement.fs)
-            self._designed = (key, make_trajectory(config, t, self._progress))
-        fraction = self.gui_amplitude.value / 100  # of the amplitude about q0; speeds follow
-        return self._designed[1].scaled((fraction, fraction))
 
-    def _work(self, config: LabConfig, job: str, extra: object = None) -> None:
-        trajectory = self.trajectory_for(config)
-        self._show_trajectory(config, trajectory)
-        if job == "design":
-            self.gui_progress.value = 100.0
-            self.say("Trajectory ready: run the identification.")
-            return
-        if job == "monte_carlo":
-            assert isinstance(extra, int)
-            bar = self.monte_carlo.gui_progress
-
-            def progress(step: str, fraction: float) -> None:
-                self._progress(step, fraction)
-                bar.value = round(100 * fraction, 1)
-
-            mc = monte_carlo(config, extra, trajectory, progress=progress)
-            self.monte_carlo.show(mc)
-            self.gui_progress.value = bar.value = 100.0
-            self.say(f"Monte Carlo done: {mc.summary()}.")
-            return
-        if job == "compare":
-            self._compare(config, trajectory)
-            return
-        self.result = run(config, trajectory=trajectory, progress=self._progress)
-        self._show_result(self.result)
-        self.say("Done. Change a knob and run again to compare.")
-
-    def _compare(self, config: LabConfig, trajectory: FourierTrajectory) -> None:
-        """LS, IV, DIDIM and the DWH test on one closed-loop data set (the section's bar follows)."""
-        if config.measurement.source != "closed_loop":
-            raise ValueError(
-                "IV and DIDIM need closed-loop data: choose 'a PD tracking loop' under 'torques from' in "
-                "folder 2"
-            )
-        bar = self.closed_loop.gui_progress
+    def submit(
+        self, fn: Callable[..., Any], *args: Any, on_done: Callable[[Any], None], bar: Any = None
+    ) -> None:
+        """Run ``fn(*args, progress=...)`` as this client's job (one at a time; the buttons are disabled
+        meanwhile); ``on_done(result)`` shows it. A failure, of the job or of showing it, is said."""
+        bars = (self.gui_progress,) if bar is None else (self.gui_progress, bar)
 
         def progress(step: str, fraction: float) -> None:
-            self._progress(step, fraction)
-            bar.value = round(100 * fraction, 1)
+            for b in bars:
+                b.value = round(100 * fraction, 1)
+            self.say(f"{step}…")
 
-        ls = replace(config, estimator="wls" if config.estimator not in ("ols", "wls") else config.estimator)
-        self.result = run(ls, trajectory=trajectory, progress=lambda s, f: progress(s, 0.2 * f))
-        self._show_result(self.result)
-        comparison = compare(self.result, progress=lambda s, f: progress(s, 0.2 + 0.8 * f))
-        self.closed_loop.show(comparison)
-        self.gui_progress.value = bar.value = 100.0
-        self.say(f"Compared: {html.escape(comparison.dwh.summary(), quote=False)}")
+        def done(result: Any) -> None:
+            try:
+                on_done(result)
+                for b in bars:
+                    b.value = 100.0
+            except Exception as exc:  # showing failed: say so, keep the panel usable
+                log.exception("showing a lab result failed")
+                self.say(f"⚠️ {failure_message(exc)}")
+            finally:
+                self._set_busy(False)
+
+        def failed(exc: BaseException) -> None:
+            self.say(f"⚠️ {failure_message(exc)}")
+            self._set_busy(False)
+
+        self._set_busy(True)  # before: the job may end at once
+        for b in bars:
+            b.value = 0.0
+        try:
+            self._job = self.jobs.submit(
+                fn, *args, on_queued=self._queued, on_start=lambda: self.say("Starting…"),
+                on_progress=progress, on_done=done, on_error=failed,
+            )  # fmt: skip
+        except JobRefused as exc:
+            self.say(f"⚠️ {exc}")
+            self._set_busy(False)
+
+    def say(self, text: str) -> None:
+        """The status line under the run button: plain text, shown as is (it may quote what was typed)."""
+        self.notice.text = text
+
+    def _queued(self, place: int) -> None:
+        self.say(f"Queued: number {place} in line for the server's lab workers…")
+
+    def _set_busy(self, busy: bool) -> None:
+        buttons = (self.gui_design, self.monte_carlo.gui_run, self.closed_loop.gui_run)
+        for button in (*buttons, self.recording.gui_identify, self.recording.gui_load, self.gui_run):
+            button.disabled = busy  # the run button last: once it is enabled, all of them are
+
+    def _done(self, config: LabConfig, outcome: LabOutcome, job: LabJob) -> None:
+        self._designed = (design_key(config), outcome.designed)
+        self.trajectory = outcome.trajectory
+        self._show_trajectory(outcome)
+        if outcome.result is not None:
+            self.result = outcome.result
+            self._show_result(outcome.result)
+        if outcome.monte_carlo is not None:
+            self.monte_carlo.show(outcome.monte_carlo)
+            self.say(f"Monte Carlo done: {outcome.monte_carlo.summary()}.")
+        elif outcome.comparison is not None:
+            self.closed_loop.show(outcome.comparison)
+            self.say(f"Compared: {outcome.comparison.dwh.summary()}")
+        elif job == "design":
+            self.say("Trajectory ready: run the identification.")
+        else:
+            self.say("Done. Change a knob and run again to compare.")
 
     # -- showing ---------------------------------------------------------------------------------------
 
-    def _show_trajectory(self, config: LabConfig, trajectory: FourierTrajectory) -> None:
-        t = sample_times(config.measurement.duration, config.measurement.fs)
-        q, qd, qdd = trajectory.evaluate(t)
-        ex = excitation_of(q, qd, qdd, config.robot, config.model)
-        torque, limits = config.nominal_torque, config.limits
-        binding = "; ".join(str(b) for b in binding_limits(trajectory, limits, t, torque)) or "none"
-        broken = "".join(f"\n- ⚠️ {v}" for v in violations(trajectory, limits, t, torque))
-        self.gui_excitation.content = f"{ex.summary()}\n\nLimits reached: {binding}.{broken}"
-        self.gui_traj_plot.data = _thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1]))
-        G = torque(q, qd, qdd)
-        limited = limits.Gamma_max is not None
-        L1, L2 = limits.Gamma_max if limits.Gamma_max is not None else (0.0, 0.0)
-        lines = tuple(np.full(len(t), v) for v in (L1, -L1, L2, -L2))
+    def _show_trajectory(self, outcome: LabOutcome) -> None:
+        view = outcome.view
+        self.gui_excitation.content = view.summary
+        self.gui_traj_plot.data = view.angles
         series = list(self.gui_torque_plot.series)
         for i in range(3, 7):  # the ±limit lines: hidden (and out of the scale) without a limit
-            series[i] = {**series[i], "show": limited}
+            series[i] = {**series[i], "show": view.limited}
         self.gui_torque_plot.series = tuple(series)
-        self.gui_torque_plot.data = _thin(t, G[:, 0], G[:, 1], *lines)
+        self.gui_torque_plot.data = view.torques
 
     def _show_result(self, r: LabResult) -> None:
         self.gui_results.content = results_html(r)
@@ -514,7 +502,7 @@ class IdentificationPanel:
             e, reduced = essential_of(r)
             self.gui_essential.content = essential_html(e, reduced, r.validation)
         except ValueError as exc:  # a lost rank: no essential set to look for
-            self.gui_essential.content = f'<div style="font-size:0.85em">{html.escape(str(exc))}</div>'
+            self.gui_essential.content = f'<div style="font-size:0.85em">{text_html(str(exc))}</div>'
         rank = f"rank {r.base.rank} of {len(STANDARD_NAMES)}"
         text = [f"**Base parameters of the standard model on this motion** ({rank}).", ""]
         text += ["QR with column pivoting (the largest column first):"]
@@ -525,13 +513,13 @@ class IdentificationPanel:
         self.gui_base_params.content = "\n".join(text)
         v = r.validation
         for j, handle in enumerate(self.gui_val_plot):
-            handle.data = _thin(v.t, v.measured[:, j], v.predicted[:, j])
+            handle.data = thin(v.t, v.measured[:, j], v.predicted[:, j])
         self._plot_derivatives()
         self.gui_csv.disabled = self.gui_json.disabled = self.gui_to_control.disabled = False
 
     def _hand_over(self) -> None:
         if self.result is not None and self._use_estimate is not None:
-            self.gui_message.content = self._use_estimate(self.result)
+            self.say(self._use_estimate(self.result))
 
     def _plot_derivatives(self) -> None:
         r = self.result
@@ -540,8 +528,8 @@ class IdentificationPanel:
         j = int(self.gui_joint.value) - 1
         d = r.data
         _, qd_hat, qdd_hat = r.states
-        self.gui_qd_plot.data = _thin(d.t, d.qd_true[:, j], qd_hat[:, j])
-        self.gui_qdd_plot.data = _thin(d.t, d.qdd_true[:, j], qdd_hat[:, j])
+        self.gui_qd_plot.data = thin(d.t, d.qd_true[:, j], qd_hat[:, j])
+        self.gui_qdd_plot.data = thin(d.t, d.qdd_true[:, j], qdd_hat[:, j])
 
     def _download_csv(self, event: viser.GuiEvent) -> None:
         if self.result is not None and event.client is not None:

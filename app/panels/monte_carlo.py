@@ -8,7 +8,6 @@ lab's progress bar) and shows the figures: per parameter the bias, spread / mean
 
 from __future__ import annotations
 
-import html
 from collections.abc import Callable
 
 import numpy as np
@@ -18,6 +17,7 @@ import viser.uplot
 from dynamics.identification.monte_carlo import MAX_REPETITIONS, MonteCarlo
 
 from ..inputs import parse_number
+from ..safe_text import text_html
 from ..theme import ESTIMATE_COLOR, TRUE_COLOR, WARNING_COLOR
 
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
@@ -29,12 +29,12 @@ def monte_carlo_html(mc: MonteCarlo) -> str:
     for i, name in enumerate(mc.names):
         style = "" if mc.honest[i] else f' style="color:{WARNING_COLOR}"'
         rows.append(
-            f"<tr{style}><td>{html.escape(name)}</td><td>{mc.bias_pct[i]:+.3f}</td>"
-            f'<td data-ratio="{html.escape(name)}">{mc.ratio[i]:.2f}</td>'
+            f"<tr{style}><td>{text_html(name)}</td><td>{mc.bias_pct[i]:+.3f}</td>"
+            f'<td data-ratio="{text_html(name)}">{mc.ratio[i]:.2f}</td>'
             f"<td>{100 * mc.within_3sigma[i]:.0f}</td><td>{'yes' if mc.honest[i] else 'no'}</td></tr>"
         )
     return (
-        f'<div style="font-size:0.85em" data-monte-carlo="{mc.repetitions}">{html.escape(mc.summary())} '
+        f'<div style="font-size:0.85em" data-monte-carlo="{mc.repetitions}">{text_html(mc.summary())} '
         f"({mc.seconds:.2f} s)</div>"
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
         "<tr><th align=left>K</th><th>bias %</th><th>spread / σ</th><th>≤ 3σ %</th><th>honest</th></tr>"

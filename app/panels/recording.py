@@ -3,36 +3,31 @@
 The numbers are ``dynamics.identification.recording``'s; this section takes the file (upload, with a
 size limit the server enforces while it arrives) or one of the shipped recordings of a real arm, the
 known constants typed here, the model, estimator and filter knobs of the lab, and shows the estimates
-with their σ, the held-out validation and what looks wrong. Parsing and identifying run in the lab's
-worker; a bad file is explained and nothing else changes.
+with their σ, the held-out validation and what looks wrong. Parsing and identifying are a job of the
+lab (``lab_work.recording_job``, in a worker process); a bad file is explained and nothing else changes.
 """
 
 from __future__ import annotations
 
-import html
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import viser
 import viser.uplot
 
 from dynamics import Params
-from dynamics.identification.double_pendulum import CONSTANTS, RECORDINGS
-from dynamics.identification.recording import (
-    Recording,
-    RecordingConfig,
-    RecordingResult,
-    cross_validate,
-    identify_recording,
-    parse_recording,
-    read_recording,
-)
+from dynamics.choices import one_of
+from dynamics.identification.double_pendulum import CONSTANTS
+from dynamics.identification.recording import Recording, RecordingConfig, RecordingResult
 from dynamics.identification.validation import Validation
 
 from ..inputs import parse_number
+from ..safe_text import Notice, text_html
 from ..theme import MEASURED_COLOR, PREDICTED_COLOR, WARNING_COLOR
 from ..uploads import limit_upload
+from .lab_work import RecordingOutcome, recording_job
 
 UPLOAD_BYTES = 5_000_000  # what one upload may be: minutes of data at 1 kHz
 EXAMPLES = {
@@ -55,21 +50,21 @@ def recording_html(r: RecordingResult, cross: tuple[str, Validation] | None = No
     """Estimates with σ, the held-out validation against the estimated noise, what looks wrong."""
     e, v = r.estimate, r.validation
     rows = "".join(
-        f'<tr><td>{html.escape(n)}</td><td data-recording-estimate="{html.escape(n)}">{k:.5g}</td>'
+        f'<tr><td>{text_html(n)}</td><td data-recording-estimate="{text_html(n)}">{k:.5g}</td>'
         f"<td>{s:.3g}</td><td>{sp:.3g}</td></tr>"
         for n, k, s, sp in zip(r.names, e.K, e.sigma, e.sigma_pct, strict=True)
     )
-    problems = "".join(f"<li>{html.escape(p)}</li>" for p in r.problems) or "<li>nothing</li>"
-    notes = "".join(f"<br><i>{html.escape(n)}</i>" for n in r.recording.notes)
+    problems = "".join(f"<li>{text_html(p)}</li>" for p in r.problems) or "<li>nothing</li>"
+    notes = "".join(f"<br><i>{text_html(n)}</i>" for n in r.recording.notes)
     other = ""
     if cross is not None:
         name, c = cross
         other = (
-            f"<br>predicting {html.escape(name)} (all of it): RMS {c.rms[0]:.4f}, {c.rms[1]:.4f} N·m "
+            f"<br>predicting {text_html(name)} (all of it): RMS {c.rms[0]:.4f}, {c.rms[1]:.4f} N·m "
             f"against its estimated noise {c.noise_floor[0]:.4f}, {c.noise_floor[1]:.4f} N·m"
         )
     rec = r.recording
-    name = html.escape(rec.name or "data")
+    name = text_html(rec.name or "data")
     return (
         f'<div style="font-size:0.85em" data-recording="{len(rec.t)}"><b>{name}</b>: '
         f"{len(rec.t)} samples at {rec.fs:.4g} Hz ({rec.duration:.3g} s){notes}<br>"
@@ -90,11 +85,13 @@ class RecordingSection:
     def __init__(
         self,
         gui: viser.GuiApi,
-        exclusive: Callable[[Callable[[], None]], bool],
+        submit: Callable[..., None],
         settings: Callable[[], Settings],
         message: Callable[[str], None],
     ) -> None:
-        self._exclusive, self._settings, self._lab_message = exclusive, settings, message
+        """``submit(fn, *args, on_done=...)`` runs a job as the lab's (one at a time per client);
+        ``message(text)`` is the lab's status line (plain text)."""
+        self._submit_job, self._settings, self._lab_message = submit, settings, message
         self.recording: Recording | None = None
         self.result: RecordingResult | None = None
         gui.add_markdown(
@@ -114,7 +111,7 @@ class RecordingSection:
         self.gui_n1 = gui.add_text("n1 (gear ratio)", initial_value=f"{d.n1:g}")
         self.gui_n2 = gui.add_text("n2 (gear ratio)", initial_value=f"{d.n2:g}")
         self.gui_identify = gui.add_button("Identify the recording", icon=viser.Icon.PLAYER_PLAY)
-        self.gui_status = gui.add_markdown("")
+        self.notice = Notice(gui)  # may quote a file's name: plain text
         self.gui_results = gui.add_html("")
         self.gui_plots = [
             gui.add_uplot(
@@ -151,20 +148,20 @@ class RecordingSection:
         )
 
     def _message(self, text: str) -> None:
-        """Status here and under the lab's run button (``text`` already escaped)."""
-        self.gui_status.content = text
+        """Status here and under the lab's run button (plain text, shown as is)."""
+        self.notice.text = text
         self._lab_message(text)
 
     def _refused(self, filename: str, size: int) -> None:
         self._message(
-            f"⚠️ {html.escape(filename[:80], quote=False)} is {size / 1e6:.1f} MB; the lab takes "
-            f"recordings of at most {UPLOAD_BYTES / 1e6:g} MB. Nothing was loaded."
+            f"⚠️ {filename[:80]} is {size / 1e6:.1f} MB; the lab takes recordings of at most "
+            f"{UPLOAD_BYTES / 1e6:g} MB. Nothing was loaded."
         )
 
-    # -- jobs (each in the lab's worker) ---------------------------------------------------------------
+    # -- jobs (each the lab's, in a worker process) -----------------------------------------------------
 
     def load_example(self) -> None:
-        key = EXAMPLES[self.gui_example.value]
+        key = EXAMPLES[one_of("example", self.gui_example.value, tuple(EXAMPLES))]
         for handle, name in (
             (self.gui_l1, "l1"),
             (self.gui_g, "g"),
@@ -172,7 +169,7 @@ class RecordingSection:
             (self.gui_n2, "n2"),
         ):
             handle.value = f"{CONSTANTS[name]:g}"
-        self._submit(lambda: read_recording(RECORDINGS[key]))
+        self._submit(("example", key))
 
     def uploaded(self) -> None:
         file = self.gui_upload.value
@@ -180,42 +177,27 @@ class RecordingSection:
         if len(content) > UPLOAD_BYTES:  # the guard drops larger transfers; this is the last check
             self._refused(name, len(content))
             return
-        self._submit(lambda: parse_recording(content, name[:80]))
+        self._submit(("upload", (content, name[:80])))
 
     def identify(self) -> None:
         if self.recording is None:
             self._message("⚠️ Load the example or upload a recording first.")
             return
-        rec = self.recording
-        self._submit(lambda: rec)
+        self._submit(("loaded", self.recording))
 
-    def _submit(self, get: Callable[[], Recording]) -> None:
+    def _submit(self, source: tuple[str, Any]) -> None:
         try:
             config = self.config()
         except ValueError as exc:
-            self._message(f"⚠️ {html.escape(str(exc), quote=False)}")
+            self._message(f"⚠️ {exc}")
             return
+        self._submit_job(recording_job, source, config, on_done=self._done)
 
-        def work() -> None:
-            self._message("Reading the recording…")
-            rec = get()  # a RecordingError (a ValueError) is shown by the lab's worker
-            self._message("Identifying…")
-            result = identify_recording(rec, config)
-            self.recording, self.result = rec, result
-            self.show(result, self._cross(result))
-            self._message(f"Recording identified: {len(result.problems)} thing(s) look wrong, see below.")
-
-        if not self._exclusive(work):
-            self._message("Already running: wait for the bar to fill.")
-
-    def _cross(self, r: RecordingResult) -> tuple[str, Validation] | None:
-        """For an example, its estimate predicting the other example."""
-        names = {p.name: key for key, p in RECORDINGS.items()}
-        key = names.get(r.recording.name)
-        if key is None:
-            return None
-        other = next(p for k, p in RECORDINGS.items() if k != key)
-        return other.name, cross_validate(r, read_recording(other))
+    def _done(self, outcome: RecordingOutcome) -> None:
+        self.recording, self.result = outcome.recording, outcome.result
+        self.show(outcome.result, outcome.cross)
+        n = len(outcome.result.problems)
+        self._message(f"Recording identified: {n} thing(s) look wrong, see below.")
 
     def show(self, r: RecordingResult, cross: tuple[str, Validation] | None = None) -> None:
         self.gui_results.content = recording_html(r, cross)
