@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import socket
 import sys
 import time
 
@@ -26,6 +27,17 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         help="one arm for every tab: a lecture screen mirrored to the students' devices",
     )
     parser.add_argument(
+        "--lecture",
+        action="store_true",
+        help="a lecture hall: the teacher's address (with a secret token) leads, every other tab follows "
+        "read-only and may explore on its own",
+    )
+    parser.add_argument(
+        "--token",
+        help="with --lecture: the teacher's secret (at least 16 letters, digits, - or _; default: a new "
+        "random one at each start)",
+    )
+    parser.add_argument(
         "--workers",
         type=int,
         default=default_workers(),
@@ -42,7 +54,37 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         parser.error(f"--port must be between 1 and 65535, got {args.port}")
     if not 1 <= args.workers <= 64:
         parser.error(f"--workers must be between 1 and 64, got {args.workers}")
+    if args.lecture and args.shared:
+        parser.error("--lecture and --shared are two different modes: choose one")
+    if args.token is not None:
+        from .lecture import token_refusal  # here: a spawned job worker imports this module
+
+        if not args.lecture:
+            parser.error("--token is the teacher's secret of --lecture: add --lecture")
+        why = token_refusal(args.token)
+        if why is not None:
+            parser.error(f"--token needs {why}")
     return args
+
+
+def lan_address() -> str:
+    """This machine's address on its network (what students type), or 127.0.0.1 if it has none.
+
+    Connecting a UDP socket sends nothing; it only picks the interface that would route outwards."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        try:
+            sock.connect(("10.255.255.255", 1))
+            return str(sock.getsockname()[0])
+        except OSError:
+            return "127.0.0.1"
+
+
+def addresses(host: str, port: int, token: str) -> tuple[str, str]:
+    """(the students' address, the teacher's address) of a lecture served on ``host:port``."""
+    shown = lan_address() if host in ("0.0.0.0", "::") else host
+    shown = f"[{shown}]" if ":" in shown else shown
+    base = f"http://{shown}:{port}"
+    return f"{base}/", f"{base}/?websocket=ws://{shown}:{port}/teach/{token}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -53,6 +95,7 @@ def main(argv: list[str] | None = None) -> int:
         app = start(
             args.host, args.port, shared=args.shared, verbose=args.verbose,
             workers=args.workers, job_processes=not args.job_threads,
+            lecture=args.lecture, token=args.token,
         )  # fmt: skip
     except OSError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -60,10 +103,20 @@ def main(argv: list[str] | None = None) -> int:
     shown = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
     mode = "shared: every tab controls the same arm" if args.shared else "each tab has its own arm"
     jobs = f"{args.workers} {'thread' if args.job_threads else 'process'}{'es' * (args.workers > 1)}"
-    print(
-        f"2R dynamics app on http://{shown}:{args.port}  ({mode}; heavy work in {jobs}; Ctrl+C to stop)",
-        flush=True,
-    )
+    if app.lecture is not None:
+        students, teacher = addresses(args.host, args.port, app.lecture.token)
+        print(
+            f"2R dynamics lecture (heavy work in {jobs}; Ctrl+C to stop)\n"
+            f"  students open:  {students}\n"
+            f"  teacher opens:  {teacher}\n"
+            "  (keep the teacher's address to yourself: whoever opens it leads the lecture)",
+            flush=True,
+        )
+    else:
+        print(
+            f"2R dynamics app on http://{shown}:{args.port}  ({mode}; heavy work in {jobs}; Ctrl+C to stop)",
+            flush=True,
+        )
     try:
         while True:
             time.sleep(3600)

@@ -34,6 +34,7 @@ import logging
 import math
 import time
 from collections import Counter, deque
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 from urllib.parse import urlsplit
@@ -195,6 +196,9 @@ class Gate:
     def __init__(self, server: viser.ViserServer, limits: Limits, check_origin: bool) -> None:
         self.server, self.limits, self.check_origin = server, limits, check_origin
         self.refused: Counter[str] = Counter()  # reason kind -> count
+        self.paths: dict[int, str] = {}  # client -> its websocket's request path (the lecture's token)
+        # In lecture mode: whether a client may change the GUI every client shares (the teacher may).
+        self.may_change_server_gui: Callable[[int], bool] | None = None
         self.recent: deque[tuple[int, str, str]] = deque(maxlen=200)  # (client, kind, reason)
         self._logged: Counter[int] = Counter()
 
@@ -205,6 +209,7 @@ class Gate:
         if connection is None or connection.request is None:
             return
         headers = connection.request.headers
+        self.paths[client_id] = str(connection.request.path)[:1000]
         if self.check_origin and not same_origin(headers.get("Origin"), headers.get("Host")):
             self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
             await connection.close(1008, "this page's origin may not connect")
@@ -246,6 +251,8 @@ class Gate:
             handle = self._handle(client_id, mapping["uuid"])
             if handle is None or handle._impl.removed:  # e.g. typed as its lesson closed: viser drops it
                 return kind, None
+            if not self._may_change(client_id, handle):
+                return kind, "only the teacher changes the lecture"
             return kind, update_refusal(handle, mapping["updates"], self.limits)
         try:
             message = _messages.Message.deserialize(raw)
@@ -272,6 +279,8 @@ class Gate:
         handle = self._handle(client_id, m.source_component_uuid)
         if not isinstance(handle, viser.GuiUploadButtonHandle) or handle.disabled:
             return "not an upload button of this page"
+        if not self._may_change(client_id, handle):
+            return "only the teacher changes the lecture"
         texts = (m.transfer_uuid, m.filename, m.mime_type)
         if not all(isinstance(x, str) and len(x) <= 255 for x in texts):
             return "names of at most 255 characters"
@@ -285,6 +294,14 @@ class Gate:
         if self._transfers(client_id):
             return "one upload at a time"
         return None
+
+    def _may_change(self, client_id: int, handle: Any) -> bool:
+        """In lecture mode, a handle of the shared GUI is changed by the teacher only."""
+        if self.may_change_server_gui is None:
+            return True
+        if self.server.gui._gui_input_handle_from_uuid.get(handle._impl.uuid) is not handle:
+            return True  # the client's own element
+        return self.may_change_server_gui(client_id)
 
     def _apis(self, client_id: int) -> list[viser.GuiApi]:
         apis = [self.server.gui]
@@ -313,6 +330,7 @@ class Gate:
 
     async def on_disconnect(self, conn: Any) -> None:
         self._logged.pop(conn.client_id, None)
+        self.paths.pop(conn.client_id, None)
 
     def _refuse(self, client_id: int, kind: str, why: str) -> None:
         self.refused[kind] += 1

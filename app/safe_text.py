@@ -38,10 +38,12 @@ class Notice:
     ``notice.text = "..."`` shows the text as is, whatever it holds; ``notice.text`` reads it back.
     """
 
-    def __init__(self, gui: viser.GuiApi, text: str = "", style: str = "font-size:0.9em") -> None:
+    def __init__(
+        self, gui: viser.GuiApi, text: str = "", style: str = "font-size:0.9em", order: float | None = None
+    ) -> None:
         self._text = ""
         self._style = style
-        self.handle = gui.add_html("")
+        self.handle = gui.add_html("", order=order)
         self.text = text
 
     @property

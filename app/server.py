@@ -15,6 +15,7 @@ as soon as it is built.
 from __future__ import annotations
 
 import logging
+import secrets
 import socket
 import threading
 from collections.abc import Callable, Iterable, Iterator
@@ -27,6 +28,7 @@ import lessons
 
 from . import ingress, mathfont
 from .jobs import JobRunner, Owner
+from .lecture import Lecture, token_refusal
 from .panels.control import ControlPanel
 from .panels.control import warm as warm_control
 from .panels.controls import JointControls
@@ -65,6 +67,7 @@ class ArmView:
         atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
         *,
         jobs: Owner,
+        on_checked: Callable[[lessons.Result], None] | None = None,
     ) -> None:
         self.session = session
         self.jobs = jobs  # heavy work of this view's panels goes through here
@@ -79,7 +82,8 @@ class ArmView:
         readouts.dock_left()
         readouts.set_width(540)
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm
-        tabs = gui.add_tab_group()
+        self.readouts = readouts
+        self.tabs = tabs = gui.add_tab_group()
         with tabs.add_tab("Arm", viser.Icon.ROBOT):
             self.controls = JointControls(gui, session, on_user_input=self._user_input)
             self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
@@ -106,7 +110,7 @@ class ArmView:
             self.properties = PropertiesPanel(gui, atomic)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
             self.lessons = LessonPanel(
-                gui, self.apply, storage, lambda setup: self.control.apply_setup(setup)
+                gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked
             )
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
             self.identification = IdentificationPanel(
@@ -167,6 +171,7 @@ class ArmView:
 
     def close(self) -> None:
         self.jobs.cancel()
+        self.identification.recording.release_upload()
         self.motion.close()
         self.control.close()
         self.session.close()
@@ -261,8 +266,11 @@ class App:
     jobs: JobRunner
     gate: ingress.Gate
     views: Views = field(default_factory=Views)
+    lecture: Lecture | None = None
 
     def stop(self) -> None:
+        if self.lecture is not None:
+            self.lecture.close()
         for view in self.views.clear():
             view.close()
         self.jobs.close()
@@ -311,12 +319,19 @@ def start(
     workers: int | None = None,
     limits: ingress.Limits | None = None,
     job_processes: bool = True,
+    lecture: bool = False,
+    token: str | None = None,
 ) -> App:
     """Start serving (returns at once; the server runs in background threads).
 
     ``workers``: how many heavy jobs run at once (default: one core left for serving), in worker
     processes unless ``job_processes`` is False (threads of this process, sharing its GIL). The
-    workers are spawned: a script that calls ``start`` needs ``if __name__ == "__main__":``."""
+    workers are spawned: a script that calls ``start`` needs ``if __name__ == "__main__":``.
+
+    ``lecture``: one arm for every tab, led by the tab whose address carries ``token`` (made here when
+    None; ``app.lecture.token``); the others follow and may explore on their own (``app.lecture``)."""
+    if token is not None and (why := token_refusal(token)) is not None:
+        raise ValueError(f"the lecture token needs {why}")
     check_port_free(host, port)
     warm_up()
     jobs = JobRunner(workers=workers, processes=job_processes)
@@ -332,7 +347,7 @@ def start(
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
     app = App(server, shared, jobs, gate)
 
-    if shared:
+    if shared or lecture:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
         session = Session(flush=server.flush)
         view = ArmView(
@@ -340,6 +355,26 @@ def start(
         )
         app.views.add(-1, view)
         server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
+        if lecture:
+
+            def explorer(client: viser.ClientHandle, lecture_view: ArmView) -> ArmView:
+                assert app.lecture is not None
+                state = lecture_view.session.state
+                own = ArmView(
+                    client.gui,
+                    client.scene,
+                    Session(state, flush=client.flush),
+                    lambda: [client.camera],
+                    client.flush,
+                    client.local_storage,
+                    client.atomic,
+                    jobs=jobs.owner(client.client_id),
+                    on_checked=app.lecture.record,
+                )
+                own.apply(state)  # its controls show the copy too
+                return own
+
+            app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
         return app
 
     def connect(client: viser.ClientHandle) -> None:

@@ -107,6 +107,11 @@ class Session:
             self._refused.clear()
             self._cond.notify_all()
 
+    def join(self, timeout: float = 10.0) -> None:
+        """After ``close``: wait until a render in progress has finished (its elements may then go)."""
+        if threading.current_thread() is not self._thread:
+            self._thread.join(timeout)
+
     def _run(self) -> None:
         while True:
             with self._cond:

@@ -21,8 +21,11 @@ def limit_upload(
     button: viser.GuiUploadButtonHandle,
     max_bytes: int,
     refused: Callable[[str, int], None],
-) -> None:
-    """Drop uploads to ``button`` larger than ``max_bytes``; ``refused(filename, size)`` is told."""
+) -> Callable[[], None]:
+    """Drop uploads to ``button`` larger than ``max_bytes``; ``refused(filename, size)`` is told.
+
+    Returns the guard's release: call it when the button's view closes while its client stays (the
+    guard's handlers hold the view until then)."""
     uuid = button._impl.uuid
     states = gui._current_file_upload_states
     interface = gui._websock_interface
@@ -45,3 +48,13 @@ def limit_upload(
 
     interface.register_handler(_messages.FileTransferStartUpload, on_start)
     interface.register_handler(_messages.FileTransferPart, on_part)
+
+    def release() -> None:
+        for kind, handler in (
+            (_messages.FileTransferStartUpload, on_start),
+            (_messages.FileTransferPart, on_part),
+        ):
+            if handler in interface._incoming_handlers.get(kind, []):
+                interface.unregister_handler(kind, handler)
+
+    return release

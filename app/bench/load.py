@@ -7,6 +7,10 @@ interpreter. Figures:
 - ``sliders``: N clients, each moving its θ1 slider at ``--rate`` Hz; round trip = from the send to the
   torque table's update arriving back (p50/p95/max, and how many never came back within 5 s). The
   server's memory (RSS) and threads before, with everyone connected (per client) and after all left.
+- ``lecture``: ``python -m app --lecture``; one teacher (the token's address) moves θ1 alone, then with
+  N followers (each follower's latency to the torque table's update, the teacher's own round trip and
+  its ratio to alone); then ``--explorers`` of them explore and move their own θ1 at ``--rate`` Hz
+  while the others follow; memory per follower and per explorer, threads and RSS after all left.
 - ``heavy``: the same slider clients, then ``--heavy-clients`` others press "Design the trajectory"
   (or "Run the identification", ``--heavy run``) together; the slider round trips are split into before
   the press (the bare baseline of the same run) and while heavy jobs are in flight, with their ratio,
@@ -16,6 +20,7 @@ interpreter. Figures:
     python -m app.bench.load --scenario heavy --clients 20 --heavy-clients 10 --seconds 30
     python -m app.bench.load --scenario heavy --server-arg=--job-threads   # heavy work in the server
     python -m app.bench.load --scenario connect --cycles 300      # quick connect-and-close cycles
+    python -m app.bench.load --scenario lecture --clients 100 --explorers 30   # a hall in lecture mode
 
 ``--app-dir`` serves another checkout (its ``python -m app``), e.g. to measure before and after a change.
 Loops are bounded: every scenario stops by itself. Latencies move with whatever else runs on the machine
@@ -36,12 +41,12 @@ import subprocess
 import sys
 import time
 import urllib.request
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 from .chromium import free_port
-from .viser_client import ViserClient
+from .viser_client import GuiElement, ViserClient
 
 REPO = Path(__file__).resolve().parents[2]
 TORQUE_TABLE = 'data-quantity="Gamma1"'
@@ -186,13 +191,17 @@ async def close_all(clients: list[ViserClient]) -> None:
 
 
 async def slider_round_trips(
-    client: ViserClient, rate: float, seconds: float, stamps: list[tuple[float, float]]
+    client: ViserClient,
+    rate: float,
+    seconds: float,
+    stamps: list[tuple[float, float]],
+    own: set[str] | None = None,
 ) -> int:
     """Move θ1 at ``rate`` Hz for ``seconds``; append (send time, round trip ms) to ``stamps``.
 
+    ``own``: only these uuids are the client's (an explorer's own view beside the lecture's).
     Returns the number of moves whose torque update did not come back within REPLY_TIMEOUT."""
-    slider = client.find("GuiSliderMessage", THETA1)
-    table = client.find("GuiHtmlMessage", contains=TORQUE_TABLE)
+    slider, table = own_controls(client, own)
     rng = random.Random(id(client))
     await asyncio.sleep(rng.random() / rate)  # students do not move in step
     lost, value, end = 0, 0.0, time.perf_counter() + seconds
@@ -211,13 +220,34 @@ async def slider_round_trips(
     return lost
 
 
-async def press_heavy(client: ViserClient, which: str, timeout: float) -> float:
-    """Press the lab's design/run button; seconds until the lab's final message (nan if none came)."""
-    button = client.find("GuiButtonMessage", HEAVY_BUTTONS[which])
+def own_controls(client: ViserClient, own: set[str] | None = None) -> tuple[str, str]:
+    """(θ1 slider, torque table) of a client, among the uuids ``own`` when given."""
+    if own is None:
+        return client.find("GuiSliderMessage", THETA1), client.find("GuiHtmlMessage", contains=TORQUE_TABLE)
+
+    def pick(kind: str, ok: Callable[[GuiElement], bool]) -> str:
+        return next(u for u, e in client.elements.items() if u in own and e.kind == kind and ok(e))
+
+    return (
+        pick("GuiSliderMessage", lambda e: e.props.get("label") == THETA1),
+        pick("GuiHtmlMessage", lambda e: TORQUE_TABLE in e.text),
+    )
+
+
+async def press_heavy(client: ViserClient, which: str, timeout: float, own: set[str] | None = None) -> float:
+    """Press the lab's design/run button; seconds until the lab's final message (nan if none came).
+
+    ``own``: only these uuids are the client's (an explorer's own view beside the lecture's)."""
+    mine = lambda uuid: own is None or uuid in own  # noqa: E731
+    button = next(
+        u
+        for u, el in client.elements.items()
+        if mine(u) and el.kind == "GuiButtonMessage" and el.props.get("label") == HEAVY_BUTTONS[which]
+    )
     messages = [
         uuid
         for uuid, el in client.elements.items()
-        if el.kind == "GuiMarkdownMessage" or el.kind == "GuiHtmlMessage"
+        if mine(uuid) and (el.kind == "GuiMarkdownMessage" or el.kind == "GuiHtmlMessage")
     ]
 
     def final(m: dict) -> bool:
@@ -330,16 +360,126 @@ async def connect_cycles(server: ServerProcess, cycles: int) -> None:
     )
 
 
+LECTURE_TOKEN = "bench-lecture-token-0123456789"
+
+
+async def teacher_moves(teacher: ViserClient, followers: list[ViserClient], moves: int) -> tuple[list, list]:
+    """The teacher moves θ1 ``moves`` times, one at a time: (teacher's round trips, followers' latencies)
+    in ms, each from the send to the torque table's update arriving."""
+    slider, table = own_controls(teacher)
+    mine, theirs = [], []
+    is_table = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
+    for i in range(moves):
+        waits = [
+            asyncio.ensure_future(c.wait_message(is_table, REPLY_TIMEOUT)) for c in [teacher, *followers]
+        ]
+        await asyncio.sleep(0)
+        start = time.perf_counter()
+        await teacher.send(slider, float(5 * (i % 30) + 5))
+        arrived = await asyncio.gather(*waits, return_exceptions=True)
+        times = [1e3 * (t - start) for t in arrived if isinstance(t, float)]
+        if isinstance(arrived[0], float):
+            mine.append(times[0])
+        theirs += [1e3 * (t - start) for t in arrived[1:] if isinstance(t, float)]
+        await asyncio.sleep(0.2)
+    return mine, theirs
+
+
+async def lecture(
+    server: ServerProcess, n: int, explorers: int, rate: float, seconds: float, moves: int
+) -> None:
+    base = server.status()
+    teacher = await ready_client(f"{server.url}/teach/{LECTURE_TOKEN}")
+    alone, _ = await teacher_moves(teacher, [], moves)
+    print(f"teacher alone                 {summary(alone)}")
+    before = server.status()
+    followers = await connect_all(server.url, n)
+    await asyncio.sleep(2.0)
+    during = server.status()
+    cpu = server.cpu_seconds()
+    with_hall, latencies = await teacher_moves(teacher, followers, moves)
+    cpu = server.cpu_seconds() - cpu
+    print(f"{n} followers, per follower   {summary(latencies)}")
+    print(f"teacher with {n} followers    {summary(with_hall)}")
+    if alone and with_hall:
+        ratio = percentile(with_hall, 0.5) / percentile(alone, 0.5)
+        print(f"  teacher's median round trip with the hall / alone: {ratio:.2f} (server CPU {cpu:.1f} s)")
+    print(
+        f"  RSS {_mb(before['rss_kb']):.0f} -> {_mb(during['rss_kb']):.0f} MB with {n} followers "
+        f"({_mb(during['rss_kb'] - before['rss_kb']) / n:.2f} MB per follower); threads "
+        f"{before['threads']} -> {during['threads']}"
+    )
+    # Some step out to explore and move their own sliders while the others follow.
+    out = followers[:explorers]
+    known = [set(c.elements) for c in out]
+    for c in out:
+        await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
+    for c, k in zip(out, known, strict=True):
+        await c.wait_for(lambda c=c, k=k: _own_table(c, k), 60)
+    await asyncio.sleep(2.0)
+    explored = server.status()
+    stamps: list[tuple[float, float]] = []
+    owns = [set(c.elements) - k for c, k in zip(out, known, strict=True)]
+    lost = await asyncio.gather(
+        *(slider_round_trips(c, rate, seconds, stamps, own) for c, own in zip(out, owns, strict=True))
+    )
+    print(
+        f"{explorers} explorers at {rate:g} Hz, {n - explorers} following: "
+        f"{summary([ms for _, ms in stamps])}, "
+        f"{sum(lost)} lost; RSS {_mb(explored['rss_kb']):.0f} MB "
+        f"({_mb(explored['rss_kb'] - during['rss_kb']) / max(1, explorers):.2f} MB per explorer's own view)"
+    )
+    # Ten explorers press "Design the trajectory" together while the other explorers move sliders.
+    designers = min(10, explorers // 2)
+    if designers:
+        stamps = []
+        movers = list(zip(out[designers:], owns[designers:], strict=True))
+        loops = [
+            asyncio.ensure_future(slider_round_trips(c, rate, 4.0 + 30.0, stamps, own)) for c, own in movers
+        ]
+        await asyncio.sleep(4.0)
+        pressed = time.perf_counter()
+        times = await asyncio.gather(
+            *(
+                press_heavy(c, "design", 30.0, own)
+                for c, own in zip(out[:designers], owns[:designers], strict=True)
+            )
+        )
+        finished = time.perf_counter()
+        await asyncio.gather(*loops)
+        busy = [ms for t, ms in stamps if pressed <= t < finished]
+        done = sorted(t for t in times if t == t)
+        print(
+            f"{designers} explorers designing a trajectory, {len(movers)} moving sliders: "
+            f"{summary(busy)}; designs done {len(done)} of {designers}"
+            + (f", last after {done[-1]:.1f} s" if done else "")
+        )
+    await close_all([teacher, *followers])
+    await asyncio.sleep(8.0)
+    after = server.status()
+    print(
+        f"  after all left: RSS {_mb(base['rss_kb']):.0f} MB at start "
+        f"(teacher only: {_mb(before['rss_kb']):.0f}) "
+        f"-> {_mb(after['rss_kb']):.0f} MB; threads {base['threads']} -> {after['threads']}"
+    )
+
+
+def _own_table(client: ViserClient, known: set[str]) -> bool:
+    return any(u not in known and TORQUE_TABLE in e.text for u, e in client.elements.items())
+
+
 def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").split("\n\n")[0]
     ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=title)
-    ap.add_argument("--scenario", choices=("sliders", "heavy", "connect"), default="sliders")
+    ap.add_argument("--scenario", choices=("sliders", "heavy", "connect", "lecture"), default="sliders")
     ap.add_argument("--clients", type=int, nargs="+", default=[10, 50, 100], help="slider clients")
     ap.add_argument("--rate", type=float, default=5.0, help="slider moves per second per client (5)")
     ap.add_argument("--seconds", type=float, default=10.0, help="length of each measurement, s (10)")
     ap.add_argument("--heavy", choices=tuple(HEAVY_BUTTONS), default="design")
     ap.add_argument("--heavy-clients", type=int, default=10)
     ap.add_argument("--cycles", type=int, default=300, help="connect scenario: connect-and-close cycles")
+    ap.add_argument("--explorers", type=int, default=30, help="lecture scenario: followers who explore")
+    ap.add_argument("--moves", type=int, default=20, help="lecture scenario: the teacher's slider moves")
     ap.add_argument("--app-dir", type=Path, default=REPO, help="checkout whose `python -m app` is served")
     ap.add_argument("--server-arg", action="append", default=[], help="extra argument for python -m app")
     a = ap.parse_args(argv)
@@ -349,12 +489,18 @@ def main(argv: list[str] | None = None) -> int:
     for n in a.clients if a.scenario != "connect" else [0]:
         # Other programs on the machine take cores too: their load is printed beside each figure.
         print(f"  (load average before: {os.getloadavg()[0]:.1f})")
-        with serve(a.app_dir, tuple(a.server_arg)) as server:
+        extra = tuple(a.server_arg)
+        if a.scenario == "lecture":
+            extra += ("--lecture", "--token", LECTURE_TOKEN)
+        with serve(a.app_dir, extra) as server:
             if a.scenario == "sliders":
                 asyncio.run(sliders(server, n, a.rate, a.seconds))
             elif a.scenario == "heavy":
                 seconds = max(a.seconds, 30.0)  # long enough for some designs to finish
                 asyncio.run(heavy(server, n, a.heavy_clients, a.heavy, a.rate, seconds))
+            elif a.scenario == "lecture":
+                explorers = min(a.explorers, n)
+                asyncio.run(lecture(server, n, explorers, a.rate, a.seconds, a.moves))
             else:
                 asyncio.run(connect_cycles(server, a.cycles))
     return 0

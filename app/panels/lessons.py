@@ -82,8 +82,10 @@ class LessonPanel:
         apply: Callable[[ArmState], None],
         storage: viser.LocalStorageHandle | None = None,
         setup_control: Callable[[lessons.ControlSetup], None] | None = None,
+        on_checked: Callable[[lessons.Result], None] | None = None,
     ) -> None:
         self.gui, self._apply, self._storage = gui, apply, storage
+        self._on_checked = on_checked  # e.g. the lecture's anonymous counts
         self._setup_control = setup_control  # a lesson's set-up of the Control tab
         self.progress = lessons.Progress()
         self.course = lessons.catalog()
@@ -195,7 +197,10 @@ class LessonPanel:
 
         def on_click(_: viser.GuiEvent) -> None:
             if buttons.value == "Check":
-                out.content = result_html(self.progress.check(ex.id, box.value))
+                result = self.progress.check(ex.id, box.value)
+                out.content = result_html(result)
+                if self._on_checked is not None:
+                    self._on_checked(result)
             elif buttons.value == "Hint":
                 out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
             else:

@@ -127,7 +127,7 @@ class RecordingSection:
             )
             for j in (0, 1)
         ]
-        limit_upload(gui, self.gui_upload, UPLOAD_BYTES, self._refused)
+        self.release_upload = limit_upload(gui, self.gui_upload, UPLOAD_BYTES, self._refused)
         self.gui_load.on_click(lambda _: self.load_example())
         self.gui_upload.on_upload(lambda _: self.uploaded())
         self.gui_identify.on_click(lambda _: self.identify())

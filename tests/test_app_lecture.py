@@ -1,0 +1,343 @@
+"""Lecture mode over real websockets: the teacher (the token's address) leads, followers cannot change the
+lecture and never receive the token, explorers get an arm of their own and give it back without leaving
+anything behind, and the teacher sees anonymous counts from the checker's real verdicts."""
+
+from __future__ import annotations
+
+import asyncio
+import gc
+import math
+import threading
+import time
+
+import pytest
+
+import lessons
+from app import lecture as lecture_mod
+from app.bench import viser_client
+from app.bench.chromium import free_port
+from app.bench.load import THETA1, TORQUE_TABLE, ready_client
+from app.bench.viser_client import ViserClient
+from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
+from app.server import ArmView, start
+from app.session import Session
+from tests.aio import run_async
+
+pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+TOKEN = "lecture-test-token-Zq81xA"
+OURS = ("session-render", "motion-player", "lessons-restore", "control-player")
+
+
+@pytest.fixture(scope="module")
+def served():
+    a = start(port=free_port(), lecture=True, token=TOKEN)
+    yield a
+    a.stop()
+
+
+def base(app) -> str:
+    return f"ws://127.0.0.1:{app.server.get_port()}"
+
+
+async def teacher(app) -> ViserClient:
+    return await ready_client(f"{base(app)}/teach/{TOKEN}")
+
+
+async def until(predicate, timeout: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise TimeoutError("condition not reached")
+        await asyncio.sleep(0.05)
+
+
+async def quiet(app) -> None:
+    """Every client's connect and disconnect callbacks have run (nobody connected)."""
+    await until(lambda: app.lecture.counts() == (0, 0, 0) and not app.lecture._gone)
+
+
+def status_text(client: ViserClient, app) -> str:
+    """What the lecture's line (one element for every client) shows on this client's page."""
+    return client.elements[app.lecture.status.handle._impl.uuid].text
+
+
+def test_tokens_and_paths():
+    assert token_refusal("x" * 15) is not None and token_refusal("x" * 16) is None
+    assert token_refusal("a b" * 8) is not None and token_refusal("ü" * 20) is not None
+    assert teacher_path(f"/teach/{TOKEN}", TOKEN) and teacher_path(f"/teach/{TOKEN}?x=1", TOKEN)
+    assert not teacher_path(f"/teach/{TOKEN}x", TOKEN) and not teacher_path("/", TOKEN)
+    assert not teacher_path(f"/teach/{TOKEN[:-1]}", TOKEN) and not teacher_path(None, TOKEN)
+    with pytest.raises(ValueError, match="16 characters"):
+        start(port=free_port(), lecture=True, token="short")
+
+
+def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
+    async def scenario() -> None:
+        await quiet(served)
+        follower = await ready_client(base(served))
+        guesser = await ready_client(f"{base(served)}/teach/{TOKEN[:-1]}X")  # a wrong token: a follower
+        lead = await teacher(served)
+        await until(lambda: served.lecture.counts() == (1, 2, 0))
+        slider = lead.find("GuiSliderMessage", THETA1)
+        # Followers' controls are disabled on their page, the teacher's are not.
+        await follower.wait_for(lambda: follower.elements[slider].props.get("disabled") is True, 10)
+        assert lead.elements[slider].props.get("disabled") is False
+        # The teacher's panel is on the teacher's page only.
+        assert "Bring everyone back" in [e.props.get("label") for e in lead.elements.values()]
+        assert "Bring everyone back" not in [e.props.get("label") for e in guesser.elements.values()]
+        assert "Explore on my own" in [e.props.get("label") for e in guesser.elements.values()]
+        refused = sum(1 for _, _, why in served.gate.recent if why == "only the teacher changes the lecture")
+        for intruder in (follower, guesser):
+            await intruder.send(slider, 90.0)  # a crafted message: the page would not send it
+        await until(
+            lambda: (
+                sum(1 for _, _, w in served.gate.recent if w == "only the teacher changes the lecture")
+                == refused + 2
+            )
+        )
+        assert served.lecture.view.session.state.q[0] == 0.0
+        # The teacher's move reaches the follower's torque table.
+        table = lead.find("GuiHtmlMessage", contains=TORQUE_TABLE)
+        waiting = asyncio.ensure_future(
+            follower.wait_message(lambda m: m.get("uuid") == table and "updates" in m, 10)
+        )
+        await asyncio.sleep(0)
+        await lead.send(slider, 30.0)
+        await waiting
+        assert math.isclose(served.lecture.view.session.state.q[0], math.radians(30.0))
+        await asyncio.gather(follower.close(), guesser.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def test_the_token_is_nowhere_in_what_a_follower_receives(served, monkeypatch):
+    raw: list[bytes] = []
+    decode = viser_client.decode_window
+
+    def recording(data: bytes, zstd):
+        inner_size = int.from_bytes(data[0:8], "little")
+        compressed = int.from_bytes(data[8:16], "little")
+        raw.append(zstd.decompress(data[16 : 16 + compressed], max_output_size=inner_size))
+        raw.append(data[16 + compressed :])  # the binary buffers after the body
+        return decode(data, zstd)
+
+    async def scenario() -> None:
+        await quiet(served)
+        lead = await teacher(served)
+        monkeypatch.setattr(viser_client, "decode_window", recording)
+        follower = await ready_client(base(served))
+        await until(lambda: served.lecture.counts() == (1, 1, 0))
+        slider = lead.find("GuiSliderMessage", THETA1)
+        await lead.send(slider, 45.0)  # the lecture moves; the follower explores and comes back
+        await follower.send(follower.find("GuiButtonMessage", "Explore on my own"), True)
+        await until(lambda: served.lecture.explorers() != [])
+        await follower.send(follower.find("GuiButtonMessage", "Back to the lecture"), True)
+        await until(lambda: served.lecture.counts() == (1, 1, 0))
+        await asyncio.sleep(0.5)
+        await asyncio.gather(follower.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+    assert len(raw) > 10
+    for data in raw:
+        assert TOKEN.encode() not in data and TOKEN.encode("utf-16-le") not in data
+
+
+def our_threads() -> list[str]:
+    return sorted(t.name for t in threading.enumerate() if t.name in OURS)
+
+
+def alive(kind: type) -> int:
+    gc.collect()
+    return sum(isinstance(o, kind) for o in gc.get_objects())
+
+
+def handles(member) -> tuple[int, ...]:
+    """How many GUI elements, containers, panels and scene nodes the server holds for one client."""
+    gui, scene = member.client.gui, member.client.scene
+    return (
+        len(gui._gui_input_handle_from_uuid),
+        len(gui._container_handle_from_uuid),
+        len(gui._panel_handle_from_uuid),
+        len(scene._handle_from_node_name),
+    )
+
+
+def test_explore_and_back_leave_nothing_behind(served):
+    async def scenario() -> None:
+        await quiet(served)
+        lead = await teacher(served)
+        slider = lead.find("GuiSliderMessage", THETA1)
+        await lead.send(slider, 60.0)
+        await until(lambda: served.lecture.view.session.state.q[0] > 1.0)
+        student = await ready_client(base(served))
+        await asyncio.sleep(1.0)
+        (member,) = [m for m in served.lecture._members.values() if not m.teacher]
+        baseline = (our_threads(), alive(ArmView), alive(Session), len(student.elements), handles(member))
+        explore = student.find("GuiButtonMessage", "Explore on my own")
+        back = student.find("GuiButtonMessage", "Back to the lecture")
+        for cycle in range(4):
+            await student.send(explore, True)
+            await until(lambda: served.lecture.explorers() != [])
+            (cid,) = served.lecture.explorers()
+            own = served.lecture._members[cid].view
+            assert own is not None and own.session.state.q == served.lecture.view.session.state.q
+            if cycle == 0:  # the explorer's own slider moves its own arm, not the lecture's
+                await until(lambda: len(student.elements) > baseline[3] + 50)
+                mine = [
+                    u
+                    for u, e in student.elements.items()
+                    if e.kind == "GuiSliderMessage" and e.props.get("label") == THETA1 and u != slider
+                ]
+                assert len(mine) == 1
+                await student.send(mine[0], 10.0)
+                await until(lambda own=own: math.isclose(own.session.state.q[0], math.radians(10.0)))
+                assert math.isclose(served.lecture.view.session.state.q[0], math.radians(60.0))
+            del own  # this test's own reference to it
+            await student.send(back, True)
+            await until(lambda: served.lecture.explorers() == [] and served.lecture.counts()[2] == 0)
+        await until(lambda: handles(member) == baseline[4])  # every element and node of its view removed
+        await until(lambda: our_threads() == baseline[0])
+        await until(lambda: alive(ArmView) == baseline[1] and alive(Session) == baseline[2])
+        await asyncio.gather(student.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def test_bring_everyone_back_and_the_counts_the_teacher_sees(served):
+    async def scenario() -> None:
+        await quiet(served)
+        lead = await teacher(served)
+        students = [await ready_client(base(served)) for _ in range(3)]
+        counts = lead.find("GuiHtmlMessage", contains="data-lecture-counts")
+        await lead.wait_for(lambda: "<b>3</b> following" in lead.elements[counts].text, 10)
+        for s in students[:2]:
+            await s.send(s.find("GuiButtonMessage", "Explore on my own"), True)
+        await lead.wait_for(lambda: "<b>2</b> exploring" in lead.elements[counts].text, 20)
+        assert "<b>1</b> following" in lead.elements[counts].text
+        await lead.send(lead.find("GuiButtonMessage", "Bring everyone back"), True)
+        await lead.wait_for(lambda: "<b>3</b> following" in lead.elements[counts].text, 20)
+        assert served.lecture.explorers() == []
+        for s in students:  # each one shows the lecture's banner again
+            await s.wait_for(lambda s=s: _shown(s, "Explore on my own"), 10)
+        await asyncio.gather(*(s.close() for s in students), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def _shown(client: ViserClient, label: str) -> bool:
+    return client.elements[client.find("GuiButtonMessage", label)].props.get("visible") is True
+
+
+def test_counts_per_exercise_come_from_the_checkers_verdicts(served):
+    exercise = lessons.catalog()[0].exercises[0]  # the lesson the lecture opens first
+    wrong = exercise.wrong[0].text
+    right = lessons.solution(exercise.id).text
+    verdicts = [lessons.check(exercise.id, text) for text in (wrong, wrong, right)]
+    assert [v.kind for v in verdicts] == ["mistake", "mistake", "correct"]
+
+    async def scenario() -> None:
+        await quiet(served)
+        before = served.lecture.tally.row(exercise.id)[0]
+        lead = await teacher(served)
+        student = await ready_client(base(served))
+        lecture_elements = set(student.elements)
+        await student.send(student.find("GuiButtonMessage", "Explore on my own"), True)
+        label = f"{exercise.quantity} ="  # its own box, beside the (hidden) lecture's
+        await student.wait_for(lambda: _own(student, lecture_elements, "GuiTextMessage", label), 30)
+        await student.wait_for(
+            lambda: _own(student, lecture_elements, "GuiButtonGroupMessage", exercise.quantity), 30
+        )
+        box = _own(student, lecture_elements, "GuiTextMessage", label)
+        check = _own(student, lecture_elements, "GuiButtonGroupMessage", exercise.quantity)
+        assert box is not None and check is not None
+        for text in (wrong, wrong, right):
+            await student.send(box, text)
+            await student.send(check, "Check")
+            await asyncio.sleep(0.3)
+        await until(lambda: served.lecture.tally.row(exercise.id)[0] == before + 3)
+        table = lead.find("GuiHtmlMessage", contains="commonest mistake")
+        row = f'data-exercise="{exercise.id}"'
+        await lead.wait_for(lambda: f"<td>{before + 3}</td>" in _row(lead, table, row), 10)
+        shown = _row(lead, table, row)
+        assert lecture_mod.text_html(verdicts[0].message, 160) in shown
+        if before == 0:
+            assert "<td>33 %</td>" in shown and "(2×)" in shown
+        await asyncio.gather(student.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def _own(client: ViserClient, known: set[str], kind: str, label: str) -> str | None:
+    """The uuid of a client's own element (not one of ``known``) of this kind and label."""
+    for uuid, e in client.elements.items():
+        if uuid not in known and e.kind == kind and e.props.get("label") == label:
+            return uuid
+    return None
+
+
+def _row(client: ViserClient, table: str, row: str) -> str:
+    text = client.elements[table].text
+    start = text.find(row)
+    return text[start : text.find("</tr>", start)] if start >= 0 else ""
+
+
+def test_without_a_teacher_followers_see_the_lecture_has_not_started_or_is_paused():
+    app = start(port=free_port(), lecture=True)
+    try:
+        assert len(app.lecture.token) >= 32
+
+        async def scenario() -> None:
+            follower = await ready_client(base(app))
+            assert NOT_STARTED in status_text(follower, app)
+            lead = await ready_client(f"{base(app)}/teach/{app.lecture.token}")
+            await follower.wait_for(lambda: status_text(follower, app) == "", 10)
+            assert "Bring everyone back" in [e.props.get("label") for e in lead.elements.values()]
+            await lead.close()
+            await follower.wait_for(lambda: PAUSED in status_text(follower, app), 10)
+            await follower.close()
+
+        run_async(scenario())
+    finally:
+        app.stop()
+
+
+def test_tally_counts_attempts_not_typos():
+    t = Tally()
+    ex = lessons.catalog()[0].exercises[0]
+    for text in ("m2*c2", "m2/c2", "m2 *** c2", "m2*c2"):
+        t.record(lessons.check(ex.id, text))
+    n, share, mistake, times = t.row(ex.id)
+    assert (n, share, times) == (3, 2 / 3, 1) and mistake == lessons.check(ex.id, "m2/c2").message
+
+
+@pytest.mark.parametrize(
+    ("argv", "said"),
+    [
+        (["--token", "x" * 20], "add --lecture"),
+        (["--lecture", "--token", "short"], "at least 16 characters"),
+        (["--lecture", "--token", "has/a/slash/in/it"], "only letters, digits"),
+        (["--lecture", "--shared"], "choose one"),
+    ],
+)
+def test_the_lecture_flags_say_what_is_wrong(argv, said, capsys):
+    from app.__main__ import parse_args
+
+    with pytest.raises(SystemExit):
+        parse_args(argv)
+    assert said in capsys.readouterr().err
+
+
+def test_the_two_addresses():
+    from app.__main__ import addresses, parse_args
+
+    assert parse_args(["--lecture", "--token", TOKEN]).token == TOKEN
+    students, teacher_url = addresses("127.0.0.1", 8080, TOKEN)
+    assert students == "http://127.0.0.1:8080/" and TOKEN not in students
+    assert teacher_url == f"http://127.0.0.1:8080/?websocket=ws://127.0.0.1:8080/teach/{TOKEN}"
+    lan, _ = addresses("0.0.0.0", 8080, TOKEN)
+    assert "0.0.0.0" not in lan
