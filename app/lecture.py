@@ -45,6 +45,7 @@ NOT_STARTED = "The lecture has not started (the teacher is not connected)."
 PAUSED = "The lecture is paused (the teacher is not connected)."
 BUSY_WAIT = 30.0  # s a click waits for the client's view to be built or closed
 RELAY_TICK = 0.05  # s between the relay's looks at what each client has received
+TAB_FALLBACK = 0.4  # s between the tab group sent with one tab and whole again (pages render between)
 
 
 def token_refusal(token: str) -> str | None:
@@ -208,6 +209,7 @@ class Lecture:
         self._gone: set[int] = set()  # left before their connect callback ran
         self._taught = False  # a teacher has connected once
         self.tally = Tally()
+        self._tab_lock = threading.Lock()
         self.opened: list[int] = [view.lessons._current]  # lessons opened in the lecture, in order
         self.relay = Relay(app.server)
         server = app.server
@@ -297,7 +299,10 @@ class Lecture:
             ui["counts"] = gui.add_html("")
             ui["bring"] = gui.add_button("Bring everyone back", icon=viser.Icon.USERS_GROUP)
             ui["exercises"] = gui.add_html("")
+            labels = tuple(self.view.tabs._impl.props._tab_labels)
+            ui["tab"] = gui.add_dropdown("Show the hall this tab", labels, initial_value=labels[0])
         ui["bring"].on_click(lambda _: self.bring_everyone_back())
+        ui["tab"].on_update(lambda _: self.show_tab(ui["tab"].value))
 
     def _changed(self) -> None:
         """Membership, exercise counts or opened lessons changed: update the line and teachers' panels."""
@@ -425,6 +430,25 @@ class Lecture:
             member.busy.release()
             self._changed()
         return True
+
+    def show_tab(self, label: str) -> None:
+        """Open tab ``label`` of the lecture's tab group on every page.
+
+        viser keeps which tab is open in each page and offers no way to set it; a page whose tab group
+        loses the open tab falls back to the first one left. So the group is sent with only the wanted
+        tab, and then whole again: the wanted tab stays open. The handle's own props never change."""
+        props = self.view.tabs._impl.props
+        labels = tuple(props._tab_labels)
+        if label not in labels:
+            return
+        i = labels.index(label)
+        ws = self.app.server._websock_server
+        uuid = self.view.tabs._impl.uuid
+        keys = ("_tab_labels", "_tab_icons_html", "_tab_container_ids")
+        with self._tab_lock:  # one choice at a time
+            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: (getattr(props, k)[i],) for k in keys}))
+            time.sleep(TAB_FALLBACK)
+            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(props, k)) for k in keys}))
 
     def bring_everyone_back(self) -> int:
         """Every explorer back to following; how many came back."""

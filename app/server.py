@@ -360,6 +360,7 @@ def start(
             def explorer(client: viser.ClientHandle, lecture_view: ArmView) -> ArmView:
                 assert app.lecture is not None
                 state = lecture_view.session.state
+                frame_camera(client.camera, state.gravity)
                 own = ArmView(
                     client.gui,
                     client.scene,

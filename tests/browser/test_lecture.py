@@ -57,6 +57,13 @@ def press(page, slider, presses: int) -> None:
         page.keyboard.press("ArrowRight")
 
 
+def choose(page, label: str, option: str) -> None:
+    """Pick ``option`` in the dropdown labelled ``label`` (viser's labels point at no input id)."""
+    box = page.locator("label", has_text=label).locator("xpath=ancestor::div[.//input][1]").locator("input")
+    box.first.click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
 def expected_gamma1(theta1_deg: float) -> str:
     return torque(idm(np.deg2rad([theta1_deg, 0.0]), [0, 0], [0, 0], Params())[0])
 
@@ -79,6 +86,21 @@ def test_the_teacher_leads_the_follower_mirrors_explores_and_comes_back(browser,
     ARTIFACTS.mkdir(exist_ok=True)
     teacher.screenshot(path=str(ARTIFACTS / "lecture-teacher.png"))
     follower.screenshot(path=str(ARTIFACTS / "lecture-follower.png"))
+
+    # The teacher shows the hall the Parameters tab: the follower's page opens it, and keeps it open
+    # once the tab group is whole again; then back to the Arm tab.
+    for tab in ("Parameters", "Arm"):
+        choose(teacher, "Show the hall this tab", tab)
+        follower.wait_for_function(
+            "(t) => [...document.querySelectorAll('[role=tab]')].some("
+            "e => e.innerText.trim() === t && e.getAttribute('aria-selected') === 'true')",
+            arg=tab,
+            timeout=10_000,
+        )
+        time.sleep(1.0)
+        selected = follower.locator("[role=tab][aria-selected=true]").all_inner_texts()
+        assert tab in [t.strip() for t in selected]
+        assert follower.get_by_role("tab").count() >= 9  # every tab is back
 
     # The follower's slider is disabled: keys do nothing; a crafted message is refused by the server.
     follower.wait_for_function(
