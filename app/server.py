@@ -27,6 +27,7 @@ import viser
 import lessons
 
 from . import ingress, mathfont
+from .broadcast import share_encodings
 from .jobs import JobRunner, Owner
 from .lecture import Lecture, token_refusal
 from .panels.control import ControlPanel
@@ -376,6 +377,7 @@ def start(
                 return own
 
             app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
+            share_encodings(server)  # one encoding of each change for the whole hall
         return app
 
     def connect(client: viser.ClientHandle) -> None:

@@ -18,6 +18,7 @@ from app.bench import viser_client
 from app.bench.chromium import free_port
 from app.bench.load import THETA1, TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
+from app.broadcast import share_encodings
 from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
 from app.server import ArmView, start
 from app.session import Session
@@ -102,9 +103,12 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
             follower.wait_message(lambda m: m.get("uuid") == table and "updates" in m, 10)
         )
         await asyncio.sleep(0)
+        hits = share_encodings(served.server).hits
         await lead.send(slider, 30.0)
         await waiting
         assert math.isclose(served.lecture.view.session.state.q[0], math.radians(30.0))
+        # The three pages were sent the same windows, encoded once (decoded fine by each).
+        assert share_encodings(served.server).hits > hits
         await asyncio.gather(follower.close(), guesser.close(), lead.close())
         await quiet(served)
 

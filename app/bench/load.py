@@ -396,14 +396,17 @@ async def lecture(
     followers = await connect_all(server.url, n)
     await asyncio.sleep(2.0)
     during = server.status()
-    cpu = server.cpu_seconds()
+    cpu, ours = server.cpu_seconds(), time.process_time()
     with_hall, latencies = await teacher_moves(teacher, followers, moves)
-    cpu = server.cpu_seconds() - cpu
+    cpu, ours = server.cpu_seconds() - cpu, time.process_time() - ours
     print(f"{n} followers, per follower   {summary(latencies)}")
     print(f"teacher with {n} followers    {summary(with_hall)}")
     if alone and with_hall:
         ratio = percentile(with_hall, 0.5) / percentile(alone, 0.5)
-        print(f"  teacher's median round trip with the hall / alone: {ratio:.2f} (server CPU {cpu:.1f} s)")
+        print(
+            f"  teacher's median round trip with the hall / alone: {ratio:.2f}; CPU per teacher move: "
+            f"server {1e3 * cpu / moves:.1f} ms, these {n + 1} clients {1e3 * ours / moves:.1f} ms"
+        )
     print(
         f"  RSS {_mb(before['rss_kb']):.0f} -> {_mb(during['rss_kb']):.0f} MB with {n} followers "
         f"({_mb(during['rss_kb'] - before['rss_kb']) / n:.2f} MB per follower); threads "
@@ -456,11 +459,21 @@ async def lecture(
         )
     await close_all([teacher, *followers])
     await asyncio.sleep(8.0)
-    after = server.status()
+    after = [server.status()]
+    # A second hall comes, explores and leaves: what the first left behind grows again if it leaked;
+    # viser's callback pool (up to 32 idle threads) and the allocator's arenas stay once grown.
+    hall = await connect_all(server.url, n)
+    for c in hall[:explorers]:
+        await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
+    await asyncio.sleep(10.0)
+    await close_all(hall)
+    await asyncio.sleep(8.0)
+    after.append(server.status())
     print(
         f"  after all left: RSS {_mb(base['rss_kb']):.0f} MB at start "
-        f"(teacher only: {_mb(before['rss_kb']):.0f}) "
-        f"-> {_mb(after['rss_kb']):.0f} MB; threads {base['threads']} -> {after['threads']}"
+        f"(teacher only: {_mb(before['rss_kb']):.0f}) -> {_mb(after[0]['rss_kb']):.0f} MB -> "
+        f"{_mb(after[1]['rss_kb']):.0f} MB after a second hall; threads {base['threads']} -> "
+        f"{after[0]['threads']} -> {after[1]['threads']}"
     )
 
 
