@@ -47,6 +47,9 @@ from .theme import PRESENTATION_CSS
 
 log = logging.getLogger(__name__)
 
+# The Newton–Euler and Properties tabs follow a burst of changes at this period (s) at most, and its last
+# state always: the server cannot tell whether a page shows them, and they cost twice the rest.
+SIDE_TAB_EVERY = 0.25
 # Where the camera looks from: in front of the vertical plane, or above the horizontal one.
 CAMERA = {True: ((0.2, -0.78, 0.22), (0.2, 0.0, 0.02)), False: ((0.2, -0.5, 0.62), (0.2, 0.0, 0.0))}
 
@@ -123,15 +126,10 @@ class ArmView:
         )
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
-        for panel in (
-            self.scene,
-            self.torques,
-            self.equations,
-            self.newton_euler,
-            self.properties,
-            self.lessons,
-        ):
+        for panel in (self.scene, self.torques, self.equations, self.lessons):
             session.subscribe(panel.render)
+        for panel in (self.newton_euler, self.properties):  # tabs beside the torques': 2/3 of the work
+            session.subscribe(panel.render, every=SIDE_TAB_EVERY)
         session.subscribe(self._follow_plane)
         session.on_refused(self._refused)
 

@@ -14,10 +14,11 @@ tells its ``on_refused`` listeners why, so the page can say so and put its contr
 from __future__ import annotations
 
 import logging
+import math
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 from .readout import Readout, read
@@ -43,15 +44,31 @@ def checked_read(state: ArmState) -> Readout:
     return r
 
 
+@dataclass
+class _Subscriber:
+    """A renderer, how often at most it renders (s; 0: every state), and what it last rendered."""
+
+    render: Renderer
+    every: float
+    last: float = -math.inf  # time.monotonic() of its last render
+    version: int = 0  # the state version it last rendered
+
+
 class Session:
-    """The state shown by one tab (or by every tab with ``--shared``) and its render worker."""
+    """The state shown by one tab (or by every tab with ``--shared``) and its render worker.
+
+    A renderer subscribed with ``every`` renders at most that often: the first change after a pause at
+    once, then during a burst (a slider held, the motion player) every ``every`` seconds, and always
+    once more after the burst with the last state, so it is never left stale. For the panels of tabs the
+    student may not be looking at (the server cannot tell which tab a page shows).
+    """
 
     def __init__(self, state: ArmState | None = None, flush: Callable[[], None] | None = None) -> None:
         self._cond = threading.Condition()
         self._state = state or ArmState()
         self._version = 1
         self._rendered = 0
-        self._renderers: list[Renderer] = []
+        self._subscribers: list[_Subscriber] = []
         self._refused: list[Refused] = []
         self._valid = self._state  # the last state that could be shown
         self._flush = flush or (lambda: None)
@@ -76,11 +93,17 @@ class Session:
         """Replace some fields of the state (``session.set(gravity=False)``)."""
         self.update(lambda s: replace(s, **fields))
 
-    def subscribe(self, renderer: Renderer) -> None:
-        """Call ``renderer(readout)`` on every render, in subscription order."""
+    def subscribe(self, renderer: Renderer, every: float = 0.0) -> None:
+        """Call ``renderer(readout)`` on every render (at most every ``every`` s), in subscription order."""
         with self._cond:
-            self._renderers.append(renderer)
+            self._subscribers.append(_Subscriber(renderer, every))
             self._version += 1
+            self._cond.notify_all()
+
+    def unsubscribe(self, renderer: Renderer) -> None:
+        """Stop calling ``renderer``."""
+        with self._cond:
+            self._subscribers = [s for s in self._subscribers if s.render is not renderer]
             self._cond.notify_all()
 
     def on_refused(self, listener: Refused) -> None:
@@ -89,7 +112,7 @@ class Session:
             self._refused.append(listener)
 
     def wait_rendered(self, timeout: float = 5.0) -> bool:
-        """Block until the latest state has been rendered (tests, benchmarks)."""
+        """Block until the latest state has been rendered by every renderer (tests, benchmarks)."""
         deadline = time.monotonic() + timeout
         with self._cond:
             while self._rendered != self._version and not self._closed:
@@ -103,27 +126,49 @@ class Session:
         """Stop the worker and drop the renderers (the client left)."""
         with self._cond:
             self._closed = True
-            self._renderers.clear()
+            self._subscribers.clear()
             self._refused.clear()
             self._cond.notify_all()
+
+    def _due(self) -> list[_Subscriber] | None:
+        """The subscribers to render now, or None to wait (called with the lock held)."""
+        if self._rendered == self._version:
+            return None
+        owed = [s for s in self._subscribers if s.version != self._version]
+        if not owed:  # no renderer (yet): the state is still checked, and counts as rendered
+            return []
+        now = time.monotonic()
+        due = [s for s in owed if now - s.last >= s.every]
+        return due or None
+
+    def _wait_time(self) -> float | None:
+        """Seconds until a throttled renderer falls due, or None (wait for a change)."""
+        now = time.monotonic()
+        owed = [s.last + s.every - now for s in self._subscribers if s.version != self._version]
+        return max(0.0, min(owed)) if owed and self._rendered != self._version else None
 
     def _run(self) -> None:
         while True:
             with self._cond:
-                while self._rendered == self._version and not self._closed:
-                    self._cond.wait()
+                while not self._closed and (due := self._due()) is None:
+                    self._cond.wait(self._wait_time())
                 if self._closed:
                     return
                 state, version = self._state, self._version
-                renderers, refused = list(self._renderers), list(self._refused)
+                refused = list(self._refused)
             try:
-                self._render(state, renderers)
+                self._render(state, [s.render for s in due])
             except NotShown as exc:
                 self._go_back(state, str(exc), refused)
+                due = list(self._subscribers)  # nothing of this state is to be shown
             except Exception:  # a bug: logged; the worker goes on with the next state
                 log.exception("render of %r failed", state)
             with self._cond:
-                self._rendered = version
+                now = time.monotonic()
+                for s in due:
+                    s.version, s.last = version, now
+                if all(s.version == version for s in self._subscribers):
+                    self._rendered = version
                 self._cond.notify_all()
 
     def _render(self, state: ArmState, renderers: list[Renderer]) -> None:

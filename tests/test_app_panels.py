@@ -41,7 +41,7 @@ def test_the_player_keeps_real_time_when_frames_are_slow(view):
         clock, wall = m._clock, time.monotonic() - start
         m.pause()
     finally:
-        view.session._renderers.remove(slow)
+        view.session.unsubscribe(slow)
     assert clock == pytest.approx(wall, abs=0.2)  # at 30 frames/s of 1/FPS each it would be ~0.3 s
 
 

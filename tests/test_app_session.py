@@ -1,0 +1,86 @@
+"""The session's render worker on its own: renderers subscribed with a period follow a burst of changes
+at that period at most, render the first change after a pause at once, and never end on a stale state."""
+
+from __future__ import annotations
+
+import itertools
+import time
+
+import pytest
+
+from app.readout import Readout
+from app.session import Session
+
+
+class Recorder:
+    """A renderer that keeps the joint-1 angle of every readout it is given, and when."""
+
+    def __init__(self) -> None:
+        self.seen: list[tuple[float, float]] = []  # (time.monotonic(), q1)
+
+    def __call__(self, r: Readout) -> None:
+        self.seen.append((time.monotonic(), r.state.q[0]))
+
+
+@pytest.fixture
+def session():
+    s = Session()
+    yield s
+    s.close()
+
+
+def test_a_throttled_renderer_follows_a_burst_at_its_period_and_ends_on_the_last_state(session):
+    every = 0.2
+    fast, slow = Recorder(), Recorder()
+    session.subscribe(fast)
+    session.subscribe(slow, every=every)
+    assert session.wait_rendered()
+    start, n = time.monotonic(), 0
+    while time.monotonic() - start < 1.0:  # a slider held down: a change every 10 ms
+        n += 1
+        session.set(q=(0.001 * n, 0.0))
+        time.sleep(0.01)
+    assert session.wait_rendered()
+    final = 0.001 * n
+    assert fast.seen[-1][1] == slow.seen[-1][1] == pytest.approx(final)  # nothing left stale
+    burst = [t for t, _ in slow.seen if t >= start]
+    assert len(burst) <= 1 + 1.0 / every + 1  # at most one per period, and the trailing one
+    gaps = [b - a for a, b in itertools.pairwise(burst)]
+    assert all(gap >= every * 0.95 for gap in gaps)
+    assert len(fast.seen) > 2 * len(slow.seen)  # the others kept following the slider
+
+
+def test_the_first_change_after_a_pause_reaches_a_throttled_renderer_without_waiting_a_period(session):
+    every = 1.5
+    slow = Recorder()
+    session.subscribe(slow, every=every)
+    assert session.wait_rendered()
+    time.sleep(every + 0.1)  # a pause longer than its period
+    changed = time.monotonic()
+    session.set(q=(0.5, 0.0))
+    assert session.wait_rendered()
+    when, q1 = slow.seen[-1]
+    assert q1 == 0.5 and when - changed < every / 2  # not held back to the end of a period
+
+
+def test_wait_rendered_waits_for_the_throttled_renderers_too(session):
+    slow = Recorder()
+    session.subscribe(slow, every=0.3)
+    assert session.wait_rendered()
+    session.set(q=(0.1, 0.0))
+    session.set(q=(0.2, 0.0))
+    time.sleep(0.02)
+    session.set(q=(0.3, 0.0))
+    assert session.wait_rendered()
+    assert slow.seen[-1][1] == 0.3
+
+
+def test_an_unsubscribed_renderer_is_not_called_again(session):
+    r = Recorder()
+    session.subscribe(r)
+    assert session.wait_rendered()
+    session.unsubscribe(r)
+    calls = len(r.seen)
+    session.set(q=(0.4, 0.0))
+    assert session.wait_rendered()
+    assert len(r.seen) == calls
