@@ -150,9 +150,11 @@ class Session:
     def _run(self) -> None:
         while True:
             with self._cond:
-                while not self._closed and (due := self._due()) is None:
+                due = None if self._closed else self._due()
+                while not self._closed and due is None:
                     self._cond.wait(self._wait_time())
-                if self._closed:
+                    due = self._due()
+                if self._closed or due is None:
                     return
                 state, version = self._state, self._version
                 refused = list(self._refused)
