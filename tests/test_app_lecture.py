@@ -108,7 +108,7 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
         await waiting
         assert math.isclose(served.lecture.view.session.state.q[0], math.radians(30.0))
         # The three pages were sent the same windows, encoded once (decoded fine by each).
-        assert share_encodings(served.server).hits > hits
+        await until(lambda: share_encodings(served.server).hits > hits)
         await asyncio.gather(follower.close(), guesser.close(), lead.close())
         await quiet(served)
 

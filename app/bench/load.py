@@ -390,6 +390,7 @@ async def lecture(
 ) -> None:
     base = server.status()
     teacher = await ready_client(f"{server.url}/teach/{LECTURE_TOKEN}")
+    await teacher_moves(teacher, [], 5)  # first renders (caches, the side tabs) are not the figure
     alone, _ = await teacher_moves(teacher, [], moves)
     print(f"teacher alone                 {summary(alone)}")
     before = server.status()
