@@ -332,7 +332,7 @@ def start(
 
     if shared:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
-        session = Session(flush=server.flush)
+        session = Session(flush=server.flush, atomic=server.atomic)
         view = ArmView(
             server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared")
         )
@@ -349,7 +349,7 @@ def start(
             view = ArmView(
                 client.gui,
                 client.scene,
-                Session(flush=client.flush),
+                Session(flush=client.flush, atomic=client.atomic),
                 lambda: [client.camera],
                 client.flush,
                 client.local_storage,  # each student's lesson progress stays in their own browser

@@ -18,6 +18,7 @@ import math
 import threading
 import time
 from collections.abc import Callable
+from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -63,7 +64,15 @@ class Session:
     student may not be looking at (the server cannot tell which tab a page shows).
     """
 
-    def __init__(self, state: ArmState | None = None, flush: Callable[[], None] | None = None) -> None:
+    def __init__(
+        self,
+        state: ArmState | None = None,
+        flush: Callable[[], None] | None = None,
+        atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
+    ) -> None:
+        """``flush`` sends what a render queued; ``atomic`` (the client's or server's ``atomic``) holds a
+        render's messages back until its end: one wake-up of viser's event loop per render instead of
+        one per message (dozens), and the page gets every number of one state in one window."""
         self._cond = threading.Condition()
         self._state = state or ArmState()
         self._version = 1
@@ -72,6 +81,7 @@ class Session:
         self._refused: list[Refused] = []
         self._valid = self._state  # the last state that could be shown
         self._flush = flush or (lambda: None)
+        self._atomic = atomic
         self._closed = False
         self.render_seconds: list[float] = []  # server-side time of each render, for the benchmark
         self._thread = threading.Thread(target=self._run, name="session-render", daemon=True)
@@ -176,11 +186,12 @@ class Session:
     def _render(self, state: ArmState, renderers: list[Renderer]) -> None:
         start = time.perf_counter()
         readout = checked_read(state)
-        for render in renderers:
-            try:
-                render(readout)
-            except Exception:  # a broken panel must not stop the others from updating
-                log.exception("render failed in %s", getattr(render, "__qualname__", render))
+        with self._atomic():
+            for render in renderers:
+                try:
+                    render(readout)
+                except Exception:  # a broken panel must not stop the others from updating
+                    log.exception("render failed in %s", getattr(render, "__qualname__", render))
         self._flush()
         with self._cond:
             self._valid = state

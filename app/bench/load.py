@@ -7,6 +7,8 @@ interpreter. Figures:
 - ``sliders``: N clients, each moving its θ1 slider at ``--rate`` Hz; round trip = from the send to the
   torque table's update arriving back (p50/p95/max, and how many never came back within 5 s). The
   server's memory (RSS) and threads before, with everyone connected (per client) and after all left.
+- ``tabs``: one tab moving its slider, alone and then with N other tabs open and idle: its round trip
+  and the server's CPU time per update (what one update costs the server whatever else is connected).
 - ``heavy``: the same slider clients, then ``--heavy-clients`` others press "Design the trajectory"
   (or "Run the identification", ``--heavy run``) together; the slider round trips are split into before
   the press (the bare baseline of the same run) and while heavy jobs are in flight, with their ratio,
@@ -16,6 +18,7 @@ interpreter. Figures:
     python -m app.bench.load --scenario heavy --clients 20 --heavy-clients 10 --seconds 30
     python -m app.bench.load --scenario heavy --server-arg=--job-threads   # heavy work in the server
     python -m app.bench.load --scenario connect --cycles 300      # quick connect-and-close cycles
+    python -m app.bench.load --scenario tabs --clients 50 --rate 10  # one tab moving, 50 others open
 
 ``--app-dir`` serves another checkout (its ``python -m app``), e.g. to measure before and after a change.
 Loops are bounded: every scenario stops by itself. Latencies move with whatever else runs on the machine
@@ -272,6 +275,43 @@ async def sliders(server: ServerProcess, n: int, rate: float, seconds: float) ->
     )
 
 
+async def quiet_cpu_rate(server: ServerProcess, window: float = 2.0, timeout: float = 90.0) -> float:
+    """The server's CPU rate (s per s) once its start-up work (sympy, the control lab's warm-up) and the
+    views just built are done: the lowest of successive windows, after two alike."""
+    rates: list[float] = []
+    deadline = time.perf_counter() + timeout
+    while time.perf_counter() < deadline:
+        cpu = server.cpu_seconds()
+        await asyncio.sleep(window)
+        rates.append((server.cpu_seconds() - cpu) / window)
+        if len(rates) >= 2 and rates[-1] < 0.2 and abs(rates[-1] - rates[-2]) < 0.02:
+            break
+    return min(rates)
+
+
+async def idle_tabs(server: ServerProcess, n: int, rate: float, seconds: float) -> None:
+    """One tab moving its slider at ``rate`` Hz, alone and then with ``n`` other tabs connected (idle):
+    its round trip and the server's CPU time per update, both ways, and their ratios."""
+    mover = await ready_client(server.url)
+    figures = {}
+    others: list[ViserClient] = []
+    for label, count in (("alone", 0), (f"with {n} tabs", n)):
+        if count:
+            others = await connect_all(server.url, count)
+        idle = await quiet_cpu_rate(server)  # what the server spends with nobody moving, CPU s per s
+        stamps: list[tuple[float, float]] = []
+        cpu, t0 = server.cpu_seconds(), time.perf_counter()
+        lost = await slider_round_trips(mover, rate, seconds, stamps)
+        cpu = server.cpu_seconds() - cpu - idle * (time.perf_counter() - t0)
+        ms = [m for _, m in stamps]
+        figures[label] = (percentile(ms, 0.5), 1e3 * cpu / max(1, len(stamps)))
+        print(f"  one tab at {rate:g} Hz, {label:>13}: {summary(ms)}, {lost} lost; server CPU "
+              f"{figures[label][1]:.2f} ms per update (idle {1e3 * idle:.0f} ms/s taken out)")  # fmt: skip
+    (a50, acpu), (b50, bcpu) = figures.values()
+    print(f"  ratio with/alone: round trip p50 {b50 / a50:.2f}x, server CPU per update {bcpu / acpu:.2f}x")
+    await close_all([mover, *others])
+
+
 async def heavy(
     server: ServerProcess, n: int, heavy_clients: int, which: str, rate: float, seconds: float
 ) -> None:
@@ -333,7 +373,7 @@ async def connect_cycles(server: ServerProcess, cycles: int) -> None:
 def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").split("\n\n")[0]
     ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=title)
-    ap.add_argument("--scenario", choices=("sliders", "heavy", "connect"), default="sliders")
+    ap.add_argument("--scenario", choices=("sliders", "heavy", "connect", "tabs"), default="sliders")
     ap.add_argument("--clients", type=int, nargs="+", default=[10, 50, 100], help="slider clients")
     ap.add_argument("--rate", type=float, default=5.0, help="slider moves per second per client (5)")
     ap.add_argument("--seconds", type=float, default=10.0, help="length of each measurement, s (10)")
@@ -352,6 +392,8 @@ def main(argv: list[str] | None = None) -> int:
         with serve(a.app_dir, tuple(a.server_arg)) as server:
             if a.scenario == "sliders":
                 asyncio.run(sliders(server, n, a.rate, a.seconds))
+            elif a.scenario == "tabs":
+                asyncio.run(idle_tabs(server, n, a.rate, a.seconds))
             elif a.scenario == "heavy":
                 seconds = max(a.seconds, 30.0)  # long enough for some designs to finish
                 asyncio.run(heavy(server, n, a.heavy_clients, a.heavy, a.rate, seconds))
