@@ -348,7 +348,7 @@ def start(
 
     if shared or lecture:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
-        session = Session(flush=server.flush)
+        session = Session(flush=server.flush, atomic=server.atomic)
         view = ArmView(
             server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared")
         )
@@ -363,7 +363,7 @@ def start(
                 own = ArmView(
                     client.gui,
                     client.scene,
-                    Session(state, flush=client.flush),
+                    Session(state, flush=client.flush, atomic=client.atomic),
                     lambda: [client.camera],
                     client.flush,
                     client.local_storage,
@@ -387,7 +387,7 @@ def start(
             view = ArmView(
                 client.gui,
                 client.scene,
-                Session(flush=client.flush),
+                Session(flush=client.flush, atomic=client.atomic),
                 lambda: [client.camera],
                 client.flush,
                 client.local_storage,  # each student's lesson progress stays in their own browser
