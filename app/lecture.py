@@ -289,8 +289,15 @@ class Lecture:
             "Back to the lecture", icon=viser.Icon.ARROW_BACK_UP, order=-1e8 + 2, visible=False
         )
         cid = member.client.client_id
-        ui["explore"].on_click(lambda _: self.explore(cid))
-        ui["back"].on_click(lambda _: self.back(cid))
+
+        def explore(_: viser.GuiEvent) -> None:
+            self.explore(cid)
+
+        def back(_: viser.GuiEvent) -> None:
+            self.back(cid)
+
+        ui["explore"].on_click(explore)
+        ui["back"].on_click(back)
 
     def _teacher_panel(self, member: Member) -> None:
         gui = member.client.gui
@@ -299,9 +306,13 @@ class Lecture:
             ui["counts"] = gui.add_html("")
             ui["bring"] = gui.add_button("Bring everyone back", icon=viser.Icon.USERS_GROUP)
             ui["exercises"] = gui.add_html("")
-            labels = tuple(self.view.tabs._impl.props._tab_labels)
+            labels = tuple(self.view.tabs._tab_labels)
             ui["tab"] = gui.add_dropdown("Show the hall this tab", labels, initial_value=labels[0])
-        ui["bring"].on_click(lambda _: self.bring_everyone_back())
+
+        def bring(_: viser.GuiEvent) -> None:
+            self.bring_everyone_back()
+
+        ui["bring"].on_click(bring)
         ui["tab"].on_update(lambda _: self.show_tab(ui["tab"].value))
 
     def _changed(self) -> None:
@@ -437,18 +448,18 @@ class Lecture:
         viser keeps which tab is open in each page and offers no way to set it; a page whose tab group
         loses the open tab falls back to the first one left. So the group is sent with only the wanted
         tab, and then whole again: the wanted tab stays open. The handle's own props never change."""
-        props = self.view.tabs._impl.props
-        labels = tuple(props._tab_labels)
+        tabs = self.view.tabs
+        labels = tuple(tabs._tab_labels)
         if label not in labels:
             return
         i = labels.index(label)
         ws = self.app.server._websock_server
-        uuid = self.view.tabs._impl.uuid
+        uuid = tabs._impl.uuid
         keys = ("_tab_labels", "_tab_icons_html", "_tab_container_ids")
         with self._tab_lock:  # one choice at a time
-            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: (getattr(props, k)[i],) for k in keys}))
+            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: (getattr(tabs, k)[i],) for k in keys}))
             time.sleep(TAB_FALLBACK)
-            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(props, k)) for k in keys}))
+            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(tabs, k)) for k in keys}))
 
     def bring_everyone_back(self) -> int:
         """Every explorer back to following; how many came back."""

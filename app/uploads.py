@@ -50,11 +50,10 @@ def limit_upload(
     interface.register_handler(_messages.FileTransferPart, on_part)
 
     def release() -> None:
-        for kind, handler in (
-            (_messages.FileTransferStartUpload, on_start),
-            (_messages.FileTransferPart, on_part),
-        ):
-            if handler in interface._incoming_handlers.get(kind, []):
-                interface.unregister_handler(kind, handler)
+        handlers = interface._incoming_handlers
+        if on_start in handlers.get(_messages.FileTransferStartUpload, []):
+            interface.unregister_handler(_messages.FileTransferStartUpload, on_start)
+        if on_part in handlers.get(_messages.FileTransferPart, []):
+            interface.unregister_handler(_messages.FileTransferPart, on_part)
 
     return release
