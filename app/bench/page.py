@@ -14,7 +14,8 @@ ratio app / bare:
   as long (the 3D view renders continuously), and the long tasks (> 50 ms) it saw;
 - playback (the app only): torque text updates and arm updates per second while the motion player
   plays, and how far the player's clock advanced against the wall clock (1.00: it keeps real time);
-- server: the time the session worker takes to recompute and push one update.
+- server: the time the session worker takes to recompute and push one update, with ``--tabs`` other
+  tabs open on the app meanwhile (lightweight websocket clients, default 50).
 
 Rounds alternate the two pages so that a machine shared with other work penalises both alike. No GPU
 here: the browser draws the 3D scene in software (SwiftShader) on the same cores.
@@ -23,14 +24,17 @@ here: the browser draws the 3D scene in software (SwiftShader) on the same cores
 from __future__ import annotations
 
 import argparse
+import asyncio
 import statistics
 import sys
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..panels.motion import DURATION
 from .chromium import CHROMIUM_ARGS, chromium_path, free_port
+from .load import close_all, connect_all
 
 CELL = '[data-quantity="Gamma1"]'
 HIDE_CANVAS = "canvas{display:none!important}"
@@ -194,6 +198,21 @@ def _playback(browser, url: str, fig: Figures, seconds: float) -> None:
     context.close()
 
 
+class OpenTabs:
+    """``n`` tabs kept open on ``url`` while the browser measures: lightweight websocket clients (one
+    asyncio loop in a thread of its own), each with its whole view built on the server."""
+
+    def __init__(self, url: str, n: int) -> None:
+        self._loop = asyncio.new_event_loop()
+        threading.Thread(target=self._loop.run_forever, name="open-tabs", daemon=True).start()
+        self.clients = asyncio.run_coroutine_threadsafe(connect_all(url, n), self._loop).result() if n else []
+
+    def close(self) -> None:
+        if self.clients:
+            asyncio.run_coroutine_threadsafe(close_all(self.clients), self._loop).result(timeout=30)
+        self._loop.call_soon_threadsafe(self._loop.stop)
+
+
 def _row(label: str, app: float, bare: float | None, unit: str, bound: str = "") -> str:
     ratio = f"{app / bare:6.2f}x" if bare else "      "
     bare_text = f"{bare:9.1f}" if bare is not None else "        —"
@@ -211,10 +230,15 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--rounds", type=int, default=2, help="rounds, alternating the pages (default 2)")
     parser.add_argument("--playback", type=float, default=5.0, help="seconds of motion playback (default 5)")
+    parser.add_argument(
+        "--tabs", type=int, default=50, help="other tabs kept open on the app meanwhile (default 50)"
+    )
     args = parser.parse_args(argv)
     for name in ("changes", "loads", "steps", "rounds"):
         if getattr(args, name) < 1:
             parser.error(f"--{name} must be a positive whole number")
+    if args.tabs < 0:
+        parser.error("--tabs must be 0 or more")
     if not args.playback > 0:
         parser.error("--playback must be a positive number of seconds")
     chromium = chromium_path()
@@ -233,6 +257,7 @@ def main(argv: list[str] | None = None) -> int:
     urls = {"app": f"http://127.0.0.1:{app.server.get_port()}", "bare": f"http://127.0.0.1:{bare.get_port()}"}
     figures = {"app": Figures(), "bare": Figures()}
     server_ms: list[float] = []
+    tabs = OpenTabs(f"ws://127.0.0.1:{app.server.get_port()}", args.tabs)
     try:
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
@@ -246,6 +271,7 @@ def main(argv: list[str] | None = None) -> int:
             _playback(browser, urls["app"], figures["app"], args.playback)
             browser.close()
     finally:
+        tabs.close()
         app.stop()
         bare.stop()
     a, b = figures["app"], figures["bare"]
@@ -272,6 +298,7 @@ def main(argv: list[str] | None = None) -> int:
         if key.startswith("clock"):
             bound = "1.00: real time"
         print(_row(f"playback: {key} per second", med(values), None, "/s", bound))
+    print(f"  (with {args.tabs} other tabs open on the app: lightweight websocket clients, app.bench.load)")
     print(_row("server recompute + push per update, median", med(server_ms), None, "ms", "<= 3 ms"))
     print(_row("server recompute + push per update, p95", percentile(server_ms, 0.95), None, "ms", ""))
     n = f"{len(a.shown)} changes per page and canvas state; {len(a.loads)} loads per page"
