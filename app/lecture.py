@@ -462,8 +462,10 @@ class Lecture:
             ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(tabs, k)) for k in keys}))
 
     def bring_everyone_back(self) -> int:
-        """Every explorer back to following; how many came back."""
-        return sum(self.back(cid) for cid in self.explorers())
+        """Every explorer back to following (one whose view is still being built too); how many came back."""
+        with self._lock:
+            out = [c for c, m in self._members.items() if not m.teacher and (m.view or m.busy.locked())]
+        return sum(self.back(cid) for cid in out)
 
     def _show_lecture(self, member: Member, shown: bool) -> None:
         """Show or hide the lecture's own panels for this client only, and its banner's buttons."""
