@@ -140,6 +140,11 @@ class Session:
             self._refused.clear()
             self._cond.notify_all()
 
+    def join(self, timeout: float = 10.0) -> None:
+        """After ``close``: wait until a render in progress has finished (its elements may then go)."""
+        if threading.current_thread() is not self._thread:
+            self._thread.join(timeout)
+
     def _due(self) -> list[_Subscriber] | None:
         """The subscribers to render now, or None to wait (called with the lock held)."""
         if self._rendered == self._version:
