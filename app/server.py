@@ -36,7 +36,7 @@ from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.identification import IdentificationPanel
 from .panels.lessons import LessonPanel
-from .panels.motion import MotionPanel
+from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
 from .panels.parameters import ParameterControls
 from .panels.presets import PresetPanel
@@ -72,6 +72,7 @@ class ArmView:
         *,
         jobs: Owner,
         on_checked: Callable[[lessons.Result], None] | None = None,
+        motion_fps: float = FPS,
     ) -> None:
         self.session = session
         self.jobs = jobs  # heavy work of this view's panels goes through here
@@ -98,7 +99,7 @@ class ArmView:
                 )
                 self.presets = PresetPanel(gui, self.apply)
         with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
-            self.motion = MotionPanel(gui, session, on_frame=self.controls.show)
+            self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
         # The controls and the numbers go out first, in a message batch of their own: a browser without
@@ -350,8 +351,9 @@ def start(
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
         session = Session(flush=server.flush, atomic=server.atomic)
         view = ArmView(
-            server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared")
-        )
+            server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared"),
+            motion_fps=BROADCAST_FPS,
+        )  # fmt: skip
         app.views.add(-1, view)
         server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
         if lecture:

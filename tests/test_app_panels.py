@@ -42,7 +42,7 @@ def test_the_player_keeps_real_time_when_frames_are_slow(view):
         m.pause()
     finally:
         view.session.unsubscribe(slow)
-    assert clock == pytest.approx(wall, abs=0.2)  # at 30 frames/s of 1/FPS each it would be ~0.3 s
+    assert clock == pytest.approx(wall, abs=0.2)  # 1/fps a frame: < 0.5 s
 
 
 def test_release_of_a_singular_arm_is_explained(view):

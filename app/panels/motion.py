@@ -31,7 +31,10 @@ from ..theme import PART_COLORS, TOTAL_COLOR
 
 DURATION = 10.0  # s, the length of every motion
 PLOT_SAMPLES = 250
-FPS = 30.0
+FPS = 40.0  # frames a second a tab's player shows at most (a broadcast view: BROADCAST_FPS)
+# A shared or lecture view sends every frame to every page: at 100 pages, 40 frames a second would take
+# the server's core.
+BROADCAST_FPS = 20.0
 CONTROLS_EVERY = 0.1  # s between updates of the sliders that follow the motion
 CHART_EVERY = 0.25  # s between updates of the charts' cursor (each one resends the charts)
 SINUSOID, RELEASE = "sinusoid per joint", "release (Γ = 0)"
@@ -42,11 +45,15 @@ class MotionPanel:
     """Motion controls, the player and the charts of one session."""
 
     def __init__(
-        self, gui: viser.GuiApi, session: Session, on_frame: Callable[[ArmState], None] = lambda _: None
+        self,
+        gui: viser.GuiApi,
+        session: Session,
+        on_frame: Callable[[ArmState], None] = lambda _: None,
+        fps: float = FPS,
     ) -> None:
         """``on_frame(state)`` is told each state the player puts in the session (the view shows it on
         the joint sliders): this panel owns the motion, not the other panels' controls."""
-        self.session, self._on_frame = session, on_frame
+        self.session, self._on_frame, self._fps = session, on_frame, fps
         self._lock = threading.Lock()
         self._motion: Motion | None = None
         self._plots: dict[str, tuple[np.ndarray, ...]] = {}
@@ -220,7 +227,7 @@ class MotionPanel:
                 last_charts = start if charts else last_charts
             if at_end:
                 self.pause()
-            time.sleep(max(0.0, 1.0 / FPS - (time.monotonic() - start)))
+            time.sleep(max(0.0, 1.0 / self._fps - (time.monotonic() - start)))
 
 
 def with_cursor(data: tuple[np.ndarray, ...], clock: float) -> tuple[np.ndarray, ...]:
