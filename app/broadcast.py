@@ -7,13 +7,18 @@ push), so here the producers of a registered server share their encodings: a win
 same message objects as one encoded a moment ago is sent as those bytes. The wire format is viser's own
 (``viser.infra._infra._message_producer``, which is why viser is pinned); servers not registered keep
 viser's producer.
+
+The page that leads (the lecture's teacher) is sent each window first, so that its own round trip
+does not grow with the hall behind it: the other producers wait a couple of turns of the event loop
+before sending a window.
 """
 
 from __future__ import annotations
 
+import asyncio
 import time
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import msgspec.msgpack
@@ -22,12 +27,21 @@ import zstandard
 from viser.infra import _infra
 
 CACHED_WINDOWS = 32  # the last windows encoded; a client more than that behind encodes its own
+# Turns of the event loop a follower's producer waits before sending a window: the producers woken by
+# one flush run in the same turn, so one is enough for the leading page's to go out first; two leave a
+# margin for a producer woken a turn late.
+LEAD_TURNS = 2
+
+
+def _nobody(client_id: int) -> bool:
+    return False
 
 
 class WindowCache:
     """The bytes of the last windows encoded for one broadcast buffer, by the identity of their messages."""
 
-    def __init__(self) -> None:
+    def __init__(self, leads: Callable[[int], bool] = _nobody) -> None:
+        self.leads = leads  # whether a client's windows go out before the others' (asked once per client)
         self._zstd = zstandard.ZstdCompressor(level=1)  # producers share one event loop: one at a time
         self._windows: OrderedDict[tuple[int, ...], tuple[tuple[Any, ...], bytes]] = OrderedDict()
         self.hits = 0
@@ -78,23 +92,30 @@ async def _producer(websocket: Any, buffer: Any, client_id: int, backlog_done_me
         await _viser_producer(websocket, buffer, client_id, backlog_done_message)
         return
     windows = buffer.window_generator(client_id, backlog_done_message=backlog_done_message)
+    turns = 0 if cache.leads(client_id) else LEAD_TURNS
     try:
         while not buffer.done:
             try:
                 outgoing = await windows.__anext__()
             except StopAsyncIteration:
                 break
+            for _ in range(turns):
+                await asyncio.sleep(0)
             await websocket.send(cache.encode(outgoing))
     finally:
         await windows.aclose()  # as viser does: the generator's cleanup runs now
 
 
-def share_encodings(server: viser.ViserServer) -> WindowCache:
-    """Encode each broadcast window of ``server`` once for all its clients (call before they connect)."""
+def share_encodings(server: viser.ViserServer, leads: Callable[[int], bool] | None = None) -> WindowCache:
+    """Encode each broadcast window of ``server`` once for all its clients (call before they connect);
+    ``leads(client_id)``: whether that client's windows go out first (asked as it connects, in the
+    event loop: it must not wait for a lock; None keeps the one given before)."""
     _infra._message_producer = _producer  # type: ignore[assignment]
     buffer = server._websock_server._broadcast_buffer
     cache = getattr(buffer, CACHE_ATTRIBUTE, None)
     if cache is None:
         cache = WindowCache()
         setattr(buffer, CACHE_ATTRIBUTE, cache)
+    if leads is not None:
+        cache.leads = leads
     return cache

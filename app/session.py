@@ -79,6 +79,7 @@ class Session:
         self._rendered = 0
         self._subscribers: list[_Subscriber] = []
         self._refused: list[Refused] = []
+        self._render_start: list[Callable[[], None]] = []
         self._valid = self._state  # the last state that could be shown
         self._flush = flush or (lambda: None)
         self._atomic = atomic
@@ -121,6 +122,12 @@ class Session:
         with self._cond:
             self._refused.append(listener)
 
+    def on_render_start(self, listener: Callable[[], None]) -> None:
+        """Call ``listener()`` as each render starts, inside its atomic block: what it queues goes out
+        in the render's window (the lecture's held echoes)."""
+        with self._cond:
+            self._render_start.append(listener)
+
     def wait_rendered(self, timeout: float = 5.0) -> bool:
         """Block until the latest state has been rendered by every renderer (tests, benchmarks)."""
         deadline = time.monotonic() + timeout
@@ -138,6 +145,7 @@ class Session:
             self._closed = True
             self._subscribers.clear()
             self._refused.clear()
+            self._render_start.clear()
             self._cond.notify_all()
 
     def join(self, timeout: float = 10.0) -> None:
@@ -172,9 +180,9 @@ class Session:
                 if self._closed or due is None:
                     return
                 state, version = self._state, self._version
-                refused = list(self._refused)
+                refused, starting = list(self._refused), list(self._render_start)
             try:
-                self._render(state, [s.render for s in due])
+                self._render(state, [s.render for s in due], starting)
             except NotShown as exc:
                 self._go_back(state, str(exc), refused)
                 due = list(self._subscribers)  # nothing of this state is to be shown
@@ -188,10 +196,15 @@ class Session:
                     self._rendered = version
                 self._cond.notify_all()
 
-    def _render(self, state: ArmState, renderers: list[Renderer]) -> None:
+    def _render(self, state: ArmState, renderers: list[Renderer], starting: list[Callable[[], None]]) -> None:
         start = time.perf_counter()
         readout = checked_read(state)
         with self._atomic():
+            for listener in starting:
+                try:
+                    listener()
+                except Exception:
+                    log.exception("render-start listener failed")
             for render in renderers:
                 try:
                     render(readout)

@@ -11,6 +11,11 @@ interpreter. Figures:
   N followers (each follower's latency to the torque table's update, the teacher's own round trip and
   its ratio to alone); then ``--explorers`` of them explore and move their own θ1 at ``--rate`` Hz
   while the others follow; memory per follower and per explorer, threads and RSS after all left.
+  The teacher's page is a process of its own, as in a hall (the students' devices decode their copies,
+  not the teacher's browser): with ``--teacher-in-process`` it shares the followers' event loop and
+  waits behind their decoding too (a bound of the benchmark, not of the server). Both figures are taken
+  with the server quiet (start-up work done, every follower's page built), the teacher's moves 0.2-0.5 s
+  apart at random (not in step with the side tabs' 4 Hz renders); ``--halls`` halls come and leave.
 - ``tabs``: one tab moving its slider, alone and then with N other tabs open and idle: its round trip
   and the server's CPU time per update (what one update costs the server whatever else is connected).
 - ``heavy``: the same slider clients, then ``--heavy-clients`` others press "Design the trajectory"
@@ -38,15 +43,17 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
+import multiprocessing
 import os
 import random
 import subprocess
 import sys
 import time
 import urllib.request
-from collections.abc import Callable, Iterator
+from collections.abc import Awaitable, Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from .chromium import free_port
 from .viser_client import GuiElement, ViserClient
@@ -403,42 +410,121 @@ async def connect_cycles(server: ServerProcess, cycles: int) -> None:
 LECTURE_TOKEN = "bench-lecture-token-0123456789"
 
 
-async def teacher_moves(teacher: ViserClient, followers: list[ViserClient], moves: int) -> tuple[list, list]:
-    """The teacher moves θ1 ``moves`` times, one at a time: (teacher's round trips, followers' latencies)
-    in ms, each from the send to the torque table's update arriving."""
+Move = Callable[[float], Awaitable[tuple[float, float | None]]]  # θ1 in deg -> (sent, arrived | None)
+
+
+def in_process_move(teacher: ViserClient) -> Move:
+    """The teacher's slider move, from a client of this process: (send time, torque update's arrival)."""
     slider, table = own_controls(teacher)
+    is_table = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
+
+    async def move(value: float) -> tuple[float, float | None]:
+        waiting = asyncio.ensure_future(teacher.wait_message(is_table, REPLY_TIMEOUT))
+        await asyncio.sleep(0)  # the waiter is registered before the send
+        start = time.perf_counter()
+        await teacher.send(slider, value)
+        try:
+            return start, await waiting
+        except (TimeoutError, ConnectionError):
+            return start, None
+
+    return move
+
+
+def _teacher_process(url: str, conn: Any) -> None:
+    async def serve_moves() -> None:
+        teacher = await ready_client(url)
+        move = in_process_move(teacher)
+        loop = asyncio.get_running_loop()
+        conn.send("ready")
+        while (value := await loop.run_in_executor(None, conn.recv)) is not None:
+            conn.send(await move(value))
+        await teacher.close()
+
+    asyncio.run(serve_moves())
+
+
+class TeacherProcess:
+    """The teacher's page as a process of its own, moving θ1 when told (``perf_counter`` is the
+    machine's monotonic clock: its send times compare with this process's arrival times)."""
+
+    def __init__(self, url: str) -> None:
+        context = multiprocessing.get_context("spawn")
+        self._conn, child = context.Pipe()
+        self._process = context.Process(target=_teacher_process, args=(url, child), daemon=True)
+        self._process.start()
+
+    async def ready(self, timeout: float = 90.0) -> None:
+        loop = asyncio.get_running_loop()
+        if not await loop.run_in_executor(None, self._conn.poll, timeout):
+            raise RuntimeError(f"the teacher's process was not ready within {timeout:g} s")
+        assert self._conn.recv() == "ready"
+
+    async def move(self, value: float) -> tuple[float, float | None]:
+        self._conn.send(value)
+        return await asyncio.get_running_loop().run_in_executor(None, self._conn.recv)
+
+    async def close(self) -> None:
+        self._conn.send(None)
+        await asyncio.get_running_loop().run_in_executor(None, self._process.join, 10)
+
+
+async def teacher_moves(
+    move: Move, table: str, followers: list[ViserClient], moves: int
+) -> tuple[list, list]:
+    """The teacher moves θ1 ``moves`` times, one at a time: (teacher's round trips, followers' latencies)
+    in ms, each from the send to the torque table's (uuid ``table``) update arriving."""
     mine, theirs = [], []
     is_table = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
+    pause = random.Random(moves)
     for i in range(moves):
-        waits = [
-            asyncio.ensure_future(c.wait_message(is_table, REPLY_TIMEOUT)) for c in [teacher, *followers]
-        ]
+        waits = [asyncio.ensure_future(c.wait_message(is_table, REPLY_TIMEOUT)) for c in followers]
         await asyncio.sleep(0)
-        start = time.perf_counter()
-        await teacher.send(slider, float(5 * (i % 30) + 5))
-        arrived = await asyncio.gather(*waits, return_exceptions=True)
-        times = [1e3 * (t - start) for t in arrived if isinstance(t, float)]
-        if isinstance(arrived[0], float):
-            mine.append(times[0])
-        theirs += [1e3 * (t - start) for t in arrived[1:] if isinstance(t, float)]
-        await asyncio.sleep(0.2)
+        start, arrived = await move(float(5 * (i % 30) + 5))
+        if arrived is not None:
+            mine.append(1e3 * (arrived - start))
+        for t in await asyncio.gather(*waits, return_exceptions=True):
+            if isinstance(t, float):
+                theirs.append(1e3 * (t - start))
+        await asyncio.sleep(0.2 + 0.3 * pause.random())  # not in step with any periodic work
     return mine, theirs
 
 
 async def lecture(
-    server: ServerProcess, n: int, explorers: int, rate: float, seconds: float, moves: int
+    server: ServerProcess,
+    n: int,
+    explorers: int,
+    rate: float,
+    seconds: float,
+    moves: int,
+    in_process: bool,
+    halls: int,
 ) -> None:
     base = server.status()
-    teacher = await ready_client(f"{server.url}/teach/{LECTURE_TOKEN}")
-    await teacher_moves(teacher, [], 5)  # first renders (caches, the side tabs) are not the figure
-    alone, _ = await teacher_moves(teacher, [], moves)
-    print(f"teacher alone                 {summary(alone)}")
+    url = f"{server.url}/teach/{LECTURE_TOKEN}"
+    # The lecture's torque table has one uuid on every page: a follower's copy names the teacher's.
+    probe = await ready_client(server.url)
+    table = own_controls(probe)[1]
+    await probe.close()
+    teacher: ViserClient | TeacherProcess
+    if in_process:
+        teacher = await ready_client(url)
+        move = in_process_move(teacher)
+    else:
+        teacher = TeacherProcess(url)
+        await teacher.ready()
+        move = teacher.move
+    where = "in the followers' process" if in_process else "a process of its own"
+    await teacher_moves(move, table, [], 5)  # first renders (caches, the side tabs) are not the figure
+    await quiet_cpu_rate(server)  # the server's start-up work (the control lab's warm-up) is done
+    alone, _ = await teacher_moves(move, table, [], moves)
+    print(f"teacher ({where}) alone {summary(alone)}")
     before = server.status()
     followers = await connect_all(server.url, n)
-    await asyncio.sleep(2.0)
+    await quiet_cpu_rate(server)  # the hall has arrived: every follower's page is built and disabled
     during = server.status()
     cpu, ours = server.cpu_seconds(), time.process_time()
-    with_hall, latencies = await teacher_moves(teacher, followers, moves)
+    with_hall, latencies = await teacher_moves(move, table, followers, moves)
     cpu, ours = server.cpu_seconds() - cpu, time.process_time() - ours
     print(f"{n} followers, per follower   {summary(latencies)}")
     print(f"teacher with {n} followers    {summary(with_hall)}")
@@ -446,7 +532,7 @@ async def lecture(
         ratio = percentile(with_hall, 0.5) / percentile(alone, 0.5)
         print(
             f"  teacher's median round trip with the hall / alone: {ratio:.2f}; CPU per teacher move: "
-            f"server {1e3 * cpu / moves:.1f} ms, these {n + 1} clients {1e3 * ours / moves:.1f} ms"
+            f"server {1e3 * cpu / moves:.1f} ms, the {n} followers {1e3 * ours / moves:.1f} ms"
         )
     print(
         f"  RSS {_mb(before['rss_kb']):.0f} -> {_mb(during['rss_kb']):.0f} MB with {n} followers "
@@ -459,7 +545,7 @@ async def lecture(
     for c in out:
         await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
     for c, k in zip(out, known, strict=True):
-        await c.wait_for(lambda c=c, k=k: _own_table(c, k), 60)
+        await c.wait_for(lambda c=c, k=k: _own_view(c, k), 60)
     await asyncio.sleep(2.0)
     explored = server.status()
     stamps: list[tuple[float, float]] = []
@@ -498,28 +584,37 @@ async def lecture(
             f"{summary(busy)}; designs done {len(done)} of {designers}"
             + (f", last after {done[-1]:.1f} s" if done else "")
         )
-    await close_all([teacher, *followers])
+    await close_all(followers)
+    await teacher.close()
     await asyncio.sleep(8.0)
     after = [server.status()]
-    # A second hall comes, explores and leaves: what the first left behind grows again if it leaked;
-    # viser's callback pool (up to 32 idle threads) and the allocator's arenas stay once grown.
-    hall = await connect_all(server.url, n)
-    for c in hall[:explorers]:
-        await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
-    await asyncio.sleep(10.0)
-    await close_all(hall)
-    await asyncio.sleep(8.0)
-    after.append(server.status())
+    # More halls come, explore and leave: what one left behind keeps growing hall after hall if it
+    # leaked; viser's callback pool (up to 32 idle threads) and the allocator's arenas stay once grown.
+    for _ in range(halls - 1):
+        hall = await connect_all(server.url, n)
+        known = [set(c.elements) for c in hall[:explorers]]
+        for c in hall[:explorers]:
+            await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
+        for c, k in zip(hall, known, strict=False):
+            await c.wait_for(lambda c=c, k=k: _own_view(c, k), 60)
+        await close_all(hall)
+        await asyncio.sleep(8.0)
+        after.append(server.status())
     print(
-        f"  after all left: RSS {_mb(base['rss_kb']):.0f} MB at start "
-        f"(teacher only: {_mb(before['rss_kb']):.0f}) -> {_mb(after[0]['rss_kb']):.0f} MB -> "
-        f"{_mb(after[1]['rss_kb']):.0f} MB after a second hall; threads {base['threads']} -> "
-        f"{after[0]['threads']} -> {after[1]['threads']}"
+        f"  after all left: RSS {_mb(base['rss_kb']):.0f} MB at start, {_mb(before['rss_kb']):.0f} with "
+        f"the teacher only, after each hall "
+        + " -> ".join(f"{_mb(a['rss_kb']):.0f}" for a in after)
+        + f" MB; threads {base['threads']}, {before['threads']}, after each hall "
+        + " -> ".join(str(a["threads"]) for a in after)
     )
 
 
-def _own_table(client: ViserClient, known: set[str]) -> bool:
-    return any(u not in known and TORQUE_TABLE in e.text for u, e in client.elements.items())
+def _own_view(client: ViserClient, known: set[str]) -> bool:
+    """Whether an explorer's own view has arrived whole (its torque table, and the lab built last)."""
+    new = [e for u, e in client.elements.items() if u not in known]
+    return any(TORQUE_TABLE in e.text for e in new) and any(
+        e.kind == "GuiButtonMessage" and e.props.get("label") == HEAVY_BUTTONS["run"] for e in new
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -536,11 +631,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cycles", type=int, default=300, help="connect scenario: connect-and-close cycles")
     ap.add_argument("--explorers", type=int, default=30, help="lecture scenario: followers who explore")
     ap.add_argument("--moves", type=int, default=20, help="lecture scenario: the teacher's slider moves")
+    ap.add_argument(
+        "--teacher-in-process",
+        action="store_true",
+        help="lecture scenario: the teacher's client in the followers' event loop (its round trip then "
+        "includes waiting behind their decoding)",
+    )
+    ap.add_argument("--halls", type=int, default=3, help="lecture scenario: halls that come and leave (3)")
     ap.add_argument("--app-dir", type=Path, default=REPO, help="checkout whose `python -m app` is served")
     ap.add_argument("--server-arg", action="append", default=[], help="extra argument for python -m app")
     a = ap.parse_args(argv)
-    if any(n < 1 for n in a.clients) or a.rate <= 0 or a.seconds <= 0:
-        ap.error("--clients, --rate and --seconds must be positive")
+    if any(n < 1 for n in a.clients) or a.rate <= 0 or a.seconds <= 0 or a.halls < 1 or a.moves < 1:
+        ap.error("--clients, --rate, --seconds, --halls and --moves must be positive")
     print(f"server: python -m app from {a.app_dir} {' '.join(a.server_arg)}; {os.cpu_count()} cores")
     for n in a.clients if a.scenario != "connect" else [0]:
         # Other programs on the machine take cores too: their load is printed beside each figure.
@@ -558,7 +660,9 @@ def main(argv: list[str] | None = None) -> int:
                 asyncio.run(heavy(server, n, a.heavy_clients, a.heavy, a.rate, seconds))
             elif a.scenario == "lecture":
                 explorers = min(a.explorers, n)
-                asyncio.run(lecture(server, n, explorers, a.rate, a.seconds, a.moves))
+                asyncio.run(
+                    lecture(server, n, explorers, a.rate, a.seconds, a.moves, a.teacher_in_process, a.halls)
+                )
             else:
                 asyncio.run(connect_cycles(server, a.cycles))
     return 0
