@@ -60,8 +60,10 @@ class Session:
 
     A renderer subscribed with ``every`` renders at most that often: the first change after a pause at
     once, then during a burst (a slider held, the motion player) every ``every`` seconds, and always
-    once more after the burst with the last state, so it is never left stale. For the panels of tabs the
-    student may not be looking at (the server cannot tell which tab a page shows).
+    once more after the burst with the last state, so it is never left stale; when it renders with the
+    others, it does so after them, in a window of its own, so what every change shows does not wait for
+    it. For the panels of tabs the student may not be looking at (the server cannot tell which tab a
+    page shows).
     """
 
     def __init__(
@@ -84,7 +86,10 @@ class Session:
         self._flush = flush or (lambda: None)
         self._atomic = atomic
         self._closed = False
-        self.render_seconds: list[float] = []  # server-side time of each render, for the benchmark
+        # Server-side time of each render (for the benchmark): what every change shows, and the throttled
+        # renderers' passes.
+        self.render_seconds: list[float] = []
+        self.side_seconds: list[float] = []
         self._thread = threading.Thread(target=self._run, name="session-render", daemon=True)
         self._thread.start()
 
@@ -181,8 +186,18 @@ class Session:
                     return
                 state, version = self._state, self._version
                 refused, starting = list(self._refused), list(self._render_start)
+            # What every change shows goes out first; the throttled side tabs, when due, in a window of
+            # their own after it (the torque numbers do not wait for them).
+            primary = [s.render for s in due if not s.every]
+            side = [s.render for s in due if s.every]
             try:
-                self._render(state, [s.render for s in due], starting)
+                start = time.perf_counter()
+                readout = checked_read(state)
+                if primary or not side:
+                    self._render(readout, primary, starting, start, self.render_seconds)
+                    starting, start = [], time.perf_counter()
+                if side:
+                    self._render(readout, side, starting, start, self.side_seconds)
             except NotShown as exc:
                 self._go_back(state, str(exc), refused)
                 due = list(self._subscribers)  # nothing of this state is to be shown
@@ -196,9 +211,15 @@ class Session:
                     self._rendered = version
                 self._cond.notify_all()
 
-    def _render(self, state: ArmState, renderers: list[Renderer], starting: list[Callable[[], None]]) -> None:
-        start = time.perf_counter()
-        readout = checked_read(state)
+    def _render(
+        self,
+        readout: Readout,
+        renderers: list[Renderer],
+        starting: list[Callable[[], None]],
+        start: float,
+        seconds: list[float],
+    ) -> None:
+        """One pass: ``renderers`` in one atomic block, then flushed; its time appended to ``seconds``."""
         with self._atomic():
             for listener in starting:
                 try:
@@ -212,9 +233,9 @@ class Session:
                     log.exception("render failed in %s", getattr(render, "__qualname__", render))
         self._flush()
         with self._cond:
-            self._valid = state
-        self.render_seconds.append(time.perf_counter() - start)
-        del self.render_seconds[:-1000]
+            self._valid = readout.state
+        seconds.append(time.perf_counter() - start)
+        del seconds[:-1000]
 
     def _go_back(self, state: ArmState, why: str, refused: list[Refused]) -> None:
         """``state`` cannot be shown: make the last valid state current again and say why."""

@@ -10,6 +10,7 @@ from viser import _messages
 from viser.infra._async_message_buffer import AsyncMessageBuffer
 
 from app import broadcast
+from tests.aio import run_async
 
 
 class RecordingSocket:
@@ -55,7 +56,7 @@ def sends_after_one_change(leader: int, clients: int) -> list[tuple[int, bytes]]
         buffer.flush()
         await until(lambda: len(sent) == clients)
 
-    return asyncio.run(producers(leader, clients, scenario))
+    return run_async(producers(leader, clients, scenario))
 
 
 def test_the_leading_page_is_sent_the_window_before_every_follower():

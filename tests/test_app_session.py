@@ -84,3 +84,20 @@ def test_an_unsubscribed_renderer_is_not_called_again(session):
     session.set(q=(0.4, 0.0))
     assert session.wait_rendered()
     assert len(r.seen) == calls
+
+
+def test_when_a_throttled_renderer_is_due_the_others_are_sent_before_it_renders():
+    events: list[str] = []
+    session = Session(flush=lambda: events.append("flush"))
+    try:
+        assert session.wait_rendered()
+        events.clear()
+        with session._cond:  # all three subscribed before the worker looks again
+            session.subscribe(lambda r: events.append("torques"))
+            session.subscribe(lambda r: events.append("side tab"), every=1.0)
+            session.subscribe(lambda r: events.append("scene"))
+        assert session.wait_rendered()
+        assert events == ["torques", "scene", "flush", "side tab", "flush"]
+        assert len(session.side_seconds) == 1
+    finally:
+        session.close()

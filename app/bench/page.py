@@ -15,7 +15,8 @@ ratio app / bare:
 - playback (the app only): torque text updates and arm updates per second while the motion player
   plays, and how far the player's clock advanced against the wall clock (1.00: it keeps real time);
 - server: the time the session worker takes to recompute and push one update, with ``--tabs`` other
-  tabs open on the app meanwhile (lightweight websocket clients, default 50).
+  tabs open on the app meanwhile (lightweight websocket clients, default 50); and apart, the passes of
+  the Newton–Euler and Properties tabs, which follow the update in a window of their own at 4 Hz at most.
 
 Rounds alternate the two pages so that a machine shared with other work penalises both alike. No GPU
 here: the browser draws the 3D scene in software (SwiftShader) on the same cores.
@@ -257,6 +258,7 @@ def main(argv: list[str] | None = None) -> int:
     urls = {"app": f"http://127.0.0.1:{app.server.get_port()}", "bare": f"http://127.0.0.1:{bare.get_port()}"}
     figures = {"app": Figures(), "bare": Figures()}
     server_ms: list[float] = []
+    side_ms: list[float] = []
     tabs = OpenTabs(f"ws://127.0.0.1:{app.server.get_port()}", args.tabs)
     try:
         with sync_playwright() as pw:
@@ -267,7 +269,9 @@ def main(argv: list[str] | None = None) -> int:
                     _measure(browser, urls[name], figures[name], args)
                     if name == "app":
                         for key in set(app.views) - known:
-                            server_ms += [s * 1e3 for s in app.views[key].session.render_seconds]
+                            session = app.views[key].session
+                            server_ms += [s * 1e3 for s in session.render_seconds]
+                            side_ms += [s * 1e3 for s in session.side_seconds]
             _playback(browser, urls["app"], figures["app"], args.playback)
             browser.close()
     finally:
@@ -301,6 +305,9 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  (with {args.tabs} other tabs open on the app: lightweight websocket clients, app.bench.load)")
     print(_row("server recompute + push per update, median", med(server_ms), None, "ms", "<= 3 ms"))
     print(_row("server recompute + push per update, p95", percentile(server_ms, 0.95), None, "ms", ""))
+    # The Newton–Euler and Properties tabs follow at 4 Hz at most, after the update, in a window of their own.
+    print(_row("  then the side tabs' pass (<= 4/s), median", med(side_ms), None, "ms", ""))
+    print(_row("  side-tab passes per update", len(side_ms) / max(1, len(server_ms)), None, "", ""))
     n = f"{len(a.shown)} changes per page and canvas state; {len(a.loads)} loads per page"
     print(f"({args.rounds} rounds; {n})")
     return 0
