@@ -9,6 +9,11 @@ Each joint carries a dial that turns with the link it drives: concentric tracks,
 the total (outermost, dark), and on each track a marker whose angle from the link is proportional to that
 part of the torque, on the side the torque turns the link. The tracks are drawn once; a render only moves
 the markers (one small array of positions per dial), so the browser rebuilds no geometry.
+
+What the browser draws is chosen for machines without a GPU, where each frame is drawn on the CPU and the
+page waits for it (measured with a Chromium trace, ms per frame): dial tracks and floor grid as plain
+static meshes (viser's world-thickness lines cost ~25 ms, its grid shader ~10), no shadows, no
+environment map (~30: it is sampled at every pixel) but a hemisphere light.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ WIDTH, THICKNESS = 0.03, 0.012  # link cross-section, m (drawing only)
 DIAL_SWEEP = 0.75 * np.pi  # a full-scale torque puts its marker this far from the link, either way
 ARC_SEGMENTS = 48
 TRACK_COLOR = (205, 208, 214)
+TRACK_WIDTH = 0.002  # m
 MARKER_RADIUS = 0.0055  # m; the total's marker is 1.5 times larger
 
 # R0 in world coordinates (viser's world has z up): vertical plane -> y0 is world z, z0 is world -y.
@@ -41,11 +47,38 @@ def wxyz_about_z(angle: float) -> tuple[float, float, float, float]:
     return (float(np.cos(angle / 2)), 0.0, 0.0, float(np.sin(angle / 2)))
 
 
-def arc_segments(start: float, sweep: float, radius: float) -> np.ndarray:
-    """ARC_SEGMENTS line segments (n, 2, 3) of an arc in the local xy plane, from ``start`` over ``sweep``."""
+def arc_band(radius: float, width: float, start: float, sweep: float) -> tuple[np.ndarray, np.ndarray]:
+    """A flat band along an arc of the local xy plane, from ``start`` over ``sweep`` (rad), ``width`` wide:
+    (vertices (2(n+1), 3) float32, faces (2n, 3) uint32) with n = ARC_SEGMENTS, faces turning about +z.
+
+    A mesh, not line segments: viser draws lines of a world thickness with a shader that a browser
+    without a GPU pays ~25 ms a frame for (dial tracks drawn as lines), a static band almost nothing."""
     a = start + np.linspace(0.0, sweep, ARC_SEGMENTS + 1)
-    pts = np.stack([radius * np.cos(a), radius * np.sin(a), np.zeros_like(a)], axis=-1)
-    return np.stack([pts[:-1], pts[1:]], axis=1)
+    rings = [radius - width / 2, radius + width / 2]
+    vertices = np.concatenate(
+        [np.stack([r * np.cos(a), r * np.sin(a), np.zeros_like(a)], axis=-1) for r in rings]
+    ).astype(np.float32)
+    i = np.arange(ARC_SEGMENTS)
+    outer = i + ARC_SEGMENTS + 1
+    faces = np.concatenate([np.stack([i, outer, i + 1], -1), np.stack([i + 1, outer, outer + 1], -1)])
+    return vertices, faces.astype(np.uint32)
+
+
+def grid_lines(size: float, spacing: float, width: float) -> tuple[np.ndarray, np.ndarray]:
+    """Lines every ``spacing`` across a ``size`` × ``size`` square of the local xy plane, each a thin flat
+    strip ``width`` wide: (vertices float32, faces uint32) of one static mesh.
+
+    Not viser's grid: its shader works out every pixel of the plane it covers, which a browser without a
+    GPU pays ~10 ms a frame for; a few dozen strips cost nearly nothing."""
+    ticks = np.arange(-size / 2, size / 2 + spacing / 2, spacing)
+    h, w = size / 2, width / 2
+    quads = [[(-h, t - w), (h, t - w), (h, t + w), (-h, t + w)] for t in ticks]  # along x
+    quads += [[(t - w, -h), (t + w, -h), (t + w, h), (t - w, h)] for t in ticks]  # along y
+    xy = np.array(quads, dtype=np.float64).reshape(-1, 2)
+    vertices = np.column_stack([xy, np.zeros(len(xy))]).astype(np.float32)
+    k = 4 * np.arange(len(quads))[:, None]
+    faces = np.concatenate([k + np.array([0, 1, 2]), k + np.array([0, 2, 3])]).astype(np.uint32)
+    return vertices, faces
 
 
 def dial_radii(n: int) -> np.ndarray:
@@ -70,11 +103,22 @@ class ArmScene:
         self._geometry: tuple | None = None
         self._vertical: bool | None = None
         scene.set_up_direction("+z")
-        # No shadows: in a browser without a GPU (software WebGL) they cost a third of every frame.
+        # In a browser without a GPU (software WebGL) every frame is drawn on the CPU, and the page waits
+        # for it: no shadows (a third of a frame), and no environment map (its image-based lighting is
+        # sampled at every pixel of every surface: half of the frame) but a hemisphere light instead,
+        # which looks much the same on these plain colours.
         scene.configure_default_lights(cast_shadow=False)
-        scene.add_grid(
-            "/floor", width=1.6, height=1.6, cell_size=0.1, section_size=0.5, position=(0, 0, -0.45)
-        )
+        scene.configure_environment_map(None)
+        scene.add_light_hemisphere("/fill", ground_color=(120, 120, 130), intensity=1.5)
+        for name, spacing, width, color in (
+            ("cells", 0.1, 0.002, (200, 200, 205)),
+            ("sections", 0.5, 0.004, (150, 150, 160)),
+        ):
+            vertices, faces = grid_lines(1.6, spacing, width)
+            scene.add_mesh_simple(
+                f"/floor/{name}", vertices, faces, color=color, side="double", cast_shadow=False,
+                receive_shadow=False, position=(0.0, 0.0, -0.45 + (0.0005 if name == "sections" else 0.0)),
+            )  # fmt: skip
         self.arm = scene.add_frame("/arm", show_axes=False)
         self.frames = [
             scene.add_frame("/arm/R0", axes_length=0.08, axes_radius=0.003),
@@ -146,15 +190,17 @@ class ArmScene:
         of markers, whose positions are all that a render sends."""
         colors = np.array([rgb(c) for c in (*(PART_COLORS[p] for p in PARTS), TOTAL_COLOR)], dtype=np.uint8)
         n = len(colors)
-        tracks = np.concatenate([arc_segments(-DIAL_SWEEP, 2 * DIAL_SWEEP, r) for r in dial_radii(n)])
+        bands = [arc_band(r, TRACK_WIDTH, -DIAL_SWEEP, 2 * DIAL_SWEEP) for r in dial_radii(n)]
+        track_vertices = np.concatenate([v for v, _ in bands])
+        track_faces = np.concatenate([f + k * len(bands[0][0]) for k, (_, f) in enumerate(bands)])
         sphere = trimesh.creation.icosphere(subdivisions=2, radius=MARKER_RADIUS)
         scales = np.array([1.0] * (n - 1) + [1.5], dtype=np.float32)
         self.dials = []
         for name in ("/arm/link1/dial1", "/arm/link1/link2/dial2"):
             self.scene.add_frame(name, show_axes=False)
-            self.scene.add_line_segments(
-                f"{name}/tracks", tracks.astype(np.float32), TRACK_COLOR, thickness=0.002,
-                position=(0.0, 0.0, 0.02),
+            self.scene.add_mesh_simple(
+                f"{name}/tracks", track_vertices, track_faces, color=TRACK_COLOR, side="double",
+                cast_shadow=False, receive_shadow=False, position=(0.0, 0.0, 0.02),
             )  # fmt: skip
             self.dials.append(
                 self.scene.add_batched_meshes_simple(

@@ -1,0 +1,53 @@
+"""The 3D scene's static geometry: the dial tracks and the floor grid are plain meshes (what a browser
+without a GPU draws cheaply), and they are the shapes they stand for."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from app.panels.scene import ARC_SEGMENTS, DIAL_SWEEP, arc_band, dial_radii, grid_lines
+
+
+def triangle_areas(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Signed areas of the triangles in the xy plane (positive: counter-clockwise seen from +z)."""
+    a, b, c = (vertices[faces[:, k]].astype(np.float64) for k in range(3))
+    u, v = b - a, c - a
+    return 0.5 * (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0])
+
+
+@pytest.mark.parametrize("radius", list(dial_radii(5)))
+def test_a_dial_track_is_a_band_along_its_arc(radius):
+    width = 0.002
+    vertices, faces = arc_band(radius, width, -DIAL_SWEEP, 2 * DIAL_SWEEP)
+    assert vertices.dtype == np.float32 and faces.dtype == np.uint32
+    assert len(faces) == 2 * ARC_SEGMENTS and faces.max() == len(vertices) - 1
+    assert np.all(vertices[:, 2] == 0)
+    r = np.hypot(vertices[:, 0], vertices[:, 1])
+    np.testing.assert_allclose(
+        np.sort(np.unique(r.round(7))), [radius - width / 2, radius + width / 2], atol=1e-6
+    )
+    angles = np.arctan2(vertices[:, 1], vertices[:, 0])
+    np.testing.assert_allclose([angles.min(), angles.max()], [-DIAL_SWEEP, DIAL_SWEEP], atol=1e-6)
+    areas = triangle_areas(vertices, faces)
+    assert np.all(areas > 0)  # every face turns the same way: no hole, no fold
+    # the annulus sector, as a polygon of ARC_SEGMENTS sides: n sin(dθ) (R² − r²) / 2 with R² − r² = 2 r w
+    step = 2 * DIAL_SWEEP / ARC_SEGMENTS
+    np.testing.assert_allclose(areas.sum(), ARC_SEGMENTS * np.sin(step) * radius * width, rtol=1e-5)
+
+
+def test_the_floor_grid_is_a_strip_at_every_line():
+    size, spacing, width = 1.6, 0.1, 0.002
+    vertices, faces = grid_lines(size, spacing, width)
+    lines = round(size / spacing) + 1
+    assert len(faces) == 2 * 2 * lines and faces.max() == len(vertices) - 1
+    assert np.all(np.abs(vertices[:, :2]) <= size / 2 + width / 2 + 1e-6) and np.all(vertices[:, 2] == 0)
+    areas = triangle_areas(vertices, faces)
+    assert np.all(np.abs(areas) > 0)
+    np.testing.assert_allclose(np.abs(areas).sum(), 2 * lines * size * width, rtol=1e-5)
+    # a strip along x at every multiple of the spacing, from edge to edge
+    along_x = vertices[: 4 * lines].reshape(lines, 4, 3)
+    np.testing.assert_allclose(
+        along_x[:, :, 1].mean(axis=1), np.linspace(-size / 2, size / 2, lines), atol=1e-6
+    )
+    np.testing.assert_allclose(np.ptp(along_x[:, :, 0], axis=1), size, atol=1e-6)
