@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import socket
 import sys
-import time
+import threading
 
 from .jobs import default_workers  # light: worker processes import this module again
 
@@ -91,6 +92,10 @@ def main(argv: list[str] | None = None) -> int:
     from .server import start  # here, not at the top: a spawned job worker imports this module
 
     args = parse_args(argv)
+    # Ctrl+C, or SIGTERM (a service manager, a container, a benchmark): the same orderly stop, the job
+    # worker processes included (a SIGTERM while starting stops the server as soon as it has started).
+    stopping = threading.Event()
+    signal.signal(signal.SIGTERM, lambda signum, frame: stopping.set())
     try:
         app = start(
             args.host, args.port, shared=args.shared, verbose=args.verbose,
@@ -118,10 +123,11 @@ def main(argv: list[str] | None = None) -> int:
             flush=True,
         )
     try:
-        while True:
-            time.sleep(3600)
+        while not stopping.wait(3600):
+            pass
     except KeyboardInterrupt:
-        app.stop()
+        pass
+    app.stop()
     return 0
 
 

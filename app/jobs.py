@@ -47,6 +47,7 @@ log = logging.getLogger(__name__)
 Progress = Callable[[str, float], None]
 PROGRESS_EVERY = 0.1  # s: at most ten progress reports a second per job cross the process boundary
 WORKER_NICENESS = 10  # worker processes yield the CPU to the serving process when both want it
+PARENT_CHECK = 1.0  # s between a worker's looks at whether the server that started it is still there
 
 
 class JobRefused(Exception):
@@ -107,6 +108,14 @@ def _init_worker(progress_queue: Any) -> None:
     _progress_queue = progress_queue
     if hasattr(os, "nice"):
         os.nice(WORKER_NICENESS)
+    threading.Thread(target=_exit_with_parent, args=(os.getppid(),), name="parent-watch", daemon=True).start()
+
+
+def _exit_with_parent(parent: int) -> None:
+    """A worker outlives a server killed outright (SIGKILL, a crash): it leaves as soon as it notices."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_CHECK)
+    os._exit(0)
 
 
 def _run_in_worker(job_id: int, fn: Callable[..., Any], args: tuple[Any, ...]) -> Any:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
@@ -142,3 +143,64 @@ def test_a_client_that_leaves_has_its_queued_jobs_dropped():
         assert second.finished.wait(30)
     finally:
         runner.close()
+
+
+def _worker_pids(pid: int) -> list[int]:
+    """The server's child processes (the job workers and multiprocessing's resource tracker)."""
+    children: list[int] = []
+    for task in os.listdir(f"/proc/{pid}/task"):
+        with open(f"/proc/{pid}/task/{task}/children") as f:
+            children += [int(c) for c in f.read().split()]
+    return children
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads the process tree from /proc")
+@pytest.mark.parametrize("stop", ["SIGTERM", "SIGKILL"])
+def test_no_job_worker_outlives_the_server(stop):
+    """Stopped by a service manager (SIGTERM) or killed outright, the server leaves no worker running."""
+    import signal
+    import subprocess
+    import sys
+    import urllib.request
+
+    from app.bench.chromium import free_port
+
+    port = free_port()
+    server = subprocess.Popen(
+        [sys.executable, "-m", "app", "--port", str(port), "--workers", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 90
+        while True:
+            try:
+                with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=1):
+                    break
+            except OSError:
+                assert time.monotonic() < deadline and server.poll() is None, "the server did not start"
+                time.sleep(0.2)
+        while len(workers := _worker_pids(server.pid)) < 3:  # two workers, warmed up at start, and
+            assert time.monotonic() < deadline, "no worker processes"  # multiprocessing's tracker
+            time.sleep(0.2)
+        time.sleep(2.0)  # each has imported what it needs and is waiting for work
+        server.send_signal(getattr(signal, stop))
+        assert server.wait(30) == (0 if stop == "SIGTERM" else -signal.SIGKILL)
+        deadline = time.monotonic() + 15
+        while left := [w for w in workers if _alive(w)]:
+            if time.monotonic() > deadline:
+                names = [Path(f"/proc/{w}/cmdline").read_text().replace("\0", " ")[:120] for w in left]
+                raise AssertionError(f"processes left running after {stop}: {names}")
+            time.sleep(0.1)
+    finally:
+        if server.poll() is None:
+            server.kill()
+            server.wait()
