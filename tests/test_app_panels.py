@@ -20,7 +20,7 @@ def test_playing_a_sinusoid_puts_its_states_in_the_session(view):
     time.sleep(0.5)
     m.pause()
     time.sleep(0.1)
-    clock = m._clock
+    clock = m.player.clock
     st = view.session.state
     expected = sinusoid([clock], [0, 0], np.deg2rad([40.0, 60.0]), [0.3, 0.5])
     assert 0 < clock < 2
@@ -38,7 +38,7 @@ def test_the_player_keeps_real_time_when_frames_are_slow(view):
         m.play()
         start = time.monotonic()
         time.sleep(1.0)
-        clock, wall = m._clock, time.monotonic() - start
+        clock, wall = m.player.clock, time.monotonic() - start
         m.pause()
     finally:
         view.session.unsubscribe(slow)
@@ -51,7 +51,7 @@ def test_release_of_a_singular_arm_is_explained(view):
     view.motion.gui_kind.value = RELEASE
     view.motion.play()
     assert "could not be integrated" in view.motion.notice.text
-    assert not view.motion._playing.is_set()
+    assert not view.motion.player.playing
 
 
 def test_released_arm_falls_and_its_energy_is_plotted(view):

@@ -14,7 +14,6 @@ from __future__ import annotations
 import logging
 import re
 import threading
-import time
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -38,6 +37,7 @@ from dynamics.four_solids import FourSolidArm
 from dynamics.simulation import SimulationError
 
 from ..inputs import parse_number
+from ..player import Player
 from ..readout import PARTS
 from ..safe_text import Notice, text_html
 from ..session import Session
@@ -59,6 +59,7 @@ RATES = ("250", "500", "1000", "2000", "5000")
 HISTORY = 8  # runs kept in the comparison table
 PLOT_POINTS = 500
 FPS = 30.0
+CHART_EVERY = 0.1  # s between updates of the charts' cursor while a run plays (each one resends them)
 SINE_CENTRE_DEG = (0.0, 30.0)
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
 
@@ -159,10 +160,6 @@ class ControlPanel:
         self.result: Run | None = None
         self.history: list[dict] = []
         self._count = 0
-        self._clock = 0.0
-        self._playing = threading.Event()
-        self._frame = threading.RLock()
-        self._closed = threading.Event()
         gui.add_markdown(
             "Close the loop: the arm follows a reference under a controller that uses the model, or not. "
             "Run, then compare the rows of the table below."
@@ -255,8 +252,9 @@ class ControlPanel:
         self.gui_run.on_click(lambda _: self.start())
         self.gui_replay.on_click(lambda _: self.play())
         self.gui_clear.on_click(lambda _: self._clear())
-        self._thread = threading.Thread(target=self._player, name="control-player", daemon=True)
-        self._thread.start()
+        self.player = Player(
+            self._show_frame, self._duration, FPS, "control-player", every={"charts": CHART_EVERY}
+        )
 
     @staticmethod
     def _torque_chart(gui: viser.GuiApi, j: int) -> viser.GuiUplotHandle:
@@ -443,7 +441,7 @@ class ControlPanel:
         row |= {k: np.array(summary[k]) for k in ("rms_error", "max_error", "rms_torque", "saturated_s")}
         self.history = [row, *self.history][:HISTORY]
         self.gui_history.content = history_html(self.history)
-        with self._frame:
+        with self.player.lock:
             self.result, self._plots = run, plots
         self.gui_replay.disabled = False
         self._draw_charts(0.0)
@@ -468,14 +466,11 @@ class ControlPanel:
         if self.result is None:
             return
         self._on_play()
-        self._clock = 0.0
-        self._playing.set()
+        self.player.play(0.0)
 
     def pause(self) -> None:
         """Stop playing; returns once no frame is being shown."""
-        self._playing.clear()
-        with self._frame:
-            pass
+        self.player.pause()
 
     def stop(self) -> None:
         """Stop playing and hide the ghost: someone else takes the arm (a slider, a preset, a lesson)."""
@@ -483,10 +478,13 @@ class ControlPanel:
         self.ghost.hide()
 
     def close(self) -> None:
-        self._closed.set()
-        self._playing.set()
+        self.player.close()
 
-    def _show_frame(self, clock: float, charts: bool) -> None:
+    def _duration(self) -> float:
+        run = self.result
+        return float(run.t[-1]) if run is not None else 0.0
+
+    def _show_frame(self, clock: float, due: frozenset[str]) -> None:
         run = self.result
         if run is None:
             return
@@ -495,23 +493,5 @@ class ControlPanel:
         self.session.update(lambda s: replace(s, q=q, qd=qd, qdd=qdd, gravity=True, friction=True))
         self._show_state(self.session.state)
         self.ghost.show((float(run.q_ref[i, 0]), float(run.q_ref[i, 1])))
-        if charts:
+        if "charts" in due:
             self._draw_charts(float(run.t[i]))
-
-    def _player(self) -> None:
-        frame = 0
-        while not self._closed.is_set():
-            self._playing.wait()
-            if self._closed.is_set():
-                return
-            start = time.monotonic()
-            with self._frame:
-                if not self._playing.is_set():
-                    continue
-                self._show_frame(self._clock, charts=frame % 3 == 0)
-                run = self.result
-            frame += 1
-            self._clock += 1.0 / FPS
-            if run is not None and self._clock > float(run.t[-1]):
-                self._playing.clear()  # played once; "Play the run again" replays it
-            time.sleep(max(0.0, 1.0 / FPS - (time.monotonic() - start)))

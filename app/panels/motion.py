@@ -12,7 +12,6 @@ Pause, scrub (the time slider), loop.
 from __future__ import annotations
 
 import threading
-import time
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -23,6 +22,7 @@ import viser.uplot
 from dynamics import breakdown
 from dynamics.simulation import Motion, SimulationError, release, sinusoid
 
+from ..player import Player
 from ..readout import PARTS
 from ..safe_text import Notice
 from ..session import Session
@@ -53,15 +53,10 @@ class MotionPanel:
     ) -> None:
         """``on_frame(state)`` is told each state the player puts in the session (the view shows it on
         the joint sliders): this panel owns the motion, not the other panels' controls."""
-        self.session, self._on_frame, self._fps = session, on_frame, fps
+        self.session, self._on_frame = session, on_frame
         self._lock = threading.Lock()
         self._motion: Motion | None = None
         self._plots: dict[str, tuple[np.ndarray, ...]] = {}
-        self._clock = 0.0  # s into the motion; while playing, it follows the wall clock from _anchor
-        self._anchor = (0.0, 0.0)  # (time.monotonic(), clock) when play started or resumed
-        self._playing = threading.Event()
-        self._frame = threading.RLock()  # held while a frame is shown: pause() waits for it
-        self._closed = threading.Event()
         self.gui_kind = gui.add_dropdown("Motion", (SINUSOID, RELEASE), initial_value=SINUSOID)
         self.gui_amplitude = [
             gui.add_slider(f"amplitude θ{j + 1} [deg]", min=0.0, max=120.0, step=1.0, initial_value=a)
@@ -93,8 +88,10 @@ class MotionPanel:
         self.gui_play.on_click(lambda _: self.play())
         self.gui_pause.on_click(lambda _: self.stop())
         self.gui_time.on_update(self._scrub)
-        self._thread = threading.Thread(target=self._run, name="motion-player", daemon=True)
-        self._thread.start()
+        self.player = Player(
+            self._frame, lambda: DURATION, fps, "motion-player",
+            every={"controls": CONTROLS_EVERY, "charts": CHART_EVERY}, loop=lambda: bool(self.gui_loop.value),
+        )  # fmt: skip
 
     @staticmethod
     def _chart(gui: viser.GuiApi, title: str) -> viser.GuiUplotHandle:
@@ -153,32 +150,30 @@ class MotionPanel:
             return
         kind = "the released arm (Γ = 0)" if self.gui_kind.value == RELEASE else "the sinusoid"
         self.notice.text = f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop."
-        self._clock = 0.0
-        self._anchor = (time.monotonic(), 0.0)
-        self._playing.set()
+        self.player.play(0.0)
 
     def pause(self) -> None:
         """Stop playing; returns once no frame is being shown, so nothing overwrites the caller's state."""
-        self._playing.clear()
-        with self._frame:
-            pass
+        self.player.pause()
 
     def stop(self) -> None:
         """The Pause button: pause, and let the sliders catch up with the instant shown."""
         self.pause()
         self._on_frame(self.session.state)
-        self.gui_time.value = round(self._clock, 2)
+        self.gui_time.value = round(self.player.clock, 2)
 
     def close(self) -> None:
-        self._closed.set()
-        self._playing.set()
+        self.player.close()
 
     def _scrub(self, event: viser.GuiEvent) -> None:
         if event.client is None:  # moved by the player itself
             return
         self.pause()
-        self._clock = float(self.gui_time.value)
-        self._show(self._clock, controls=True, charts=True)
+        self.player.clock = float(self.gui_time.value)
+        self._show(self.player.clock, controls=True, charts=True)
+
+    def _frame(self, clock: float, due: frozenset[str]) -> None:
+        self._show(clock, controls="controls" in due, charts="charts" in due)
 
     def _show(self, clock: float, controls: bool, charts: bool) -> None:
         with self._lock:
@@ -193,41 +188,6 @@ class MotionPanel:
         if charts:
             for j, handle in enumerate(self.gui_plot):
                 handle.data = with_cursor(plots[f"torque{j}"], clock)
-
-    def _clock_now(self) -> float:
-        """Where the motion is now: the wall clock since the anchor, wrapped or stopped at the end."""
-        wall, clock = self._anchor
-        now = clock + time.monotonic() - wall
-        if now <= DURATION:
-            return now
-        if self.gui_loop.value:
-            now %= DURATION
-            self._anchor = (time.monotonic(), now)
-            return now
-        return DURATION
-
-    def _run(self) -> None:
-        last_controls = last_charts = -1.0
-        while not self._closed.is_set():
-            if not self._playing.is_set():
-                last_controls = last_charts = -1.0
-            self._playing.wait()
-            if self._closed.is_set():
-                return
-            start = time.monotonic()
-            with self._frame:
-                if not self._playing.is_set():  # paused while this frame waited
-                    continue
-                self._clock = self._clock_now()
-                at_end = self._clock >= DURATION
-                controls = at_end or start - last_controls >= CONTROLS_EVERY
-                charts = at_end or start - last_charts >= CHART_EVERY
-                self._show(self._clock, controls, charts)
-                last_controls = start if controls else last_controls
-                last_charts = start if charts else last_charts
-            if at_end:
-                self.pause()
-            time.sleep(max(0.0, 1.0 / self._fps - (time.monotonic() - start)))
 
 
 def with_cursor(data: tuple[np.ndarray, ...], clock: float) -> tuple[np.ndarray, ...]:
