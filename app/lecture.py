@@ -19,7 +19,6 @@ typical mistake (the checker's own verdicts).
 
 from __future__ import annotations
 
-import contextlib
 import hmac
 import logging
 import threading
@@ -46,7 +45,6 @@ NOT_STARTED = "The lecture has not started (the teacher is not connected)."
 PAUSED = "The lecture is paused (the teacher is not connected)."
 BUSY_WAIT = 30.0  # s a click waits for the client's view to be built or closed
 RELAY_TICK = 0.05  # s between the relay's looks at what each client has received
-ECHO_HOLD = 0.05  # s the others' copy of a teacher's change waits at most for the render it causes
 TAB_FALLBACK = 0.4  # s between the tab group sent with one tab and whole again (pages render between)
 
 
@@ -179,52 +177,6 @@ class Relay:
                 for message in messages:
                     client._websock_connection.queue_message(message)
             time.sleep(RELAY_TICK)
-
-
-class Echoes:
-    """The teacher's own changes, sent to the others with the render they cause, not before it.
-
-    viser sends a change a page made to every other page at once (an "echo", excluded for its sender),
-    and the render it causes a moment later: two windows per change for each follower, and a hundred
-    producers woken while the render the teacher waits for is computed. Here an echo is held until
-    the lecture's next render starts (it then goes out in the render's window), or ECHO_HOLD at most
-    (a change that renders nothing). A held echo that a newer message of the same element overrides
-    (a callback writing the value back) is dropped, so it never overwrites what came after it."""
-
-    def __init__(self, queue: Callable[[Any], None], loop: Any) -> None:
-        self._queue, self._loop = queue, loop
-        self._lock = threading.Lock()
-        self._held: list[Any] = []
-
-    def hold(self, message: Any) -> bool:
-        """Keep ``message`` back if it is an echo (True); else drop the held echoes it overrides."""
-        if getattr(message, "excluded_self_client", None) is None:
-            if self._held and isinstance(message, _messages.GuiUpdateMessage):
-                with self._lock:
-                    self._held = [m for m in self._held if not _overrides(message, m)]
-            return False
-        with self._lock:
-            self._held.append(message)
-            first = len(self._held) == 1
-        if first:
-            with contextlib.suppress(RuntimeError):  # the loop is closed: the server is stopping
-                self._loop.call_soon_threadsafe(self._loop.call_later, ECHO_HOLD, self.release)
-        return True
-
-    def release(self) -> None:
-        """Send the held echoes now (the lecture's render starts, or ECHO_HOLD has passed)."""
-        with self._lock:
-            held, self._held = self._held, []
-        for message in held:
-            self._queue(message)
-
-
-def _overrides(newer: _messages.GuiUpdateMessage, held: Any) -> bool:
-    return (
-        isinstance(held, _messages.GuiUpdateMessage)
-        and held.uuid == newer.uuid
-        and set(held.updates) <= set(newer.updates)
-    )
 
 
 def _input_uuids(gui: viser.GuiApi) -> list[str]:
@@ -535,12 +487,8 @@ class Lecture:
     def _hook_broadcast(self) -> None:
         ws = self.app.server._websock_server
         queue = ws.queue_message
-        self.echoes = Echoes(queue, ws._broadcast_buffer.event_loop)
-        self.view.session.on_render_start(self.echoes.release)
 
         def queue_and_disable(message: Any) -> None:
-            if self.echoes.hold(message):
-                return
             queue(message)
             uuid = self._enabled_input(message)
             if uuid is not None:

@@ -81,7 +81,6 @@ class Session:
         self._rendered = 0
         self._subscribers: list[_Subscriber] = []
         self._refused: list[Refused] = []
-        self._render_start: list[Callable[[], None]] = []
         self._valid = self._state  # the last state that could be shown
         self._flush = flush or (lambda: None)
         self._atomic = atomic
@@ -127,12 +126,6 @@ class Session:
         with self._cond:
             self._refused.append(listener)
 
-    def on_render_start(self, listener: Callable[[], None]) -> None:
-        """Call ``listener()`` as each render starts, inside its atomic block: what it queues goes out
-        in the render's window (the lecture's held echoes)."""
-        with self._cond:
-            self._render_start.append(listener)
-
     def wait_rendered(self, timeout: float = 5.0) -> bool:
         """Block until the latest state has been rendered by every renderer (tests, benchmarks)."""
         deadline = time.monotonic() + timeout
@@ -150,7 +143,6 @@ class Session:
             self._closed = True
             self._subscribers.clear()
             self._refused.clear()
-            self._render_start.clear()
             self._cond.notify_all()
 
     def join(self, timeout: float = 10.0) -> None:
@@ -185,7 +177,7 @@ class Session:
                 if self._closed or due is None:
                     return
                 state, version = self._state, self._version
-                refused, starting = list(self._refused), list(self._render_start)
+                refused = list(self._refused)
             # What every change shows goes out first; the throttled side tabs, when due, in a window of
             # their own after it (the torque numbers do not wait for them).
             primary = [s.render for s in due if not s.every]
@@ -194,10 +186,10 @@ class Session:
                 start = time.perf_counter()
                 readout = checked_read(state)
                 if primary or not side:
-                    self._render(readout, primary, starting, start, self.render_seconds)
-                    starting, start = [], time.perf_counter()
+                    self._render(readout, primary, start, self.render_seconds)
+                    start = time.perf_counter()
                 if side:
-                    self._render(readout, side, starting, start, self.side_seconds)
+                    self._render(readout, side, start, self.side_seconds)
             except NotShown as exc:
                 self._go_back(state, str(exc), refused)
                 due = list(self._subscribers)  # nothing of this state is to be shown
@@ -215,17 +207,11 @@ class Session:
         self,
         readout: Readout,
         renderers: list[Renderer],
-        starting: list[Callable[[], None]],
         start: float,
         seconds: list[float],
     ) -> None:
         """One pass: ``renderers`` in one atomic block, then flushed; its time appended to ``seconds``."""
         with self._atomic():
-            for listener in starting:
-                try:
-                    listener()
-                except Exception:
-                    log.exception("render-start listener failed")
             for render in renderers:
                 try:
                     render(readout)

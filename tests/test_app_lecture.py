@@ -11,17 +11,15 @@ import threading
 import time
 
 import pytest
-from viser import _messages
 
 import lessons
 from app import lecture as lecture_mod
-from app import session as session_mod
 from app.bench import viser_client
 from app.bench.chromium import free_port
 from app.bench.load import THETA1, TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
 from app.broadcast import share_encodings
-from app.lecture import NOT_STARTED, PAUSED, Echoes, Tally, teacher_path, token_refusal
+from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
 from app.server import ArmView, start
 from app.session import Session
 from tests.aio import run_async
@@ -168,83 +166,6 @@ def handles(member) -> tuple[int, ...]:
         len(gui._panel_handle_from_uuid),
         len(scene._handle_from_node_name),
     )
-
-
-def test_a_follower_gets_the_teachers_move_and_its_torques_in_one_window(served, monkeypatch):
-    """The others' copy of the teacher's slider value waits for the render it causes (``Echoes``)."""
-    windows: list[list[dict]] = []
-    decode = viser_client.decode_window
-    read = session_mod.checked_read
-
-    def slow_read(state):  # the render starts well after viser has had time to send the echo alone
-        time.sleep(0.3)
-        return read(state)
-
-    def recording(data: bytes, zstd):
-        messages = decode(data, zstd)
-        windows.append(messages)
-        return messages
-
-    async def scenario() -> None:
-        await quiet(served)
-        lead = await teacher(served)
-        follower = await ready_client(base(served))
-        await until(lambda: served.lecture.counts() == (1, 1, 0))
-        slider = lead.find("GuiSliderMessage", THETA1)
-        table = lead.find("GuiHtmlMessage", contains=TORQUE_TABLE)
-        await asyncio.sleep(0.5)
-        monkeypatch.setattr(viser_client, "decode_window", recording)
-        monkeypatch.setattr(session_mod, "checked_read", slow_read)
-        monkeypatch.setattr(lecture_mod, "ECHO_HOLD", 5.0)  # the render, not the fallback, sends it
-        moved = asyncio.ensure_future(
-            follower.wait_message(lambda m: m.get("uuid") == table and "updates" in m, 10)
-        )
-        await asyncio.sleep(0)
-        await lead.send(slider, 35.0)
-        await moved
-        monkeypatch.setattr(viser_client, "decode_window", decode)
-        monkeypatch.setattr(session_mod, "checked_read", read)
-        await asyncio.gather(follower.close(), lead.close())
-        await quiet(served)
-        return slider, table
-
-    slider, table = run_async(scenario())
-    with_table = [w for w in windows if any(m.get("uuid") == table for m in w)]
-    assert with_table, "the torque update came"
-    values = [m["updates"].get("value") for m in with_table[-1] if m.get("uuid") == slider]
-    assert values and math.isclose(values[-1], 35.0)
-
-
-def test_a_held_echo_goes_out_at_the_next_render_and_never_over_a_newer_value():
-    loop = asyncio.new_event_loop()
-    threading.Thread(target=loop.run_forever, daemon=True).start()
-    sent: list = []
-    echoes = Echoes(sent.append, loop)
-
-    def echo(uuid: str, value: float):
-        m = _messages.GuiUpdateMessage(uuid, {"value": value})
-        m.excluded_self_client = 1
-        return m
-
-    try:
-        assert echoes.hold(echo("slider", 0.1)) and sent == []
-        echoes.release()  # the lecture's render starts
-        assert [m.updates for m in sent] == [{"value": 0.1}]
-        sent.clear()
-        # A callback writes the value back before the render: the stale echo must not follow it.
-        assert echoes.hold(echo("slider", 0.2))
-        assert not echoes.hold(_messages.GuiUpdateMessage("slider", {"value": 0.15}))
-        assert not echoes.hold(_messages.GuiUpdateMessage("other", {"value": 9.0}))
-        echoes.release()
-        assert sent == []
-        # A change that renders nothing: its echo goes out by itself after ECHO_HOLD.
-        assert echoes.hold(echo("checkbox", 1.0))
-        deadline = time.monotonic() + 5
-        while not sent and time.monotonic() < deadline:
-            time.sleep(0.01)
-        assert [m.uuid for m in sent] == ["checkbox"]
-    finally:
-        loop.call_soon_threadsafe(loop.stop)
 
 
 def test_explore_and_back_leave_nothing_behind(served):
