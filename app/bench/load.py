@@ -465,8 +465,11 @@ class TeacherProcess:
         return await asyncio.get_running_loop().run_in_executor(None, self._conn.recv)
 
     async def close(self) -> None:
-        self._conn.send(None)
+        with contextlib.suppress(OSError):  # it may have gone already
+            self._conn.send(None)
         await asyncio.get_running_loop().run_in_executor(None, self._process.join, 10)
+        if self._process.is_alive():
+            self._process.terminate()
 
 
 async def teacher_moves(
