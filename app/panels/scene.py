@@ -12,8 +12,9 @@ the markers (one small array of positions per dial), so the browser rebuilds no 
 
 What the browser draws is chosen for machines without a GPU, where each frame is drawn on the CPU and the
 page waits for it (measured with a Chromium trace, ms per frame): dial tracks and floor grid as plain
-static meshes (viser's world-thickness lines cost ~25 ms, its grid shader ~10), no shadows, no
-environment map (~30: it is sampled at every pixel) but a hemisphere light.
+static meshes (viser's world-thickness lines cost ~25 ms, its grid shader ~10; each grid line ~1, so a
+line every 20 cm), no shadows, no environment map (~30: it is sampled at every pixel) but a hemisphere
+light.
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ DIAL_SWEEP = 0.75 * np.pi  # a full-scale torque puts its marker this far from t
 ARC_SEGMENTS = 48
 TRACK_COLOR = (205, 208, 214)
 TRACK_WIDTH = 0.002  # m
+FLOOR_SIZE, FLOOR_SPACING = 1.6, 0.2  # m: the floor grid under the arm (a 20 cm scale)
 MARKER_RADIUS = 0.0055  # m; the total's marker is 1.5 times larger
 
 # R0 in world coordinates (viser's world has z up): vertical plane -> y0 is world z, z0 is world -y.
@@ -68,8 +70,9 @@ def grid_lines(size: float, spacing: float, width: float) -> tuple[np.ndarray, n
     """Lines every ``spacing`` across a ``size`` × ``size`` square of the local xy plane, each a thin flat
     strip ``width`` wide: (vertices float32, faces uint32) of one static mesh.
 
-    Not viser's grid: its shader works out every pixel of the plane it covers, which a browser without a
-    GPU pays ~10 ms a frame for; a few dozen strips cost nearly nothing."""
+    Not viser's grid, nor a plane: in a browser without a GPU, both cost every pixel of the floor they
+    cover (a grey plane ~20 ms a frame, viser's grid shader ~10); a strip costs ~1 ms a frame, so the
+    floor has few of them."""
     ticks = np.arange(-size / 2, size / 2 + spacing / 2, spacing)
     h, w = size / 2, width / 2
     quads = [[(-h, t - w), (h, t - w), (h, t + w), (-h, t + w)] for t in ticks]  # along x
@@ -110,15 +113,11 @@ class ArmScene:
         scene.configure_default_lights(cast_shadow=False)
         scene.configure_environment_map(None)
         scene.add_light_hemisphere("/fill", ground_color=(120, 120, 130), intensity=1.5)
-        for name, spacing, width, color in (
-            ("cells", 0.1, 0.002, (200, 200, 205)),
-            ("sections", 0.5, 0.004, (150, 150, 160)),
-        ):
-            vertices, faces = grid_lines(1.6, spacing, width)
-            scene.add_mesh_simple(
-                f"/floor/{name}", vertices, faces, color=color, side="double", cast_shadow=False,
-                receive_shadow=False, position=(0.0, 0.0, -0.45 + (0.0005 if name == "sections" else 0.0)),
-            )  # fmt: skip
+        vertices, faces = grid_lines(FLOOR_SIZE, FLOOR_SPACING, 0.003)
+        scene.add_mesh_simple(
+            "/floor", vertices, faces, color=(185, 185, 192), side="double", cast_shadow=False,
+            receive_shadow=False, position=(0.0, 0.0, -0.45),
+        )  # fmt: skip
         self.arm = scene.add_frame("/arm", show_axes=False)
         self.frames = [
             scene.add_frame("/arm/R0", axes_length=0.08, axes_radius=0.003),
