@@ -1,0 +1,120 @@
+"""What each part of the 3D scene costs a browser without a GPU, per frame: ``python -m app.bench.frames``.
+
+In headless Chromium with software WebGL (SwiftShader), the page's main thread waits at every frame in
+``GLES2::ReadPixels`` until the frame is drawn: that wait is the scene's drawing cost, and it is what a
+slider step or a motion frame pays when the canvas is shown. This program serves the app and the bare
+viser page of ``app.bench.bare``, records a Chromium trace over ``--steps`` real key presses on the first
+slider of each, and prints the median wait per frame and the keydown → torque text latency; then, for
+the app, the same with one more group of scene nodes hidden at a time (the floor grid, the labels, the
+frames R0-R2, the dial tracks, the markers, the gravity arrow), so that each group's share shows as a
+difference. Frames vary by a few ms between runs: compare within one run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .chromium import CHROMIUM_ARGS, chromium_path, free_port
+from .page import _open, _press
+
+GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("floor grid", ("/floor",)),
+    ("labels", ("/gravity/label", "/arm/link1/G1/label", "/arm/link1/link2/G2/label")),
+    ("frames R0-R2", ("/arm/R0", "/arm/link1/R1", "/arm/link1/link2/R2")),
+    ("dial tracks", ("/arm/link1/dial1/tracks", "/arm/link1/link2/dial2/tracks")),
+    ("dial markers", ("/arm/link1/dial1/markers", "/arm/link1/link2/dial2/markers")),
+    ("gravity arrow", ("/gravity",)),
+)
+
+
+def frame_waits(trace: Path) -> list[float]:
+    """ms the renderer's main thread waited in ``GLES2::ReadPixels``, one entry per frame."""
+    data = json.loads(trace.read_text())
+    events = data["traceEvents"] if isinstance(data, dict) else data
+    names = {
+        (e["pid"], e["tid"]): e["args"]["name"]
+        for e in events
+        if e.get("ph") == "M" and e.get("name") == "thread_name"
+    }
+    main = {key for key, name in names.items() if name == "CrRendererMain"}
+    return [
+        e["dur"] / 1e3
+        for e in events
+        if e.get("name") == "GLES2::ReadPixels" and "dur" in e and (e.get("pid"), e.get("tid")) in main
+    ]
+
+
+def measure(browser, page, steps: int, label: str, out: Path) -> None:
+    page.get_by_role("slider").nth(0).focus()
+    trace = out / f"{len(list(out.iterdir()))}.json"
+    browser.start_tracing(page=page, path=str(trace), categories=["devtools.timeline", "gpu"])
+    latencies = [_press(page, i) for i in range(steps)]
+    browser.stop_tracing()
+    waits = frame_waits(trace)
+    wait = statistics.median(waits) if waits else float("nan")
+    print(
+        f"  {label:<44} wait per frame {wait:5.1f} ms over {len(waits):3d} frames; "
+        f"keydown -> torque text median {statistics.median(latencies):5.0f} ms",
+        flush=True,
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m app.bench.frames", description=(__doc__ or "").split("\n\n")[0]
+    )
+    ap.add_argument("--steps", type=int, default=12, help="key presses per measurement (12)")
+    a = ap.parse_args(argv)
+    if a.steps < 3:
+        ap.error("--steps must be at least 3")
+    chromium = chromium_path()
+    if chromium is None:
+        ap.error("needs Debian's chromium: apt-get install -y chromium")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        ap.error("needs Playwright, from the test extra: pip install -e '.[test]'")
+
+    from ..server import start
+    from .bare import serve
+
+    app, bare = start(port=free_port()), serve(free_port())
+    try:
+        with sync_playwright() as pw, tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp)
+            browser = pw.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
+            context, page = _open(browser, f"http://127.0.0.1:{bare.get_port()}")
+            time.sleep(3.0)  # the 3D scene arrives after the GUI
+            measure(browser, page, a.steps, "bare viser (three boxes)", out)
+            context.close()
+            context, page = _open(browser, f"http://127.0.0.1:{app.server.get_port()}")
+            time.sleep(3.0)
+            client = list(app.server.get_clients().values())[-1]
+            scene = app.views.all()[client.client_id].scene.scene
+            measure(browser, page, a.steps, "the app", out)
+            hidden: list[str] = []
+            for name, nodes in GROUPS:
+                for node in nodes:
+                    handle = scene._handle_from_node_name.get(node)
+                    if handle is not None:
+                        handle.visible = False
+                client.flush()
+                time.sleep(1.0)
+                hidden.append(name)
+                measure(browser, page, a.steps, "the app without " + ", ".join(hidden), out)
+            context.close()
+            browser.close()
+    finally:
+        app.stop()
+        bare.stop()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
