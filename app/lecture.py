@@ -33,6 +33,7 @@ from viser import _messages
 
 import lessons
 
+from .broadcast import share_encodings
 from .safe_text import Notice, text_html
 
 if TYPE_CHECKING:
@@ -112,6 +113,11 @@ class Member:
     roots: list[Any] = field(default_factory=list)  # that view's top-level GUI elements
     busy: threading.Lock = field(default_factory=threading.Lock)  # held while its view is built or closed
     ui: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def exploring(self) -> bool:
+        """A student with a view of their own, or one being built (or closed)."""
+        return not self.teacher and (self.view is not None or self.busy.locked())
 
 
 class Relay:
@@ -216,6 +222,8 @@ class Lecture:
         self.status = Notice(server.gui, NOT_STARTED, style="font-weight:600;color:#c92a2a", order=-1e9)
         view.lessons.gui_pick.on_update(lambda _: self._lesson_opened())
         self._hook_broadcast()
+        # One encoding of each change for the whole hall; the teacher's page is sent it first.
+        share_encodings(server, leads=self.presents_token)
         app.gate.may_change_server_gui = self.leads
         server.on_client_connect(self._connect)
         server.on_client_disconnect(self._disconnect)
@@ -228,6 +236,10 @@ class Lecture:
             member = self._members.get(client_id)
             if member is not None:
                 return member.teacher
+        return self.presents_token(client_id)
+
+    def presents_token(self, client_id: int) -> bool:
+        """Whether this client's websocket address carries the token (no lock: the event loop asks)."""
         return teacher_path(self.app.gate.paths.get(client_id), self.token)
 
     def counts(self) -> tuple[int, int, int]:
@@ -235,7 +247,7 @@ class Lecture:
         with self._lock:
             members = list(self._members.values())
         teachers = sum(m.teacher for m in members)
-        explorers = sum(1 for m in members if not m.teacher and (m.view is not None or m.busy.locked()))
+        explorers = sum(m.exploring for m in members)
         return teachers, len(members) - teachers - explorers, explorers
 
     def explorers(self) -> list[int]:
@@ -246,7 +258,7 @@ class Lecture:
 
     def _connect(self, client: viser.ClientHandle) -> None:
         cid = client.client_id
-        teacher = teacher_path(self.app.gate.paths.get(cid), self.token)
+        teacher = self.presents_token(cid)
         member = Member(client, teacher)
         with self._lock:
             if cid in self._gone:
@@ -464,7 +476,7 @@ class Lecture:
     def bring_everyone_back(self) -> int:
         """Every explorer back to following (one whose view is still being built too); how many came back."""
         with self._lock:
-            out = [c for c, m in self._members.items() if not m.teacher and (m.view or m.busy.locked())]
+            out = [c for c, m in self._members.items() if m.exploring]
         return sum(self.back(cid) for cid in out)
 
     def _show_lecture(self, member: Member, shown: bool) -> None:

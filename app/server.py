@@ -27,9 +27,8 @@ import viser
 import lessons
 
 from . import ingress, mathfont
-from .broadcast import share_encodings
 from .jobs import JobRunner, Owner
-from .lecture import Lecture, teacher_path, token_refusal
+from .lecture import Lecture, token_refusal
 from .panels.control import ControlPanel
 from .panels.control import warm as warm_control
 from .panels.controls import JointControls
@@ -376,10 +375,7 @@ def start(
                 own.apply(state)  # its controls show the copy too
                 return own
 
-            lecture_ = app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
-            # One encoding of each change for the whole hall; the teacher's page is sent it first.
-            leads = lambda cid: teacher_path(gate.paths.get(cid), lecture_.token)  # noqa: E731
-            share_encodings(server, leads=leads)
+            app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
         return app
 
     def connect(client: viser.ClientHandle) -> None:

@@ -8,8 +8,10 @@ browser's own update and sync connections would be refused, many at a time).
 
 from __future__ import annotations
 
+import argparse
 import shutil
 import socket
+from typing import Any
 
 CHROMIUM_ARGS = [
     "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
@@ -27,3 +29,16 @@ def free_port() -> int:
 def chromium_path() -> str | None:
     """Debian's chromium on PATH, or None."""
     return shutil.which("chromium")
+
+
+def browser_tools(parser: argparse.ArgumentParser) -> tuple[str, Any]:
+    """(Debian's chromium, Playwright's ``sync_playwright``) for a benchmark, or ``parser.error`` saying
+    what to install."""
+    chromium = chromium_path()
+    if chromium is None:
+        parser.error("needs Debian's chromium: apt-get install -y chromium")
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        parser.error("needs Playwright, from the test extra: pip install -e '.[test]'")
+    return chromium, sync_playwright

@@ -20,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .chromium import CHROMIUM_ARGS, chromium_path, free_port
+from .chromium import CHROMIUM_ARGS, browser_tools, free_port
 from .page import _open, _press
 
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
@@ -73,13 +73,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.steps < 3:
         ap.error("--steps must be at least 3")
-    chromium = chromium_path()
-    if chromium is None:
-        ap.error("needs Debian's chromium: apt-get install -y chromium")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        ap.error("needs Playwright, from the test extra: pip install -e '.[test]'")
+    chromium, sync_playwright = browser_tools(ap)
 
     from ..server import start
     from .bare import serve

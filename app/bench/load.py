@@ -43,6 +43,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
+import itertools
 import multiprocessing
 import os
 import random
@@ -65,6 +66,11 @@ HEAVY_BUTTONS = {"design": "Design the trajectory", "run": "Run the identificati
 # Final messages of the lab (the panel's own words): a finished design, a finished run, a failure.
 HEAVY_DONE = ("Trajectory ready", "Done.", "⚠️")
 REPLY_TIMEOUT = 5.0
+
+
+def update_of(uuid: str) -> Callable[[dict], bool]:
+    """Whether a message received is an update of element ``uuid`` (what a round trip waits for)."""
+    return lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == uuid
 
 
 def percentile(values: list[float], q: float) -> float:
@@ -214,11 +220,12 @@ async def slider_round_trips(
     slider, table = own_controls(client, own)
     rng = random.Random(id(client))
     await asyncio.sleep(rng.random() / rate)  # students do not move in step
-    lost, value, end = 0, 0.0, time.perf_counter() + seconds
+    # From where the slider is (an explorer's starts at the lecture's θ1): a move to the same value
+    # changes nothing and would wait for an answer that never comes.
+    lost, value, end = 0, client.elements[slider].value, time.perf_counter() + seconds
     while (start := time.perf_counter()) < end:
         value = rng.choice([v for v in range(0, 171, 5) if v != value])  # cos θ1 is one-to-one here
-        is_reply = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
-        waiting = asyncio.ensure_future(client.wait_message(is_reply, REPLY_TIMEOUT))
+        waiting = asyncio.ensure_future(client.wait_message(update_of(table), REPLY_TIMEOUT))
         await asyncio.sleep(0)  # the waiter is registered before the send
         await client.send(slider, float(value))
         try:
@@ -416,10 +423,9 @@ Move = Callable[[float], Awaitable[tuple[float, float | None]]]  # θ1 in deg ->
 def in_process_move(teacher: ViserClient) -> Move:
     """The teacher's slider move, from a client of this process: (send time, torque update's arrival)."""
     slider, table = own_controls(teacher)
-    is_table = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
 
     async def move(value: float) -> tuple[float, float | None]:
-        waiting = asyncio.ensure_future(teacher.wait_message(is_table, REPLY_TIMEOUT))
+        waiting = asyncio.ensure_future(teacher.wait_message(update_of(table), REPLY_TIMEOUT))
         await asyncio.sleep(0)  # the waiter is registered before the send
         start = time.perf_counter()
         await teacher.send(slider, value)
@@ -473,17 +479,17 @@ class TeacherProcess:
 
 
 async def teacher_moves(
-    move: Move, table: str, followers: list[ViserClient], moves: int
+    move: Move, table: str, followers: list[ViserClient], moves: int, steps: Iterator[int]
 ) -> tuple[list, list]:
-    """The teacher moves θ1 ``moves`` times, one at a time: (teacher's round trips, followers' latencies)
-    in ms, each from the send to the torque table's (uuid ``table``) update arriving."""
+    """The teacher moves θ1 ``moves`` times, one at a time, to the angles ``steps`` numbers: (teacher's
+    round trips, followers' latencies) in ms, each from the send to the torque table's (uuid ``table``)
+    update arriving."""
     mine, theirs = [], []
-    is_table = lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table  # noqa: E731
     pause = random.Random(moves)
-    for i in range(moves):
-        waits = [asyncio.ensure_future(c.wait_message(is_table, REPLY_TIMEOUT)) for c in followers]
+    for _ in range(moves):
+        waits = [asyncio.ensure_future(c.wait_message(update_of(table), REPLY_TIMEOUT)) for c in followers]
         await asyncio.sleep(0)
-        start, arrived = await move(float(5 * (i % 30) + 5))
+        start, arrived = await move(float(5 * (next(steps) % 30) + 5))
         if arrived is not None:
             mine.append(1e3 * (arrived - start))
         for t in await asyncio.gather(*waits, return_exceptions=True):
@@ -518,16 +524,17 @@ async def lecture(
         await teacher.ready()
         move = teacher.move
     where = "in the followers' process" if in_process else "a process of its own"
-    await teacher_moves(move, table, [], 5)  # first renders (caches, the side tabs) are not the figure
+    steps = itertools.count()  # one sequence over all the teacher's moves: each differs from the last
+    await teacher_moves(move, table, [], 5, steps)  # first renders (caches, the side tabs) are not the figure
     await quiet_cpu_rate(server)  # the server's start-up work (the control lab's warm-up) is done
-    alone, _ = await teacher_moves(move, table, [], moves)
+    alone, _ = await teacher_moves(move, table, [], moves, steps)
     print(f"teacher ({where}) alone {summary(alone)}")
     before = server.status()
     followers = await connect_all(server.url, n)
     await quiet_cpu_rate(server)  # the hall has arrived: every follower's page is built and disabled
     during = server.status()
     cpu, ours = server.cpu_seconds(), time.process_time()
-    with_hall, latencies = await teacher_moves(move, table, followers, moves)
+    with_hall, latencies = await teacher_moves(move, table, followers, moves, steps)
     cpu, ours = server.cpu_seconds() - cpu, time.process_time() - ours
     print(f"{n} followers, per follower   {summary(latencies)}")
     print(f"teacher with {n} followers    {summary(with_hall)}")
@@ -544,15 +551,10 @@ async def lecture(
     )
     # Some step out to explore and move their own sliders while the others follow.
     out = followers[:explorers]
-    known = [set(c.elements) for c in out]
-    for c in out:
-        await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
-    for c, k in zip(out, known, strict=True):
-        await c.wait_for(lambda c=c, k=k: _own_view(c, k), 60)
+    owns = await explore_all(out)
     await asyncio.sleep(2.0)
     explored = server.status()
     stamps: list[tuple[float, float]] = []
-    owns = [set(c.elements) - k for c, k in zip(out, known, strict=True)]
     lost = await asyncio.gather(
         *(slider_round_trips(c, rate, seconds, stamps, own) for c, own in zip(out, owns, strict=True))
     )
@@ -595,11 +597,7 @@ async def lecture(
     # leaked; viser's callback pool (up to 32 idle threads) and the allocator's arenas stay once grown.
     for _ in range(halls - 1):
         hall = await connect_all(server.url, n)
-        known = [set(c.elements) for c in hall[:explorers]]
-        for c in hall[:explorers]:
-            await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
-        for c, k in zip(hall, known, strict=False):
-            await c.wait_for(lambda c=c, k=k: _own_view(c, k), 60)
+        await explore_all(hall[:explorers])
         await close_all(hall)
         await asyncio.sleep(8.0)
         after.append(server.status())
@@ -610,6 +608,16 @@ async def lecture(
         + f" MB; threads {base['threads']}, {before['threads']}, after each hall "
         + " -> ".join(str(a["threads"]) for a in after)
     )
+
+
+async def explore_all(clients: list[ViserClient]) -> list[set[str]]:
+    """Each follower presses "Explore on my own"; once every own view has arrived whole, their uuids."""
+    known = [set(c.elements) for c in clients]
+    for c in clients:
+        await c.send(c.find("GuiButtonMessage", "Explore on my own"), True)
+    for c, k in zip(clients, known, strict=True):
+        await c.wait_for(lambda c=c, k=k: _own_view(c, k), 60)
+    return [set(c.elements) - k for c, k in zip(clients, known, strict=True)]
 
 
 def _own_view(client: ViserClient, known: set[str]) -> bool:
@@ -646,6 +654,8 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if any(n < 1 for n in a.clients) or a.rate <= 0 or a.seconds <= 0 or a.halls < 1 or a.moves < 1:
         ap.error("--clients, --rate, --seconds, --halls and --moves must be positive")
+    if a.explorers < 0 or a.heavy_clients < 0:
+        ap.error("--explorers and --heavy-clients must be 0 or more")
     print(f"server: python -m app from {a.app_dir} {' '.join(a.server_arg)}; {os.cpu_count()} cores")
     for n in a.clients if a.scenario != "connect" else [0]:
         # Other programs on the machine take cores too: their load is printed beside each figure.

@@ -34,7 +34,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from ..panels.motion import DURATION
-from .chromium import CHROMIUM_ARGS, chromium_path, free_port
+from .chromium import CHROMIUM_ARGS, browser_tools, free_port
 from .load import close_all, connect_all
 
 CELL = '[data-quantity="Gamma1"]'
@@ -242,13 +242,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--tabs must be 0 or more")
     if not args.playback > 0:
         parser.error("--playback must be a positive number of seconds")
-    chromium = chromium_path()
-    if chromium is None:
-        parser.error("needs Debian's chromium: apt-get install -y chromium")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        parser.error("needs Playwright, from the test extra: pip install -e '.[test]'")
+    chromium, sync_playwright = browser_tools(parser)
 
     from ..server import start
     from .bare import serve
