@@ -69,6 +69,11 @@ def test_quick_connect_and_close_cycles_leave_nothing_behind(served):
     settle(served, threads=len(baseline["threads"]))
     assert len(served.views) == 0 and served.views.pending() == 0
     assert sorted(our_threads()) == baseline["threads"]
+    # The last callback may still hold its view in a local for a moment after the bookkeeping said
+    # done (it is closing it): give the views a few seconds to go, then they must be gone.
+    deadline = time.monotonic() + 10.0
+    while alive(ArmView) > baseline["views"] and time.monotonic() < deadline:
+        time.sleep(0.2)
     assert alive(ArmView) == baseline["views"] and alive(Session) == baseline["sessions"]
     assert alive(viser.ClientHandle) <= baseline["clients"]
 
