@@ -11,9 +11,10 @@ ratio app / bare:
   compares the text, so the first DOM change does not count), with the 3D canvas shown and hidden;
 - main-thread time per slider step: Chromium's own count of the main thread's task time (CDP
   ``Performance.getMetrics``, TaskDuration) over a series of steps, less what the page spends idle for
-  as long (the 3D view renders continuously), and the long tasks (> 50 ms) it saw;
-- playback (the app only): torque text updates and arm updates per second while the motion player
-  plays, and how far the player's clock advanced against the wall clock (1.00: it keeps real time);
+  as long, and the long tasks (> 50 ms) it saw;
+- playback: torque text updates and arm updates per second while the motion player plays (the bare
+  page's player turns its boxes and rewrites its cell at the app's frame rate), and how far the
+  player's clock advanced against the wall clock (1.00: it keeps real time);
 - server: the time the session worker takes to recompute and push one update, with ``--tabs`` other
   tabs open on the app meanwhile (lightweight websocket clients, default 50); and apart, the passes of
   the Newton–Euler and Properties tabs, which follow the update in a window of their own at 4 Hz at most.
@@ -57,10 +58,11 @@ _ARM = """(cell) => { window.__latency = new Promise(resolve => {
 _LONG_TASKS = """() => { window.__longTasks = []; new PerformanceObserver(list => {
   for (const e of list.getEntries()) window.__longTasks.push(e.duration); }).observe({type: 'longtask'}); }"""
 
-# Counts, for ``seconds``, the changes of the torque text and of link 1's rotation (polled each frame).
-_COUNT_UPDATES = """async (seconds) => {
+# Counts, for ``seconds``, the changes of the torque text and of a moving node's rotation (polled each
+# frame: link 1 in the app, a box in the bare page).
+_COUNT_UPDATES = """async ([seconds, node]) => {
   const cell = () => document.querySelector('[data-quantity="Gamma1"]');
-  const link = () => window.__viserMutable.nodeRefFromName['/arm/link1'];
+  const link = () => window.__viserMutable.nodeRefFromName[node];
   const time = () => parseFloat(document.querySelectorAll('[role=slider]')[window.__timeSlider]
     .getAttribute('aria-valuenow'));
   let text = cell().innerText, z = link().quaternion.z, texts = 0, arms = 0;
@@ -180,18 +182,22 @@ def _measure(browser, url: str, fig: Figures, args: argparse.Namespace) -> None:
     context.close()
 
 
-def _playback(browser, url: str, fig: Figures, seconds: float) -> None:
-    """Play the app's motion for ``seconds`` with the canvas shown, then hidden; count the updates."""
+MOVING = {"app": "/arm/link1", "bare": "/box0"}  # the node whose turns count as the arm's updates
+
+
+def _playback(browser, url: str, fig: Figures, seconds: float, node: str) -> None:
+    """Play the motion for ``seconds`` with the canvas shown, then hidden; count the updates."""
     context, page = _open(browser, url)
     time.sleep(1.0)
-    page.get_by_role("tab", name="Motion").click()
+    if node == MOVING["app"]:
+        page.get_by_role("tab", name="Motion").click()
     page.evaluate(_FIND_TIME_SLIDER, DURATION)
     for hidden in (False, True):
         if hidden:
             page.add_style_tag(content=HIDE_CANVAS)
         page.get_by_role("button", name="Play from the current state").click()
         time.sleep(0.5)
-        r = page.evaluate(_COUNT_UPDATES, seconds)
+        r = page.evaluate(_COUNT_UPDATES, [seconds, node])
         page.get_by_role("button", name="Pause").click()
         suffix = "hidden" if hidden else "shown"
         for key, value in r.items():
@@ -266,7 +272,9 @@ def main(argv: list[str] | None = None) -> int:
                             session = app.views[key].session
                             server_ms += [s * 1e3 for s in session.render_seconds]
                             side_ms += [s * 1e3 for s in session.side_seconds]
-            _playback(browser, urls["app"], figures["app"], args.playback)
+            for _ in range(args.rounds):
+                for name in ("app", "bare"):
+                    _playback(browser, urls[name], figures[name], args.playback, MOVING[name])
             browser.close()
     finally:
         tabs.close()
@@ -295,7 +303,7 @@ def main(argv: list[str] | None = None) -> int:
         )
         if key.startswith("clock"):
             bound = "1.00: real time"
-        print(_row(f"playback: {key} per second", med(values), None, "/s", bound))
+        print(_row(f"playback: {key} per second", med(values), med(b.playback[key]), "/s", bound))
     print(f"  (with {args.tabs} other tabs open on the app: lightweight websocket clients, app.bench.load)")
     print(_row("server recompute + push per update, median", med(server_ms), None, "ms", "<= 3 ms"))
     print(_row("server recompute + push per update, p95", percentile(server_ms, 0.95), None, "ms", ""))

@@ -1,0 +1,53 @@
+"""The bare viser page the browser benchmarks compare the app with: it plays as the app's player does
+(same frame rate, same length, the time slider at the same rate), and stops when told."""
+
+from __future__ import annotations
+
+import asyncio
+
+from app.bench import bare
+from app.bench.chromium import free_port
+from app.bench.viser_client import ViserClient
+from app.panels import motion
+from tests.aio import run_async
+
+
+def test_the_bare_page_plays_at_the_apps_rates():
+    assert (bare.FPS, bare.DURATION, bare.SLIDER_EVERY) == (
+        motion.FPS,
+        motion.DURATION,
+        motion.CONTROLS_EVERY,
+    )
+
+
+def test_the_bare_page_plays_and_pauses():
+    server = bare.serve(free_port())
+
+    async def session() -> tuple[int, int, float, int]:
+        client = ViserClient(f"ws://127.0.0.1:{server.get_port()}")
+        await client.connect()
+        await client.wait_for(
+            lambda: any(e.props.get("label") == "Pause" for e in client.elements.values()), 10
+        )
+        cell = client.find("GuiHtmlMessage", contains="Gamma1")
+        clock = client.find("GuiSliderMessage", label="time [s]")
+        frames = []
+        client.on_message = lambda m: frames.append(m) if m.get("uuid") == cell else None
+        await client.send(client.find("GuiButtonMessage", label="Play from the current state"), True)
+        await asyncio.sleep(1.0)
+        played, shown_clock = len(frames), float(client.elements[clock].value)
+        await client.send(client.find("GuiButtonMessage", label="Pause"), True)
+        await asyncio.sleep(0.3)
+        paused = len(frames)
+        await asyncio.sleep(0.5)
+        after = len(frames)
+        await client.close()
+        return played, paused, shown_clock, after
+
+    try:
+        played, paused, shown_clock, after = run_async(session())
+    finally:
+        server.stop()
+    assert played >= 10  # at 40 frames a second, a second of play on a busy machine
+    assert 0.5 <= shown_clock <= 1.2  # the time slider follows the wall clock
+    assert after == paused  # paused: no more frames
