@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import lessons
+from app.panels.controls import FOLLOW_EVERY
 from app.panels.motion import RELEASE, SINUSOID, with_cursor
 from dynamics import Params
 from dynamics.simulation import sinusoid
@@ -26,6 +27,25 @@ def test_playing_a_sinusoid_puts_its_states_in_the_session(view):
     assert 0 < clock < 2
     np.testing.assert_allclose(st.q, expected.q[0], atol=5e-4)  # linear between 10 ms samples
     assert view.session.wait_rendered()
+
+
+def test_the_joint_sliders_follow_a_playing_motion_twice_a_second_and_catch_up_on_pause(view):
+    m = view.motion
+    m.gui_kind.value = SINUSOID
+    follows = []
+    shown = m._on_frame
+    m._on_frame = lambda st: (follows.append(time.monotonic()), shown(st))
+    try:
+        m.play()
+        time.sleep(1.6)
+        m.stop()  # the Pause button
+    finally:
+        m._on_frame = shown
+    gaps = np.diff(follows[:-1])  # the last: the pause's catch-up
+    assert len(follows) >= 3 and gaps.min() >= FOLLOW_EVERY - 0.03
+    slider = view.controls.sliders["q", 0]
+    assert slider.value == pytest.approx(np.rad2deg(view.session.state.q[0]), abs=1e-9)
+    assert m.gui_time.value == pytest.approx(m.player.clock, abs=0.006)
 
 
 def test_the_player_keeps_real_time_when_frames_are_slow(view):

@@ -16,7 +16,7 @@ def test_the_bare_page_plays_at_the_apps_rates():
     assert (bare.FPS, bare.DURATION, bare.SLIDER_EVERY) == (
         motion.FPS,
         motion.DURATION,
-        motion.CONTROLS_EVERY,
+        motion.CLOCK_EVERY,
     )
 
 

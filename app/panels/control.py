@@ -43,6 +43,7 @@ from ..safe_text import Notice, text_html
 from ..session import Session
 from ..state import ArmState
 from ..theme import PART_COLORS, TOTAL_COLOR
+from .controls import FOLLOW_EVERY
 from .ghost import Ghost
 from .motion import with_cursor
 
@@ -253,8 +254,9 @@ class ControlPanel:
         self.gui_replay.on_click(lambda _: self.play())
         self.gui_clear.on_click(lambda _: self._clear())
         self.player = Player(
-            self._show_frame, self._duration, FPS, "control-player", every={"charts": CHART_EVERY}
-        )
+            self._show_frame, self._duration, FPS, "control-player",
+            every={"charts": CHART_EVERY, "joints": FOLLOW_EVERY},
+        )  # fmt: skip
 
     @staticmethod
     def _torque_chart(gui: viser.GuiApi, j: int) -> viser.GuiUplotHandle:
@@ -491,7 +493,8 @@ class ControlPanel:
         i = min(round(clock * run.hardware.rate), len(run.t) - 1)
         q, qd, qdd = (tuple(float(v) for v in a[i]) for a in (run.q, run.qd, run.qdd))
         self.session.update(lambda s: replace(s, q=q, qd=qd, qdd=qdd, gravity=True, friction=True))
-        self._show_state(self.session.state)
+        if "joints" in due:
+            self._show_state(self.session.state)
         self.ghost.show((float(run.q_ref[i, 0]), float(run.q_ref[i, 1])))
         if "charts" in due:
             self._draw_charts(float(run.t[i]))

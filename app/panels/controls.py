@@ -29,6 +29,12 @@ HINTS = {
     "qdd": "joint acceleration θ̈{j}",
 }
 
+# s between updates of the joint sliders while a player drives the arm (the motion, the control lab's
+# replay): each slider update costs a browser without a GPU ~1 ms of its main thread, and a number that
+# changes 40 times a second cannot be read anyway; the arm, the torques and the time slider follow
+# every frame, and the sliders catch up when the player stops.
+FOLLOW_EVERY = 0.5
+
 
 def to_si(name: str, value: float) -> float:
     return float(np.deg2rad(value)) if name == "q" else float(value)

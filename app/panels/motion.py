@@ -28,6 +28,7 @@ from ..safe_text import Notice
 from ..session import Session
 from ..state import ArmState
 from ..theme import PART_COLORS, TOTAL_COLOR
+from .controls import FOLLOW_EVERY
 
 DURATION = 10.0  # s, the length of every motion
 PLOT_SAMPLES = 250
@@ -35,7 +36,7 @@ FPS = 40.0  # frames a second a tab's player shows at most (a broadcast view: BR
 # A shared or lecture view sends every frame to every page: at 100 pages, 40 frames a second would take
 # the server's core.
 BROADCAST_FPS = 20.0
-CONTROLS_EVERY = 0.1  # s between updates of the sliders that follow the motion
+CLOCK_EVERY = 0.1  # s between updates of the time slider while playing (the joint sliders: FOLLOW_EVERY)
 CHART_EVERY = 0.25  # s between updates of the charts' cursor (each one resends the charts)
 SINUSOID, RELEASE = "sinusoid per joint", "release (Γ = 0)"
 CURSOR_AWAY = -1e3  # the cursor series' value off the cursor: far below its [0, 1] scale
@@ -90,7 +91,8 @@ class MotionPanel:
         self.gui_time.on_update(self._scrub)
         self.player = Player(
             self._frame, lambda: DURATION, fps, "motion-player",
-            every={"controls": CONTROLS_EVERY, "charts": CHART_EVERY}, loop=lambda: bool(self.gui_loop.value),
+            every={"clock": CLOCK_EVERY, "joints": FOLLOW_EVERY, "charts": CHART_EVERY},
+            loop=lambda: bool(self.gui_loop.value),
         )  # fmt: skip
 
     @staticmethod
@@ -170,22 +172,24 @@ class MotionPanel:
             return
         self.pause()
         self.player.clock = float(self.gui_time.value)
-        self._show(self.player.clock, controls=True, charts=True)
+        self._show(self.player.clock, frozenset(self.player.every))
 
     def _frame(self, clock: float, due: frozenset[str]) -> None:
-        self._show(clock, controls="controls" in due, charts="charts" in due)
+        self._show(clock, due)
 
-    def _show(self, clock: float, controls: bool, charts: bool) -> None:
+    def _show(self, clock: float, due: frozenset[str]) -> None:
+        """The motion at ``clock``: the arm and the numbers, and the throttled parts that are ``due``."""
         with self._lock:
             motion, plots = self._motion, self._plots
         if motion is None:
             return
         q, qd, qdd = motion.at(clock)
         self.session.update(lambda s: replace(s, q=tuple(q), qd=tuple(qd), qdd=tuple(qdd)))
-        if controls:
+        if "joints" in due:
             self._on_frame(self.session.state)
+        if "clock" in due:
             self.gui_time.value = round(clock, 2)
-        if charts:
+        if "charts" in due:
             for j, handle in enumerate(self.gui_plot):
                 handle.data = with_cursor(plots[f"torque{j}"], clock)
 
