@@ -43,6 +43,9 @@ class Player:
         self.lock = threading.RLock()  # held while a frame is shown (pause() waits for it); hold it to change
         # what frames read
         self._closed = threading.Event()
+        # Told True when the player starts and False when it stops (paused, at the end, a frame failed);
+        # from the caller's or the player's thread: keep it short, and take no lock a frame holds.
+        self.on_playing: Callable[[bool], None] = lambda _: None
         self._thread = threading.Thread(target=self._run, name=name, daemon=True)
         self._thread.start()
 
@@ -56,12 +59,14 @@ class Player:
             self.clock = start
             self._anchor = (time.monotonic(), start)
         self._playing.set()
+        self.on_playing(True)
 
     def pause(self) -> None:
         """Stop playing; returns once no frame is being shown."""
         self._playing.clear()
         with self.lock:
             pass
+        self.on_playing(False)
 
     def close(self) -> None:
         """Stop the thread for good (the tab left)."""
@@ -90,7 +95,7 @@ class Player:
             if self._closed.is_set():
                 return
             start = time.monotonic()
-            at_end = False
+            at_end = failed = False
             with self.lock:
                 if not self._playing.is_set():  # paused while this frame waited
                     continue
@@ -103,6 +108,9 @@ class Player:
                 except Exception:
                     log.exception("a frame at %.3f s failed: the player pauses", self.clock)
                     self._playing.clear()
+                    failed = True
             if at_end:
                 self._playing.clear()
+            if at_end or failed:
+                self.on_playing(False)
             time.sleep(max(0.0, 1.0 / self.fps - (time.monotonic() - start)))

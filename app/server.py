@@ -52,6 +52,9 @@ log = logging.getLogger(__name__)
 # The Newton–Euler and Properties tabs follow a burst of changes at this period (s) at most, and its last
 # state always: the server cannot tell whether a page shows them, and they cost twice the rest.
 SIDE_TAB_EVERY = 0.25
+# ... and once a second while a player (the motion, the control lab's replay) drives the arm: a page
+# without a GPU spends ~2.5 ms of each frame on their updates even with the tabs hidden.
+SIDE_TAB_PLAYING_EVERY = 1.0
 # Where the camera looks from: in front of the vertical plane, or above the horizontal one.
 CAMERA = {True: ((0.2, -0.78, 0.22), (0.2, 0.0, 0.02)), False: ((0.2, -0.5, 0.62), (0.2, 0.0, 0.0))}
 
@@ -133,10 +136,18 @@ class ArmView:
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
         for panel in (self.scene, self.torques, self.equations, self.lessons):
             session.subscribe(panel.render)
-        for panel in (self.newton_euler, self.properties):  # tabs beside the torques': 2/3 of the work
-            session.subscribe(panel.render, every=SIDE_TAB_EVERY)
+        self._side = (self.newton_euler.render, self.properties.render)  # tabs beside the torques'
+        for render in self._side:  # 2/3 of the work
+            session.subscribe(render, every=SIDE_TAB_EVERY)
+        for player in (self.motion.player, self.control.player):
+            player.on_playing = self._pace_side_tabs
         session.subscribe(self._follow_plane)
         session.on_refused(self._refused)
+
+    def _pace_side_tabs(self, _: bool) -> None:
+        playing = self.motion.player.playing or self.control.player.playing
+        for render in self._side:
+            self.session.pace(render, SIDE_TAB_PLAYING_EVERY if playing else SIDE_TAB_EVERY)
 
     def _user_input(self) -> None:
         """A student moved a joint slider: the players let go of the arm."""

@@ -115,6 +115,14 @@ class Session:
             self._version += 1
             self._cond.notify_all()
 
+    def pace(self, renderer: Renderer, every: float) -> None:
+        """Let ``renderer`` render at most every ``every`` s from now on (it still gets the last state)."""
+        with self._cond:
+            for s in self._subscribers:
+                if s.render is renderer:
+                    s.every = every
+            self._cond.notify_all()
+
     def unsubscribe(self, renderer: Renderer) -> None:
         """Stop calling ``renderer``."""
         with self._cond:

@@ -10,6 +10,7 @@ import pytest
 import lessons
 from app.panels.controls import FOLLOW_EVERY
 from app.panels.motion import RELEASE, SINUSOID, with_cursor
+from app.server import SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
 from dynamics import Params
 from dynamics.simulation import sinusoid
 
@@ -46,6 +47,19 @@ def test_the_joint_sliders_follow_a_playing_motion_twice_a_second_and_catch_up_o
     slider = view.controls.sliders["q", 0]
     assert slider.value == pytest.approx(np.rad2deg(view.session.state.q[0]), abs=1e-9)
     assert m.gui_time.value == pytest.approx(m.player.clock, abs=0.006)
+
+
+def test_the_side_tabs_follow_once_a_second_while_a_player_plays(view):
+    def paces() -> set[float]:
+        side = (view.newton_euler.render, view.properties.render)
+        return {s.every for s in view.session._subscribers if s.render in side}
+
+    assert paces() == {SIDE_TAB_EVERY}
+    view.motion.gui_kind.value = SINUSOID
+    view.motion.play()
+    assert paces() == {SIDE_TAB_PLAYING_EVERY}
+    view.motion.stop()
+    assert paces() == {SIDE_TAB_EVERY}
 
 
 def test_the_player_keeps_real_time_when_frames_are_slow(view):

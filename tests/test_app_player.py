@@ -95,6 +95,20 @@ def test_a_failing_frame_pauses_the_player_and_it_plays_again(make):
     assert frames.seen[-1][1] == 0.3
 
 
+@pytest.mark.parametrize("stop", ["pause", "end", "failure"])
+def test_the_player_says_when_it_starts_and_stops(make, stop):
+    frames = Frames(fail_at=0.1 if stop == "failure" else None)
+    player = make(frames, duration=0.3 if stop == "end" else 5.0)
+    told: list[bool] = []
+    player.on_playing = told.append
+    player.play()
+    if stop == "pause":
+        wait_until(lambda: len(frames.seen) >= 2)
+        player.pause()
+    wait_until(lambda: not player.playing and len(told) == 2)
+    assert told == [True, False]
+
+
 def test_fps_must_be_positive():
     with pytest.raises(ValueError, match="fps"):
         Player(lambda clock, due: None, lambda: 1.0, 0.0, "bad")
