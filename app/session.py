@@ -119,14 +119,14 @@ class Session:
         """Let ``renderer`` render at most every ``every`` s from now on (it still gets the last state)."""
         with self._cond:
             for s in self._subscribers:
-                if s.render is renderer:
+                if s.render == renderer:  # ==: a bound method is made anew at each access
                     s.every = every
             self._cond.notify_all()
 
     def unsubscribe(self, renderer: Renderer) -> None:
         """Stop calling ``renderer``."""
         with self._cond:
-            self._subscribers = [s for s in self._subscribers if s.render is not renderer]
+            self._subscribers = [s for s in self._subscribers if s.render != renderer]
             self._cond.notify_all()
 
     def on_refused(self, listener: Refused) -> None:

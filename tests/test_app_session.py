@@ -86,6 +86,28 @@ def test_an_unsubscribed_renderer_is_not_called_again(session):
     assert len(r.seen) == calls
 
 
+def test_a_panels_render_method_is_found_again_to_unsubscribe_or_pace(session):
+    """``panel.render`` is a new bound method at each access: the session matches it by equality."""
+
+    class Panel:
+        def __init__(self) -> None:
+            self.seen = 0
+
+        def render(self, _) -> None:
+            self.seen += 1
+
+    panel = Panel()
+    session.subscribe(panel.render)
+    assert session.wait_rendered()
+    session.pace(panel.render, 2.5)
+    assert [s.every for s in session._subscribers if s.render == panel.render] == [2.5]
+    session.unsubscribe(panel.render)
+    calls = panel.seen
+    session.set(q=(0.4, 0.0))
+    assert session.wait_rendered()
+    assert panel.seen == calls
+
+
 def test_when_a_throttled_renderer_is_due_the_others_are_sent_before_it_renders():
     events: list[str] = []
     session = Session(flush=lambda: events.append("flush"))
