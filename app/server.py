@@ -52,8 +52,9 @@ log = logging.getLogger(__name__)
 # The Newton–Euler and Properties tabs follow a burst of changes at this period (s) at most, and its last
 # state always: the server cannot tell whether a page shows them, and they cost twice the rest.
 SIDE_TAB_EVERY = 0.25
-# ... and once a second while a player (the motion, the control lab's replay) drives the arm: a page
-# without a GPU spends ~2.5 ms of each frame on their updates even with the tabs hidden.
+# ... and once a second while a player (the motion, the control lab's replay) drives the arm: their pass
+# costs the server 2.5-4.5 ms, so a tab playing at 4 passes a second would take ~15 ms of a core each
+# second for tabs that are most often hidden (the page's own cost of them was not measurable).
 SIDE_TAB_PLAYING_EVERY = 1.0
 # Where the camera looks from: in front of the vertical plane, or above the horizontal one.
 CAMERA = {True: ((0.2, -0.78, 0.22), (0.2, 0.0, 0.02)), False: ((0.2, -0.5, 0.62), (0.2, 0.0, 0.0))}
