@@ -7,7 +7,10 @@ viser page of ``app.bench.bare``, records a Chromium trace over ``--steps`` real
 slider of each, and prints the median wait per frame and the keydown → torque text latency; then, for
 the app, the same with one more group of scene nodes hidden at a time (the floor grid, the labels, the
 frames R0-R2, the dial tracks, the markers, the gravity arrow), so that each group's share shows as a
-difference. Frames vary by a few ms between runs: compare within one run.
+difference. Then, for both pages, the same trace during ``--playback`` seconds of the motion player
+with the canvas shown: frames a second and, per frame, the ReadPixels wait, the animation-frame
+callbacks (where the page applies the updates it was sent: React's GUI work and three.js) and
+layout + paint. Frames vary by a few ms between runs: compare within one run.
 """
 
 from __future__ import annotations
@@ -20,8 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from ..panels.motion import DURATION
 from .chromium import CHROMIUM_ARGS, browser_tools, free_port
-from .page import _open, _press
+from .page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press
 
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("floor grid", ("/floor",)),
@@ -33,8 +37,8 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
 )
 
 
-def frame_waits(trace: Path) -> list[float]:
-    """ms the renderer's main thread waited in ``GLES2::ReadPixels``, one entry per frame."""
+def main_thread_events(trace: Path) -> list[dict]:
+    """The complete events of the renderer's main thread in a Chromium trace."""
     data = json.loads(trace.read_text())
     events = data["traceEvents"] if isinstance(data, dict) else data
     names = {
@@ -43,11 +47,38 @@ def frame_waits(trace: Path) -> list[float]:
         if e.get("ph") == "M" and e.get("name") == "thread_name"
     }
     main = {key for key, name in names.items() if name == "CrRendererMain"}
-    return [
-        e["dur"] / 1e3
-        for e in events
-        if e.get("name") == "GLES2::ReadPixels" and "dur" in e and (e.get("pid"), e.get("tid")) in main
-    ]
+    return [e for e in events if e.get("ph") == "X" and "dur" in e and (e.get("pid"), e.get("tid")) in main]
+
+
+def frame_waits(trace: Path) -> list[float]:
+    """ms the renderer's main thread waited in ``GLES2::ReadPixels``, one entry per frame."""
+    return [e["dur"] / 1e3 for e in main_thread_events(trace) if e["name"] == "GLES2::ReadPixels"]
+
+
+def playback_costs(browser, page, label: str, seconds: float, node: str, out: Path) -> None:
+    """Trace ``seconds`` of the page's motion player (canvas shown) and print its per-frame costs."""
+    page.evaluate(_FIND_TIME_SLIDER, DURATION)
+    page.get_by_role("button", name="Play from the current state").click()
+    time.sleep(1.0)
+    trace = out / f"{len(list(out.iterdir()))}.json"
+    browser.start_tracing(page=page, path=str(trace), categories=["devtools.timeline", "gpu"])
+    page.evaluate(_COUNT_UPDATES, [seconds, node])
+    browser.stop_tracing()
+    page.get_by_role("button", name="Pause").click()
+    events = main_thread_events(trace)
+    span = (max(e["ts"] + e["dur"] for e in events) - min(e["ts"] for e in events)) / 1e6
+    total: dict[str, float] = {}
+    for e in events:
+        total[e["name"]] = total.get(e["name"], 0.0) + e["dur"] / 1e3
+    waits = [e["dur"] / 1e3 for e in events if e["name"] == "GLES2::ReadPixels"]
+    n = max(1, len(waits))
+    layout = sum(total.get(k, 0.0) for k in ("Layout", "UpdateLayoutTree", "Paint", "PrePaint"))
+    print(
+        f"  {label:<28} playing: {len(waits) / span:4.1f} frames/s; per frame ReadPixels "
+        f"{statistics.median(waits) if waits else float('nan'):5.1f} ms, animation callbacks "
+        f"{total.get('FireAnimationFrame', 0.0) / n:5.1f} ms, layout + paint {layout / n:4.1f} ms",
+        flush=True,
+    )
 
 
 def measure(browser, page, steps: int, label: str, out: Path) -> None:
@@ -70,9 +101,12 @@ def main(argv: list[str] | None = None) -> int:
         prog="python -m app.bench.frames", description=(__doc__ or "").split("\n\n")[0]
     )
     ap.add_argument("--steps", type=int, default=12, help="key presses per measurement (12)")
+    ap.add_argument("--playback", type=float, default=3.0, help="seconds of playback traced (3)")
     a = ap.parse_args(argv)
     if a.steps < 3:
         ap.error("--steps must be at least 3")
+    if not 0.5 <= a.playback <= 60:
+        ap.error("--playback must be between 0.5 and 60 seconds")
     chromium, sync_playwright = browser_tools(ap)
 
     from ..server import start
@@ -86,12 +120,16 @@ def main(argv: list[str] | None = None) -> int:
             context, page = _open(browser, f"http://127.0.0.1:{bare.get_port()}")
             time.sleep(3.0)  # the 3D scene arrives after the GUI
             measure(browser, page, a.steps, "bare viser (three boxes)", out)
+            playback_costs(browser, page, "bare viser", a.playback, MOVING["bare"], out)
             context.close()
             context, page = _open(browser, f"http://127.0.0.1:{app.server.get_port()}")
             time.sleep(3.0)
             client = list(app.server.get_clients().values())[-1]
             scene = app.views.all()[client.client_id].scene.scene
             measure(browser, page, a.steps, "the app", out)
+            page.get_by_role("tab", name="Motion").click()
+            playback_costs(browser, page, "the app", a.playback, MOVING["app"], out)
+            page.get_by_role("tab", name="Arm").click()
             hidden: list[str] = []
             for name, nodes in GROUPS:
                 for node in nodes:

@@ -1,12 +1,15 @@
-"""The bare viser page the browser benchmarks compare the app with: it plays as the app's player does
-(same frame rate, same length, the time slider at the same rate), and stops when told."""
+"""The benchmarks' own pieces: the bare viser page they compare the app with plays as the app's player
+does (same frame rate, same length, the time slider at the same rate) and stops when told; a Chromium
+trace is read on the renderer's main thread only."""
 
 from __future__ import annotations
 
 import asyncio
+import json
 
 from app.bench import bare
 from app.bench.chromium import free_port
+from app.bench.frames import frame_waits, main_thread_events
 from app.bench.viser_client import ViserClient
 from app.panels import motion
 from tests.aio import run_async
@@ -51,3 +54,20 @@ def test_the_bare_page_plays_and_pauses():
     assert played >= 10  # at 40 frames a second, a second of play on a busy machine
     assert 0.5 <= shown_clock <= 1.2  # the time slider follows the wall clock
     assert after == paused  # paused: no more frames
+
+
+def test_frame_waits_reads_the_renderers_main_thread_only(tmp_path):
+    trace = tmp_path / "trace.json"
+    meta = [
+        {"ph": "M", "name": "thread_name", "pid": 1, "tid": 7, "args": {"name": "CrRendererMain"}},
+        {"ph": "M", "name": "thread_name", "pid": 1, "tid": 8, "args": {"name": "Compositor"}},
+    ]
+    events = [
+        {"ph": "X", "name": "GLES2::ReadPixels", "pid": 1, "tid": 7, "ts": 0, "dur": 25_000},
+        {"ph": "X", "name": "GLES2::ReadPixels", "pid": 1, "tid": 8, "ts": 0, "dur": 99_000},
+        {"ph": "X", "name": "FireAnimationFrame", "pid": 1, "tid": 7, "ts": 30_000, "dur": 4_000},
+        {"ph": "B", "name": "GLES2::ReadPixels", "pid": 1, "tid": 7, "ts": 40_000},
+    ]
+    trace.write_text(json.dumps({"traceEvents": meta + events}))
+    assert frame_waits(trace) == [25.0]
+    assert [e["name"] for e in main_thread_events(trace)] == ["GLES2::ReadPixels", "FireAnimationFrame"]
