@@ -63,10 +63,12 @@ class Player:
 
     def pause(self) -> None:
         """Stop playing; returns once no frame is being shown."""
+        was_playing = self._playing.is_set()
         self._playing.clear()
         with self.lock:
             pass
-        self.on_playing(False)
+        if was_playing:  # a pause of a paused player (every slider move asks for one) tells nobody
+            self.on_playing(False)
 
     def close(self) -> None:
         """Stop the thread for good (the tab left)."""

@@ -119,9 +119,9 @@ class Session:
         """Let ``renderer`` render at most every ``every`` s from now on (it still gets the last state)."""
         with self._cond:
             for s in self._subscribers:
-                if s.render == renderer:  # ==: a bound method is made anew at each access
+                if s.render == renderer and s.every != every:  # ==: a bound method is made anew each time
                     s.every = every
-            self._cond.notify_all()
+                    self._cond.notify_all()  # the worker's wait for it is another length now
 
     def unsubscribe(self, renderer: Renderer) -> None:
         """Stop calling ``renderer``."""

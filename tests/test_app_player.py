@@ -109,6 +109,18 @@ def test_the_player_says_when_it_starts_and_stops(make, stop):
     assert told == [True, False]
 
 
+def test_pausing_a_paused_player_tells_nobody(make):
+    player = make(Frames(), duration=5.0)
+    told: list[bool] = []
+    player.on_playing = told.append
+    player.pause()  # what every slider move asks for
+    assert told == []
+    player.play()
+    player.pause()
+    player.pause()
+    assert told == [True, False]
+
+
 def test_fps_must_be_positive():
     with pytest.raises(ValueError, match="fps"):
         Player(lambda clock, due: None, lambda: 1.0, 0.0, "bad")

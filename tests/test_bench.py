@@ -1,6 +1,6 @@
-"""The benchmarks' own pieces: the bare viser page they compare the app with plays as the app's player
-does (same frame rate, same length, the time slider at the same rate) and stops when told; a Chromium
-trace is read on the renderer's main thread only."""
+"""The benchmarks' own pieces: the bare viser page they compare the app with plays (at the app's
+player's rates, which it imports) and stops when told; a Chromium trace is read on the renderer's main
+thread only."""
 
 from __future__ import annotations
 
@@ -11,16 +11,7 @@ from app.bench import bare
 from app.bench.chromium import free_port
 from app.bench.frames import frame_waits, main_thread_events
 from app.bench.viser_client import ViserClient
-from app.panels import motion
 from tests.aio import run_async
-
-
-def test_the_bare_page_plays_at_the_apps_rates():
-    assert (bare.FPS, bare.DURATION, bare.SLIDER_EVERY) == (
-        motion.FPS,
-        motion.DURATION,
-        motion.CLOCK_EVERY,
-    )
 
 
 def test_the_bare_page_plays_and_pauses():

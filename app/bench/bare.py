@@ -17,9 +17,9 @@ import time
 
 import viser
 
-FPS = 40.0  # the app's player: app.panels.motion.FPS
-DURATION = 10.0  # s: app.panels.motion.DURATION, which the benchmark finds the time slider by
-SLIDER_EVERY = 0.1  # s between the time slider's updates, as the app's
+# The app's player's rates (its frames a second, the time slider's updates) and the motion's length, by
+# which the benchmark finds the time slider.
+from ..panels.motion import CLOCK_EVERY, DURATION, FPS
 
 
 def serve(port: int) -> viser.ViserServer:
@@ -57,7 +57,7 @@ def serve(port: int) -> viser.ViserServer:
             while playing.is_set():
                 t = (time.monotonic() - start) % DURATION
                 show(math.sin(2 * math.pi * t / 4.0))
-                if time.monotonic() - last_slider >= SLIDER_EVERY:
+                if time.monotonic() - last_slider >= CLOCK_EVERY:
                     clock.value, last_slider = round(t, 2), time.monotonic()
                 time.sleep(1.0 / FPS)
 

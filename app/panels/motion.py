@@ -90,7 +90,7 @@ class MotionPanel:
         self.gui_pause.on_click(lambda _: self.stop())
         self.gui_time.on_update(self._scrub)
         self.player = Player(
-            self._frame, lambda: DURATION, fps, "motion-player",
+            self._show, lambda: DURATION, fps, "motion-player",
             every={"clock": CLOCK_EVERY, "joints": FOLLOW_EVERY, "charts": CHART_EVERY},
             loop=lambda: bool(self.gui_loop.value),
         )  # fmt: skip
@@ -173,9 +173,6 @@ class MotionPanel:
         self.pause()
         self.player.clock = float(self.gui_time.value)
         self._show(self.player.clock, frozenset(self.player.every))
-
-    def _frame(self, clock: float, due: frozenset[str]) -> None:
-        self._show(clock, due)
 
     def _show(self, clock: float, due: frozenset[str]) -> None:
         """The motion at ``clock``: the arm and the numbers, and the throttled parts that are ``due``."""
