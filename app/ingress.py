@@ -12,7 +12,8 @@ message passes here first, whichever panel it is for:
   checked against the handle's own bounds: a number finite and within ``min``/``max`` (an integer
   where the value is one), a choice among ``options``, text of at most ``Limits.max_text`` characters,
   a button's ``True``. viser itself would set any attribute named in the message;
-- numbers in a camera message are finite; a localStorage answer is text;
+- numbers in a camera message are finite; a localStorage answer is text; a capture's answer (the page
+  answers ``app.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
 - an upload is for an upload button the page shows (not disabled), of a declared size within
   ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client (a button's own,
   smaller limit is ``app.uploads``');
@@ -43,14 +44,17 @@ import msgspec.msgpack
 import viser
 from viser import _messages
 
+from .first_paint import MAX_ANSWER_BYTES
+
 log = logging.getLogger(__name__)
 
 # What the page sends in this app (anything else is refused).
 CAMERA = "ViewerCameraMessage"
 GUI_UPDATE = "GuiUpdateMessage"
 STORAGE_ANSWER = "LocalStorageGetItemResponseMessage"
+RENDER_ANSWER = "GetRenderResponseMessage"  # the page's answer to app.first_paint's capture
 UPLOAD_START, UPLOAD_PART = "FileTransferStartUpload", "FileTransferPart"
-ALLOWED = frozenset({CAMERA, GUI_UPDATE, STORAGE_ANSWER, UPLOAD_START, UPLOAD_PART})
+ALLOWED = frozenset({CAMERA, GUI_UPDATE, STORAGE_ANSWER, RENDER_ANSWER, UPLOAD_START, UPLOAD_PART})
 UPLOAD_CHUNK = 512 * 1024  # what the page sends an upload in (viser 1.1.1's client)
 # The inputs a page lets a person change (a progress bar or an upload button is not edited by a value).
 EDITABLE = (
@@ -273,6 +277,10 @@ class Gate:
             texts = (message.value, message.error, message.request_uuid)
             ok = all(isinstance(x, str | None) for x in texts)
             return kind, None if ok else "localStorage answers are text"
+        if isinstance(message, _messages.GetRenderResponseMessage):
+            ok = isinstance(message.payload, bytes) and len(message.payload) <= MAX_ANSWER_BYTES
+            ok = ok and isinstance(message.render_uuid, str) and len(message.render_uuid) <= 100
+            return kind, None if ok else f"a capture's answer is at most {MAX_ANSWER_BYTES} bytes"
         return kind, "not a message this app accepts"
 
     def _upload_refusal(self, client_id: int, m: _messages.FileTransferStartUpload) -> str | None:

@@ -27,6 +27,7 @@ import viser
 import lessons
 
 from . import ingress, mathfont
+from .first_paint import send_then_hold_the_rest
 from .jobs import JobRunner, Owner
 from .lecture import Lecture, token_refusal
 from .panels.control import ControlPanel
@@ -69,7 +70,7 @@ class ArmView:
         scene: viser.SceneApi,
         session: Session,
         cameras: Callable[[], Iterable[viser.CameraHandle]] = tuple,
-        flush: Callable[[], None] = lambda: None,
+        send_first: Callable[[], None] = lambda: None,
         storage: viser.LocalStorageHandle | None = None,
         atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
         *,
@@ -105,12 +106,13 @@ class ArmView:
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
-        # The controls and the numbers go out first, in a message batch of their own: a browser without
-        # a GPU takes most of a second to set up the 3D scene, and the page is usable meanwhile.
+        # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
+        # painted them, app.first_paint): a browser without a GPU takes most of a second to mount the
+        # 3D scene and the labs, and the page is usable meanwhile.
         first = read(session.state)
         self.torques.render(first)
         self.equations.render(first)
-        flush()
+        send_first()
         self.scene = ArmScene(scene)
         with readouts.add_tab("Newton–Euler", viser.Icon.ROUTE):  # beside "Torques and equations"
             self.newton_euler = NewtonEulerPanel(gui, atomic)
@@ -378,7 +380,7 @@ def start(
                     client.scene,
                     Session(state, flush=client.flush, atomic=client.atomic),
                     lambda: [client.camera],
-                    client.flush,
+                    client.flush,  # built on a click: the page has long painted
                     client.local_storage,
                     client.atomic,
                     jobs=jobs.owner(client.client_id),
@@ -401,7 +403,7 @@ def start(
                 client.scene,
                 Session(flush=client.flush, atomic=client.atomic),
                 lambda: [client.camera],
-                client.flush,
+                lambda: send_then_hold_the_rest(client),  # the numbers and sliders paint first
                 client.local_storage,  # each student's lesson progress stays in their own browser
                 client.atomic,
                 jobs=jobs.owner(client.client_id),

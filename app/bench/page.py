@@ -5,7 +5,10 @@
 drives both in Debian's Chromium (Playwright, the ``test`` extra). Printed, for each page and as the
 ratio app / bare:
 
-- page load: from navigation to the torque cell in the DOM (a usable GUI), over fresh tabs;
+- page load, over fresh tabs: from navigation to the first frame painted with the torque cell and a
+  slider in it (an init script: a MutationObserver sees both, then the next animation frame, then a task
+  after it: that frame has been painted), the figure a student feels; and apart, to the moment
+  Playwright sees the cell (its own polling, which waits while the page is busy mounting the rest);
 - latency: from a real key press on the first slider (Playwright's keyboard; the timestamp is taken in
   the page at the keydown) to the moment the torque cell holds the new number (a MutationObserver that
   compares the text, so the first DOM change does not count), with the 3D canvas shown and hidden;
@@ -54,6 +57,14 @@ _ARM = """(cell) => { window.__latency = new Promise(resolve => {
   obs.observe(document.body, {subtree: true, childList: true, characterData: true});
 }); }"""
 
+# Sets window.__painted to the time (ms from navigation) of the first frame painted with the torque cell
+# and a slider: seen in the DOM, then the next animation frame, then a task after that frame.
+_PAINTED = """(() => { const obs = new MutationObserver(() => {
+  if (!document.querySelector('[data-quantity="Gamma1"]') || !document.querySelector('[role=slider]')) return;
+  obs.disconnect();
+  requestAnimationFrame(() => setTimeout(() => { window.__painted = performance.now(); }, 0));
+}); obs.observe(document, {subtree: true, childList: true}); })();"""
+
 # Long tasks seen since the page loaded (PerformanceObserver, buffered).
 _LONG_TASKS = """() => { window.__longTasks = []; new PerformanceObserver(list => {
   for (const e of list.getEntries()) window.__longTasks.push(e.duration); }).observe({type: 'longtask'}); }"""
@@ -101,7 +112,8 @@ def percentile(values: list[float], q: float) -> float:
 class Figures:
     """What was measured on one page, over all rounds."""
 
-    loads: list[float] = field(default_factory=list)  # s
+    loads: list[float] = field(default_factory=list)  # s, navigation -> torques and a slider painted
+    seen: list[float] = field(default_factory=list)  # s, navigation -> Playwright sees the torque cell
     shown: list[float] = field(default_factory=list)  # ms, keydown -> text, canvas shown
     hidden: list[float] = field(default_factory=list)  # ms, canvas hidden
     task_ms: list[float] = field(default_factory=list)  # main-thread ms per step, idle removed
@@ -117,17 +129,21 @@ def _open(browser, url: str):
     return context, page
 
 
-def _loads(browser, url: str, n: int) -> list[float]:
-    out = []
+def _loads(browser, url: str, n: int) -> tuple[list[float], list[float]]:
+    """(s to the torques and a slider painted, s to Playwright seeing the cell), for ``n`` fresh tabs."""
+    painted, seen = [], []
     for _ in range(n):
         context = browser.new_context(viewport={"width": 1400, "height": 900})
+        context.add_init_script(_PAINTED)
         page = context.new_page()
         start = time.perf_counter()
         page.goto(url)
         page.wait_for_selector(CELL, timeout=60_000)
-        out.append(time.perf_counter() - start)
+        seen.append(time.perf_counter() - start)
+        page.wait_for_function("() => window.__painted !== undefined", timeout=60_000)
+        painted.append(page.evaluate("() => window.__painted") / 1e3)
         context.close()
-    return out
+    return painted, seen
 
 
 def _press(page, i: int) -> float:
@@ -170,7 +186,9 @@ def _main_thread(page, steps: int) -> tuple[float, float]:
 
 
 def _measure(browser, url: str, fig: Figures, args: argparse.Namespace) -> None:
-    fig.loads += _loads(browser, url, args.loads)
+    painted, seen = _loads(browser, url, args.loads)
+    fig.loads += painted
+    fig.seen += seen
     context, page = _open(browser, url)
     time.sleep(1.0)  # the 3D scene arrives after the GUI
     fig.shown += _latencies(page, args.changes)
@@ -283,7 +301,8 @@ def main(argv: list[str] | None = None) -> int:
     a, b = figures["app"], figures["bare"]
     med: Callable[[list[float]], float] = statistics.median
     print(f"{'':<46} {'app':>9} {'bare':>9} {'':<5} {'ratio':>7}  target")
-    print(_row("page load to usable GUI, median", med(a.loads), med(b.loads), "s", "<= 1.2x"))
+    print(_row("page load to torques + sliders painted, median", med(a.loads), med(b.loads), "s", "<= 1.2x"))
+    print(_row("  to Playwright seeing the torques, median", med(a.seen), med(b.seen), "s", ""))
     for label, xa, xb in (("canvas shown", a.shown, b.shown), ("canvas hidden", a.hidden, b.hidden)):
         print(_row(f"keydown -> torque text, {label}, median", med(xa), med(xb), "ms", "<= 1.2x"))
         print(

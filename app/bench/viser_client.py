@@ -5,7 +5,8 @@ the websocket as the page does (subprotocol ``viser-v<version>``), decodes the s
 (8-byte sizes, a zstd-compressed msgpack body, raw binary buffers after it), keeps the GUI it was sent
 (uuid -> type and props) and sends what the page sends: a camera message first (viser counts a client
 as connected from then on), then ``GuiUpdateMessage`` values. It answers localStorage reads with
-"nothing stored", as a new browser would.
+"nothing stored", as a new browser would, and a capture request with an empty image (the page's own
+answer when it could not capture).
 
 Everything here is asyncio: hundreds of clients share one event loop in one process.
 """
@@ -176,6 +177,10 @@ class ViserClient:
                     "error": None,
                     "request_uuid": message["request_uuid"],
                 }
+            )
+        elif kind == "GetRenderRequestMessage":
+            await self.send_raw(
+                {"type": "GetRenderResponseMessage", "payload": b"", "render_uuid": message["render_uuid"]}
             )
         elif kind.startswith("Gui") and "props" in message and isinstance(uuid, str):
             self.elements[uuid] = GuiElement(kind, dict(message["props"]), message.get("value"), now)
