@@ -201,8 +201,10 @@ class Gate:
         self.server, self.limits, self.check_origin = server, limits, check_origin
         self.refused: Counter[str] = Counter()  # reason kind -> count
         self.paths: dict[int, str] = {}  # client -> its websocket's request path (the lecture's token)
-        # In lecture mode: whether a client may change the GUI every client shares (the teacher may).
+        # In lecture mode: whether a client may change the GUI every client shares (the teacher may),
+        # and what to call (in the event loop, with the client's id) when a client's input is let in.
         self.may_change_server_gui: Callable[[int], bool] | None = None
+        self.on_input: Callable[[int], None] | None = None
         self.recent: deque[tuple[int, str, str]] = deque(maxlen=200)  # (client, kind, reason)
         self._logged: Counter[int] = Counter()
 
@@ -233,6 +235,8 @@ class Gate:
                 if wait > 0:
                     await asyncio.sleep(wait)
                 if why is None:
+                    if kind == GUI_UPDATE and self.on_input is not None:
+                        self.on_input(client_id)
                     return raw
                 self._refuse(client_id, kind, why)
 

@@ -197,6 +197,9 @@ class Session:
                     self._render(readout, primary, start, self.render_seconds)
                     start = time.perf_counter()
                 if side:
+                    if primary:  # hand the GIL to the event loop: the window just flushed goes out now
+                        time.sleep(0)
+                        start = time.perf_counter()
                     self._render(readout, side, start, self.side_seconds)
             except NotShown as exc:
                 self._go_back(state, str(exc), refused)

@@ -103,12 +103,12 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
             follower.wait_message(lambda m: m.get("uuid") == table and "updates" in m, 10)
         )
         await asyncio.sleep(0)
-        hits = share_encodings(served.server).hits
         await lead.send(slider, 30.0)
         await waiting
         assert math.isclose(served.lecture.view.session.state.q[0], math.radians(30.0))
-        # The three pages were sent the same windows, encoded once (decoded fine by each).
-        await until(lambda: share_encodings(served.server).hits > hits)
+        # The two followers are sent the fan-out's windows (one generator, one encoding for both), the
+        # teacher its own.
+        assert len(share_encodings(served.server).fan_out.members) == 2
         await asyncio.gather(follower.close(), guesser.close(), lead.close())
         await quiet(served)
 
