@@ -103,8 +103,15 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
             follower.wait_message(lambda m: m.get("uuid") == table and "updates" in m, 10)
         )
         await asyncio.sleep(0)
-        await lead.send(slider, 30.0)
-        await waiting
+        let_in: list[int] = []  # the inputs the gate lets in, told to the fan-out (which holds the hall)
+        told = served.gate.on_input
+        served.gate.on_input = lambda cid: (let_in.append(cid), told(cid))
+        try:
+            await lead.send(slider, 30.0)
+            await waiting
+        finally:
+            served.gate.on_input = told
+        assert let_in and all(served.lecture.presents_token(cid) for cid in let_in)
         assert math.isclose(served.lecture.view.session.state.q[0], math.radians(30.0))
         # The two followers are sent the fan-out's windows (one generator, one encoding for both), the
         # teacher its own.
