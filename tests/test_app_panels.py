@@ -178,6 +178,23 @@ def test_saved_progress_is_restored_and_junk_ignored(view, stored):
     assert '"potential.zG2"' in storage.saved
 
 
+class LateStorage(FakeStorage):
+    """A page that answers only when first shown (opened in a background tab): after any deadline."""
+
+    def get_item(self, key, timeout=None):
+        if timeout is not None:
+            raise TimeoutError(f"no answer within {timeout} s")
+        return self.value
+
+
+def test_progress_is_restored_from_a_page_that_answers_late(view):
+    from app.panels.lessons import LessonPanel
+
+    panel = LessonPanel(view.lessons.gui, view.apply, LateStorage('{"solved": {"potential.zG2": 1}}'))
+    panel._restore()
+    assert set(panel.progress.solved) == {"potential.zG2"}
+
+
 @pytest.mark.parametrize(
     ("stored", "said"),
     [
