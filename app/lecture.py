@@ -225,8 +225,9 @@ class Lecture:
         # One encoding of each change for the whole hall; the teacher's page is sent it first.
         cache = share_encodings(server, leads=self.presents_token)
         app.gate.may_change_server_gui = self.leads
-        if cache.fan_out is not None:  # the hall waits while the teacher's change is computed and sent
-            app.gate.on_input = cache.fan_out.lead_input
+        self._fan_out = cache.fan_out
+        if self._fan_out is not None:  # the hall waits while the teacher's change is computed and sent
+            app.gate.on_input = self._fan_out.lead_input
         server.on_client_connect(self._connect)
         server.on_client_disconnect(self._disconnect)
 
@@ -530,9 +531,8 @@ class Lecture:
         for view in views:
             view.close()
         self.relay.close()
-        fan_out = share_encodings(self.app.server).fan_out
-        if fan_out is not None:
-            fan_out.close()
+        if self._fan_out is not None:
+            self._fan_out.close()
 
 
 def _banner_html(following: bool) -> str:

@@ -1,4 +1,5 @@
-"""Fixtures shared by the app's server-side tests: one real server, one shared view."""
+"""Fixtures shared by the app's server-side tests: one real server with one shared view, and a server
+of the default mode (one arm per tab) for each module that connects clients to it."""
 
 from __future__ import annotations
 
@@ -16,6 +17,14 @@ from app.state import ArmState
 def app():
     """The app in --shared mode: its one view is built on server.gui, drivable without a browser."""
     a = start(port=free_port(), shared=True)
+    yield a
+    a.stop()
+
+
+@pytest.fixture(scope="module")
+def served():
+    """The app in its default mode (one arm per tab) on a free port, one server per test module."""
+    a = start(port=free_port())
     yield a
     a.stop()
 

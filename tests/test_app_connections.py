@@ -11,20 +11,12 @@ import time
 import pytest
 import viser
 
-from app.bench.chromium import free_port
 from app.bench.viser_client import ViserClient
-from app.server import ArmView, Views, start
+from app.server import ArmView, Views
 from app.session import Session
 from tests.aio import run_async
 
 OURS = ("session-render", "motion-player", "lessons-restore")
-
-
-@pytest.fixture(scope="module")
-def served():
-    a = start(port=free_port())
-    yield a
-    a.stop()
 
 
 def our_threads() -> list[str]:

@@ -10,19 +10,9 @@ import pytest
 from app.bench.load import HEAVY_BUTTONS, TORQUE_TABLE
 from app.bench.viser_client import ViserClient
 from app.first_paint import MAX_ANSWER_BYTES
-from app.server import start
 from tests.aio import run_async
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
-
-
-@pytest.fixture(scope="module")
-def served():
-    from app.bench.chromium import free_port
-
-    a = start(port=free_port())
-    yield a
-    a.stop()
 
 
 def _index(messages: list[dict], match) -> int:

@@ -13,22 +13,11 @@ import viser
 
 from app.bench.load import TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
-from app.server import start
 from tests.aio import run_async
 
 # Clients here leave abruptly (a closed flooder, a refused origin): viser warns when something is still
 # queued for them, and says it drops it.
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
-
-
-@pytest.fixture(scope="module")
-def served():
-    """The app, one arm per tab (the default mode), on a free port."""
-    from app.bench.chromium import free_port
-
-    a = start(port=free_port())
-    yield a
-    a.stop()
 
 
 def url(app) -> str:
