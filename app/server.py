@@ -57,6 +57,10 @@ SIDE_TAB_EVERY = 0.25
 # costs the server 2.5-4.5 ms, so a tab playing at 4 passes a second would take ~15 ms of a core each
 # second for tabs that are most often hidden (the page's own cost of them was not measurable).
 SIDE_TAB_PLAYING_EVERY = 1.0
+# The equations' values follow a player at 10 frames a second (the torque table and the arm at the
+# player's rate): nobody reads numbers that change 40 times a second, and their three HTML cells cost a
+# browser without a GPU a fifth of its playback rate (26 -> 32 frames a second in one A/B run).
+EQUATIONS_PLAYING_EVERY = 0.1
 # Where the camera looks from: in front of the vertical plane, or above the horizontal one.
 CAMERA = {True: ((0.2, -0.78, 0.22), (0.2, 0.0, 0.02)), False: ((0.2, -0.5, 0.62), (0.2, 0.0, 0.0))}
 
@@ -143,14 +147,16 @@ class ArmView:
         for render in self._side:  # 2/3 of the work
             session.subscribe(render, every=SIDE_TAB_EVERY)
         for player in (self.motion.player, self.control.player):
-            player.on_playing = self._pace_side_tabs
+            player.on_playing = self._pace
         session.subscribe(self._follow_plane)
         session.on_refused(self._refused)
 
-    def _pace_side_tabs(self, _: bool) -> None:
+    def _pace(self, _: bool) -> None:
+        """A player started or stopped: the side tabs and the equations follow it more slowly."""
         playing = self.motion.player.playing or self.control.player.playing
         for render in self._side:
             self.session.pace(render, SIDE_TAB_PLAYING_EVERY if playing else SIDE_TAB_EVERY)
+        self.session.pace(self.equations.render, EQUATIONS_PLAYING_EVERY if playing else 0.0)
 
     def _user_input(self) -> None:
         """A student moved a joint slider: the players let go of the arm."""

@@ -10,7 +10,9 @@ import pytest
 import lessons
 from app.panels.controls import FOLLOW_EVERY
 from app.panels.motion import RELEASE, SINUSOID, with_cursor
-from app.server import SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
+from app.readout import read
+from app.panels import equations, torques
+from app.server import EQUATIONS_PLAYING_EVERY, SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
 from dynamics import Params
 from dynamics.simulation import sinusoid
 
@@ -60,6 +62,28 @@ def test_the_side_tabs_follow_once_a_second_while_a_player_plays(view):
     assert paces() == {SIDE_TAB_PLAYING_EVERY}
     view.motion.stop()
     assert paces() == {SIDE_TAB_EVERY}
+
+
+def test_the_equations_follow_a_playing_motion_ten_times_a_second_and_show_its_last_state(
+    view, monkeypatch
+):
+    sent: dict[str, list[float]] = {"table": [], "values": []}
+
+    def counted(name, build):
+        return lambda r, *a: (sent[name].append(time.monotonic()), build(r, *a))[1]
+
+    monkeypatch.setattr(torques, "table_html", counted("table", torques.table_html))
+    monkeypatch.setattr(equations, "values_html", counted("values", equations.values_html))
+    view.motion.gui_kind.value = SINUSOID
+    view.motion.play()
+    time.sleep(1.0)
+    table, values = len(sent["table"]), len(sent["values"]) // 2  # two joints a pass
+    view.motion.stop()
+    assert view.session.wait_rendered()
+    assert table >= 20  # the torque table follows every frame (40 a second at most)
+    assert values <= 1.0 / EQUATIONS_PLAYING_EVERY + 2 < table
+    shown = view.equations.gui_values[0].content
+    assert shown == equations.values_html(read(view.session.state), 0), "the equations show the last state, not a stale one"
 
 
 def test_the_player_keeps_real_time_when_frames_are_slow(view):
