@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 import lessons
+from app.panels import equations, torques
 from app.panels.controls import FOLLOW_EVERY
 from app.panels.motion import RELEASE, SINUSOID, with_cursor
 from app.readout import read
-from app.panels import equations, torques
 from app.server import EQUATIONS_PLAYING_EVERY, SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
 from dynamics import Params
 from dynamics.simulation import sinusoid
@@ -64,9 +64,7 @@ def test_the_side_tabs_follow_once_a_second_while_a_player_plays(view):
     assert paces() == {SIDE_TAB_EVERY}
 
 
-def test_the_equations_follow_a_playing_motion_ten_times_a_second_and_show_its_last_state(
-    view, monkeypatch
-):
+def test_the_equations_follow_a_playing_motion_ten_times_a_second_and_show_its_last_state(view, monkeypatch):
     sent: dict[str, list[float]] = {"table": [], "values": []}
 
     def counted(name, build):
@@ -83,7 +81,7 @@ def test_the_equations_follow_a_playing_motion_ten_times_a_second_and_show_its_l
     assert table >= 20  # the torque table follows every frame (40 a second at most)
     assert values <= 1.0 / EQUATIONS_PLAYING_EVERY + 2 < table
     shown = view.equations.gui_values[0].content
-    assert shown == equations.values_html(read(view.session.state), 0), "the equations show the last state, not a stale one"
+    assert shown == equations.values_html(read(view.session.state), 0), "the last state, not a stale one"
 
 
 def test_the_player_keeps_real_time_when_frames_are_slow(view):

@@ -44,6 +44,27 @@ def test_moving_a_slider_shows_the_idm_of_the_new_state(view):
         assert shown(view, f"{part}2") == pytest.approx(parts[part][1], abs=5e-5)
 
 
+def test_each_bar_is_drawn_to_scale_from_the_centre_on_its_value_s_side(view):
+    view.controls.sliders["q", 0].value = 30.0
+    view.controls.sliders["q", 1].value = 45.0
+    view.controls.sliders["qd", 0].value = 2.0
+    view.controls.sliders["qd", 1].value = -4.0
+    view.controls.sliders["qdd", 0].value = 5.0
+    assert view.session.wait_rendered()
+    html = view.torques.gui_table.content
+    scale = float(re.search(r"full width = ([0-9.]+) N·m", html).group(1))
+    for quantity in ("inertial1", "coriolis2", "gravity1", "friction2", "Gamma1", "Gamma2"):
+        cell = re.search(rf'data-quantity="{quantity}".*?</td><td>(<div class="idm-bar".*?</div>)', html)
+        assert cell, f"no bar after {quantity}"
+        color = "#222222" if quantity.startswith("Gamma") else PART_COLORS[quantity[:-1]]
+        stops = re.search(rf"{color} ([0-9.]+)px,{color} ([0-9.]+)px", cell.group(1))
+        left, right = float(stops.group(1)), float(stops.group(2))
+        value = shown(view, quantity)
+        assert value != 0
+        assert right - left == pytest.approx(min(abs(value) / scale, 1.0) * 70, abs=0.11)
+        assert (left if value < 0 else right) != 70 and 70 in (left, right)  # from the centre, its side
+
+
 def test_a_burst_of_out_of_order_callbacks_ends_on_the_latest_state(view):
     """viser runs callbacks in a thread pool; they may finish in any order. The last render must still
     be the state the sliders show."""

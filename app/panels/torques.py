@@ -16,16 +16,22 @@ from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
 BAR_PX = 70  # half-width of a bar for |Γ| = scale
 
 
-def _bar(value: float, scale: float, color: str) -> str:
-    """A horizontal bar, centred at zero, to the right for positive values."""
+def bar_span(value: float, scale: float) -> tuple[float, float]:
+    """(left, right) px of a bar's coloured part: from the centre, to the right for positive values."""
     w = min(abs(value) / scale, 1.0) * BAR_PX
-    left = BAR_PX if value >= 0 else BAR_PX - w
-    box = "position:absolute;top:0;height:10px"
-    return (
-        f'<div style="position:relative;width:{2 * BAR_PX}px;height:10px;background:#f1f1f1">'
-        f'<div style="{box};left:{BAR_PX}px;width:1px;background:#999"></div>'
-        f'<div style="{box};left:{left:.1f}px;width:{w:.1f}px;background:{color}"></div></div>'
-    )
+    return (BAR_PX, BAR_PX + w) if value >= 0 else (BAR_PX - w, BAR_PX)
+
+
+def _bar(value: float, scale: float, color: str) -> str:
+    """A horizontal bar centred at zero: one element drawn by two gradients (the zero line over the bar).
+
+    One element rather than three: the table is re-sent at every frame of the motion player, and a
+    browser without a GPU parses and lays out each element anew (1.5 ms of its 6 ms per update here).
+    """
+    a, b = bar_span(value, scale)
+    zero = f"linear-gradient(90deg,transparent {BAR_PX}px,#999 {BAR_PX}px,#999 {BAR_PX + 1}px,transparent 0)"
+    fill = f"linear-gradient(90deg,#f1f1f1 {a:.1f}px,{color} {a:.1f}px,{color} {b:.1f}px,#f1f1f1 {b:.1f}px)"
+    return f'<div class="idm-bar" style="width:{2 * BAR_PX}px;height:10px;background:{zero},{fill}"></div>'
 
 
 def table_html(r: Readout) -> str:
