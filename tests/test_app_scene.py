@@ -1,5 +1,6 @@
-"""The 3D scene's static geometry: the dial tracks and the floor grid are plain meshes (what a browser
-without a GPU draws cheaply), and they are the shapes they stand for."""
+"""The 3D scene: the dial tracks and the floor grid are plain meshes (what a browser without a GPU draws
+cheaply) and they are the shapes they stand for; each dial's markers turn on their tracks by their
+part of the torque."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import numpy as np
 import pytest
 
 from app.panels.scene import ARC_SEGMENTS, DIAL_SWEEP, arc_band, dial_radii, grid_lines
+from app.readout import PARTS, read
 
 
 def triangle_areas(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -51,3 +53,27 @@ def test_the_floor_grid_is_a_strip_at_every_line():
         along_x[:, :, 1].mean(axis=1), np.linspace(-size / 2, size / 2, lines), atol=1e-6
     )
     np.testing.assert_allclose(np.ptp(along_x[:, :, 0], axis=1), size, atol=1e-6)
+
+
+def test_each_marker_turns_on_its_own_track_by_its_part_of_the_torque(view):
+    view.controls.sliders["q", 0].value = 30.0
+    view.controls.sliders["q", 1].value = 45.0
+    view.controls.sliders["qd", 0].value = 6.0
+    view.controls.sliders["qdd", 0].value = 50.0
+    view.controls.sliders["qdd", 1].value = -40.0
+    assert view.session.wait_rendered()
+    scene = view.scene
+    r = read(view.session.state)
+    nodes = scene.scene._handle_from_node_name
+    shown = []
+    for j, dial in enumerate(("/arm/link1/dial1", "/arm/link1/link2/dial2")):
+        values = [*(float(r.parts[p][j]) for p in PARTS), float(r.total[j])]
+        shown += values
+        for k, (value, radius) in enumerate(zip(values, dial_radii(len(values)), strict=True)):
+            w, x, y, z = nodes[f"{dial}/marker{k}"].wxyz
+            angle = 2 * np.arctan2(z, w)
+            assert (x, y) == (0.0, 0.0)  # about the joint axis
+            expected = np.clip(value / scene.full_scale, -1, 1) * DIAL_SWEEP
+            assert angle == pytest.approx(expected, abs=1e-9)
+            assert nodes[f"{dial}/marker{k}/ball"].position == pytest.approx((radius, 0.0, 0.0))
+    assert any(abs(v) > scene.full_scale for v in shown)  # clipped at full scale: this state shows it

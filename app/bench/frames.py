@@ -27,12 +27,13 @@ from ..panels.motion import DURATION
 from .chromium import CHROMIUM_ARGS, browser_tools, free_port
 from .page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press
 
+DIALS = ("/arm/link1/dial1", "/arm/link1/link2/dial2")
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("floor grid", ("/floor",)),
     ("labels", ("/gravity/label", "/arm/link1/G1/label", "/arm/link1/link2/G2/label")),
     ("frames R0-R2", ("/arm/R0", "/arm/link1/R1", "/arm/link1/link2/R2")),
-    ("dial tracks", ("/arm/link1/dial1/tracks", "/arm/link1/link2/dial2/tracks")),
-    ("dial markers", ("/arm/link1/dial1/markers", "/arm/link1/link2/dial2/markers")),
+    ("dial tracks", tuple(f"{dial}/tracks" for dial in DIALS)),
+    ("dial markers", tuple(f"{dial}/marker{k}" for dial in DIALS for k in range(5))),
     ("gravity arrow", ("/gravity",)),
 )
 

@@ -7,20 +7,21 @@ horizontal, y0 is the note's "up" (heights z_G in §2.2), and z0 is the joint ax
 
 Each joint carries a dial that turns with the link it drives: concentric tracks, one per torque part plus
 the total (outermost, dark), and on each track a marker whose angle from the link is proportional to that
-part of the torque, on the side the torque turns the link. The tracks are drawn once; a render only moves
-the markers (one small array of positions per dial), so the browser rebuilds no geometry.
+part of the torque, on the side the torque turns the link. The tracks and the markers are drawn once;
+each marker sits on a pivot at the joint, and a render only turns the pivots (one rotation each), so
+the browser rebuilds no geometry.
 
 What the browser draws is chosen for machines without a GPU, where each frame is drawn on the CPU and the
 page waits for it (measured with a Chromium trace, ms per frame): dial tracks and floor grid as plain
 static meshes (viser's world-thickness lines cost ~25 ms, its grid shader ~10; each grid line ~1, so a
-line every 20 cm), no shadows, no environment map (~30: it is sampled at every pixel) but a hemisphere
-light.
+line every 20 cm), markers as plain spheres on pivots (as one batched mesh moved by positions, the
+markers cost ~3 of a playing frame's ~30 ms), no shadows, no environment map (~30: it is sampled at
+every pixel) but a hemisphere light.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import trimesh
 import viser
 
 from dynamics import Params
@@ -89,12 +90,9 @@ def dial_radii(n: int) -> np.ndarray:
     return 0.04 + 0.012 * np.arange(n)
 
 
-def marker_positions(values: np.ndarray, full_scale: float) -> np.ndarray:
-    """Where each marker sits in its dial's frame: angle value / full_scale × DIAL_SWEEP from the link
-    (clipped at full scale), on its own track; shape (n, 3), float32 for viser."""
-    angle = np.clip(np.asarray(values, dtype=np.float64) / full_scale, -1.0, 1.0) * DIAL_SWEEP
-    r = dial_radii(len(angle))
-    return np.stack([r * np.cos(angle), r * np.sin(angle), np.zeros_like(r)], axis=-1).astype(np.float32)
+def marker_angles(values: np.ndarray, full_scale: float) -> np.ndarray:
+    """Each marker's angle from the link, rad: value / full_scale × DIAL_SWEEP, clipped at full scale."""
+    return np.clip(np.asarray(values, dtype=np.float64) / full_scale, -1.0, 1.0) * DIAL_SWEEP
 
 
 class ArmScene:
@@ -185,36 +183,31 @@ class ArmScene:
             self._draw_dial(j, np.array([*(r.parts[name][j] for name in PARTS), r.total[j]]))
 
     def _make_dials(self) -> None:
-        """Each joint's dial, in the frame of the link it drives: the tracks (static) and one batched mesh
-        of markers, whose positions are all that a render sends."""
-        colors = np.array([rgb(c) for c in (*(PART_COLORS[p] for p in PARTS), TOTAL_COLOR)], dtype=np.uint8)
-        n = len(colors)
-        bands = [arc_band(r, TRACK_WIDTH, -DIAL_SWEEP, 2 * DIAL_SWEEP) for r in dial_radii(n)]
+        """Each joint's dial, in the frame of the link it drives: the tracks (static) and, on each track, a
+        marker on a pivot at the joint, whose rotation is all that a render sends."""
+        colors = [*(PART_COLORS[p] for p in PARTS), TOTAL_COLOR]
+        radii = dial_radii(len(colors))
+        bands = [arc_band(r, TRACK_WIDTH, -DIAL_SWEEP, 2 * DIAL_SWEEP) for r in radii]
         track_vertices = np.concatenate([v for v, _ in bands])
         track_faces = np.concatenate([f + k * len(bands[0][0]) for k, (_, f) in enumerate(bands)])
-        sphere = trimesh.creation.icosphere(subdivisions=2, radius=MARKER_RADIUS)
-        scales = np.array([1.0] * (n - 1) + [1.5], dtype=np.float32)
-        self.dials = []
+        self.dials: list[list[viser.FrameHandle]] = []
         for name in ("/arm/link1/dial1", "/arm/link1/link2/dial2"):
-            self.scene.add_frame(name, show_axes=False)
+            self.scene.add_frame(name, show_axes=False, position=(0.0, 0.0, 0.02))
             self.scene.add_mesh_simple(
                 f"{name}/tracks", track_vertices, track_faces, color=TRACK_COLOR, side="double",
-                cast_shadow=False, receive_shadow=False, position=(0.0, 0.0, 0.02),
+                cast_shadow=False, receive_shadow=False,
             )  # fmt: skip
-            self.dials.append(
-                self.scene.add_batched_meshes_simple(
-                    f"{name}/markers",
-                    np.asarray(sphere.vertices, dtype=np.float32),
-                    np.asarray(sphere.faces, dtype=np.uint32),
-                    batched_wxyzs=np.tile(np.array([1.0, 0.0, 0.0, 0.0], dtype=np.float32), (n, 1)),
-                    batched_positions=marker_positions(np.zeros(n), self.full_scale),
-                    batched_scales=scales,
-                    batched_colors=colors,
-                    cast_shadow=False,
+            pivots = []
+            for k, (radius, color) in enumerate(zip(radii, colors, strict=True)):
+                pivots.append(self.scene.add_frame(f"{name}/marker{k}", show_axes=False))
+                total = k == len(colors) - 1
+                self.scene.add_icosphere(
+                    f"{name}/marker{k}/ball", radius=MARKER_RADIUS * (1.5 if total else 1.0),
+                    color=rgb(color), subdivisions=2, position=(float(radius), 0.0, 0.0), cast_shadow=False,
                     receive_shadow=False,
-                    position=(0.0, 0.0, 0.02),
-                )
-            )
+                )  # fmt: skip
+            self.dials.append(pivots)
 
     def _draw_dial(self, joint: int, values: np.ndarray) -> None:
-        self.dials[joint].batched_positions = marker_positions(values, self.full_scale)
+        for pivot, angle in zip(self.dials[joint], marker_angles(values, self.full_scale), strict=True):
+            pivot.wxyz = wxyz_about_z(float(angle))
