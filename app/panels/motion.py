@@ -151,7 +151,10 @@ class MotionPanel:
             self.notice.text = f"⚠️ the motion could not be computed ({type(exc).__name__}: {exc})"
             return
         kind = "the released arm (Γ = 0)" if self.gui_kind.value == RELEASE else "the sinusoid"
-        self.notice.text = f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop."
+        self.notice.text = (
+            f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop. The equations' "
+            "values follow more slowly than the torque table, and catch up on Pause."
+        )
         self.player.play(0.0)
 
     def pause(self) -> None:
