@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from ..panels.motion import DURATION
+from ..readout import PARTS
 from .chromium import CHROMIUM_ARGS, browser_tools, free_port
 from .page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press
 
@@ -33,7 +34,7 @@ GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("labels", ("/gravity/label", "/arm/link1/G1/label", "/arm/link1/link2/G2/label")),
     ("frames R0-R2", ("/arm/R0", "/arm/link1/R1", "/arm/link1/link2/R2")),
     ("dial tracks", tuple(f"{dial}/tracks" for dial in DIALS)),
-    ("dial markers", tuple(f"{dial}/marker{k}" for dial in DIALS for k in range(5))),
+    ("dial markers", tuple(f"{dial}/marker{k}" for dial in DIALS for k in range(len(PARTS) + 1))),
     ("gravity arrow", ("/gravity",)),
 )
 
