@@ -10,7 +10,9 @@ interpreter. Figures:
 - ``lecture``: ``python -m app --lecture``; one teacher (the token's address) moves θ1 alone, then with
   N followers (each follower's latency to the torque table's update, the teacher's own round trip and
   its ratio to alone); then ``--explorers`` of them explore and move their own θ1 at ``--rate`` Hz
-  while the others follow; memory per follower and per explorer, threads and RSS after all left.
+  while the others follow; then the teacher alone again once all left (the machine's drift over the
+  run, and the ratio to both alones); memory per follower and per explorer, threads and RSS after all
+  left.
   The teacher's page is a process of its own, as in a hall (the students' devices decode their copies,
   not the teacher's browser): with ``--teacher-in-process`` it shares the followers' event loop and
   waits behind their decoding too (a bound of the benchmark, not of the server). Both figures are taken
@@ -590,8 +592,16 @@ async def lecture(
             + (f", last after {done[-1]:.1f} s" if done else "")
         )
     await close_all(followers)
-    await teacher.close()
+    # The teacher alone once more, the hall gone: how far the machine drifted over the run (the ratio
+    # above compares two measurements minutes apart on shared cores).
     await asyncio.sleep(8.0)
+    await quiet_cpu_rate(server)
+    again, _ = await teacher_moves(move, table, [], moves, steps)
+    print(f"teacher alone again, the hall gone {summary(again)}")
+    if alone and with_hall and again:
+        ratio = percentile(with_hall, 0.5) / percentile(alone + again, 0.5)
+        print(f"  teacher's median with the hall / alone before and after: {ratio:.2f}")
+    await teacher.close()
     after = [server.status()]
     # More halls come, explore and leave: what one left behind keeps growing hall after hall if it
     # leaked; viser's callback pool (up to 32 idle threads) and the allocator's arenas stay once grown.
