@@ -39,6 +39,7 @@ TRACK_COLOR = (205, 208, 214)
 TRACK_WIDTH = 0.002  # m
 FLOOR_SIZE, FLOOR_SPACING = 1.6, 0.2  # m: the floor grid under the arm (a 20 cm scale)
 MARKER_RADIUS = 0.0055  # m; the total's marker is 1.5 times larger
+FULL_SCALE = 3.0  # N·m: a torque this large puts its marker DIAL_SWEEP from the link
 
 # R0 in world coordinates (viser's world has z up): vertical plane -> y0 is world z, z0 is world -y.
 VERTICAL_WXYZ = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0)
@@ -98,7 +99,7 @@ def marker_angles(values: np.ndarray, full_scale: float) -> np.ndarray:
 class ArmScene:
     """Owns the arm's scene nodes for one scene (a tab's, or the shared one)."""
 
-    def __init__(self, scene: viser.SceneApi, full_scale: float = 3.0) -> None:
+    def __init__(self, scene: viser.SceneApi, full_scale: float = FULL_SCALE) -> None:
         self.scene = scene
         self.full_scale = full_scale  # N·m drawn as an arc of ARC_SWEEP
         self._geometry: tuple | None = None

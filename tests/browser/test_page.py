@@ -10,6 +10,7 @@ import time
 
 import numpy as np
 
+from app.panels.scene import FULL_SCALE, marker_angles
 from app.theme import torque
 from dynamics import Params, idm
 from lessons.content import exercises
@@ -70,6 +71,14 @@ def test_moving_a_slider_updates_the_torques_to_the_idm(open_page):
     page.wait_for_function(
         "(z) => Math.abs(window.__viserMutable.nodeRefFromName['/arm/link1'].quaternion.z - z) < 1e-6",
         arg=expected_z,
+        timeout=10_000,
+    )
+    # ...and the total's marker on joint 1's dial turned by its share of full scale.
+    (angle,) = marker_angles([expected[0]], FULL_SCALE)
+    page.wait_for_function(
+        "(z) => Math.abs(window.__viserMutable.nodeRefFromName['/arm/link1/dial1/marker4'].quaternion.z - z)"
+        " < 1e-6",
+        arg=float(np.sin(angle / 2)),
         timeout=10_000,
     )
     ARTIFACTS.mkdir(exist_ok=True)
