@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.panels.scene import ARC_SEGMENTS, DIAL_SWEEP, arc_band, dial_radii, grid_lines
+from app.panels.scene import ARC_SEGMENTS, DIAL_SWEEP, arc_band, dial_radii, grid_lines, marker_node
 from app.readout import PARTS, read
 
 
@@ -66,14 +66,14 @@ def test_each_marker_turns_on_its_own_track_by_its_part_of_the_torque(view):
     r = read(view.session.state)
     nodes = scene.scene._handle_from_node_name
     shown = []
-    for j, dial in enumerate(("/arm/link1/dial1", "/arm/link1/link2/dial2")):
+    for j in (0, 1):
         values = [*(float(r.parts[p][j]) for p in PARTS), float(r.total[j])]
         shown += values
         for k, (value, radius) in enumerate(zip(values, dial_radii(len(values)), strict=True)):
-            w, x, y, z = nodes[f"{dial}/marker{k}"].wxyz
+            w, x, y, z = nodes[marker_node(j, k)].wxyz
             angle = 2 * np.arctan2(z, w)
             assert (x, y) == (0.0, 0.0)  # about the joint axis
             expected = np.clip(value / scene.full_scale, -1, 1) * DIAL_SWEEP
             assert angle == pytest.approx(expected, abs=1e-9)
-            assert nodes[f"{dial}/marker{k}/ball"].position == pytest.approx((radius, 0.0, 0.0))
+            assert nodes[f"{marker_node(j, k)}/ball"].position == pytest.approx((radius, 0.0, 0.0))
     assert any(abs(v) > scene.full_scale for v in shown)  # clipped at full scale: this state shows it

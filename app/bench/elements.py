@@ -105,7 +105,6 @@ def main(argv: list[str] | None = None) -> int:
                         "a second)",
                         flush=True,
                     )
-            view.session.update(lambda _: start_state)
             browser.close()
     finally:
         app.stop()

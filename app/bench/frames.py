@@ -24,17 +24,17 @@ import time
 from pathlib import Path
 
 from ..panels.motion import DURATION
+from ..panels.scene import DIALS, marker_node
 from ..readout import PARTS
 from .chromium import CHROMIUM_ARGS, browser_tools, free_port
 from .page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press
 
-DIALS = ("/arm/link1/dial1", "/arm/link1/link2/dial2")
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("floor grid", ("/floor",)),
     ("labels", ("/gravity/label", "/arm/link1/G1/label", "/arm/link1/link2/G2/label")),
     ("frames R0-R2", ("/arm/R0", "/arm/link1/R1", "/arm/link1/link2/R2")),
     ("dial tracks", tuple(f"{dial}/tracks" for dial in DIALS)),
-    ("dial markers", tuple(f"{dial}/marker{k}" for dial in DIALS for k in range(len(PARTS) + 1))),
+    ("dial markers", tuple(marker_node(j, k) for j in (0, 1) for k in range(len(PARTS) + 1))),
     ("gravity arrow", ("/gravity",)),
 )
 

@@ -40,6 +40,13 @@ TRACK_WIDTH = 0.002  # m
 FLOOR_SIZE, FLOOR_SPACING = 1.6, 0.2  # m: the floor grid under the arm (a 20 cm scale)
 MARKER_RADIUS = 0.0055  # m; the total's marker is 1.5 times larger
 FULL_SCALE = 3.0  # N·m: a torque this large puts its marker DIAL_SWEEP from the link
+DIALS = ("/arm/link1/dial1", "/arm/link1/link2/dial2")  # each joint's dial, in the link it drives
+
+
+def marker_node(joint: int, k: int) -> str:
+    """Scene name of the pivot of marker ``k`` (the parts in PARTS order, then the total) of a dial."""
+    return f"{DIALS[joint]}/marker{k}"
+
 
 # R0 in world coordinates (viser's world has z up): vertical plane -> y0 is world z, z0 is world -y.
 VERTICAL_WXYZ = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0)
@@ -192,7 +199,7 @@ class ArmScene:
         track_vertices = np.concatenate([v for v, _ in bands])
         track_faces = np.concatenate([f + k * len(bands[0][0]) for k, (_, f) in enumerate(bands)])
         self.dials: list[list[viser.FrameHandle]] = []
-        for name in ("/arm/link1/dial1", "/arm/link1/link2/dial2"):
+        for joint, name in enumerate(DIALS):
             self.scene.add_frame(name, show_axes=False, position=(0.0, 0.0, 0.02))
             self.scene.add_mesh_simple(
                 f"{name}/tracks", track_vertices, track_faces, color=TRACK_COLOR, side="double",
@@ -200,10 +207,10 @@ class ArmScene:
             )  # fmt: skip
             pivots = []
             for k, (radius, color) in enumerate(zip(radii, colors, strict=True)):
-                pivots.append(self.scene.add_frame(f"{name}/marker{k}", show_axes=False))
+                pivots.append(self.scene.add_frame(marker_node(joint, k), show_axes=False))
                 total = k == len(colors) - 1
                 self.scene.add_icosphere(
-                    f"{name}/marker{k}/ball", radius=MARKER_RADIUS * (1.5 if total else 1.0),
+                    f"{marker_node(joint, k)}/ball", radius=MARKER_RADIUS * (1.5 if total else 1.0),
                     color=rgb(color), subdivisions=2, position=(float(radius), 0.0, 0.0), cast_shadow=False,
                     receive_shadow=False,
                 )  # fmt: skip

@@ -10,7 +10,8 @@ import time
 
 import numpy as np
 
-from app.panels.scene import FULL_SCALE, marker_angles
+from app.panels.scene import DIAL_SWEEP, FULL_SCALE, marker_node
+from app.readout import PARTS
 from app.theme import torque
 from dynamics import Params, idm
 from lessons.content import exercises
@@ -73,12 +74,11 @@ def test_moving_a_slider_updates_the_torques_to_the_idm(open_page):
         arg=expected_z,
         timeout=10_000,
     )
-    # ...and the total's marker on joint 1's dial turned by its share of full scale.
-    (angle,) = marker_angles([expected[0]], FULL_SCALE)
+    # ...and the total's marker on joint 1's dial turned by its share of full scale (the last marker).
+    angle = np.clip(expected[0] / FULL_SCALE, -1.0, 1.0) * DIAL_SWEEP
     page.wait_for_function(
-        "(z) => Math.abs(window.__viserMutable.nodeRefFromName['/arm/link1/dial1/marker4'].quaternion.z - z)"
-        " < 1e-6",
-        arg=float(np.sin(angle / 2)),
+        "([node, z]) => Math.abs(window.__viserMutable.nodeRefFromName[node].quaternion.z - z) < 1e-6",
+        arg=[marker_node(0, len(PARTS)), float(np.sin(angle / 2))],
         timeout=10_000,
     )
     ARTIFACTS.mkdir(exist_ok=True)
