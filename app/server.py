@@ -26,7 +26,7 @@ import viser
 
 import lessons
 
-from . import ingress, mathfont
+from . import callback_pool, ingress, mathfont
 from .first_paint import send_then_hold_the_rest
 from .jobs import JobRunner, Owner
 from .lecture import Lecture, token_refusal
@@ -284,6 +284,7 @@ class App:
     shared: bool
     jobs: JobRunner
     gate: ingress.Gate
+    callbacks: callback_pool.IdleExitPool
     views: Views = field(default_factory=Views)
     lecture: Lecture | None = None
 
@@ -358,13 +359,14 @@ def start(
     # The control lab's reference and compiled loop: seconds, off the serving path.
     threading.Thread(target=warm_control, name="control-warm-up", daemon=True).start()
     server = viser.ViserServer(host=host, port=port, label="2R dynamics", verbose=verbose)
+    callbacks = callback_pool.install(server)  # its threads leave when idle (viser's own keeps them)
     gate = ingress.install(server, limits or ingress.Limits())
     if server.get_port() != port:
         server.stop()
         jobs.close()
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
-    app = App(server, shared, jobs, gate)
+    app = App(server, shared, jobs, gate, callbacks)
 
     if shared or lecture:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731

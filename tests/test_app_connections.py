@@ -11,6 +11,7 @@ import time
 import pytest
 import viser
 
+from app import callback_pool
 from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views
 from app.session import Session
@@ -105,3 +106,43 @@ def test_views_close_each_built_view_exactly_once_in_any_order(order):
                 closed.append(left)
     assert closed in ([built], []) and (closed == [built]) == building
     assert len(views) == 0 and views.pending() == 0
+
+
+def test_a_hall_that_leaves_leaves_none_of_the_callback_threads_it_started(served):
+    """Tabs connecting together make viser's callbacks run side by side (each build in a thread of
+    the pool); once they have all left and the pool has been idle, its threads are gone again."""
+    pool = served.callbacks
+    port = served.server.get_port()
+    settle(served, threads=len(our_threads()))
+    assert until_true(lambda: pool.threads == 0, timeout=callback_pool.IDLE_SECONDS + 10)
+
+    async def hall(n: int) -> list[ViserClient]:
+        clients = [ViserClient(f"ws://127.0.0.1:{port}") for _ in range(n)]
+        await asyncio.gather(*(c.connect() for c in clients))
+        return clients
+
+    async def visit() -> int:
+        clients = await hall(8)
+        most = 0
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and served.views.pending() + len(served.views) < 8:
+            most = max(most, pool.threads)
+            await asyncio.sleep(0.01)
+        await asyncio.sleep(0.5)
+        most = max(most, pool.threads)
+        await asyncio.gather(*(c.close() for c in clients))
+        return most
+
+    most = run_async(visit())
+    assert most >= 2  # the builds ran side by side, in threads of this pool
+    settle(served)
+    assert until_true(lambda: pool.threads == 0, timeout=callback_pool.IDLE_SECONDS + 10)
+
+
+def until_true(predicate, timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.1)
+    return predicate()
