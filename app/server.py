@@ -26,7 +26,7 @@ import viser
 
 import lessons
 
-from . import callback_pool, ingress, mathfont
+from . import callback_pool, ingress, mathfont, viser_speedups
 from .first_paint import send_then_hold_the_rest
 from .jobs import JobRunner, Owner
 from .lecture import Lecture, token_refusal
@@ -353,6 +353,7 @@ def start(
     if token is not None and (why := token_refusal(token)) is not None:
         raise ValueError(f"the lecture token needs {why}")
     check_port_free(host, port)
+    viser_speedups.install()
     warm_up()
     jobs = JobRunner(workers=workers, processes=job_processes)
     jobs.warm_up()

@@ -77,3 +77,24 @@ def test_each_marker_turns_on_its_own_track_by_its_part_of_the_torque(view):
             assert angle == pytest.approx(expected, abs=1e-9)
             assert nodes[f"{marker_node(j, k)}/ball"].position == pytest.approx((radius, 0.0, 0.0))
     assert any(abs(v) > scene.full_scale for v in shown)  # clipped at full scale: this state shows it
+
+
+def test_a_render_turns_only_the_nodes_that_moved(view, monkeypatch):
+    """θ1 moves link 1 and, of the markers, only gravity's and the total's (the inertial part H(θ2) q̈,
+    the Coriolis part and friction do not depend on θ1): five rotations of the twelve turning nodes.
+    viser would skip the others too, but only after ~80 µs each of casts and comparisons."""
+    from app.panels import scene as scene_module
+
+    assert view.session.wait_rendered()  # the defaults: at rest, every torque within full scale
+    turned = []
+    original = scene_module.wxyz_about_z
+    monkeypatch.setattr(scene_module, "wxyz_about_z", lambda a: turned.append(a) or original(a))
+    view.controls.sliders["q", 0].value = 20.0
+    assert view.session.wait_rendered()
+    g = PARTS.index("gravity")
+    nodes = view.scene.scene._handle_from_node_name
+    moved = {"/arm/link1", *(marker_node(j, k) for j in (0, 1) for k in (g, len(PARTS)))}
+    assert len(turned) == len(moved)
+    for name in moved:
+        w, _, _, z = nodes[name].wxyz
+        assert any(2 * np.arctan2(z, w) == pytest.approx(a, abs=1e-12) for a in turned), name

@@ -111,6 +111,7 @@ class ArmScene:
         self.full_scale = full_scale  # N·m drawn as an arc of ARC_SWEEP
         self._geometry: tuple | None = None
         self._vertical: bool | None = None
+        self._angles: dict[str, float] = {}  # each turning node's angle as last sent, rad
         scene.set_up_direction("+z")
         # In a browser without a GPU (software WebGL) every frame is drawn on the CPU, and the page waits
         # for it: no shadows (a third of a frame), and no environment map (its image-based lighting is
@@ -185,8 +186,8 @@ class ArmScene:
         if st.gravity != self._vertical:
             self._set_plane(st.gravity)
             self._vertical = st.gravity
-        self.link1.wxyz = wxyz_about_z(st.q[0])
-        self.link2.wxyz = wxyz_about_z(st.q[1])
+        self._turn(self.link1, st.q[0])
+        self._turn(self.link2, st.q[1])
         for j in (0, 1):  # dial 1 turns with link 1, dial 2 with link 2
             self._draw_dial(j, np.array([*(r.parts[name][j] for name in PARTS), r.total[j]]))
 
@@ -218,4 +219,12 @@ class ArmScene:
 
     def _draw_dial(self, joint: int, values: np.ndarray) -> None:
         for pivot, angle in zip(self.dials[joint], marker_angles(values, self.full_scale), strict=True):
-            pivot.wxyz = wxyz_about_z(float(angle))
+            self._turn(pivot, float(angle))
+
+    def _turn(self, node: viser.FrameHandle, angle: float) -> None:
+        """Turn ``node`` to ``angle`` about its z axis, unless it is there already. viser skips an
+        unchanged rotation too, but only after ~80 µs of casts and comparisons; a render turns twelve
+        nodes, and a slider move changes a few (θ1: link 1, the gravity and total markers)."""
+        if self._angles.get(node.name) != angle:
+            node.wxyz = wxyz_about_z(angle)
+            self._angles[node.name] = angle
