@@ -5,11 +5,14 @@ runs in a process of its own (``python -m app``), so the clients' own decoding d
 interpreter. Figures:
 
 - ``sliders``: N clients, each moving its θ1 slider at ``--rate`` Hz; round trip = from the send to the
-  torque table's update arriving back (p50/p95/max, and how many never came back within 5 s). The
-  server's memory (RSS) and threads before, with everyone connected (per client) and after all left.
+  torque table's update arriving back (p50/p95/max, and how many never came back within 5 s), the
+  server's CPU per update and the share of a core it and the clients' decoding took. The server's
+  memory (RSS) and threads before, with everyone connected (per client) and after all left.
 - ``lecture``: ``python -m app --lecture``; one teacher (the token's address) moves θ1 alone, then with
   N followers (each follower's latency to the torque table's update, the teacher's own round trip and
-  its ratio to alone); then ``--explorers`` of them explore and move their own θ1 at ``--rate`` Hz
+  its ratio to alone), and the same again with the followers' decoding deferred until the teacher's
+  update is back (in a hall each device decodes on its own cores; here the simulated ones share the
+  server's and the teacher's two); then ``--explorers`` of them explore and move their own θ1 at ``--rate`` Hz
   while the others follow; then the teacher alone again once all left (the machine's drift over the
   run, and the ratio to both alones); memory per follower and per explorer, threads and RSS after all
   left.
@@ -301,9 +304,9 @@ async def sliders(server: ServerProcess, n: int, rate: float, seconds: float) ->
     await asyncio.sleep(1.0)
     during = server.status()
     stamps: list[tuple[float, float]] = []
-    cpu = server.cpu_seconds()
+    cpu, ours = server.cpu_seconds(), time.process_time()
     lost = await asyncio.gather(*(slider_round_trips(c, rate, seconds, stamps) for c in clients))
-    cpu = server.cpu_seconds() - cpu
+    cpu, ours = server.cpu_seconds() - cpu, time.process_time() - ours
     await close_all(clients)
     await asyncio.sleep(3.0)
     after = server.status()
@@ -311,7 +314,8 @@ async def sliders(server: ServerProcess, n: int, rate: float, seconds: float) ->
     print(
         f"{n:4d} clients at {rate:g} Hz: {summary([ms for _, ms in stamps])}, "
         f"{len(stamps) / seconds:5.0f} updates/s, {sum(lost)} lost; "
-        f"server CPU {1e3 * cpu / max(1, len(stamps)):.2f} ms per update"
+        f"server CPU {1e3 * cpu / max(1, len(stamps)):.2f} ms per update ({cpu / seconds:.0%} of a core; "
+        f"the clients' decoding {ours / seconds:.0%})"
     )
     print(
         f"      connect {connected:5.1f} s; RSS {_mb(before['rss_kb']):.0f} -> "
@@ -481,17 +485,30 @@ class TeacherProcess:
 
 
 async def teacher_moves(
-    move: Move, table: str, followers: list[ViserClient], moves: int, steps: Iterator[int]
+    move: Move,
+    table: str,
+    followers: list[ViserClient],
+    moves: int,
+    steps: Iterator[int],
+    defer: bool = False,
 ) -> tuple[list, list]:
     """The teacher moves θ1 ``moves`` times, one at a time, to the angles ``steps`` numbers: (teacher's
     round trips, followers' latencies) in ms, each from the send to the torque table's (uuid ``table``)
-    update arriving."""
+    update arriving. ``defer``: the followers keep what arrives undecoded (with its arrival time) until
+    the teacher's update has come back, so that their decoding does not take the cores the server and
+    the teacher's page share: in a hall each student's device decodes on its own."""
     mine, theirs = [], []
     pause = random.Random(moves)
     for _ in range(moves):
         waits = [asyncio.ensure_future(c.wait_message(update_of(table), REPLY_TIMEOUT)) for c in followers]
+        if defer:
+            for c in followers:
+                c.hold()
         await asyncio.sleep(0)
         start, arrived = await move(float(5 * (next(steps) % 30) + 5))
+        if defer:
+            for c in followers:
+                await c.release()
         if arrived is not None:
             mine.append(1e3 * (arrived - start))
         for t in await asyncio.gather(*waits, return_exceptions=True):
@@ -546,6 +563,14 @@ async def lecture(
             f"  teacher's median round trip with the hall / alone: {ratio:.2f}; CPU per teacher move: "
             f"server {1e3 * cpu / moves:.1f} ms, the {n} followers {1e3 * ours / moves:.1f} ms"
         )
+    # The same, the followers decoding only once the teacher's update is back: what the laptop
+    # itself (server and teacher's page) makes of the hall, without the simulated devices' work.
+    deferred, latencies = await teacher_moves(move, table, followers, moves, steps, defer=True)
+    print(f"  {n} followers, decoding deferred: per follower {summary(latencies)}")
+    print(f"  teacher, the followers' decoding deferred {summary(deferred)}")
+    if alone and deferred:
+        ratio = percentile(deferred, 0.5) / percentile(alone, 0.5)
+        print(f"  teacher's median, decoding deferred / alone: {ratio:.2f}")
     print(
         f"  RSS {_mb(before['rss_kb']):.0f} -> {_mb(during['rss_kb']):.0f} MB with {n} followers "
         f"({_mb(during['rss_kb'] - before['rss_kb']) / n:.2f} MB per follower); threads "
@@ -557,14 +582,18 @@ async def lecture(
     await asyncio.sleep(2.0)
     explored = server.status()
     stamps: list[tuple[float, float]] = []
+    cpu, ours = server.cpu_seconds(), time.process_time()
     lost = await asyncio.gather(
         *(slider_round_trips(c, rate, seconds, stamps, own) for c, own in zip(out, owns, strict=True))
     )
+    cpu, ours = server.cpu_seconds() - cpu, time.process_time() - ours
     print(
         f"{explorers} explorers at {rate:g} Hz, {n - explorers} following: "
         f"{summary([ms for _, ms in stamps])}, "
         f"{sum(lost)} lost; RSS {_mb(explored['rss_kb']):.0f} MB "
-        f"({_mb(explored['rss_kb'] - during['rss_kb']) / max(1, explorers):.2f} MB per explorer's own view)"
+        f"({_mb(explored['rss_kb'] - during['rss_kb']) / max(1, explorers):.2f} MB per explorer's own view)\n"
+        f"  server CPU {1e3 * cpu / max(1, len(stamps)):.2f} ms per update ({cpu / seconds:.0%} of a core; "
+        f"the clients' decoding {ours / seconds:.0%})"
     )
     # Ten explorers press "Design the trajectory" together while the other explorers move sliders.
     designers = min(10, explorers // 2)
@@ -601,6 +630,9 @@ async def lecture(
     if alone and with_hall and again:
         ratio = percentile(with_hall, 0.5) / percentile(alone + again, 0.5)
         print(f"  teacher's median with the hall / alone before and after: {ratio:.2f}")
+    if alone and deferred and again:
+        ratio = percentile(deferred, 0.5) / percentile(alone + again, 0.5)
+        print(f"  teacher's median, decoding deferred / alone before and after: {ratio:.2f}")
     await teacher.close()
     after = [server.status()]
     # More halls come, explore and leave: what one left behind keeps growing hall after hall if it

@@ -16,6 +16,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -80,6 +81,8 @@ class ViserClient:
         self._reader: asyncio.Task | None = None
         self._zstd = zstandard.ZstdDecompressor()
         self._waiters: list[tuple[Callable[[dict[str, Any]], bool], asyncio.Future]] = []
+        self._held = self._draining = False
+        self._backlog: deque[tuple[float, bytes]] = deque()
 
     async def connect(self, camera: bool = True, open_timeout: float = 30.0) -> None:
         headers = {"Origin": self.origin} if self.origin else None
@@ -146,13 +149,29 @@ class ViserClient:
     def _drop(self, future: asyncio.Future) -> None:
         self._waiters = [(p, f) for p, f in self._waiters if f is not future]
 
+    def hold(self) -> None:
+        """Keep the windows that arrive, with their arrival times, undecoded until :meth:`release`: a
+        student's device decodes on its own cores, not on the ones a benchmark shares with the server."""
+        self._held = True
+
+    async def release(self) -> None:
+        """Decode what arrived while held, in order, each message handled at its arrival time."""
+        self._held, self._draining = False, True
+        try:
+            while self._backlog:
+                now, raw = self._backlog.popleft()
+                await self._window(raw, now)
+        finally:
+            self._draining = False
+
     async def _read(self) -> None:
         try:
             async for raw in self._ws:
                 now = time.perf_counter()
-                for message in decode_window(raw, self._zstd):
-                    self.received += 1
-                    await self._handle(message, now)
+                if self._held or self._draining:  # behind what is held (a release is decoding it)
+                    self._backlog.append((now, raw))
+                    continue
+                await self._window(raw, now)
         except websockets.ConnectionClosed as exc:
             self.closed_reason = f"{exc.rcvd.code if exc.rcvd else '?'} {exc.rcvd.reason if exc.rcvd else ''}"
         finally:
@@ -165,6 +184,11 @@ class ViserClient:
                     future.set_result(time.perf_counter())
                 else:
                     future.set_exception(ConnectionError(f"connection closed: {self.closed_reason}"))
+
+    async def _window(self, raw: bytes, now: float) -> None:
+        for message in decode_window(raw, self._zstd):
+            self.received += 1
+            await self._handle(message, now)
 
     async def _handle(self, message: dict[str, Any], now: float) -> None:
         kind = message.get("type", "")
