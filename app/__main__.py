@@ -7,8 +7,11 @@ import signal
 import socket
 import sys
 import threading
+import warnings
 
 from .jobs import default_workers  # light: worker processes import this module again
+
+CLOSED_CONNECTION = r"Queued a \w+ on a closed connection"  # viser's words
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -92,6 +95,10 @@ def main(argv: list[str] | None = None) -> int:
     from .server import start  # here, not at the top: a spawned job worker imports this module
 
     args = parse_args(argv)
+    # A tab that closes while its view renders: viser drops what was queued for it and says so once
+    # per tab. A hall leaving would fill the teacher's terminal with it (the connection tests check
+    # that such views are closed and freed).
+    warnings.filterwarnings("ignore", CLOSED_CONNECTION, UserWarning)
     # Ctrl+C, or SIGTERM (a service manager, a container, a benchmark): the same orderly stop, the job
     # worker processes included (a SIGTERM while starting stops the server as soon as it has started).
     stopping = threading.Event()

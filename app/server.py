@@ -26,7 +26,7 @@ import viser
 
 import lessons
 
-from . import callback_pool, ingress, mathfont, viser_speedups
+from . import callback_pool, ingress, mathfont, memory, viser_speedups
 from .first_paint import send_then_hold_the_rest
 from .jobs import JobRunner, Owner
 from .lecture import Lecture, token_refusal
@@ -287,8 +287,10 @@ class App:
     callbacks: callback_pool.IdleExitPool
     views: Views = field(default_factory=Views)
     lecture: Lecture | None = None
+    trim: memory.Trim = field(default_factory=memory.Trim)
 
     def stop(self) -> None:
+        self.trim.close()
         if self.lecture is not None:
             self.lecture.close()
         for view in self.views.clear():
@@ -368,6 +370,7 @@ def start(
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
     app = App(server, shared, jobs, gate, callbacks)
+    server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
 
     if shared or lecture:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731

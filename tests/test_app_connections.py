@@ -108,6 +108,7 @@ def test_views_close_each_built_view_exactly_once_in_any_order(order):
     assert len(views) == 0 and views.pending() == 0
 
 
+@pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 def test_a_hall_that_leaves_leaves_none_of_the_callback_threads_it_started(served):
     """Tabs connecting together make viser's callbacks run side by side (each build in a thread of
     the pool); once they have all left and the pool has been idle, its threads are gone again."""
@@ -146,3 +147,20 @@ def until_true(predicate, timeout: float) -> bool:
             return True
         time.sleep(0.1)
     return predicate()
+
+
+def test_the_warning_the_command_line_silences_is_viser_s_closed_tab_notice_only():
+    """``python -m app`` hides viser's notice that something was queued for a closed tab (a hall that
+    leaves while its views render would fill the terminal): the pattern is viser's wording."""
+    import inspect
+    import re
+
+    from viser.infra._async_message_buffer import AsyncMessageBuffer
+
+    from app.__main__ import CLOSED_CONNECTION
+
+    assert 'f"Queued a {type(message).__name__} on a closed connection "' in inspect.getsource(
+        AsyncMessageBuffer.push
+    )
+    assert re.match(CLOSED_CONNECTION, "Queued a GuiUpdateMessage on a closed connection (e.g. via a handle")
+    assert not re.match(CLOSED_CONNECTION, "Queued a GuiUpdateMessage twice")

@@ -23,6 +23,9 @@ interpreter. Figures:
   apart at random (not in step with the side tabs' 4 Hz renders); ``--halls`` halls come and leave.
 - ``tabs``: one tab moving its slider, alone and then with N other tabs open and idle: its round trip
   and the server's CPU time per update (what one update costs the server whatever else is connected).
+- ``memory``: the lecture's server in this process (``--app-dir`` does not apply), ``--halls`` halls
+  in a process of their own come, explore and leave; after each: Python's allocated blocks and
+  objects, views, threads and RSS.
 - ``heavy``: the same slider clients, then ``--heavy-clients`` others press "Design the trajectory"
   (or "Run the identification", ``--heavy run``) together; the slider round trips are split into before
   the press (the bare baseline of the same run) and while heavy jobs are in flight, with their ratio,
@@ -34,6 +37,7 @@ interpreter. Figures:
     python -m app.bench.load --scenario connect --cycles 300      # quick connect-and-close cycles
     python -m app.bench.load --scenario lecture --clients 100 --explorers 30   # a hall in lecture mode
     python -m app.bench.load --scenario tabs --clients 50 --rate 10  # one tab moving, 50 others open
+    python -m app.bench.load --scenario memory --clients 100 --halls 4   # what halls leave alive
 
 ``--app-dir`` serves another checkout (its ``python -m app``), e.g. to measure before and after a change.
 Loops are bounded: every scenario stops by itself. Latencies move with whatever else runs on the machine
@@ -54,6 +58,7 @@ import os
 import random
 import subprocess
 import sys
+import threading
 import time
 import urllib.request
 from collections.abc import Awaitable, Callable, Iterator
@@ -61,6 +66,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .. import callback_pool
 from .chromium import free_port
 from .viser_client import GuiElement, ViserClient
 
@@ -652,6 +658,56 @@ async def lecture(
     )
 
 
+def _hall_process(url: str, n: int, explorers: int) -> None:
+    async def visit() -> None:
+        hall = await connect_all(url, n)
+        await explore_all(hall[:explorers])
+        await asyncio.sleep(1.0)
+        await close_all(hall)
+
+    asyncio.run(visit())
+
+
+def memory_halls(n: int, explorers: int, halls: int) -> None:
+    """The lecture's server in this process, halls in a process of their own (each: ``n`` come,
+    ``explorers`` explore, all leave): after each, once quiet, what is still allocated in Python
+    (``sys.getallocatedblocks``, objects the collector tracks), the views and threads, and the RSS.
+    What a hall left alive grows hall after hall; the allocator's arenas, grown once, do not."""
+    import gc
+    import warnings
+
+    from ..__main__ import CLOSED_CONNECTION
+    from ..server import start
+
+    warnings.filterwarnings("ignore", CLOSED_CONNECTION, UserWarning)  # as python -m app does
+
+    port = free_port()
+    app = start(port=port, lecture=True, token=LECTURE_TOKEN)
+    context = multiprocessing.get_context("spawn")
+
+    def measure(label: str) -> None:
+        time.sleep(app.trim.quiet + callback_pool.IDLE_SECONDS + 1.0)  # the trim and the idle threads
+        gc.collect()
+        status = _proc_status(os.getpid())
+        print(
+            f"  {label:14s} Python blocks {sys.getallocatedblocks():8d}, objects {len(gc.get_objects()):7d}, "
+            f"views {len(app.views)}, threads {status['threads']:3d}, RSS {_mb(status['rss_kb']):4.0f} MB"
+        )
+
+    try:
+        for thread in threading.enumerate():
+            if thread.name == "control-warm-up":
+                thread.join()
+        measure("at start")
+        for k in range(halls):
+            hall = context.Process(target=_hall_process, args=(f"ws://127.0.0.1:{port}", n, explorers))
+            hall.start()
+            hall.join()
+            measure(f"after hall {k + 1}")
+    finally:
+        app.stop()
+
+
 async def explore_all(clients: list[ViserClient]) -> list[set[str]]:
     """Each follower presses "Explore on my own"; once every own view has arrived whole, their uuids."""
     known = [set(c.elements) for c in clients]
@@ -674,7 +730,7 @@ def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").split("\n\n")[0]
     ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=title)
     ap.add_argument(
-        "--scenario", choices=("sliders", "heavy", "connect", "tabs", "lecture"), default="sliders"
+        "--scenario", choices=("sliders", "heavy", "connect", "tabs", "lecture", "memory"), default="sliders"
     )
     ap.add_argument("--clients", type=int, nargs="+", default=[10, 50, 100], help="slider clients")
     ap.add_argument("--rate", type=float, default=5.0, help="slider moves per second per client (5)")
@@ -698,6 +754,13 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--clients, --rate, --seconds, --halls and --moves must be positive")
     if a.explorers < 0 or a.heavy_clients < 0:
         ap.error("--explorers and --heavy-clients must be 0 or more")
+    if a.scenario == "memory":
+        n = a.clients[0]
+        print(
+            f"the lecture's server in this process; {a.halls} halls of {n}, {min(a.explorers, n)} exploring"
+        )
+        memory_halls(n, min(a.explorers, n), a.halls)
+        return 0
     print(f"server: python -m app from {a.app_dir} {' '.join(a.server_arg)}; {os.cpu_count()} cores")
     for n in a.clients if a.scenario != "connect" else [0]:
         # Other programs on the machine take cores too: their load is printed beside each figure.

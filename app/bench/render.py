@@ -77,7 +77,7 @@ class _Seconds(dict):
 
     def __missing__(self, hint: Any) -> float:
         value = {str: "<div>1.23</div>", float: 1.0, bool: True}.get(hint, (1.0, 0.0, 0.0, 0.0))
-        holder = type("Holder", (), {"_cast_value_recursive": self.cast})()
+        holder: Any = type("Holder", (), {"_cast_value_recursive": self.cast})()
         n = 2000
         self[hint] = (
             min(
@@ -107,7 +107,9 @@ def main(argv: list[str] | None = None) -> int:
         for thread in threading.enumerate():  # the control lab's warm-up would share the GIL
             if thread.name == "control-warm-up":
                 thread.join()
-        subscribers = list(app.views[-1].session._subscribers)
+        session = app.views[-1].session
+        session.wait_rendered()  # its worker renders no more: the state does not change below
+        subscribers = list(session._subscribers)
         primary = [s.render for s in subscribers if not s.every]
         side = [s.render for s in subscribers if s.every]
         rest = ArmState(qd=(0.5, -0.2))
