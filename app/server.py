@@ -27,6 +27,7 @@ import viser
 import lessons
 
 from . import callback_pool, ingress, mathfont, memory, viser_speedups
+from .busy import Busy
 from .first_paint import send_then_hold_the_rest
 from .jobs import JobRunner, Owner
 from .lecture import Lecture, token_refusal
@@ -57,6 +58,8 @@ SIDE_TAB_EVERY = 0.25
 # costs the server 2.5-4.5 ms, so a tab playing at 4 passes a second would take ~15 ms of a core each
 # second for tabs that are most often hidden (the page's own cost of them was not measurable).
 SIDE_TAB_PLAYING_EVERY = 1.0
+# ... and as slowly while the server is busy (``app.busy``: above 60% of a core), whoever plays.
+SIDE_TAB_BUSY_EVERY = 1.0
 # The equations' values follow a player at 10 frames a second (the torque table and the arm at the
 # player's rate): nobody reads numbers that change 40 times a second, and their three HTML cells cost a
 # browser without a GPU a fifth of its playback rate (26 -> 32 frames a second in one A/B run).
@@ -145,7 +148,7 @@ class ArmView:
             session.subscribe(panel.render)
         self._side = (self.newton_euler.render, self.properties.render)  # tabs beside the torques'
         for render in self._side:  # 2/3 of the work
-            session.subscribe(render, every=SIDE_TAB_EVERY)
+            session.subscribe(render, every=SIDE_TAB_EVERY, sheds=True)
         for player in (self.motion.player, self.control.player):
             player.on_playing = self._pace
         session.subscribe(self._follow_plane)
@@ -288,8 +291,14 @@ class App:
     views: Views = field(default_factory=Views)
     lecture: Lecture | None = None
     trim: memory.Trim = field(default_factory=memory.Trim)
+    busy: Busy = field(default_factory=Busy)
+
+    def slowest(self) -> float:
+        """The interval the side tabs of every view follow at least now (s)."""
+        return SIDE_TAB_BUSY_EVERY if self.busy() else 0.0
 
     def stop(self) -> None:
+        self.busy.close()
         self.trim.close()
         if self.lecture is not None:
             self.lecture.close()
@@ -370,11 +379,12 @@ def start(
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
     app = App(server, shared, jobs, gate, callbacks)
+    app.busy.start()
     server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
 
     if shared or lecture:
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
-        session = Session(flush=server.flush, atomic=server.atomic)
+        session = Session(flush=server.flush, atomic=server.atomic, slowest=app.slowest)
         view = ArmView(
             server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared"),
             motion_fps=BROADCAST_FPS,
@@ -390,7 +400,7 @@ def start(
                 own = ArmView(
                     client.gui,
                     client.scene,
-                    Session(state, flush=client.flush, atomic=client.atomic),
+                    Session(state, flush=client.flush, atomic=client.atomic, slowest=app.slowest),
                     lambda: [client.camera],
                     client.flush,  # built on a click: the page has long painted
                     client.local_storage,
@@ -413,7 +423,7 @@ def start(
             view = ArmView(
                 client.gui,
                 client.scene,
-                Session(flush=client.flush, atomic=client.atomic),
+                Session(flush=client.flush, atomic=client.atomic, slowest=app.slowest),
                 lambda: [client.camera],
                 lambda: send_then_hold_the_rest(client),  # the numbers and sliders paint first
                 client.local_storage,  # each student's lesson progress stays in their own browser

@@ -47,10 +47,12 @@ def checked_read(state: ArmState) -> Readout:
 
 @dataclass
 class _Subscriber:
-    """A renderer, how often at most it renders (s; 0: every state), and what it last rendered."""
+    """A renderer, how often at most it renders (s; 0: every state), whether it follows more slowly
+    when the server is busy, and what it last rendered."""
 
     render: Renderer
     every: float
+    sheds: bool = False
     last: float = -math.inf  # time.monotonic() of its last render
     version: int = 0  # the state version it last rendered
 
@@ -71,10 +73,13 @@ class Session:
         state: ArmState | None = None,
         flush: Callable[[], None] | None = None,
         atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
+        slowest: Callable[[], float] = lambda: 0.0,
     ) -> None:
         """``flush`` sends what a render queued; ``atomic`` (the client's or server's ``atomic``) holds a
         render's messages back until its end: one wake-up of viser's event loop per render instead of
-        one per message (dozens), and the page gets every number of one state in one window."""
+        one per message (dozens), and the page gets every number of one state in one window.
+        ``slowest()``: an interval (s) the throttled renderers follow at least, now (the server's, when
+        it is busy: ``app.busy``)."""
         self._cond = threading.Condition()
         self._state = state or ArmState()
         self._version = 1
@@ -84,6 +89,7 @@ class Session:
         self._valid = self._state  # the last state that could be shown
         self._flush = flush or (lambda: None)
         self._atomic = atomic
+        self._slowest = slowest
         self._closed = False
         # Server-side time of each render (for the benchmark): what every change shows, and the throttled
         # renderers' passes.
@@ -108,10 +114,11 @@ class Session:
         """Replace some fields of the state (``session.set(gravity=False)``)."""
         self.update(lambda s: replace(s, **fields))
 
-    def subscribe(self, renderer: Renderer, every: float = 0.0) -> None:
-        """Call ``renderer(readout)`` on every render (at most every ``every`` s), in subscription order."""
+    def subscribe(self, renderer: Renderer, every: float = 0.0, sheds: bool = False) -> None:
+        """Call ``renderer(readout)`` on every render (at most every ``every`` s), in subscription order;
+        ``sheds``: at most every ``slowest()`` s too (a panel that can wait when the server is busy)."""
         with self._cond:
-            self._subscribers.append(_Subscriber(renderer, every))
+            self._subscribers.append(_Subscriber(renderer, every, sheds))
             self._version += 1
             self._cond.notify_all()
 
@@ -166,14 +173,21 @@ class Session:
         if not owed:  # no renderer (yet): the state is still checked, and counts as rendered
             return []
         now = time.monotonic()
-        due = [s for s in owed if now - s.last >= s.every]
+        slowest = self._slowest()
+        due = [s for s in owed if now - s.last >= self._every(s, slowest)]
         return due or None
 
     def _wait_time(self) -> float | None:
         """Seconds until a throttled renderer falls due, or None (wait for a change)."""
-        now = time.monotonic()
-        owed = [s.last + s.every - now for s in self._subscribers if s.version != self._version]
+        now, slowest = time.monotonic(), self._slowest()
+        owed = [
+            s.last + self._every(s, slowest) - now for s in self._subscribers if s.version != self._version
+        ]
         return max(0.0, min(owed)) if owed and self._rendered != self._version else None
+
+    @staticmethod
+    def _every(s: _Subscriber, slowest: float) -> float:
+        return max(s.every, slowest) if s.sheds else s.every
 
     def _run(self) -> None:
         while True:

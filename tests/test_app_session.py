@@ -123,3 +123,36 @@ def test_when_a_throttled_renderer_is_due_the_others_are_sent_before_it_renders(
         assert len(session.side_seconds) == 1
     finally:
         session.close()
+
+
+def test_while_the_server_is_busy_the_renderers_that_shed_follow_at_its_slowest_and_the_others_not():
+    busy = {"now": True}
+    session = Session(slowest=lambda: 1.0 if busy["now"] else 0.0)
+    fast, side, equations = Recorder(), Recorder(), Recorder()
+    session.subscribe(fast)
+    session.subscribe(side, every=0.2, sheds=True)  # a side tab
+    session.subscribe(equations, every=0.2)  # throttled, but not shed (the equations while playing)
+    try:
+        assert session.wait_rendered()
+
+        def burst(seconds: float) -> float:
+            start, n = time.monotonic(), 0
+            while time.monotonic() - start < seconds:
+                n += 1
+                session.set(q=(round(time.monotonic() - start, 3) + 0.001 * n, 0.0))
+                time.sleep(0.01)
+            assert session.wait_rendered()
+            return start
+
+        start = burst(1.5)
+        shed = [t for t, _ in side.seen if t >= start]
+        kept = [t for t, _ in equations.seen if t >= start]
+        assert len(shed) <= 1 + 1.5 / 1.0 + 1 and all(b - a >= 0.95 for a, b in itertools.pairwise(shed))
+        assert len(kept) >= 6  # its own 0.2 s
+        assert side.seen[-1][1] == fast.seen[-1][1]  # nothing left stale
+        busy["now"] = False  # calm again: the side tab follows at its own period
+        time.sleep(1.1)
+        start = burst(1.0)
+        assert len([t for t, _ in side.seen if t >= start]) >= 4
+    finally:
+        session.close()

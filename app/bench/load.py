@@ -66,7 +66,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .. import callback_pool
+from .. import callback_pool, memory
 from .chromium import free_port
 from .viser_client import GuiElement, ViserClient
 
@@ -427,6 +427,8 @@ async def connect_cycles(server: ServerProcess, cycles: int) -> None:
 
 
 LECTURE_TOKEN = "bench-lecture-token-0123456789"
+# After a hall has left: the callback pool's idle threads have gone and the memory trim has run.
+SETTLE = callback_pool.IDLE_SECONDS + memory.QUIET_SECONDS + 1.0
 
 
 Move = Callable[[float], Awaitable[tuple[float, float | None]]]  # θ1 in deg -> (sent, arrived | None)
@@ -640,6 +642,7 @@ async def lecture(
         ratio = percentile(deferred, 0.5) / percentile(alone + again, 0.5)
         print(f"  teacher's median, decoding deferred / alone before and after: {ratio:.2f}")
     await teacher.close()
+    await asyncio.sleep(SETTLE)
     after = [server.status()]
     # More halls come, explore and leave: what one left behind keeps growing hall after hall if it
     # leaked; viser's callback pool (up to 32 idle threads) and the allocator's arenas stay once grown.
@@ -647,7 +650,7 @@ async def lecture(
         hall = await connect_all(server.url, n)
         await explore_all(hall[:explorers])
         await close_all(hall)
-        await asyncio.sleep(8.0)
+        await asyncio.sleep(SETTLE)
         after.append(server.status())
     print(
         f"  after all left: RSS {_mb(base['rss_kb']):.0f} MB at start, {_mb(before['rss_kb']):.0f} with "
@@ -686,7 +689,7 @@ def memory_halls(n: int, explorers: int, halls: int) -> None:
     context = multiprocessing.get_context("spawn")
 
     def measure(label: str) -> None:
-        time.sleep(app.trim.quiet + callback_pool.IDLE_SECONDS + 1.0)  # the trim and the idle threads
+        time.sleep(SETTLE)  # the trim and the idle threads
         gc.collect()
         status = _proc_status(os.getpid())
         print(
