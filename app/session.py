@@ -78,8 +78,8 @@ class Session:
         """``flush`` sends what a render queued; ``atomic`` (the client's or server's ``atomic``) holds a
         render's messages back until its end: one wake-up of viser's event loop per render instead of
         one per message (dozens), and the page gets every number of one state in one window.
-        ``slowest()``: an interval (s) the throttled renderers follow at least, now (the server's, when
-        it is busy: ``app.busy``)."""
+        ``slowest()``: the interval (s) the renderers subscribed with ``sheds`` follow at least, now
+        (1 s while the server is busy: ``app.busy``; 0 otherwise)."""
         self._cond = threading.Condition()
         self._state = state or ArmState()
         self._version = 1
