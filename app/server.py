@@ -288,6 +288,7 @@ class App:
     jobs: JobRunner
     gate: ingress.Gate
     callbacks: callback_pool.IdleExitPool
+    warming: threading.Thread  # the control lab's warm-up (benchmarks in this process wait for it)
     views: Views = field(default_factory=Views)
     lecture: Lecture | None = None
     trim: memory.Trim = field(default_factory=memory.Trim)
@@ -369,7 +370,8 @@ def start(
     jobs = JobRunner(workers=workers, processes=job_processes)
     jobs.warm_up()
     # The control lab's reference and compiled loop: seconds, off the serving path.
-    threading.Thread(target=warm_control, name="control-warm-up", daemon=True).start()
+    warming = threading.Thread(target=warm_control, name="control-warm-up", daemon=True)
+    warming.start()
     server = viser.ViserServer(host=host, port=port, label="2R dynamics", verbose=verbose)
     callbacks = callback_pool.install(server)  # its threads leave when idle (viser's own keeps them)
     gate = ingress.install(server, limits or ingress.Limits())
@@ -378,7 +380,7 @@ def start(
         jobs.close()
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
-    app = App(server, shared, jobs, gate, callbacks)
+    app = App(server, shared, jobs, gate, callbacks, warming)
     app.busy.start()
     server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
 

@@ -9,6 +9,7 @@ import time
 import pytest
 
 from app.busy import Busy
+from tests.waiting import until
 
 
 def test_busy_above_calm_below_and_unchanged_in_between():
@@ -37,10 +38,7 @@ def test_the_watch_turns_busy_on_the_process_cpu_time_and_stops_when_closed():
 
     b = Busy(period=0.05, cpu=cpu, clock=wall)
     b.start()
-    deadline = time.monotonic() + 5
-    while not b() and time.monotonic() < deadline:
-        time.sleep(0.01)
-    assert b()
+    assert until(b)
     b.close()
     assert not any(th.name == "busy-watch" and th.is_alive() for th in threading.enumerate())
 

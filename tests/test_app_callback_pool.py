@@ -12,19 +12,11 @@ from concurrent.futures import wait
 import pytest
 
 from app.callback_pool import IdleExitPool
+from tests.waiting import until
 
 
 def pool_threads(name: str) -> int:
     return sum(t.name.startswith(f"{name}-") for t in threading.enumerate())
-
-
-def until(predicate, timeout: float = 5.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.01)
-    return predicate()
 
 
 def test_results_and_exceptions_come_back_through_the_futures():

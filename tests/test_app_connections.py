@@ -16,6 +16,7 @@ from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views
 from app.session import Session
 from tests.aio import run_async
+from tests.waiting import until
 
 OURS = ("session-render", "motion-player", "lessons-restore")
 
@@ -115,7 +116,7 @@ def test_a_hall_that_leaves_leaves_none_of_the_callback_threads_it_started(serve
     pool = served.callbacks
     port = served.server.get_port()
     settle(served, threads=len(our_threads()))
-    assert until_true(lambda: pool.threads == 0, timeout=callback_pool.IDLE_SECONDS + 10)
+    assert until(lambda: pool.threads == 0, timeout=callback_pool.IDLE_SECONDS + 10)
 
     async def hall(n: int) -> list[ViserClient]:
         clients = [ViserClient(f"ws://127.0.0.1:{port}") for _ in range(n)]
@@ -137,16 +138,7 @@ def test_a_hall_that_leaves_leaves_none_of_the_callback_threads_it_started(serve
     most = run_async(visit())
     assert most >= 2  # the builds ran side by side, in threads of this pool
     settle(served)
-    assert until_true(lambda: pool.threads == 0, timeout=callback_pool.IDLE_SECONDS + 10)
-
-
-def until_true(predicate, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.1)
-    return predicate()
+    assert until(lambda: pool.threads == 0, timeout=callback_pool.IDLE_SECONDS + 10)
 
 
 def test_the_warning_the_command_line_silences_is_viser_s_closed_tab_notice_only():

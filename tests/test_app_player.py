@@ -10,6 +10,7 @@ import time
 import pytest
 
 from app.player import Player
+from tests.waiting import until
 
 
 class Frames:
@@ -27,13 +28,6 @@ class Frames:
         with self.lock:
             self.seen.append((time.monotonic(), clock, due))
         time.sleep(self.cost)
-
-
-def wait_until(predicate, timeout: float = 10.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.01)
 
 
 @pytest.fixture
@@ -54,7 +48,7 @@ def test_slow_frames_are_dropped_and_the_clock_keeps_real_time(make):
     player = make(frames, duration=0.6)
     start = time.monotonic()
     player.play()
-    wait_until(lambda: not player.playing)
+    assert until(lambda: not player.playing, timeout=10.0)
     for wall, clock, _ in frames.seen:
         assert clock == pytest.approx(wall - start, abs=0.03)  # each frame shows the instant it is for
     assert frames.seen[-1][1] == 0.6  # the end is shown
@@ -65,7 +59,7 @@ def test_the_dearer_parts_follow_at_their_pace_and_all_show_at_the_end(make):
     frames = Frames()
     player = make(frames, duration=0.5, every={"charts": 0.2})
     player.play()
-    wait_until(lambda: not player.playing)
+    assert until(lambda: not player.playing, timeout=10.0)
     charts = [wall for wall, _, due in frames.seen if "charts" in due]
     assert frames.seen[0][2] == {"charts"} and frames.seen[-1][2] == {"charts"}
     assert all(b - a >= 0.2 * 0.95 for a, b in itertools.pairwise(charts[:-1]))
@@ -77,7 +71,9 @@ def test_looping_wraps_the_clock_and_pause_stops_after_the_frame_being_shown(mak
     player = make(frames, duration=0.3, loop=lambda: True)
     player.play()
     clocks = lambda: [clock for _, clock, _ in frames.seen]  # noqa: E731
-    wait_until(lambda: any(b < a for a, b in itertools.pairwise(clocks())))  # wrapped to the start
+    assert until(
+        lambda: any(b < a for a, b in itertools.pairwise(clocks())), timeout=10.0
+    )  # wrapped to the start
     player.pause()
     n = len(frames.seen)
     time.sleep(0.1)
@@ -88,10 +84,10 @@ def test_a_failing_frame_pauses_the_player_and_it_plays_again(make):
     frames = Frames(fail_at=0.1)
     player = make(frames, duration=0.3)
     player.play()
-    wait_until(lambda: not player.playing)
+    assert until(lambda: not player.playing, timeout=10.0)
     assert frames.seen and frames.seen[-1][1] < 0.1 + 0.05
     player.play(0.15)  # the thread lives on
-    wait_until(lambda: not player.playing)
+    assert until(lambda: not player.playing, timeout=10.0)
     assert frames.seen[-1][1] == 0.3
 
 
@@ -103,9 +99,9 @@ def test_the_player_says_when_it_starts_and_stops(make, stop):
     player.on_playing = told.append
     player.play()
     if stop == "pause":
-        wait_until(lambda: len(frames.seen) >= 2)
+        assert until(lambda: len(frames.seen) >= 2, timeout=10.0)
         player.pause()
-    wait_until(lambda: not player.playing and len(told) == 2)
+    assert until(lambda: not player.playing and len(told) == 2, timeout=10.0)
     assert told == [True, False]
 
 

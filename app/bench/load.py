@@ -58,7 +58,6 @@ import os
 import random
 import subprocess
 import sys
-import threading
 import time
 import urllib.request
 from collections.abc import Awaitable, Callable, Iterator
@@ -698,9 +697,7 @@ def memory_halls(n: int, explorers: int, halls: int) -> None:
         )
 
     try:
-        for thread in threading.enumerate():
-            if thread.name == "control-warm-up":
-                thread.join()
+        app.warming.join()  # the control lab's warm-up is not what a hall leaves
         measure("at start")
         for k in range(halls):
             hall = context.Process(target=_hall_process, args=(f"ws://127.0.0.1:{port}", n, explorers))

@@ -18,9 +18,9 @@ import argparse
 import dataclasses
 import statistics
 import sys
-import threading
 import time
 import timeit
+from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
@@ -34,6 +34,7 @@ from ..state import ArmState
 from .chromium import free_port
 
 Render = Callable[[Readout], None]
+COUNTED = 20  # changes over which the property assignments are counted
 
 
 def per_state(renders: list[Render], states: list[ArmState]) -> float:
@@ -68,45 +69,27 @@ def casts_per_pass(renders: list[Render], states: list[ArmState]) -> list[Any]:
     return hints
 
 
-class _Seconds(dict):
-    """Seconds one cast takes, by type hint (timed on first use)."""
-
-    def __init__(self, cast: Callable[..., Any]) -> None:
-        super().__init__()
-        self.cast = cast
-
-    def __missing__(self, hint: Any) -> float:
-        value = {str: "<div>1.23</div>", float: 1.0, bool: True}.get(hint, (1.0, 0.0, 0.0, 0.0))
-        holder: Any = type("Holder", (), {"_cast_value_recursive": self.cast})()
-        n = 2000
-        self[hint] = (
-            min(
-                timeit.repeat(
-                    lambda: holder._cast_value_recursive(hint, value, "content"), number=n, repeat=5
-                )
-            )
-            / n
-        )
-        return self[hint]
-
-
-def cast_seconds(cast: Callable[..., Any]) -> dict[Any, float]:
-    return _Seconds(cast)
+def cast_seconds(cast: Callable[..., Any], hint: Any, n: int = 2000) -> float:
+    """Seconds ``cast`` takes on one value of type ``hint`` (the best of five timings)."""
+    value = {str: "<div>1.23</div>", float: 1.0, bool: True}.get(hint, (1.0, 0.0, 0.0, 0.0))
+    holder: Any = type("Holder", (), {"_cast_value_recursive": cast})()  # its recursion calls the same
+    return (
+        min(timeit.repeat(lambda: holder._cast_value_recursive(hint, value, "content"), number=n, repeat=5))
+        / n
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").split("\n\n")[0]
     ap = argparse.ArgumentParser(prog="python -m app.bench.render", description=title)
-    ap.add_argument("--rounds", type=int, default=5, help="rounds of each cast, alternating (5)")
+    ap.add_argument("--rounds", type=int, default=5, help="rounds of the measurement (5)")
     ap.add_argument("--states", type=int, default=200, help="θ1 changes per measurement (200)")
     a = ap.parse_args(argv)
     if a.rounds < 1 or a.states < 2:
         ap.error("--rounds must be at least 1 and --states at least 2")
     app = start(port=free_port(), shared=True)
     try:
-        for thread in threading.enumerate():  # the control lab's warm-up would share the GIL
-            if thread.name == "control-warm-up":
-                thread.join()
+        app.warming.join()  # the control lab's warm-up would share the GIL
         session = app.views[-1].session
         session.wait_rendered()  # its worker renders no more: the state does not change below
         subscribers = list(session._subscribers)
@@ -135,14 +118,21 @@ def main(argv: list[str] | None = None) -> int:
             f"  the primary pass {median(passes['primary']):.3f}, the side tabs' {median(passes['side']):.3f}"
         )
         print("viser's property cast, with its code and with ours (app.viser_speedups):")
-        per_pass = casts_per_pass(primary, states[:20]), casts_per_pass(side, states[:20])
-        ours, theirs = (
-            cast_seconds(viser_speedups.cast_value_recursive),
-            cast_seconds(viser_speedups.ORIGINAL),
-        )
-        for name, hints in zip(("primary", "side tabs"), per_pass, strict=True):
-            saved = sum(theirs[h] - ours[h] for h in hints) * 1e3
-            print(f"  {name:9s} pass: {len(hints) / 20:4.1f} a change, ~{saved / 20:.3f} ms saved by ours")
+        counted = states[:COUNTED]
+        for name, renders in (("primary", primary), ("side tabs", side)):
+            hints = Counter(casts_per_pass(renders, counted))
+            saved = sum(
+                n
+                * (
+                    cast_seconds(viser_speedups.ORIGINAL, h)
+                    - cast_seconds(viser_speedups.cast_value_recursive, h)
+                )
+                for h, n in hints.items()
+            )
+            print(
+                f"  {name:9s} pass: {hints.total() / COUNTED:4.1f} a change, "
+                f"~{1e3 * saved / COUNTED:.3f} ms saved by ours"
+            )
     finally:
         app.stop()
     return 0
