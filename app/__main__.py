@@ -88,7 +88,7 @@ def addresses(host: str, port: int, token: str) -> tuple[str, str]:
     shown = lan_address() if host in ("0.0.0.0", "::") else host
     shown = f"[{shown}]" if ":" in shown else shown
     base = f"http://{shown}:{port}"
-    return f"{base}/", f"{base}/?websocket=ws://{shown}:{port}/teach/{token}"
+    return f"{base}/", f"{base}/teach/{token}"  # the page there connects to its own path (app.http_headers)
 
 
 def main(argv: list[str] | None = None) -> int:

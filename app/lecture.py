@@ -2,7 +2,8 @@
 
 The lecture is one ``ArmView`` on ``server.gui`` / ``server.scene``: viser sends each of its changes to
 every client, one render whatever the hall's size. The teacher is the client whose websocket path carries
-the secret token (``/teach/<token>``: the page's ``?websocket=`` address); any other client follows.
+the secret token (``/teach/<token>``: the page served there connects to its own path,
+``app.http_headers``); any other client follows.
 A follower's controls are disabled for that client only (``GuiUpdateMessage`` with ``disabled`` sent to
 it alone, after the broadcast that created them has reached it), and the gate refuses whatever a
 non-teacher sends to a lecture handle: the page's look is a courtesy, the gate is the guard.

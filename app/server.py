@@ -26,7 +26,7 @@ import viser
 
 import lessons
 
-from . import callback_pool, ingress, mathfont, memory, viser_speedups
+from . import callback_pool, http_headers, ingress, mathfont, memory, viser_speedups
 from .busy import Busy
 from .first_paint import send_then_hold_the_rest
 from .jobs import JobRunner, Owner
@@ -366,6 +366,7 @@ def start(
         raise ValueError(f"the lecture token needs {why}")
     check_port_free(host, port)
     viser_speedups.install()
+    http_headers.install()  # every response's policy, and the teacher's /teach/<token> page
     warm_up()
     jobs = JobRunner(workers=workers, processes=job_processes)
     jobs.warm_up()

@@ -349,6 +349,6 @@ def test_the_two_addresses():
     assert parse_args(["--lecture", "--token", TOKEN]).token == TOKEN
     students, teacher_url = addresses("127.0.0.1", 8080, TOKEN)
     assert students == "http://127.0.0.1:8080/" and TOKEN not in students
-    assert teacher_url == f"http://127.0.0.1:8080/?websocket=ws://127.0.0.1:8080/teach/{TOKEN}"
+    assert teacher_url == f"http://127.0.0.1:8080/teach/{TOKEN}"  # the server serves the page there
     lan, _ = addresses("0.0.0.0", 8080, TOKEN)
     assert "0.0.0.0" not in lan
