@@ -137,7 +137,15 @@ def foreign_websocket(path: str, host: str | None) -> bool:
     """
     query = path.partition("?")[2]
     named = [value for key, value in parse_qsl(query, keep_blank_values=True) if key == "websocket"]
-    return any(urlsplit(value).netloc.lower() != (host or "").lower() for value in named)
+    return any(_netloc(value) != (host or "").lower() for value in named)
+
+
+def _netloc(address: str) -> str | None:
+    """The host:port of ``address`` as written, lower case (None: not an address Python can read)."""
+    try:
+        return urlsplit(address).netloc.lower()
+    except ValueError:  # e.g. an unclosed IPv6 bracket
+        return None
 
 
 def page_answer(request: Request) -> Request | Response:

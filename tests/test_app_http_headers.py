@@ -114,6 +114,7 @@ def test_the_teachers_path_is_the_page_itself_and_names_no_token(lecture):
         (f"/teach/{TOKEN}?websocket=ws://127.0.0.1:1/teach/{TOKEN}", f"/teach/{TOKEN}"),  # another port
         ("/?websocket=ws://HOST@evil.example/", "/"),  # the real host as user name, another server
         ("/?websocket=//evil.example/", "/"),  # scheme-relative
+        ("/?websocket=ws://[::1", "/"),  # not an address at all
         ("//evil.example/?websocket=ws://evil.example/", "/evil.example/"),  # never an open redirect
     ],
 )

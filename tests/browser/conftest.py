@@ -12,6 +12,7 @@ import shutil
 import subprocess
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -46,6 +47,35 @@ def ensure_chromium() -> str:
     return found
 
 
+# Every Content-Security-Policy violation of any page of any test (app.http_headers): the page's own
+# event (its frames included) and Chromium's log, which alone reports those of the page's workers.
+VIOLATIONS: list[str] = []
+REPORT_VIOLATIONS = """document.addEventListener('securitypolicyviolation', (e) => window.__policyViolated(
+    `${e.violatedDirective} refused ${e.blockedURI} (${e.sourceFile}:${e.lineNumber})`));"""
+
+
+def watched(context: Any) -> Any:
+    """``context``, each of its pages reporting into VIOLATIONS what the page's policy refused."""
+    context.add_init_script(REPORT_VIOLATIONS)
+    context.expose_binding("__policyViolated", lambda source, text: VIOLATIONS.append(text))
+    new_page = context.new_page
+
+    def watched_page() -> Any:
+        page = new_page()
+        log = context.new_cdp_session(page)
+        log.on("Log.entryAdded", lambda event: _logged(event["entry"]["text"]))
+        log.send("Log.enable")
+        return page
+
+    context.new_page = watched_page
+    return context
+
+
+def _logged(text: str) -> None:
+    if "Content Security Policy" in text:
+        VIOLATIONS.append(text)
+
+
 @pytest.fixture(scope="session")
 def browser() -> Iterator[object]:
     from playwright.sync_api import sync_playwright
@@ -53,8 +83,19 @@ def browser() -> Iterator[object]:
     path = ensure_chromium()
     with sync_playwright() as pw:
         b = pw.chromium.launch(executable_path=path, args=CHROMIUM_ARGS)
+        new_context = b.new_context
+        b.new_context = lambda **kwargs: watched(new_context(**kwargs))  # every test's pages are watched
         yield b
         b.close()
+
+
+@pytest.fixture(autouse=True)
+def policy_violations() -> Iterator[list[str]]:
+    """What the page's policy refused during the test: nothing, or the test fails (a test that provokes
+    a refusal on purpose reads and clears this list)."""
+    VIOLATIONS.clear()
+    yield VIOLATIONS
+    assert not VIOLATIONS, f"the page's Content-Security-Policy refused: {VIOLATIONS}"
 
 
 @pytest.fixture(scope="module")

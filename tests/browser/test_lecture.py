@@ -70,9 +70,9 @@ def expected_gamma1(theta1_deg: float) -> str:
 
 def test_the_teacher_leads_the_follower_mirrors_explores_and_comes_back(browser, lecture):
     port = lecture.server.get_port()
-    teacher = open_tab(browser, f"http://127.0.0.1:{port}/?websocket=ws://127.0.0.1:{port}/teach/{TOKEN}")
+    teacher = open_tab(browser, f"http://127.0.0.1:{port}/teach/{TOKEN}")  # what python -m app prints
     follower = open_tab(browser, f"http://127.0.0.1:{port}/")
-    guesser = open_tab(browser, f"http://127.0.0.1:{port}/?websocket=ws://127.0.0.1:{port}/teach/{TOKEN}0")
+    guesser = open_tab(browser, f"http://127.0.0.1:{port}/teach/{TOKEN}0")
     follower.get_by_text("Following the lecture").wait_for(timeout=10_000)
     guesser.get_by_text("Following the lecture").wait_for(timeout=10_000)  # a wrong token follows
     assert teacher.get_by_text("Following the lecture").count() == 0
