@@ -103,7 +103,9 @@ def policy(script_hashes: list[str]) -> str:
         # its embind glue with ``Function`` (without 'unsafe-eval': an uncaught error at every load).
         "script-src": [*script_hashes, "'unsafe-eval'", "'wasm-unsafe-eval'"],
         "worker-src": ["blob:"],  # the websocket and the decoders run in workers made from blobs
-        "connect-src": ["'self'", "data:"],  # this server; the client fetches its wasm from data: URLs
+        # This server; and data: URLs, which reach no server: viser's splat sorter fetches its wasm from
+        # one as the page loads (without it, two refusals and an uncaught "Failed to fetch" at each load).
+        "connect-src": ["'self'", "data:"],
         "img-src": ["data:", "blob:"],  # the icon; images viser sends
         "font-src": ["data:"],  # the math font (app.mathfont)
         "style-src": ["'unsafe-inline'"],  # the client's styles are inserted by script; style attributes
