@@ -184,11 +184,16 @@ def test_a_choice_the_page_does_not_offer_is_explained_and_the_panel_stays_usabl
     ("error", "said"),
     [
         (MemoryError(), "not enough memory for this run"),
-        (StopIteration(), "the computation failed (StopIteration"),
-        (np.linalg.LinAlgError("SVD did not converge"), "SVD did not converge"),
+        (StopIteration(), "the computation failed unexpectedly (the server's log has the details)"),
+        (np.linalg.LinAlgError("SVD did not converge"), "the least-squares fit could not be solved"),
+        (OverflowError("(34, 'Numerical result out of range')"), "grew beyond what the computer can hold"),
+        (ValueError("operands could not be broadcast together"), "the computation failed unexpectedly"),
     ],
 )
-def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkeypatch, error, said):
+def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkeypatch, caplog, error, said):
+    """In words; never the exception's own text (a library's, here: raised outside app/ and dynamics/),
+    which goes to the server's log."""
+
     def fails(*args, **kwargs):
         raise error
 
@@ -199,9 +204,30 @@ def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkey
         lab._start(design_only=False)
         finish(lab)
         assert said in lab.notice.text and lab.notice.text.startswith("⚠️")
+        shown = lab.notice.text
+        assert type(error).__name__ not in shown and (not str(error) or str(error) not in shown)
         assert not lab.gui_run.disabled and not lab.gui_design.disabled
+        if not isinstance(error, MemoryError):
+            assert any(type(error).__name__ in r.getMessage() for r in caplog.records)  # the details: logged
     finally:
         runner.close()
+
+
+def test_a_worker_process_error_is_shown_only_when_this_projects_code_wrote_it():
+    """Across the process boundary the raising frame is read from the worker's traceback: a ValueError
+    of the project's own checks is shown as written, numpy's is not."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    from app.panels.failures import failure_message
+    from dynamics.choices import one_of
+
+    with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
+        ours = pool.submit(one_of, "trajectory", "spiral", ("random", "optimised")).exception(60)
+        numpys = pool.submit(np.reshape, np.zeros(3), (2,)).exception(60)
+    assert isinstance(ours, ValueError) and isinstance(numpys, ValueError)
+    assert failure_message(ours) == str(ours) and "spiral" in str(ours)
+    assert failure_message(numpys).startswith("the computation failed unexpectedly")
 
 
 def test_ten_students_queue_and_each_sees_its_place(app):

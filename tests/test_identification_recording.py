@@ -98,6 +98,13 @@ def good_rows(n: int = 300) -> list[str]:
          "time does not increase at line 22"),
         (HEADER + "\n" + "\n".join([*good_rows()[:3], "0.03,0,0", *good_rows()[4:]]),
          "line 5 has 3 fields, the header 5"),
+        # 10^300 Hz: it ended in an OverflowError; a step below 1 µs is refused at its line...
+        (HEADER + "\n" + "\n".join(f"{k * 1e-300!r},{k % 7},0,0,0" for k in range(300)),
+         "line 3: t = 1e-300 s comes 1e-300 s after the line before; the lab takes time steps of 1 µs to "
+         "0.1 s (sampling rates of 10 Hz to 1 MHz): is the time column in seconds?"),
+        # ...and so is a gap the filters cannot bridge, its line counted with the blank lines before it
+        (HEADER + "\n\n" + "\n".join([*good_rows()[:30], *(f"3{r}" for r in good_rows()[30:])]),
+         "line 33: t = 30.3 s comes 30 s after the line before"),
     ],
 )  # fmt: skip
 def test_each_bad_file_gets_its_own_message(text, message):

@@ -53,6 +53,7 @@ from ..theme import (
     WARNING_COLOR,
 )
 from .closed_loop import ClosedLoopSection
+from .failures import failure_message
 from .lab_work import FourierTrajectory, LabJob, LabOutcome, design_key, lab_job, thin
 from .monte_carlo import MonteCarloSection
 from .recording import RecordingSection, Settings
@@ -140,15 +141,6 @@ def essential_html(e: Essential, reduced: Validation, full: Validation) -> str:
         f"{full.rms[0]:.4f}, {full.rms[1]:.4f} N·m; reduced ({len(e.kept)} parameters) "
         f"{reduced.rms[0]:.4f}, {reduced.rms[1]:.4f} N·m</div>"
     )
-
-
-def failure_message(exc: BaseException) -> str:
-    """What went wrong, in words a student can act on."""
-    if isinstance(exc, MemoryError):
-        return "not enough memory for this run: choose a shorter duration or a lower sampling rate"
-    if isinstance(exc, ValueError | FloatingPointError | np.linalg.LinAlgError | JobRefused):
-        return str(exc)
-    return f"the computation failed ({type(exc).__name__}: {exc}); change a knob and try again"
 
 
 class IdentificationPanel:
@@ -416,10 +408,16 @@ class IdentificationPanel:
         )  # fmt: skip
 
     def submit(
-        self, fn: Callable[..., Any], *args: Any, on_done: Callable[[Any], None], bar: Any = None
+        self,
+        fn: Callable[..., Any],
+        *args: Any,
+        on_done: Callable[[Any], None],
+        bar: Any = None,
+        on_error: Callable[[str], None] | None = None,
     ) -> None:
         """Run ``fn(*args, progress=...)`` as this client's job (one at a time; the buttons are disabled
-        meanwhile); ``on_done(result)`` shows it. A failure, of the job or of showing it, is said."""
+        meanwhile); ``on_done(result)`` shows it. A failure, of the job or of showing it, is said here
+        and told to ``on_error(words)`` (a section that says it beside its own button)."""
         bars = (self.gui_progress,) if bar is None else (self.gui_progress, bar)
 
         def progress(step: str, fraction: float) -> None:
@@ -434,12 +432,15 @@ class IdentificationPanel:
                     b.value = 100.0
             except Exception as exc:  # showing failed: say so, keep the panel usable
                 log.exception("showing a lab result failed")
-                self.say(f"⚠️ {failure_message(exc)}")
+                failed(exc)
             finally:
                 self._set_busy(False)
 
         def failed(exc: BaseException) -> None:
-            self.say(f"⚠️ {failure_message(exc)}")
+            words = failure_message(exc)
+            self.say(f"⚠️ {words}")
+            if on_error is not None:
+                on_error(words)
             self._set_busy(False)
 
         self._set_busy(True)  # before: the job may end at once
@@ -451,8 +452,7 @@ class IdentificationPanel:
                 on_progress=progress, on_done=done, on_error=failed,
             )  # fmt: skip
         except JobRefused as exc:
-            self.say(f"⚠️ {exc}")
-            self._set_busy(False)
+            failed(exc)
 
     def say(self, text: str) -> None:
         """The status line under the run button: plain text, shown as is (it may quote what was typed)."""

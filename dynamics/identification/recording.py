@@ -8,9 +8,9 @@ come from the user: they are in the regressor W, the rest is what is identified.
 
 Reading is strict, because a file from elsewhere can be anything: every bad row or cell is reported by
 its line number and column (text in a number column, NaN or infinity, a missing column, too few rows,
-time that does not increase, a file over ``MAX_BYTES``). Time need not be uniform (a real logger's is
-not): the samples are then interpolated linearly onto a uniform grid at the mean sampling rate, and
-the result says so.
+time that does not increase, a time step outside ``MIN_STEP``-``MAX_STEP``, a file over ``MAX_BYTES``).
+Time need not be uniform (a real logger's is not): the samples are then interpolated linearly onto a
+uniform grid at the mean sampling rate, and the result says so.
 
 Then the lab's steps: a held-out final part (``holdout``, 30 %) is kept for validation; the rest is
 filtered, differentiated and parallel-filtered as the lab does (the cutoff from the positions' own
@@ -40,8 +40,14 @@ from .preprocessing import FilterConfig, System, build_system, estimate_derivati
 from .validation import Validation, predict
 
 COLUMNS = ("t_s", "q1_rad", "q2_rad", "Gamma1_Nm", "Gamma2_Nm")
+UNITS = "time in s; the joint angles in radians, θ1 from the horizontal, θ2 from link 1; the torques in N·m"
 MAX_BYTES = 20_000_000  # about 300 000 rows: minutes of data at 1 kHz
 MIN_ROWS = 200
+# The time steps the lab takes: below 1 µs the differences' fs² (1e12 at 1 MHz) leave double precision
+# no room, and an arm's motion changes nothing between samples; above 0.1 s (10 Hz) the filters (a cutoff
+# 5 × the motion's bandwidth, below fs/2) and the differences of a second derivative see too little.
+MIN_STEP = 1e-6  # s
+MAX_STEP = 0.1  # s
 UNIFORM = 1e-3  # relative spread of the time steps below which time counts as uniform
 BANDWIDTH_SHARE = 0.99  # the bandwidth: below it lies this share of the positions' variance
 LARGE_SIGMA_PCT = 10.0  # σ% above which a parameter is called poorly determined
@@ -107,11 +113,12 @@ def parse_recording(data: str | bytes, name: str = "") -> Recording:
     missing = [c for c in COLUMNS if c not in header]
     if missing:
         raise RecordingError(
-            f"missing column(s) {', '.join(missing)}: the first line must name {', '.join(COLUMNS)} "
-            "(the format that --csv writes)"
+            f"missing column(s) {', '.join(missing)}: the first line must name the columns "
+            f"{', '.join(COLUMNS)} ({UNITS}), as the lab's data download writes them"
         )
     where = [header.index(c) for c in COLUMNS]
     values: list[list[float]] = []
+    lines: list[int] = []  # the file's line of each row kept
     try:
         for line, row in enumerate(rows, start=2):
             if not row or all(not cell.strip() for cell in row):
@@ -119,23 +126,34 @@ def parse_recording(data: str | bytes, name: str = "") -> Recording:
             if len(row) != len(header):
                 raise RecordingError(f"line {line} has {len(row)} fields, the header {len(header)}")
             values.append([_number(row[i], line, c) for i, c in zip(where, COLUMNS, strict=True)])
+            lines.append(line)
     except csv.Error as exc:
         raise RecordingError(f"the file is not CSV: {exc}") from None
     if len(values) < MIN_ROWS:
         raise RecordingError(f"{len(values)} rows of data: at least {MIN_ROWS} are needed")
     a = np.array(values)
-    return _uniform(a[:, 0], a[:, 1:3], a[:, 3:5], name)
+    return _uniform(a[:, 0], a[:, 1:3], a[:, 3:5], name, lines)
 
 
-def _uniform(t: Array, q: Array, Gamma: Array, name: str) -> Recording:
+def _uniform(t: Array, q: Array, Gamma: Array, name: str, lines: list[int]) -> Recording:
+    """The samples on a uniform grid; ``lines[i]``: the file's line of sample i (for the messages)."""
     dt = np.diff(t)
     bad = np.flatnonzero(dt <= 0)
     if bad.size:
         k = int(bad[0])
         raise RecordingError(
-            f"time does not increase at line {k + 3}: t = {t[k + 1]:.6g} s after {t[k]:.6g} s "
+            f"time does not increase at line {lines[k + 1]}: t = {t[k + 1]:.6g} s after {t[k]:.6g} s "
             "(rows must be in time order, one per instant)"
         )
+    for bad, why in ((dt < MIN_STEP, "is the time column in seconds?"), (dt > MAX_STEP, "a pause in the "
+                     "recording, or a time column not in seconds?")):  # fmt: skip
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise RecordingError(
+                f"line {lines[k + 1]}: t = {t[k + 1]:.6g} s comes {dt[k]:.3g} s after the line before; the "
+                f"lab takes time steps of {MIN_STEP * 1e6:g} µs to {MAX_STEP:g} s (sampling rates of "
+                f"{1 / MAX_STEP:g} Hz to {1 / MIN_STEP / 1e6:g} MHz): {why}"
+            )
     step = float((t[-1] - t[0]) / (len(t) - 1))  # the mean step: as many samples as the file has
     fs = 1.0 / step
     spread = float(np.max(np.abs(dt - step)) / step)
