@@ -44,6 +44,7 @@ from ..session import Session
 from ..state import ArmState
 from ..theme import PART_COLORS, TOTAL_COLOR
 from .controls import FOLLOW_EVERY
+from .failures import failure_message
 from .ghost import Ghost
 from .motion import with_cursor
 
@@ -343,8 +344,9 @@ class ControlPanel:
             model = estimate_model(result)
             check_physical(model)
         except (TypeError, ValueError) as exc:
-            self.estimate_notice.text = f"⚠️ {exc}"
-            return f"⚠️ Not carried over: {exc}"
+            words = failure_message(exc)
+            self.estimate_notice.text = f"⚠️ {words}"
+            return f"⚠️ Not carried over: {words}"
         config = result.config  # type: ignore[attr-defined]
         robot = (
             "defaults"
@@ -394,7 +396,7 @@ class ControlPanel:
         try:
             job = self.settings()
         except ValueError as exc:
-            self.message.text = f"⚠️ {exc}"
+            self.message.text = f"⚠️ {failure_message(exc)}"
             return
         if not self._lock.acquire(blocking=False):
             self.message.text = "Already running: wait for it to finish."
@@ -414,7 +416,7 @@ class ControlPanel:
                 "Change a knob and run again: the table keeps the last runs."
             )
         except (SimulationError, ValueError) as exc:  # the previous result stays on the page
-            self.message.text = f"⚠️ {exc}"
+            self.message.text = f"⚠️ {failure_message(exc)}"
         except Exception:
             log.exception("control lab run failed")
             self.message.text = "⚠️ The run failed unexpectedly; the previous result is kept."

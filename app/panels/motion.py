@@ -20,7 +20,7 @@ import viser
 import viser.uplot
 
 from dynamics import breakdown
-from dynamics.simulation import Motion, SimulationError, release, sinusoid
+from dynamics.simulation import Motion, release, sinusoid
 
 from ..player import Player
 from ..readout import PARTS
@@ -29,6 +29,7 @@ from ..session import Session
 from ..state import ArmState
 from ..theme import PART_COLORS, TOTAL_COLOR
 from .controls import FOLLOW_EVERY
+from .failures import failure_message
 
 DURATION = 10.0  # s, the length of every motion
 PLOT_SAMPLES = 250
@@ -144,11 +145,8 @@ class MotionPanel:
     def play(self) -> None:
         try:
             self.compute()
-        except (SimulationError, ValueError, FloatingPointError) as exc:
-            self.notice.text = f"⚠️ {exc}"
-            return
-        except Exception as exc:  # whatever else: said, and the player stays usable
-            self.notice.text = f"⚠️ the motion could not be computed ({type(exc).__name__}: {exc})"
+        except Exception as exc:  # said in words (a library's own text to the log), the player stays usable
+            self.notice.text = f"⚠️ the motion could not be computed: {failure_message(exc)}"
             return
         kind = "the released arm (Γ = 0)" if self.gui_kind.value == RELEASE else "the sinusoid"
         self.notice.text = (
