@@ -45,6 +45,8 @@ import viser
 from viser import _messages
 
 from .first_paint import MAX_ANSWER_BYTES
+from .transfers import UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
+from .uploads import limit_of
 
 log = logging.getLogger(__name__)
 
@@ -80,6 +82,8 @@ class Limits:
     max_upload_bytes: int = 50_000_000  # one upload, declared; each button has its own limit below it
     upload_rate: float = 32.0  # 64 KiB units per second: 2 MB/s sustained...
     upload_burst: float = 160.0  # ...10 MB in a burst
+    upload_budget_bytes: int = UPLOAD_BUDGET_BYTES  # all open uploads of the server, declared
+    upload_idle_s: float = UPLOAD_IDLE_S  # an upload with no part for this long is dropped
 
 
 class TokenBucket:
@@ -207,6 +211,25 @@ class Gate:
         self.on_input: Callable[[int], None] | None = None
         self.recent: deque[tuple[int, str, str]] = deque(maxlen=200)  # (client, kind, reason)
         self._logged: Counter[int] = Counter()
+        self._send: dict[int, Callable[[Any], None]] = {}  # client -> its own queue (not the hall's)
+        self.transfers = Transfers(self._send_to, limits.upload_budget_bytes, limits.upload_idle_s)
+
+    def _send_to(self, client_id: int, message: Any) -> None:
+        send = self._send.get(client_id)
+        if send is not None:
+            send(message)
+
+    def route(self, queue: Callable[[Any], None]) -> Callable[[Any], None]:
+        """``queue`` with upload acknowledgements sent to their transfer's sender only."""
+        transfers = self.transfers
+
+        def queue_message(message: Any) -> None:
+            if isinstance(message, _messages.FileTransferPartAck):
+                transfers.route(message)
+            else:
+                queue(message)
+
+        return queue_message
 
     async def on_connect(self, conn: Any) -> None:
         """Runs for each new websocket before viser reads its first message."""
@@ -221,6 +244,8 @@ class Gate:
             await connection.close(1008, "this page's origin may not connect")
             return
         connection.protocol.max_message_size = self.limits.max_message_bytes
+        self._send[client_id] = conn.queue_message
+        conn.queue_message = self.route(conn.queue_message)  # the client's own GUI's acknowledgements
         inputs = TokenBucket(self.limits.input_rate, self.limits.input_burst)
         camera = TokenBucket(self.limits.camera_rate, self.limits.camera_burst)
         uploads = TokenBucket(self.limits.upload_rate, self.limits.upload_burst)
@@ -273,10 +298,12 @@ class Gate:
             return kind, None if _finite_numbers(numbers) else "camera numbers must be finite"
         if isinstance(message, _messages.FileTransferStartUpload):
             return kind, self._upload_refusal(client_id, message)
-        if isinstance(message, _messages.FileTransferPart):  # of an unknown transfer: viser drops it
+        if isinstance(message, _messages.FileTransferPart):
             ok = isinstance(message.content, bytes) and len(message.content) <= UPLOAD_CHUNK
             ok = ok and isinstance(message.part_index, int) and isinstance(message.transfer_uuid, str)
-            return kind, None if ok else "an upload's part is at most the page's part size"
+            if not ok:
+                return kind, "an upload's part is at most the page's part size"
+            return kind, self.transfers.part(client_id, message)
         if isinstance(message, _messages.LocalStorageGetItemResponseMessage):
             texts = (message.value, message.error, message.request_uuid)
             ok = all(isinstance(x, str | None) for x in texts)
@@ -288,7 +315,7 @@ class Gate:
         return kind, "not a message this app accepts"
 
     def _upload_refusal(self, client_id: int, m: _messages.FileTransferStartUpload) -> str | None:
-        handle = self._handle(client_id, m.source_component_uuid)
+        api, handle = self._api_handle(client_id, m.source_component_uuid)
         if not isinstance(handle, viser.GuiUploadButtonHandle) or handle.disabled:
             return "not an upload button of this page"
         if not self._may_change(client_id, handle):
@@ -303,9 +330,12 @@ class Gate:
             return f"an upload of {m.size_bytes} bytes (at most {self.limits.max_upload_bytes})"
         if m.part_count != -(-m.size_bytes // UPLOAD_CHUNK):
             return "parts of the page's size"
-        if self._transfers(client_id):
+        if self.transfers.sending(client_id):
             return "one upload at a time"
-        return None
+        assert api is not None
+        limit = limit_of(api, m.source_component_uuid)
+        max_bytes = self.limits.max_upload_bytes if limit is None else limit.max_bytes
+        return self.transfers.start(client_id, m, api, max_bytes)
 
     def _may_change(self, client_id: int, handle: Any) -> bool:
         """In lecture mode, a handle of the shared GUI is changed by the teacher only."""
@@ -323,25 +353,22 @@ class Gate:
         return apis
 
     def _handle(self, client_id: int, uuid: Any) -> Any:
+        return self._api_handle(client_id, uuid)[1]
+
+    def _api_handle(self, client_id: int, uuid: Any) -> tuple[viser.GuiApi | None, Any]:
+        """The GUI (the server's or the client's own) that holds input ``uuid``, and its handle."""
         if not isinstance(uuid, str):
-            return None
+            return None, None
         for api in self._apis(client_id):
             handle = api._gui_input_handle_from_uuid.get(uuid)
             if handle is not None:
-                return handle
-        return None
-
-    def _transfers(self, client_id: int) -> set[str]:
-        """The uploads this client has in flight (viser's own record of them)."""
-        return {
-            transfer
-            for api in self._apis(client_id)
-            for transfer, state in list(api._current_file_upload_states.items())
-            if state.get("client_id") == client_id
-        }
+                return api, handle
+        return None, None
 
     async def on_disconnect(self, conn: Any) -> None:
         self._logged.pop(conn.client_id, None)
+        self._send.pop(conn.client_id, None)
+        self.transfers.leave(conn.client_id)
         self.paths.pop(conn.client_id, None)
 
     def _refuse(self, client_id: int, kind: str, why: str) -> None:
@@ -359,6 +386,7 @@ def install(server: viser.ViserServer, limits: Limits = Limits(), check_origin: 
     ws = server._websock_server
     ws.on_client_connect(gate.on_connect)  # after viser's own: they run before any message is read
     ws.on_client_disconnect(gate.on_disconnect)
+    ws.queue_message = gate.route(ws.queue_message)  # type: ignore[method-assign]  # the hall's GUI's
     for share in (_messages.ShareUrlRequest, _messages.ShareUrlDisconnect):
         if share in ws._incoming_handlers:  # refused above already; and nothing left to answer it
             ws.unregister_handler(share)

@@ -1,34 +1,67 @@
-"""A size limit on an upload button, enforced by the server while the file arrives.
+"""A size limit on an upload button, and where the server says what became of an upload to it.
 
 viser 1.1.1 buffers every part of an upload in memory and only then calls the button's callback, so a
-check in the callback comes after the memory is spent. This guard drops a transfer for one button as
-soon as its declared size, or the bytes received so far, pass the limit: viser then ignores the rest of
-its parts (they no longer match a transfer) and the callback never runs. It reaches into viser's upload
-state (``GuiApi._current_file_upload_states``), which is why viser is pinned; the tests drive it with the
-real messages, so an upgrade that moves that state fails loudly.
+check in the callback comes after the memory is spent. :func:`limit_upload` records the button's limit
+and its notice (what the button's section shows beside it) on the GUI that holds it: the server's
+message check (``app.ingress``, with ``app.transfers``) refuses a start beyond the limit and says so
+there, before a byte is kept. Its own guard, on viser's handlers, drops a transfer for the button as
+soon as its declared size, or the bytes received so far, pass the limit (viser then ignores the rest of
+its parts and the callback never runs): the same limit where no check is installed. It reaches into
+viser's upload state (``GuiApi._current_file_upload_states``), which is why viser is pinned; the tests
+drive it with the real messages, so an upgrade that moves that state fails loudly.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import viser
 from viser import _messages
+
+BUTTONS = "_idm2r_upload_buttons"  # on a GuiApi: button uuid -> its Limit
+
+
+@dataclass(frozen=True)
+class Limit:
+    """What an upload button takes, and how its section is told (plain text) of an upload refused."""
+
+    max_bytes: int
+    notice: Callable[[str], None]
+
+
+def limit_of(api: viser.GuiApi, button: str) -> Limit | None:
+    """The limit recorded for the upload button ``button`` of ``api`` (None: none recorded)."""
+    buttons: dict[str, Limit] = getattr(api, BUTTONS, {})
+    return buttons.get(button)
+
+
+def notice_for(api: viser.GuiApi, button: str) -> Callable[[str], None] | None:
+    limit = limit_of(api, button)
+    return None if limit is None else limit.notice
 
 
 def limit_upload(
     gui: viser.GuiApi,
     button: viser.GuiUploadButtonHandle,
     max_bytes: int,
-    refused: Callable[[str, int], None],
+    notice: Callable[[str], None],
 ) -> Callable[[], None]:
-    """Drop uploads to ``button`` larger than ``max_bytes``; ``refused(filename, size)`` is told.
+    """Refuse uploads to ``button`` larger than ``max_bytes``; ``notice(words)`` says why, beside it.
 
     Returns the guard's release: call it when the button's view closes while its client stays (the
     guard's handlers hold the view until then)."""
     uuid = button._impl.uuid
     states = gui._current_file_upload_states
     interface = gui._websock_interface
+    buttons: dict[str, Limit] = gui.__dict__.setdefault(BUTTONS, {})
+    buttons[uuid] = Limit(max_bytes, notice)
+
+    def refused(filename: str, size: int) -> None:
+        notice(
+            f"⚠️ {filename[:80]} is {size / 1e6:.1f} MB; this button takes at most {max_bytes / 1e6:g} MB. "
+            "Nothing was loaded."
+        )
 
     def on_start(_client: object, message: _messages.FileTransferStartUpload) -> None:
         if message.source_component_uuid == uuid and message.size_bytes > max_bytes:
@@ -50,6 +83,7 @@ def limit_upload(
     interface.register_handler(_messages.FileTransferPart, on_part)
 
     def release() -> None:
+        buttons.pop(uuid, None)
         handlers = interface._incoming_handlers
         if on_start in handlers.get(_messages.FileTransferStartUpload, []):
             interface.unregister_handler(_messages.FileTransferStartUpload, on_start)

@@ -1,10 +1,12 @@
 """The lab's "your own data" section without a browser: the real-robot example shows the library's own
-estimates; an uploaded file is parsed and identified, a bad one explained with nothing else changed;
-the server drops an oversized upload while it arrives (viser's real upload messages)."""
+estimates; an uploaded file is parsed and identified, a bad one explained and the last result cleared;
+the server drops an oversized upload while it arrives (viser's real upload messages); what became of an
+upload is said beside its button, in the page's words."""
 
 from __future__ import annotations
 
 import asyncio
+import math
 import re
 import threading
 import time
@@ -77,14 +79,45 @@ def test_an_uploaded_lab_file_is_identified(section):
         (b"\xff\xfe<script>", "not UTF-8 text"),
     ],
 )
-def test_a_bad_upload_is_explained_and_the_last_result_stays(section, content, message):
+def test_a_bad_upload_is_explained_beside_its_button_and_the_last_result_goes(section, content, message):
     lab, rec = section
-    before = rec.gui_results.content
+    rec.load_example()  # a result on the page: another file's, which must not stay as if it were this one's
+    finish(lab)
+    assert "data-recording=" in rec.gui_results.content and rec.recording is not None
     rec.gui_upload._impl.value = UploadedFile("<b>bad</b>.csv", content)
     rec.uploaded()
     finish(lab)
-    assert message in lab.notice.text
-    assert rec.gui_results.content == before
+    said = rec.upload_notice.text
+    assert said.startswith("⚠️ <b>bad</b>.csv was not used: ") and message in said
+    assert "&lt;b&gt;bad&lt;/b&gt;.csv" in rec.upload_notice.handle.content  # shown as text, not markup
+    assert rec.gui_results.content == "" and rec.recording is None and rec.result is None
+    assert all(len(handle.data[0]) == 2 for handle in rec.gui_plots)  # the plots emptied too
+
+
+def test_a_missing_column_is_explained_in_the_words_of_the_page():
+    """The columns, their units and θ1's convention; no command-line flag a student never saw."""
+    from dynamics.identification.recording import RecordingError, parse_recording
+
+    with pytest.raises(RecordingError) as info:
+        parse_recording(b"t_s,q1_rad\n0,1\n")
+    said = str(info.value)
+    assert "t_s, q1_rad, q2_rad, Gamma1_Nm, Gamma2_Nm" in said and "radians" in said
+    assert "θ1 from the horizontal" in said and "--" not in said
+
+
+def test_a_recording_at_an_absurd_rate_is_refused_in_words_and_no_raw_error_reaches_the_page(section):
+    """10^300 Hz (t = k·1e-300 s) ended in "the computation failed (OverflowError ...)"."""
+    lab, rec = section
+    rows = "".join(
+        f"{k * 1e-300!r},{math.sin(k / 30):.6f},{math.cos(k / 20):.6f},0.3,0.4\n" for k in range(3000)
+    )
+    content = ("t_s,q1_rad,q2_rad,Gamma1_Nm,Gamma2_Nm\n" + rows).encode()
+    rec.gui_upload._impl.value = UploadedFile("fast.csv", content)
+    rec.uploaded()
+    finish(lab)
+    said = rec.upload_notice.text
+    assert "line 3: t = 1e-300 s comes 1e-300 s after the line before" in said and "1 µs" in said
+    assert "Error" not in said and "Error" not in lab.notice.text
 
 
 def test_a_bad_constant_is_explained_and_nothing_runs(section):
@@ -116,7 +149,7 @@ def test_an_oversized_upload_is_dropped_as_it_arrives(section, app):
     start = _messages.FileTransferStartUpload(uuid, "t1", "huge.csv", "text/csv", 30, UPLOAD_BYTES + 1)
     deliver(start)
     assert "t1" not in gui._current_file_upload_states
-    assert "huge.csv is 5.0 MB" in lab.notice.text and "Nothing was loaded" in lab.notice.text
+    assert "huge.csv is 5.0 MB" in rec.upload_notice.text and "Nothing was loaded" in rec.upload_notice.text
     # A client that declares a small file and sends more: dropped once the bytes pass the limit.
     lab.say("")
     deliver(_messages.FileTransferStartUpload(uuid, "t2", "liar.csv", "text/csv", 3, 10))
@@ -124,4 +157,4 @@ def test_an_oversized_upload_is_dropped_as_it_arrives(section, app):
     chunk = b"x" * (UPLOAD_BYTES // 2 + 1)
     for i in range(2):
         deliver(_messages.FileTransferPart(uuid, "t2", i, chunk))
-    assert "t2" not in gui._current_file_upload_states and "liar.csv" in lab.notice.text
+    assert "t2" not in gui._current_file_upload_states and "liar.csv" in rec.upload_notice.text

@@ -105,6 +105,7 @@ class RecordingSection:
             "Upload a recording (CSV)", icon=viser.Icon.UPLOAD, mime_type=".csv,text/csv,text/plain",
             hint=f"at most {UPLOAD_BYTES / 1e6:g} MB",
         )  # fmt: skip
+        self.upload_notice = Notice(gui)  # what became of the last upload, beside its button
         d = Params()
         self.gui_l1 = gui.add_text("l1 [m]", initial_value=f"{d.l1:g}")
         self.gui_g = gui.add_text("g [m/s²]", initial_value=f"{d.g:g}")
@@ -127,7 +128,7 @@ class RecordingSection:
             )
             for j in (0, 1)
         ]
-        self.release_upload = limit_upload(gui, self.gui_upload, UPLOAD_BYTES, self._refused)
+        self.release_upload = limit_upload(gui, self.gui_upload, UPLOAD_BYTES, self._upload_failed)
         self.gui_load.on_click(lambda _: self.load_example())
         self.gui_upload.on_upload(lambda _: self.uploaded())
         self.gui_identify.on_click(lambda _: self.identify())
@@ -152,11 +153,15 @@ class RecordingSection:
         self.notice.text = text
         self._lab_message(text)
 
-    def _refused(self, filename: str, size: int) -> None:
-        self._message(
-            f"⚠️ {filename[:80]} is {size / 1e6:.1f} MB; the lab takes recordings of at most "
-            f"{UPLOAD_BYTES / 1e6:g} MB. Nothing was loaded."
-        )
+    def _upload_failed(self, words: str) -> None:
+        """An upload refused (on arrival or when read): said beside the button, the last result cleared
+        (it was another file's, and "Recording identified" under it would say this one was)."""
+        self.upload_notice.text = words
+        self.recording = self.result = None
+        self.gui_results.content = ""
+        for handle in self.gui_plots:
+            handle.data = (np.zeros(2),) * 3
+        self._lab_message(words)
 
     # -- jobs (each the lab's, in a worker process) -----------------------------------------------------
 
@@ -173,11 +178,15 @@ class RecordingSection:
 
     def uploaded(self) -> None:
         file = self.gui_upload.value
-        name, content = file.name, file.content
+        name, content = file.name[:80], file.content
         if len(content) > UPLOAD_BYTES:  # the guard drops larger transfers; this is the last check
-            self._refused(name, len(content))
+            size, most = len(content) / 1e6, UPLOAD_BYTES / 1e6
+            self._upload_failed(
+                f"⚠️ {name} is {size:.1f} MB; this button takes at most {most:g} MB. Nothing was loaded."
+            )
             return
-        self._submit(("upload", (content, name[:80])))
+        self.upload_notice.text = f"{name} received ({len(content) / 1e3:.0f} kB): reading it…"
+        self._submit(("upload", (content, name)))
 
     def identify(self) -> None:
         if self.recording is None:
@@ -186,17 +195,36 @@ class RecordingSection:
         self._submit(("loaded", self.recording))
 
     def _submit(self, source: tuple[str, Any]) -> None:
+        upload = source[0] == "upload"
+        name = source[1][1] if upload else ""
         try:
             config = self.config()
         except ValueError as exc:
-            self._message(f"⚠️ {exc}")
+            if upload:
+                self._upload_failed(f"⚠️ {name} was not read: {exc}")
+            else:
+                self._message(f"⚠️ {exc}")
             return
-        self._submit_job(recording_job, source, config, on_done=self._done)
+        if not upload:
+            self.upload_notice.text = ""
 
-    def _done(self, outcome: RecordingOutcome) -> None:
+        def failed(words: str) -> None:
+            if upload:
+                self._upload_failed(f"⚠️ {name} was not used: {words}")
+
+        done = lambda outcome: self._done(outcome, upload)  # noqa: E731
+        self._submit_job(recording_job, source, config, on_done=done, on_error=failed)
+
+    def _done(self, outcome: RecordingOutcome, upload: bool = False) -> None:
         self.recording, self.result = outcome.recording, outcome.result
         self.show(outcome.result, outcome.cross)
         n = len(outcome.result.problems)
+        rec = outcome.recording
+        if upload:
+            self.upload_notice.text = (
+                f"✓ {rec.name}: {len(rec.t)} samples at {rec.fs:.4g} Hz read and identified; the results "
+                "are below."
+            )
         self._message(f"Recording identified: {n} thing(s) look wrong, see below.")
 
     def show(self, r: RecordingResult, cross: tuple[str, Validation] | None = None) -> None:

@@ -1,0 +1,196 @@
+"""The uploads under way on one server: whose each one is, what they hold, and when one has stalled.
+
+viser 1.1.1 keeps an upload's parts in memory until the last one arrives, takes a part for any transfer
+id it knows whoever sends it, and acknowledges each part on the GUI the button belongs to: for a button
+of the server-wide GUI (``--shared``, ``--lecture``) that is every client, each told the transfer's id.
+A follower could then send parts for the teacher's id before the teacher did, and the lab would read the
+follower's bytes. So ``app.ingress`` asks this record about every upload message before viser sees it:
+
+- a start is recorded with its sender, button, declared size and part count (a second start with an id
+  already under way is refused: viser would hand the transfer to the new sender);
+- a part is let through only from the transfer's sender, for its button, a part not yet sent and within
+  the declared size;
+- an acknowledgement goes to the transfer's sender only (:meth:`Transfers.route`), and the last one
+  hides viser's "File uploaded successfully." toast: the page says beside the button what became of
+  the file, which for a refused file is not a success;
+- a transfer with no part for ``idle_s`` is dropped (its bytes freed), and while open uploads declare
+  ``budget_bytes`` in all, a new start is refused: both said, in words, beside the upload button.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import viser
+from viser import _messages
+
+from .uploads import notice_for
+
+UPLOAD_IDLE_S = 30.0  # s without a part after which an upload is dropped (a page sends a part in ms)
+UPLOAD_BUDGET_BYTES = 100_000_000  # what all open uploads may declare together: twenty 5 MB recordings
+
+
+def toast_id(transfer_uuid: str) -> str:
+    """The id of the notification viser's page shows for an upload (``UploadButton.tsx``)."""
+    return "upload-" + transfer_uuid
+
+
+@dataclass
+class Transfer:
+    """One upload under way, as its start declared it."""
+
+    client_id: int
+    button: str  # the upload button's uuid
+    api: viser.GuiApi  # the GUI that holds the button, and viser's record of the upload
+    filename: str
+    size: int
+    part_count: int
+    last: float  # time.monotonic() of its start or its last part
+    received: set[int] = field(default_factory=set)
+    received_bytes: int = 0
+
+
+Send = Callable[[int, Any], None]  # (client id, message): queued for that client only
+
+
+class Transfers:
+    """The server's open uploads (see the module's docstring). Called from the event loop (checks, the
+    stall timer) and from any thread (acknowledgements), hence the lock."""
+
+    def __init__(self, send: Send, budget_bytes: int = UPLOAD_BUDGET_BYTES, idle_s: float = UPLOAD_IDLE_S):
+        self.send, self.budget_bytes, self.idle_s = send, budget_bytes, idle_s
+        self._open: dict[str, Transfer] = {}
+        self._lock = threading.Lock()
+        self.stalled = 0  # transfers dropped for want of parts
+
+    @property
+    def held_bytes(self) -> int:
+        """Bytes the open uploads declared: at most what viser holds for them."""
+        with self._lock:
+            return sum(t.size for t in self._open.values())
+
+    def sending(self, client_id: int) -> bool:
+        """Whether ``client_id`` has an upload under way."""
+        with self._lock:
+            return any(t.client_id == client_id for t in self._open.values())
+
+    # -- what a client sends ------------------------------------------------------------------------
+
+    def start(
+        self, client_id: int, m: _messages.FileTransferStartUpload, api: viser.GuiApi, max_bytes: int
+    ) -> str | None:
+        """Record a start the other checks let through; why it is refused instead (None: recorded).
+
+        A refusal a student can meet (the button's limit, the server's budget) is said beside the
+        button, and the page's upload ended there (its button usable again, no toast left)."""
+        size = int(m.size_bytes)
+        with self._lock:
+            if m.transfer_uuid in self._open:
+                return "an upload with this id is already under way"
+            held = sum(t.size for t in self._open.values())
+            if size <= max_bytes and held + size <= self.budget_bytes:
+                self._open[m.transfer_uuid] = Transfer(
+                    client_id, m.source_component_uuid, api, m.filename, size, int(m.part_count),
+                    time.monotonic(),
+                )  # fmt: skip
+                self._watch(m.transfer_uuid)
+                return None
+        name = m.filename[:80]
+        if size > max_bytes:
+            words = f"⚠️ {name} is {size / 1e6:.1f} MB; this button takes at most {max_bytes / 1e6:g} MB."
+            why = "larger than its button takes"
+        else:
+            words = (
+                f"⚠️ {name} was not taken: the server is receiving other files just now "
+                f"({held / 1e6:.0f} MB of its {self.budget_bytes / 1e6:g} MB for uploads). "
+                "Try again in a minute."
+            )
+            why = "beyond the server's budget for open uploads"
+        self._tell(api, m.source_component_uuid, words + " Nothing was loaded.")
+        self._end_on_page(client_id, m.source_component_uuid, m.transfer_uuid, size)
+        return why
+
+    def part(self, client_id: int, m: _messages.FileTransferPart) -> str | None:
+        """Why this part must not reach viser (None: it may, and it is counted)."""
+        with self._lock:
+            t = self._open.get(m.transfer_uuid)
+            if t is None:
+                return "not an upload under way"
+            if t.client_id != client_id:
+                return "another client's upload"
+            if m.source_component_uuid != t.button:
+                return "a part for another button than its start's"
+            if not 0 <= m.part_index < t.part_count or m.part_index in t.received:
+                return "a part out of range or sent twice"
+            if t.received_bytes + len(m.content) > t.size:
+                return "more bytes than the upload declared"
+            t.received.add(m.part_index)
+            t.received_bytes += len(m.content)
+            t.last = time.monotonic()
+        return None
+
+    def leave(self, client_id: int) -> None:
+        """A client has gone: its uploads are no longer watched (viser drops their parts itself)."""
+        with self._lock:
+            for transfer in [u for u, t in self._open.items() if t.client_id == client_id]:
+                del self._open[transfer]
+
+    # -- what the server sends ----------------------------------------------------------------------
+
+    def route(self, message: _messages.FileTransferPartAck) -> None:
+        """An acknowledgement to the transfer's sender only; the last one first hides viser's toast."""
+        with self._lock:
+            t = self._open.get(message.transfer_uuid)
+            last = t is not None and message.transferred_bytes >= message.total_bytes
+            if last:
+                del self._open[message.transfer_uuid]
+        if t is None:
+            return  # of a transfer dropped or never let in: nobody is told its id
+        if last:
+            self.send(t.client_id, _messages.RemoveNotificationMessage(toast_id(message.transfer_uuid)))
+        self.send(t.client_id, message)
+
+    # -- stalls ------------------------------------------------------------------------------------
+
+    def _watch(self, transfer_uuid: str, delay: float | None = None) -> None:
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:  # started outside the event loop (a test calling in): nothing to time it
+            return
+        loop.call_later(self.idle_s if delay is None else delay, self._check_stalled, transfer_uuid)
+
+    def _check_stalled(self, transfer_uuid: str) -> None:
+        with self._lock:
+            t = self._open.get(transfer_uuid)
+            if t is None:
+                return
+            quiet = time.monotonic() - t.last
+            if quiet < self.idle_s:
+                self._watch(transfer_uuid, self.idle_s - quiet)
+                return
+            del self._open[transfer_uuid]
+            self.stalled += 1
+        t.api._current_file_upload_states.pop(transfer_uuid, None)  # viser's parts: freed
+        self._tell(
+            t.api, t.button,
+            f"⚠️ {t.filename[:80]} stopped arriving ({len(t.received)} of {t.part_count} parts in "
+            f"{self.idle_s:g} s): the connection may have dropped. Nothing was loaded; upload it again.",
+        )  # fmt: skip
+        self._end_on_page(t.client_id, t.button, transfer_uuid, t.size)
+
+    # -- the page ----------------------------------------------------------------------------------
+
+    def _tell(self, api: viser.GuiApi, button: str, words: str) -> None:
+        notice = notice_for(api, button)
+        if notice is not None:
+            notice(words)
+
+    def _end_on_page(self, client_id: int, button: str, transfer_uuid: str, size: int) -> None:
+        """The page's upload finished as far as its button knows (usable again), its toast hidden."""
+        self.send(client_id, _messages.RemoveNotificationMessage(toast_id(transfer_uuid)))
+        self.send(client_id, _messages.FileTransferPartAck(button, transfer_uuid, size, size))
