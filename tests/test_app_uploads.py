@@ -253,3 +253,14 @@ def test_a_finished_upload_hides_the_pages_success_toast_before_its_last_ack(tab
             await client.close()
 
     run_async(scenario())
+
+
+def test_the_readme_states_the_servers_own_upload_settings():
+    """The README's 30 s and 100 MB are the constants the server uses, not figures typed apart."""
+    from pathlib import Path
+
+    from app.transfers import UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S
+
+    readme = " ".join((Path(__file__).resolve().parents[1] / "README.md").read_text().split())
+    assert f"stops arriving for {UPLOAD_IDLE_S:g} s is dropped" in readme
+    assert f"share a budget of {UPLOAD_BUDGET_BYTES / 1e6:g} MB" in readme
