@@ -264,3 +264,24 @@ def test_the_readme_states_the_servers_own_upload_settings():
     readme = " ".join((Path(__file__).resolve().parents[1] / "README.md").read_text().split())
     assert f"stops arriving for {UPLOAD_IDLE_S:g} s is dropped" in readme
     assert f"share a budget of {UPLOAD_BUDGET_BYTES / 1e6:g} MB" in readme
+
+
+def test_an_empty_file_ends_on_the_page_and_is_explained(tabs):
+    """A zero-byte file has no parts: viser finishes it at its start, and the toast goes all the same."""
+
+    async def scenario() -> None:
+        client, view = await tab(tabs)
+        heard = listen(client)
+        try:
+            button = client.find("GuiUploadButtonMessage", BUTTON)
+            await send_start(client, button, "empty", 0, "empty.csv")
+            await until(lambda: bool(acks(heard)))
+            ours = [m for m in heard if m.get("uuid") == toast_id("empty") or "transfer_uuid" in m]
+            assert [m.get("type") for m in ours] == ["RemoveNotificationMessage", "FileTransferPartAck"]
+            assert tabs.gate.transfers.held_bytes == 0
+            notice = view.identification.recording.upload_notice
+            await until(lambda: notice.text == "⚠️ empty.csv was not used: the file is empty", 30)
+        finally:
+            await client.close()
+
+    run_async(scenario())
