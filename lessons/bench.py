@@ -4,7 +4,8 @@ The safety of the checker is structural -- a whitelisted grammar, bounds on leng
 exponents, nothing compiled or imported (the tests prove that) -- so its speed is a figure to watch, not a
 test: on a loaded machine any wall-clock bound flakes. Printed, for a warm server: the hostile corpus
 (every entry must be refused), legitimate but heavy formulas, every exercise's solution, honest checks
-while a flood of hostile ones runs on other threads, and a cold process's import and first refusal.
+while a flood of hostile ones runs on other threads, and a cold process's import with its first refusal,
+then with its first right answer (and what that answer was charged of the checker's CPU budget).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .checker import check
+from .checker import BUDGET, check
 from .course import catalog, solution, warm
 
 EXERCISE = "potential.zG2"  # accepts theta1, theta2, l1, c2
@@ -129,6 +130,17 @@ def main() -> int:
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     kind, seconds = out.stdout.split()
     print(f"  {'cold process: import lessons + one refusal':<44} {1e3 * float(seconds):8.1f} ms ({kind})")
+    code = (
+        "import time; t = time.perf_counter(); import lessons; "
+        "r = lessons.check('potential.zG2', 'l1*sin(theta1) + c2*sin(theta1+theta2)'); "
+        "print(r.kind, time.perf_counter() - t, r.cpu)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    kind, seconds, cpu = out.stdout.split()
+    print(
+        f"  {'cold process: import lessons + a right one':<44} {1e3 * float(seconds):8.1f} ms ({kind}; "
+        f"{1e3 * float(cpu):.1f} ms of CPU charged to the {1e3 * BUDGET:.0f} ms budget)"
+    )
     return 0
 
 

@@ -7,7 +7,9 @@
    no maths), with the names the exercise accepts;
 2. only then hand the parsed tree to ``lessons.judge``: build the sympy expression node by node, evaluate
    it at the random states of ``lessons.sampling``, compare with the reference and with the typical
-   mistakes of the exercise's answer key.
+   mistakes of the exercise's answer key. The budget bounds this step's work on the text: the CPU
+   time of the checking thread, counted after the exercise's one-time loading (imports, answer key),
+   so neither a cold process nor a busy machine makes a right answer "too long" (``lessons.judge``).
 
 This module is the boundary hostile text crosses: it imports the judge (and so sympy) only for text that
 parsed.
@@ -26,7 +28,7 @@ from .content import exercise
 from .parse import InputError, parse
 from .result import Result
 
-BUDGET = 1.0  # seconds a check may take, at most; a typical one takes about a millisecond
+BUDGET = 1.0  # CPU seconds the judging of one text may cost (loading excluded); typically about 1 ms
 
 
 def check(exercise_id: str, text: object, *, budget: float = BUDGET) -> Result:

@@ -11,7 +11,7 @@ from functools import cache
 
 from .checker import check
 from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
-from .judge import answer_key, solution
+from .judge import answer_key, prepared, solution
 from .mistakes import GENERIC, rules
 from .render import render, to_markdown
 
@@ -52,12 +52,11 @@ def lesson(lesson_id: str) -> Lesson:
 
 
 def warm() -> None:
-    """Render every lesson and build every answer key now (about 2 s), e.g. when the server starts,
-    so that no student waits for the first check of an exercise."""
+    """Render every lesson and prepare every exercise's checks now (answer key, solution: a few
+    seconds), e.g. when the server starts, so that no student waits for the first check of an exercise."""
     for item in catalog():
         for ex in item.exercises:
-            answer_key(ex.id)
-            solution(ex.id)
+            prepared(ex.id)
 
 
 def validate() -> list[str]:

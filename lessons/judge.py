@@ -10,11 +10,23 @@ For a formula that ``lessons.parse`` has read (``lessons.checker`` does that fir
 4. otherwise a plain "not yet", with what it can say for sure (which joint variables are missing).
 
 The answer key of an exercise (reference and mistakes' values) is built on first use and kept.
+
+The budget (``lessons.checker.BUDGET``) bounds the work a student's text causes, and nothing else:
+
+- what an exercise loads once (the maths' imports, its answer key and solution, the printers' and
+  sympy's own first-use caches) is loaded by :func:`prepared` before the clock starts, by judging the
+  exercise's own solution once, unmetered, through the same steps as a student's text;
+- the clock is this thread's CPU time (``time.thread_time``), not the wall clock: on a busy machine the
+  wall clock also counts the time the thread waits for a core (other processes) or for the GIL (the
+  server's other threads, other students' checks), which no text caused. Thread CPU time counts only
+  the instructions run for this text, so a right answer of a few milliseconds' work stays a few
+  milliseconds however loaded the machine, while a heavy formula is charged all it costs.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Collection
 from dataclasses import dataclass
@@ -169,27 +181,50 @@ def _names(states: Collection[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
+@cache
+def prepared(exercise_id: str) -> AnswerKey:
+    """The answer key of an exercise, with all that its checks load once already loaded: the
+    exercise's solution is judged once, unmetered, so that no student's text pays for a first use."""
+    key = answer_key(exercise_id)
+    ex = exercise(exercise_id)
+    try:
+        node = parse(solution(exercise_id).text, ex.accept)
+    except InputError:  # a solution that cannot be typed back: python -m lessons reports it
+        log.warning("%s: the solution does not parse; its first check loads what it needs", exercise_id)
+    else:
+        _judge(ex, node, key, time.perf_counter(), math.inf)
+    return key
+
+
 def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
-    """The result for a parsed answer ``node`` to ``ex``; ``t0`` is when the check started."""
+    """The result for a parsed answer ``node`` to ``ex``; ``t0`` is when the check started (wall clock,
+    for ``Result.seconds``); ``budget`` is in CPU seconds of this thread, from after the loading."""
+    try:
+        key = prepared(ex.id)
+    except Exception:  # a broken answer key (python -m lessons reports it): tell the student politely
+        log.exception("answer key of %s", ex.id)
+        message = "This exercise cannot be checked at the moment; please tell your teacher."
+        return Result(ex.id, False, "refused", message, seconds=time.perf_counter() - t0)
+    return _judge(ex, node, key, t0, budget)
+
+
+def _judge(ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float) -> Result:
+    start = time.thread_time()  # the budget's clock: see the module's docstring
 
     def done(kind: Kind, message: str, **more: str) -> Result:
-        return Result(ex.id, kind == "correct", kind, message, seconds=time.perf_counter() - t0, **more)
+        cpu = time.thread_time() - start
+        return Result(
+            ex.id, kind == "correct", kind, message, seconds=time.perf_counter() - t0, cpu=cpu, **more
+        )
 
     try:
         expr = to_sympy(node)
         shown = {"latex": latex(expr), "read_as": readable(expr)}
     except (ValueError, TypeError, ZeroDivisionError, RecursionError, OverflowError):
         return done("refused", "This formula could not be read; write it more simply.")
-    if time.perf_counter() - t0 > budget:
+    if time.thread_time() - start > budget:
         return done("refused", "This formula took too long to read; write it more simply.")
 
-    try:
-        key = answer_key(ex.id)
-    except Exception:  # a broken answer key (python -m lessons reports it): tell the student politely
-        log.exception("answer key of %s", ex.id)
-        return done(
-            "refused", "This exercise cannot be checked at the moment; please tell your teacher.", **shown
-        )
     try:
         values = sampling.evaluate(expr)
     except (sampling.Unsupported, ValueError, TypeError, OverflowError):
@@ -217,7 +252,7 @@ def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
         right = _same(values, size, key.values, key.size)
     if right:
         how = "numeric"
-        if time.perf_counter() - t0 < budget / 4 and _confirm(expr, key.reference):
+        if time.thread_time() - start < budget / 4 and _confirm(expr, key.reference):
             how = "symbolic"
         sol = solution(ex.id)
         same = _expanded_size(expr) <= 300 and plain(expr) == sol.text
@@ -250,6 +285,7 @@ def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
             mistake="factor",
             **shown,
         )
+
 
     parts = [f"Not yet: this is not {ex.quantity}."]
     if not key.reference.is_Number:

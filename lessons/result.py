@@ -15,7 +15,9 @@ class Result:
     ``ok`` is True only for a correct answer; ``kind`` is "correct", "mistake" (a typical mistake was
     recognised: ``mistake`` names it and ``message`` is its hint), "wrong", or, when the text was not
     read as a formula, "syntax", "name" (a name not accepted here) or "refused" (beyond the limits).
-    ``latex`` and ``read_as`` show how the text was read (empty when it was not).
+    ``latex`` and ``read_as`` show how the text was read (empty when it was not). ``seconds`` is the
+    wall time of the whole check (an exercise's one-time loading included); ``cpu``, what the budget
+    was charged: this thread's CPU seconds spent on the text itself (``lessons.judge``).
     """
 
     exercise: str
@@ -27,6 +29,7 @@ class Result:
     read_as: str = ""
     how: str = ""  # for a correct answer: "symbolic" or "numeric"
     seconds: float = 0.0
+    cpu: float = 0.0
 
     @property
     def counts(self) -> bool:

@@ -3,11 +3,16 @@
 A lecture server is shared by a class. The checker reads the text with a whitelisted grammar and never
 compiles, evaluates or imports anything from it: an audit hook watches for compile/exec, processes,
 file access and imports during the checks. How long the checks take is a figure, not a test:
-``python -m lessons.bench`` prints it for the same corpus.
+``python -m lessons.bench`` prints it for the same corpus. What is tested is that the checker's budget
+charges a text only its own work: right answers checked first in a fresh process, with CPU-bound
+processes beside it, are accepted.
 """
 
 from __future__ import annotations
 
+import contextlib
+import json
+import subprocess
 import sys
 import threading
 from concurrent.futures import ThreadPoolExecutor
@@ -17,6 +22,8 @@ import pytest
 
 import lessons
 from lessons.bench import CANARY, EXERCISE, HEAVY, HOSTILE
+from lessons.checker import BUDGET
+from lessons.content import exercises
 
 
 @pytest.fixture(scope="module")
@@ -107,8 +114,6 @@ def test_the_worst_cases_are_refused_before_building_anything(warm):
 
 
 def test_a_refusal_works_on_a_cold_server():
-    import subprocess
-
     code = "import lessons; print(lessons.check('potential.zG2', '9**9**9**9').kind)"
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, cwd=Path(__file__).parents[1]
@@ -119,9 +124,6 @@ def test_a_refusal_works_on_a_cold_server():
 def test_refusing_hostile_text_loads_no_maths():
     """The boundary: a fresh process imports lessons, reads an exercise and refuses every hostile text
     (by ``lessons.check`` and by a student's ``Progress``) without sympy ever being imported."""
-    import json
-    import subprocess
-
     texts = [*HOSTILE[:-3], "x + l1", "l1 +", "Ja"]  # the 10 MB one needs no subprocess pipe
     code = (
         "import json, sys; import lessons; texts = json.loads(sys.stdin.read()); "
@@ -190,3 +192,62 @@ def test_the_lessons_package_has_no_import_circle():
 
     for module in graph:
         assert cycle_from(module, module, (module,)) is None, cycle_from(module, module, (module,))
+
+
+@contextlib.contextmanager
+def _busy(seconds: float, processes: int = 2):
+    """CPU-bound processes beside the test, each stopping by itself after ``seconds`` at the latest."""
+    burn = f"import time\nend = time.monotonic() + {seconds}\nwhile time.monotonic() < end: pass"
+    burners = [subprocess.Popen([sys.executable, "-c", burn]) for _ in range(processes)]
+    try:
+        yield
+    finally:
+        for b in burners:
+            b.kill()
+            b.wait()
+
+
+def _cold_checks(answers: list[tuple[str, str]]) -> list[dict]:
+    """Check ``answers`` in turn in a fresh process (nothing loaded, no answer key built) while two
+    CPU-bound processes run beside it, as a student's first checks on a busy machine."""
+    code = (
+        "import json, sys; import lessons\n"
+        "out = []\n"
+        "for exercise, text in json.loads(sys.stdin.read()):\n"
+        "    r = lessons.check(exercise, text)\n"
+        "    out.append({'id': exercise, 'kind': r.kind, 'message': r.message, 'cpu': r.cpu})\n"
+        "print(json.dumps(out))"
+    )
+    with _busy(seconds=300):
+        out = subprocess.run(
+            [sys.executable, "-c", code], input=json.dumps(answers), capture_output=True, text=True,
+            cwd=Path(__file__).parents[1], check=True, timeout=900,  # against a hang, not a bound
+        )  # fmt: skip
+    return json.loads(out.stdout)
+
+
+def _assert_accepted_and_charged_only_for_the_text(results: list[dict]) -> None:
+    refused = [(r["id"], r["kind"], r["message"]) for r in results if r["kind"] != "correct"]
+    assert refused == []
+    # What the budget was charged is the text's own work (milliseconds), none of the loading (imports:
+    # half a second of CPU; an answer key: up to 2 s): a test with teeth on an idle machine too.
+    charged = max(results, key=lambda r: r["cpu"])
+    assert charged["cpu"] < BUDGET / 10, charged
+
+
+def test_right_answers_are_accepted_first_in_a_fresh_process_on_a_busy_machine():
+    """The README's example, then the right answers whose exercise loads the most (Newton-Euler's
+    answer key takes 2 s), each the first check of its exercise in a process where nothing is loaded."""
+    answers = [
+        ("potential.zG2", "l1*sin(theta1) + c2*sin(theta1+theta2)"),  # the README's example
+        ("newton-euler.omega2", "thd1 + thd2"),
+        ("control.Kv", "2*zeta*omega"),
+        ("kinetic-link1.E1", "(zz1 + n1^2 Ia1) thd1^2/2"),
+    ]
+    _assert_accepted_and_charged_only_for_the_text(_cold_checks(answers))
+
+
+@pytest.mark.slow
+def test_every_solution_is_accepted_first_in_a_fresh_process_on_a_busy_machine():
+    answers = [(ex.id, lessons.solution(ex.id).text) for ex in exercises().values()]
+    _assert_accepted_and_charged_only_for_the_text(_cold_checks(answers))
