@@ -7,7 +7,9 @@ For a formula that ``lessons.parse`` has read (``lessons.checker`` does that fir
    equal everywhere is correct (confirmed symbolically when that is cheap, otherwise numerically);
 3. compare with each wrong answer the exercise anticipates (written-out ones, then its mistakes, then
    the generic sign and term mistakes): a match gets that mistake's hint;
-4. otherwise a plain "not yet", with what it can say for sure (which joint variables are missing).
+4. the reference plus a number, or a constant times it, is said to be so: "a constant" (``0.0000001``
+   added), "a number rounded" (a ratio within ``NEAR`` of 1: 1.000001, 3.14/π), else "a factor" (½, 2);
+5. otherwise a plain "not yet", with what it can say for sure (which joint variables are missing).
 
 The answer key of an exercise (reference and mistakes' values) is built on first use and kept.
 
@@ -276,16 +278,10 @@ def _judge(ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float) -
             **shown,
         )
 
-    ratio = None if key.reference.is_Number else sampling.constant_ratio(values, key.values)
-    if ratio is not None:
-        return done(
-            "mistake",
-            f"Your answer is {_nice(ratio)} times the right one: every term is there, check the constant "
-            "factors (a ½, a 2, a sign).",
-            mistake="factor",
-            **shown,
-        )
-
+    near = None if key.reference.is_Number else _near_miss(values, size, key)
+    if near is not None:
+        mistake, message = near
+        return done("mistake", message, mistake=mistake, **shown)
 
     parts = [f"Not yet: this is not {ex.quantity}."]
     if not key.reference.is_Number:
@@ -303,8 +299,45 @@ def _state_names(expr: Sym) -> set[str]:
     return {sym.name for sym in expr.free_symbols if sym.name in STATE_NAMES}
 
 
-def _nice(k: float) -> str:
-    f = Fraction(k).limit_denominator(12)
-    if abs(float(f) - k) <= 1e-9 * max(1.0, abs(k)):
+# How far from 1 a constant ratio must be to be a factor. A number rounded to two significant digits
+# is off by at most 5 % (0.33 for 1/3: 1 %; 3.14 for π: 0.05 %); the factors a derivation gets wrong
+# (½, 2, −1, 4/3, 3/2) are 25 % away or more.
+NEAR = 0.05
+
+
+def _near_miss(values: np.ndarray, size: float, key: AnswerKey) -> tuple[str, str] | None:
+    """(mistake, message) when the answer is the reference plus a number, or a constant times it."""
+    scale = max(size, key.size)
+    offset = sampling.constant_offset(values, key.values, scale)
+    if offset is not None:
+        close = abs(offset) <= NEAR * float(np.max(np.abs(key.values)))
+        return "constant_offset", (
+            ("Close, but not equal: y" if close else "Y")
+            + f"our answer differs from the right one by a constant, {_nice(offset, sampling.RTOL * scale)}, "
+            "at every state. The terms with names are right: a number is added, missing or rounded."
+        )
+    ratio = sampling.constant_ratio(values, key.values, size, key.size)
+    if ratio is None:
+        return None
+    k = _nice(ratio, sampling.RTOL * abs(ratio))
+    if abs(ratio - 1) <= NEAR:
+        return "rounded", (
+            f"Close, but not equal: your answer is {k} times the right one at every state. Every term is "
+            "there: is a number rounded? Type numbers exactly (1/3, not 0.33; pi, not 3.14)."
+        )
+    return "factor", (
+        f"Your answer is {k} times the right one: every term is there, check the constant factors "
+        "(a ½, a 2, a sign)."
+    )
+
+
+def _nice(x: float, tol: float) -> str:
+    """``x``, known to within ``tol``: a simple fraction when it is a small one (-1/2, 2), else the
+    fewest digits that stay within ``tol`` (1.000001, never a rounded "1"; 1e-7, not 9.99999998e-8)."""
+    f = Fraction(x).limit_denominator(12)
+    if abs(float(f) - x) <= tol and abs(f) < 10**4:
         return str(f)
-    return f"{k:.4g}"
+    shortest = (f"{x:.{d}g}" for d in range(1, 17))
+    text = next((t for t in shortest if abs(float(t) - x) <= tol), repr(x))
+    mantissa, e, exponent = text.partition("e")
+    return f"{mantissa}e{int(exponent)}" if e else text

@@ -167,17 +167,27 @@ def close(a: np.ndarray, b: np.ndarray, rtol: float = RTOL, scale: float = 0.0) 
     return bool(np.max(np.abs(a - b)) <= rtol * scale)
 
 
-def constant_ratio(a: np.ndarray, b: np.ndarray, rtol: float = 1e-7) -> float | None:
-    """k when a = k·b at every state (k found where b is nonzero: at the moving states), else None."""
+def constant_ratio(a: np.ndarray, b: np.ndarray, a_size: float = 0.0, b_size: float = 0.0) -> float | None:
+    """k when a = k·b at every state within rounding (as :func:`close`, against the sizes of the terms
+    of ``a`` and ``b``), else None. k is read where b is nonzero: at the moving states."""
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))) or np.min(np.abs(b[:MOVING])) < 1e-9:
         return None
-    ratio = a[:MOVING] / b[:MOVING]
-    k = float(np.median(ratio))
+    k = float(np.median(a[:MOVING] / b[:MOVING]))
     if abs(k) < 1e-9:
         return None
-    if np.max(np.abs(ratio - k)) > rtol * max(1.0, abs(k)):
+    return k if close(a, k * b, scale=max(a_size, abs(k) * b_size)) else None
+
+
+def constant_offset(a: np.ndarray, b: np.ndarray, scale: float = 0.0) -> float | None:
+    """c when a = b + c at every state within rounding (as :func:`close`), c a number beyond rounding
+    (not a parameter: the parameters change from state to state), else None. None too when b's own
+    changes are lost in the rounding of ``scale``: then a is a number, not b moved by one."""
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))) or close(a, b, scale=scale):
         return None
-    return k if close(a, k * b, rtol) else None
+    if close(b, np.full_like(b, np.median(b)), scale=scale):
+        return None
+    c = float(np.median(a - b))
+    return c if close(a, b + c, scale=scale) else None
 
 
 def depends_on(expr: Sym, name: str, values: np.ndarray | None = None) -> bool:

@@ -277,3 +277,37 @@ def test_the_random_states_include_joints_at_rest():
     assert (env["qd1"][rest] == 0).any() and (env["qd2"][rest] == 0).any()
     assert (env["qd1"][rest] != 0).any() and (env["qd2"][rest] != 0).any()
     assert (abs(env["qd1"][: sampling.MOVING]) >= 0.3).all()
+
+
+@pytest.mark.parametrize(
+    ("exercise", "text", "mistake", "says"),
+    [
+        ("control.Kv", "2*zeta*omega*1.000001", "rounded", "1.000001 times"),
+        ("potential.zG2", "3.14/pi (l1 sin(th1) + c2 sin(th1+th2))", "rounded", "0.999493043 times"),
+        ("control.Kv", "2*zeta*omega + 0.0000001", "constant_offset", "by a constant, 1e-7,"),
+        ("potential.zG2", "l1 sin(th1) + c2 sin(th1+th2) - 1/2", "constant_offset", "by a constant, -1/2,"),
+    ],
+)
+def test_a_ratio_within_rounding_of_1_or_a_number_added_is_not_called_a_factor(exercise, text, mistake, says):
+    """1.000001 times the answer is not "1 times" it, nor is the answer plus 1e-7: the message says
+    what differs (a rounded number, a constant), never "check the constant factors"."""
+    r = lessons.check(exercise, text)
+    assert (r.kind, r.mistake) == ("mistake", mistake), r.message
+    assert says in r.message and "constant factors" not in r.message, r.message
+    assert r.message.startswith("Close, but not equal") == (mistake == "rounded" or "e-7" in says)
+
+
+@pytest.mark.parametrize(
+    ("exercise", "text", "mistake", "says"),
+    [
+        ("control.Kv", "4 zeta omega", "factor", "2 times"),
+        ("potential.zG2", "2 (l1 sin(th1) + c2 sin(th1+th2))", "factor", "2 times"),
+        ("potential.zG2", "(l1 sin(th1) + c2 sin(th1+th2))/3", "factor", "1/3 times"),
+        ("potential.zG2", "-2 (l1 sin(th1) + c2 sin(th1+th2))", "factor", "-2 times"),
+        ("potential.zG2", "-(l1 sin(th1) + c2 sin(th1+th2))", "sign", "opposite sign"),  # -1: its own hint
+    ],
+)
+def test_a_true_constant_factor_is_still_named(exercise, text, mistake, says):
+    r = lessons.check(exercise, text)
+    assert (r.kind, r.mistake) == ("mistake", mistake), r.message
+    assert says in r.message
