@@ -280,21 +280,29 @@ def test_the_random_states_include_joints_at_rest():
 
 
 @pytest.mark.parametrize(
-    ("exercise", "text", "mistake", "says"),
+    ("exercise", "text", "mistake", "says", "close"),
     [
-        ("control.Kv", "2*zeta*omega*1.000001", "rounded", "1.000001 times"),
-        ("potential.zG2", "3.14/pi (l1 sin(th1) + c2 sin(th1+th2))", "rounded", "0.999493043 times"),
-        ("control.Kv", "2*zeta*omega + 0.0000001", "constant_offset", "by a constant, 1e-7,"),
-        ("potential.zG2", "l1 sin(th1) + c2 sin(th1+th2) - 1/2", "constant_offset", "by a constant, -1/2,"),
+        ("control.Kv", "2*zeta*omega*1.000001", "rounded", "1.000001 times", True),
+        ("potential.zG2", "3.14/pi (l1 sin(th1) + c2 sin(th1+th2))", "rounded", "0.999493043 times", True),
+        ("control.Kv", "2*zeta*omega + 0.0000001", "constant_offset", "by a constant, 1e-7,", True),
+        (
+            "potential.zG2",
+            "l1 sin(th1) + c2 sin(th1+th2) - 1/2",
+            "constant_offset",
+            "by a constant, -1/2,",
+            False,
+        ),
     ],
 )
-def test_a_ratio_within_rounding_of_1_or_a_number_added_is_not_called_a_factor(exercise, text, mistake, says):
+def test_a_ratio_within_rounding_of_1_or_a_number_added_is_not_called_a_factor(
+    exercise, text, mistake, says, close
+):
     """1.000001 times the answer is not "1 times" it, nor is the answer plus 1e-7: the message says
     what differs (a rounded number, a constant), never "check the constant factors"."""
     r = lessons.check(exercise, text)
     assert (r.kind, r.mistake) == ("mistake", mistake), r.message
     assert says in r.message and "constant factors" not in r.message, r.message
-    assert r.message.startswith("Close, but not equal") == (mistake == "rounded" or "e-7" in says)
+    assert r.message.startswith("Close, but not equal") == close, r.message
 
 
 @pytest.mark.parametrize(
