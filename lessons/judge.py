@@ -7,14 +7,28 @@ For a formula that ``lessons.parse`` has read (``lessons.checker`` does that fir
    equal everywhere is correct (confirmed symbolically when that is cheap, otherwise numerically);
 3. compare with each wrong answer the exercise anticipates (written-out ones, then its mistakes, then
    the generic sign and term mistakes): a match gets that mistake's hint;
-4. otherwise a plain "not yet", with what it can say for sure (which joint variables are missing).
+4. the reference plus a number, or a constant times it, is said to be so: "a constant" (``0.0000001``
+   added), "a number rounded" (a ratio within ``NEAR`` of 1: 1.000001, 3.14/π), else "a factor" (½, 2);
+5. otherwise a plain "not yet", with what it can say for sure (which joint variables are missing).
 
 The answer key of an exercise (reference and mistakes' values) is built on first use and kept.
+
+The budget (``lessons.checker.BUDGET``) bounds the work a student's text causes, and nothing else:
+
+- what an exercise loads once (the maths' imports, its answer key and solution, the printers' and
+  sympy's own first-use caches) is loaded by :func:`prepared` before the clock starts, by judging the
+  exercise's own solution once, unmetered, through the same steps as a student's text;
+- the clock is this thread's CPU time (``time.thread_time``), not the wall clock: on a busy machine the
+  wall clock also counts the time the thread waits for a core (other processes) or for the GIL (the
+  server's other threads, other students' checks), which no text caused. Thread CPU time counts only
+  the instructions run for this text, so a right answer of a few milliseconds' work stays a few
+  milliseconds however loaded the machine, while a heavy formula is charged all it costs.
 """
 
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Collection
 from dataclasses import dataclass
@@ -169,27 +183,50 @@ def _names(states: Collection[str]) -> str:
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
+@cache
+def prepared(exercise_id: str) -> AnswerKey:
+    """The answer key of an exercise, with all that its checks load once already loaded: the
+    exercise's solution is judged once, unmetered, so that no student's text pays for a first use."""
+    key = answer_key(exercise_id)
+    ex = exercise(exercise_id)
+    try:
+        node = parse(solution(exercise_id).text, ex.accept)
+    except InputError:  # a solution that cannot be typed back: python -m lessons reports it
+        log.warning("%s: the solution does not parse; its first check loads what it needs", exercise_id)
+    else:
+        _judge(ex, node, key, time.perf_counter(), math.inf)
+    return key
+
+
 def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
-    """The result for a parsed answer ``node`` to ``ex``; ``t0`` is when the check started."""
+    """The result for a parsed answer ``node`` to ``ex``; ``t0`` is when the check started (wall clock,
+    for ``Result.seconds``); ``budget`` is in CPU seconds of this thread, from after the loading."""
+    try:
+        key = prepared(ex.id)
+    except Exception:  # a broken answer key (python -m lessons reports it): tell the student politely
+        log.exception("answer key of %s", ex.id)
+        message = "This exercise cannot be checked at the moment; please tell your teacher."
+        return Result(ex.id, False, "refused", message, seconds=time.perf_counter() - t0)
+    return _judge(ex, node, key, t0, budget)
+
+
+def _judge(ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float) -> Result:
+    start = time.thread_time()  # the budget's clock: see the module's docstring
 
     def done(kind: Kind, message: str, **more: str) -> Result:
-        return Result(ex.id, kind == "correct", kind, message, seconds=time.perf_counter() - t0, **more)
+        cpu = time.thread_time() - start
+        return Result(
+            ex.id, kind == "correct", kind, message, seconds=time.perf_counter() - t0, cpu=cpu, **more
+        )
 
     try:
         expr = to_sympy(node)
         shown = {"latex": latex(expr), "read_as": readable(expr)}
     except (ValueError, TypeError, ZeroDivisionError, RecursionError, OverflowError):
         return done("refused", "This formula could not be read; write it more simply.")
-    if time.perf_counter() - t0 > budget:
+    if time.thread_time() - start > budget:
         return done("refused", "This formula took too long to read; write it more simply.")
 
-    try:
-        key = answer_key(ex.id)
-    except Exception:  # a broken answer key (python -m lessons reports it): tell the student politely
-        log.exception("answer key of %s", ex.id)
-        return done(
-            "refused", "This exercise cannot be checked at the moment; please tell your teacher.", **shown
-        )
     try:
         values = sampling.evaluate(expr)
     except (sampling.Unsupported, ValueError, TypeError, OverflowError):
@@ -217,7 +254,7 @@ def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
         right = _same(values, size, key.values, key.size)
     if right:
         how = "numeric"
-        if time.perf_counter() - t0 < budget / 4 and _confirm(expr, key.reference):
+        if time.thread_time() - start < budget / 4 and _confirm(expr, key.reference):
             how = "symbolic"
         sol = solution(ex.id)
         same = _expanded_size(expr) <= 300 and plain(expr) == sol.text
@@ -241,15 +278,10 @@ def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
             **shown,
         )
 
-    ratio = None if key.reference.is_Number else sampling.constant_ratio(values, key.values)
-    if ratio is not None:
-        return done(
-            "mistake",
-            f"Your answer is {_nice(ratio)} times the right one: every term is there, check the constant "
-            "factors (a ½, a 2, a sign).",
-            mistake="factor",
-            **shown,
-        )
+    near = None if key.reference.is_Number else _near_miss(values, size, key)
+    if near is not None:
+        mistake, message = near
+        return done("mistake", message, mistake=mistake, **shown)
 
     parts = [f"Not yet: this is not {ex.quantity}."]
     if not key.reference.is_Number:
@@ -267,8 +299,45 @@ def _state_names(expr: Sym) -> set[str]:
     return {sym.name for sym in expr.free_symbols if sym.name in STATE_NAMES}
 
 
-def _nice(k: float) -> str:
-    f = Fraction(k).limit_denominator(12)
-    if abs(float(f) - k) <= 1e-9 * max(1.0, abs(k)):
+# How far from 1 a constant ratio must be to be a factor. A number rounded to two significant digits
+# is off by at most 5 % (0.33 for 1/3: 1 %; 3.14 for π: 0.05 %); the factors a derivation gets wrong
+# (½, 2, −1, 4/3, 3/2) are 25 % away or more.
+NEAR = 0.05
+
+
+def _near_miss(values: np.ndarray, size: float, key: AnswerKey) -> tuple[str, str] | None:
+    """(mistake, message) when the answer is the reference plus a number, or a constant times it."""
+    scale = max(size, key.size)
+    offset = sampling.constant_offset(values, key.values, scale)
+    if offset is not None:
+        close = abs(offset) <= NEAR * float(np.max(np.abs(key.values)))
+        return "constant_offset", (
+            ("Close, but not equal: y" if close else "Y")
+            + f"our answer differs from the right one by a constant, {_nice(offset, sampling.RTOL * scale)}, "
+            "at every state. The terms with names are right: a number is added, missing or rounded."
+        )
+    ratio = sampling.constant_ratio(values, key.values, size, key.size)
+    if ratio is None:
+        return None
+    k = _nice(ratio, sampling.RTOL * abs(ratio))
+    if abs(ratio - 1) <= NEAR:
+        return "rounded", (
+            f"Close, but not equal: your answer is {k} times the right one at every state. Every term is "
+            "there: is a number rounded? Type numbers exactly (1/3, not 0.33; pi, not 3.14)."
+        )
+    return "factor", (
+        f"Your answer is {k} times the right one: every term is there, check the constant factors "
+        "(a ½, a 2, a sign)."
+    )
+
+
+def _nice(x: float, tol: float) -> str:
+    """``x``, known to within ``tol``: a simple fraction when it is a small one (-1/2, 2), else the
+    fewest digits that stay within ``tol`` (1.000001, never a rounded "1"; 1e-7, not 9.99999998e-8)."""
+    f = Fraction(x).limit_denominator(12)
+    if abs(float(f) - x) <= tol and abs(f) < 10**4:
         return str(f)
-    return f"{k:.4g}"
+    shortest = (f"{x:.{d}g}" for d in range(1, 17))
+    text = next((t for t in shortest if abs(float(t) - x) <= tol), repr(x))
+    mantissa, e, exponent = text.partition("e")
+    return f"{mantissa}e{int(exponent)}" if e else text
