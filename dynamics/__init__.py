@@ -40,7 +40,7 @@ from .numeric import (
     potential_energy,
 )
 from .params import CHI_NAMES, FRICTION_NAMES, PARAM_GROUPS, STANDARD_NAMES, Params, problems
-from .properties import coriolis_matrix_alt, inertia_rate, power_balance, skew_test
+from .properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
 from .regressor import parameter_vector, regressor, stack
 
 __all__ = [
@@ -60,6 +60,7 @@ __all__ = [
     "breakdown",
     "coriolis_matrix",
     "coriolis_matrix_alt",
+    "coriolis_powers",
     "ddm",
     "energy_regressor",
     "friction_power_regressor",

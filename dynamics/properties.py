@@ -1,5 +1,5 @@
 """The properties of the model a student checks, in numbers: Ḣ - 2C skew-symmetric, a C for which it
-is not, and the power balance q̇ᵀΓ = dE/dt + dU/dt + q̇ᵀF.
+is not, the power of C q̇ (½ q̇ᵀḢ q̇, not zero), and the power balance q̇ᵀΓ = dE/dt + dU/dt + q̇ᵀF.
 
 The matrices come from kernels generated from ``dynamics.properties_form`` (Ḣ differentiated from H,
 the second C read off the Lagrange equation term by term); ``coriolis_matrix`` is the breakdown's own C.
@@ -41,6 +41,28 @@ def skew_test(q: npt.ArrayLike, qd: npt.ArrayLike, p: Params, choice: str = "chr
         raise ValueError(f"choice must be one of {', '.join(CHOICES)}, got {choice!r}")
     C = coriolis_matrix(q, qd, p) if choice == "christoffel" else coriolis_matrix_alt(q, qd, p)
     return inertia_rate(q, qd, p) - 2 * C
+
+
+def coriolis_powers(q: npt.ArrayLike, qd: npt.ArrayLike, p: Params) -> dict[str, Array]:
+    """The powers of ``dynamics.properties_form``'s steps P_C, P_Hdot and P_C_rest at the state(s),
+    each of shape (...), W.
+
+    'coriolis' = q̇ᵀC q̇, what the motors give the Coriolis and centrifugal torques (not zero);
+    'half_Hdot' = ½ q̇ᵀḢ q̇, the part of dE/dt due to H(θ2) changing, equal to it (Ḣ - 2C is skew);
+    'rest' = q̇ᵀ(C - ½Ḣ)q̇, the power of the part that does no work: zero to rounding. Each is computed
+    from the matrices C and Ḣ, so 'rest' shows the rounding and not a symbolic zero.
+
+    >>> w = coriolis_powers([0.3, 1.0], [1.0, -2.0], Params())
+    >>> bool(abs(w["coriolis"]) > 0.01 and abs(w["rest"]) < 1e-15)
+    True
+    """
+    qd_ = _state(q=q, qd=qd)["qd"]
+    C, Hdot = coriolis_matrix(q, qd, p), inertia_rate(q, qd, p)
+
+    def power(M: Array) -> Array:
+        return (qd_ * (M @ qd_[..., None])[..., 0]).sum(axis=-1)
+
+    return {"coriolis": power(C), "half_Hdot": 0.5 * power(Hdot), "rest": power(C - 0.5 * Hdot)}
 
 
 def power_balance(

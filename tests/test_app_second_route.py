@@ -13,7 +13,7 @@ from app.panels.newton_euler import step_mathml
 from app.panels.properties import formula_mathml
 from app.state import ArmState
 from app.theme import torque
-from dynamics import Params, idm, power_balance, skew_test
+from dynamics import Params, breakdown, idm, power_balance, skew_test
 from dynamics.newton_euler import STEPS, recursion, rnea
 
 STATE = ArmState(q=(0.4, -1.1), qd=(1.3, -0.7), qdd=(2.0, 3.0))
@@ -77,6 +77,19 @@ def test_the_skew_property_and_its_counter_example_with_the_current_numbers(view
     view.apply(ArmState(q=(0.4, 0.0), qd=(1.3, -0.7)))  # sin θ2 = 0: both vanish, and it says so
     assert view.session.wait_rendered()
     assert "all zero at this state" in _cell(panel.gui_N_alt.content, "skew-alt-verdict")
+
+
+def test_the_power_of_c_qd_is_shown_not_zero_beside_the_zero_of_c_minus_half_hdot(view):
+    view.apply(STATE)
+    assert view.session.wait_rendered()
+    q, qd, _ = STATE.arrays()
+    html = view.properties.gui_coriolis_power.content
+    shown = {k: float(_cell(html, f"power-{k}")) for k in ("coriolis", "half_Hdot", "rest")}
+    Cqd = breakdown(q, qd, np.zeros(2), Params())["coriolis"]  # C q̇ of the torque breakdown itself
+    np.testing.assert_allclose(shown["coriolis"], qd @ Cqd, rtol=1e-3)
+    assert shown["coriolis"] == shown["half_Hdot"] and abs(shown["coriolis"]) > 1e-3
+    assert abs(shown["rest"]) < 1e-12
+    assert "<math" in html and "mover" in html  # each power labelled by its formula (q̇, Ḣ)
 
 
 def test_the_power_balance_is_shown_and_charted_during_a_motion(view):

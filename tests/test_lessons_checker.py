@@ -90,7 +90,16 @@ NAMED = [
     ("linear-horizontal.Ja", "zz1 + n1^2 Ia1", "term_missing", "m2"),
     ("linear-vertical.Ia1-column", "n1^2 thd1", "speed_for_acceleration", "slip"),
     ("appendix-rotors.H12-prime", "zz2 + Ia2 + l1 mx2 cos(th2)", "n2_missing", "(43)"),
+    ("two-routes.coriolis-power", "0", "coriolis_no_work", "(C − ½Ḣ)q̇, not of C q̇"),
 ]
+
+
+def test_the_power_of_c_qd_is_accepted_as_a_student_derives_it_and_zero_is_named():
+    """q̇ᵀ C q̇ typed from lesson 7's C q̇ (Γ1 θ̇1 + Γ2 θ̇2 of the horizontal plane at constant speed)."""
+    typed = "thd1*(-l1 mx2 sin(th2) (thd2^2 + 2 thd1 thd2)) + thd2*(l1 mx2 sin(th2) thd1^2)"
+    assert lessons.check("two-routes.coriolis-power", typed).ok
+    r = lessons.check("two-routes.coriolis-power", "0")
+    assert (r.kind, r.mistake) == ("mistake", "coriolis_no_work") and "½ q̇ᵀ Ḣ q̇" in r.message
 
 
 @pytest.mark.parametrize(

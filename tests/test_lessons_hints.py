@@ -39,6 +39,7 @@ NE, P = newton_euler(), properties()  # the second route's steps, the properties
 CT = closed_loop()  # computed torque: v and the error equation
 REGROUP = {eq.lhs: eq.rhs for eq in appendix()["regroup"]}
 alpha = sp.Symbol("alpha", real=True)
+QD = sp.Matrix(s.qd)
 
 # The quantities hints name in words, from the derivation (independently differentiated here).
 VOCAB: dict[str, sp.Expr | sp.Matrix] = {
@@ -191,6 +192,13 @@ SPECIAL: list[tuple[str, Callable[[], bool]]] = [
     ("That is Ḣ12 − C12", lambda: equal(value("l1 mx2 sin θ2 θ̇1"), VOCAB["Ḣ12"] - VOCAB["C12"])),
     ("Compute Ḣ12 − 2 C12", lambda: equal(P["N"][0, 1], VOCAB["Ḣ12"] - 2 * VOCAB["C12"])),
     ("Ḣ11 − 2 C'11", lambda: equal(P["N_alt"][0, 0], VOCAB["Ḣ11"] - 2 * VOCAB["C'11"])),
+    (  # the power of C q̇ is ½ q̇ᵀḢ q̇, not zero; that of (C − ½Ḣ)q̇ is
+        "(C − ½Ḣ)q̇, not of C q̇",
+        lambda: (
+            sp.expand((QD.T * (D["C"] - H.applyfunc(ddt) / 2) * QD)[0]) == 0
+            and sp.expand((QD.T * D["C"] * QD)[0]) != 0
+        ),
+    ),
 ]
 
 # The note's printed forms that remarks quote (they must differ from the derivation).

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dynamics import Params, breakdown, coriolis_matrix, inertia_matrix, kinetic_energy, potential_energy
-from dynamics.properties import coriolis_matrix_alt, inertia_rate, power_balance, skew_test
+from dynamics.properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
 from dynamics.simulation import release, sinusoid
 
 RNG = np.random.default_rng(3)
@@ -28,10 +28,34 @@ def test_hdot_minus_2c_is_skew_symmetric_for_the_christoffel_c():
     N = skew_test(q, qd, Params())
     np.testing.assert_allclose(N, -np.swapaxes(N, -1, -2), atol=1e-15)
     assert np.abs(N).max() > 0.01  # and not because it is zero
-    # Hence the Coriolis forces do no work: q̇ᵀ C q̇ = ½ q̇ᵀ Ḣ q̇.
+    # Hence q̇ᵀ C q̇ = ½ q̇ᵀ Ḣ q̇ (not zero: see the next test); what does no work is (C - ½Ḣ)q̇.
     Cq = np.einsum("...i,...ij,...j->...", qd, coriolis_matrix(q, qd, Params()), qd)
     Hq = np.einsum("...i,...ij,...j->...", qd, inertia_rate(q, qd, Params()), qd)
     np.testing.assert_allclose(Cq, 0.5 * Hq, atol=1e-12)
+
+
+def test_the_coriolis_torques_take_the_power_half_qd_hdot_qd_and_only_c_minus_half_hdot_does_no_work():
+    """Independently: C q̇ from the breakdown, Ḣ from H by finite differences, and dE/dt at q̈ = 0 from
+    the kinetic energy itself: the motors' power for C q̇ is the rate of E as H(θ2) changes."""
+    q, qd, _ = _states(200)
+    p, h = Params(), 1e-6
+    w = coriolis_powers(q, qd, p)
+    Cqd = breakdown(q, qd, np.zeros_like(q), p)["coriolis"]
+    np.testing.assert_allclose(w["coriolis"], (qd * Cqd).sum(-1), rtol=1e-12, atol=1e-12)
+    Hdot = (inertia_matrix(q + h * qd, p) - inertia_matrix(q - h * qd, p)) / (2 * h)
+    half = 0.5 * np.einsum("...i,...ij,...j->...", qd, Hdot, qd)
+    np.testing.assert_allclose(w["half_Hdot"], half, rtol=1e-6, atol=1e-8)
+    dE = (kinetic_energy(q + h * qd, qd, p) - kinetic_energy(q - h * qd, qd, p)) / (2 * h)
+    np.testing.assert_allclose(w["coriolis"], dE, rtol=1e-6, atol=1e-8)
+    assert np.mean(np.abs(w["coriolis"]) > 1e-3) > 0.9  # not zero: the Coriolis torques do work
+    assert np.all(np.abs(w["rest"]) <= 1e-13 * (1 + np.abs(w["coriolis"])))  # (C - ½Ḣ)q̇ does none
+    # At the lesson's scene (two-routes: 20°, 60°, 1.5 and -1 rad/s), l1 mx2 sin θ2 θ̇1 θ̇2 (θ̇1 + θ̇2)
+    # with the opposite sign, written out:
+    pd = Params()
+    q2, qd1, qd2 = np.radians(60), 1.5, -1.0
+    expected = -pd.l1 * pd.mx2 * np.sin(q2) * qd1 * qd2 * (qd1 + qd2)
+    at_scene = coriolis_powers(np.radians([20, 60]), [qd1, qd2], pd)
+    np.testing.assert_allclose(at_scene["coriolis"], expected, rtol=1e-12)
 
 
 def test_the_second_c_gives_the_same_torques_but_no_skew_symmetry():

@@ -1,5 +1,6 @@
 """The Properties view: Ḣ − 2C with the current numbers (skew-symmetric for the breakdown's C, not for a
-second C with the same C q̇), and the power balance q̇ᵀΓ = dE/dt + dU/dt + q̇ᵀF, live during a motion.
+second C with the same C q̇), the power of C q̇ (½ q̇ᵀḢ q̇, not zero) beside that of (C − ½Ḣ)q̇ (zero),
+and the power balance q̇ᵀΓ = dE/dt + dU/dt + q̇ᵀF, live during a motion.
 
 Formulas from ``dynamics.properties_form`` as MathML, built once; numbers from ``dynamics.properties``
 at the session's state. The balance is also drawn over the last seconds of the session's renders, so a
@@ -21,7 +22,7 @@ import viser.uplot
 
 from dynamics import coriolis_matrix, skew_test
 from dynamics.printing import mathml, note_latex
-from dynamics.properties import coriolis_matrix_alt, power_balance
+from dynamics.properties import coriolis_matrix_alt, coriolis_powers, power_balance
 from dynamics.properties_form import LATEX, properties
 
 from ..readout import Readout
@@ -29,6 +30,11 @@ from ..theme import TOTAL_COLOR, torque
 
 HISTORY = 300  # renders kept for the chart
 CHART_PERIOD = 0.25  # s between chart updates
+CORIOLIS_POWERS = (  # (key of coriolis_powers, step of properties_form whose formula labels it)
+    ("coriolis", "P_C"),
+    ("half_Hdot", "P_Hdot"),
+    ("rest", "P_C_rest"),
+)
 POWER_TERMS = (
     ("motors", "q̇ᵀΓ, the motors"),
     ("kinetic", "dE/dt"),
@@ -50,6 +56,27 @@ def formula_mathml() -> dict[str, str]:
     return {
         key: mathml(f"{LATEX[key]} = {matrix_latex(d[key])}") for key in ("C", "Hdot", "N", "C_alt", "N_alt")
     }
+
+
+@cache
+def coriolis_power_mathml() -> dict[str, str]:
+    """MathML of each power's name and formula, 'lhs = expression' (the rest: '= 0', as derived)."""
+    d = properties()
+    return {
+        key: mathml(f"{LATEX[step]} = {note_latex(d[step])}", display=False) for key, step in CORIOLIS_POWERS
+    }
+
+
+def coriolis_power_html(w: dict[str, np.ndarray]) -> str:
+    """The three powers now, in W: the first two equal and not zero, the third zero to rounding."""
+    m = coriolis_power_mathml()
+    rows = "".join(
+        f'<tr><td>{m[key]}</td><td data-quantity="power-{key}" style="text-align:right;padding-left:8px">'
+        f"{float(w[key]):+.3e}</td></tr>"
+        for key, _ in CORIOLIS_POWERS
+    )
+    head = '<table class="idm-values" style="border-collapse:collapse"><tr><th></th><th>W</th></tr>'
+    return head + rows + "</table>"
 
 
 @cache
@@ -129,6 +156,13 @@ class PropertiesPanel:
             gui.add_markdown("Now (N·m·s/rad):")
             self.gui_N_alt = gui.add_html("")
             self.gui_Cqd = gui.add_html("")
+        with gui.add_folder("The power of C q̇ is not zero"):
+            gui.add_markdown(
+                "The skew-symmetry gives q̇ᵀ(Ḣ − 2C)q̇ = 0, so the motors give the Coriolis and centrifugal "
+                "torques the power q̇ᵀC q̇ = ½ q̇ᵀḢ q̇: the kinetic energy ½ q̇ᵀH q̇ changes as H(θ2) does. "
+                "What does no work is (C − ½Ḣ)q̇. Now (move θ̇2 to make Ḣ non-zero):"
+            )
+            self.gui_coriolis_power = gui.add_html("")
         with gui.add_folder("Power balance"):
             gui.add_html(f'<div class="idm-eq">{balance_mathml()}</div>')
             gui.add_markdown("At this state; play a motion in the Motion tab and watch it hold:")
@@ -167,6 +201,7 @@ class PropertiesPanel:
             f'<div class="idm-values">C q̇ = [{torque(Cqd[0])}, {torque(Cqd[1])}], C\' q̇ = '
             f'[<span data-quantity="Cqd-alt">{torque(Cqd_alt[0])}, {torque(Cqd_alt[1])}</span>] N·m</div>'
         )
+        self.gui_coriolis_power.content = coriolis_power_html(coriolis_powers(q, qd, p))
         b = power_balance(q, qd, qdd, p, st.gravity, st.friction)
         self.gui_balance.content = balance_html(b)
         now = time.monotonic()
