@@ -2,7 +2,8 @@
 
 The lesson's forcing terms, filtered by the error equation ë + Kv ė + Kp e = -f that it states, must
 give the simulated tracking error: f = H⁻¹ (δJa v1, 0) for Ja 20 % too large (not δJa v1 / H11), and
-f = -H⁻¹ F(θ̇) for friction left uncompensated. Each run is the lesson's own button (its set-up).
+f = -H⁻¹ F(θ̇) for friction left uncompensated. Each run is the lesson's own button (its set-up). And H is
+read off W only once the torque at rest, W(θ, 0, 0) K, is subtracted.
 """
 
 from __future__ import annotations
@@ -11,11 +12,10 @@ import numpy as np
 import pytest
 from scipy.signal import lsim
 
-from dynamics import inertia_matrix
+from dynamics import inertia_matrix, parameter_vector, regressor
 from dynamics.control.lab import lab_arm, run_lab, true_model
 from lessons.course import lesson
 
-pytestmark = pytest.mark.slow
 ARM = lab_arm(0)
 
 
@@ -35,6 +35,7 @@ def _relative_rms(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean((a - b)[settled] ** 2, 0) / np.mean(b[settled] ** 2, 0))
 
 
+@pytest.mark.slow
 def test_ja_20_percent_too_large_forces_the_error_by_the_inverse_of_h():
     setup = _button(parameter="Ja")
     r = run_lab(setup.settings())
@@ -49,6 +50,7 @@ def test_ja_20_percent_too_large_forces_the_error_by_the_inverse_of_h():
     assert _relative_rms(_filtered(printed_before, r.t, Kp, Kv), e)[0] > 0.2
 
 
+@pytest.mark.slow
 def test_uncompensated_friction_costs_an_error_of_h_inverse_f_over_kp():
     setup = _button(controller="computed_torque", friction_compensation=False)
     r = run_lab(setup.settings())
@@ -74,3 +76,15 @@ def test_the_gravity_compensation_button_leaves_friction_to_the_pd_as_the_lesson
     c = setup.settings().controller
     assert not c.friction_compensation and "friction compensated" not in c.describe()
     assert "friction left to the PD" in setup.title
+
+
+@pytest.mark.parametrize("q", [(0.3, -1.1), (-2.0, 2.5)])
+def test_h_is_read_off_w_only_after_the_torque_at_rest_is_subtracted(q):
+    """Lesson 16: H's column j is W(θ, 0, u_j) K - W(θ, 0, 0) K; W(θ, 0, u_j) K alone holds gravity and the
+    offsets o_j too."""
+    K = parameter_vector(ARM, "vertical_friction")
+    at_rest = regressor(q, [0, 0], [0, 0], ARM, "vertical_friction") @ K
+    columns = [regressor(q, [0, 0], u, ARM, "vertical_friction") @ K for u in ([1, 0], [0, 1])]
+    H = inertia_matrix(q, ARM)
+    np.testing.assert_allclose(np.stack(columns, -1) - at_rest[:, None], H, rtol=1e-12, atol=1e-15)
+    assert np.abs(np.stack(columns, -1) - H).min() > 1e-3  # without the subtraction it is not H
