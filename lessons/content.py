@@ -43,7 +43,8 @@ A lesson file looks like this (the order of the files is the order of the course
     +++
 
     The explanation, in Markdown. A line holding only {{eq: derive:zG2 | z_{G_2}}} becomes a displayed
-    equation; {{note: (36)}} the note's remark on that equation; see lessons.render for the others.
+    equation; {{note: (36)}} the note's remark on that equation; {{exercise: zG2}} asks that exercise
+    there (before the equation that answers it); see lessons.render for the others.
 
 Loading reads only text (no sympy): the checker can refuse a hostile answer before any maths is loaded.
 """
@@ -73,7 +74,7 @@ _EX_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
 _FILE = re.compile(r"^(\d\d)-([a-z0-9-]+)\.md$")
 
 
-BlockKind = Literal["text", "math", "remark"]
+BlockKind = Literal["text", "math", "remark", "exercise"]
 
 
 @dataclass(frozen=True)
@@ -86,6 +87,7 @@ class Block:
       ``label`` the equation ("(36)") or section, ``verdict`` is "slip" (the note is wrong), "extraction"
       (our copy lost a superscript or a dot) or "prose"; ``latex`` the note's printed form and
       ``derived`` the derivation's, both LaTeX (empty for prose).
+    - ``exercise``: the lesson asks its exercise ``text`` (the full id) here; ``label`` is its prompt.
     """
 
     kind: BlockKind

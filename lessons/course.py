@@ -14,6 +14,7 @@ from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_
 from .judge import answer_key, solution
 from .mistakes import GENERIC, rules
 from .render import render, to_markdown
+from .spoilers import spoilers
 
 
 @dataclass(frozen=True)
@@ -28,6 +29,12 @@ class Lesson:
     scene: Scene
     exercises: tuple[Exercise, ...]
     controls: tuple[ControlSetup, ...] = ()  # set-ups of the Control tab, one button each
+
+    @property
+    def asked_after(self) -> tuple[Exercise, ...]:
+        """The exercises no ``{{exercise: ...}}`` places in the text: asked after the whole lesson."""
+        placed = {b.text for b in self.blocks if b.kind == "exercise"}
+        return tuple(e for e in self.exercises if e.id not in placed)
 
     def markdown(self) -> str:
         """The lesson as Markdown with $$ math $$ (a notebook shows it with IPython.display.Markdown)."""
@@ -63,7 +70,8 @@ def warm() -> None:
 def validate() -> list[str]:
     """Every problem of the content, for a teacher who edited it (empty when all is well).
 
-    Each lesson renders; each exercise's answer resolves, its solution and its ``equivalent`` forms
+    Each lesson renders and shows no exercise's answer before asking it (``lessons.spoilers``); each
+    exercise's answer resolves, its solution and its ``equivalent`` forms
     are accepted, every mistake it lists changes the answer, every written-out wrong answer is wrong
     and gets its own hint.
     """
@@ -91,6 +99,10 @@ def validate() -> list[str]:
             problems.append(f"{src.file}: a lesson needs at least two exercises")
         for ex in src.exercises:
             problems += _exercise_problems(ex, f"{src.file} {ex.id}")
+        try:
+            problems += [spoiler.message(src.file) for spoiler in spoilers(src)]
+        except Exception as err:  # an answer that does not resolve: reported with its exercise above
+            problems.append(f"{src.file}: answers not compared with the equations: {err}")
     return problems
 
 

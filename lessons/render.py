@@ -13,7 +13,11 @@ A line of the Markdown body that holds only a placeholder becomes a block of its
 ``{{energy: vertical_friction}}``              E + U = h K and q̇ᵀF = π K of that model, as a table
 ``{{cost: 4}}``                                operations per Γ of both routes for arms of 1 to 4 joints
 ``{{math: \\Gamma = ...}}``                   a formula written by hand (for definitions, not results)
+``{{exercise: zG2}}``                          the lesson's exercise of that id, asked here (before the
+                                               equations that give its answer away: ``lessons.spoilers``)
 =============================================  ===========================================================
+
+An exercise without a placeholder is asked after the whole lesson.
 
 Everything else is Markdown text, kept as it is (the app's Markdown has no math: write θ1, θ̇1, n1² in
 Unicode in the prose, and put formulas in placeholders). References are those of ``lessons.refs``.
@@ -271,6 +275,20 @@ def base_block(model: str, where: str) -> Block:
     return Block("text", text="\n".join(lines))
 
 
+def exercise_block(lesson: LessonSource, arg: str, placed: set[str], where: str) -> Block:
+    """Where the lesson asks one of its exercises: ``text`` is its full id ("potential.zG2"), ``label``
+    its prompt."""
+    full = f"{lesson.id}.{arg}"
+    by_id = {e.id.partition(".")[2]: e for e in lesson.exercises}
+    known = list(by_id)
+    if arg not in by_id:
+        raise ContentError(f"{where}: no exercise {arg!r} in this lesson; its exercises: {', '.join(known)}")
+    if full in placed:
+        raise ContentError(f"{where}: exercise {arg!r} is asked twice")
+    placed.add(full)
+    return Block("exercise", text=full, label=by_id[arg].prompt)
+
+
 def render(lesson: LessonSource) -> tuple[Block, ...]:
     """The blocks of a lesson, its placeholders resolved (raises ContentError naming the line)."""
     blocks: list[Block] = []
@@ -282,6 +300,7 @@ def render(lesson: LessonSource) -> tuple[Block, ...]:
             blocks.append(Block("text", text=body))
         text.clear()
 
+    placed: set[str] = set()
     for number, line in enumerate(lesson.body.splitlines(), start=1):
         where = f"{lesson.file} line {number}"
         m = _PLACEHOLDER.match(line)
@@ -310,10 +329,12 @@ def render(lesson: LessonSource) -> tuple[Block, ...]:
             blocks.append(cost_block(arg, where))
         elif kind == "math":
             blocks.append(Block("math", latex=arg))
+        elif kind == "exercise":
+            blocks.append(exercise_block(lesson, arg, placed, where))
         else:
             raise ContentError(
                 f"{where}: unknown placeholder {kind!r}; "
-                "known: eq, model, energy, cost, note, slip, glossary, base, math"
+                "known: eq, model, energy, cost, note, slip, glossary, base, math, exercise"
             )
     flush()
     return tuple(blocks)
@@ -325,6 +346,8 @@ def to_markdown(title: str, blocks: tuple[Block, ...]) -> str:
     for b in blocks:
         if b.kind == "text":
             out += [b.text, ""]
+        elif b.kind == "exercise":
+            out += [f"> **Exercise.** {b.label}", ""]
         elif b.kind == "math":
             tag = rf" \qquad \text{{{b.label}}}" if b.label else ""
             out += ["$$", b.latex + tag, "$$", ""]

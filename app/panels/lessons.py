@@ -179,9 +179,15 @@ class LessonPanel:
                 button.on_click(lambda _, setup=setup: self.set_control(setup))
                 add(button)
             for block in lesson.blocks:
-                add(gui.add_markdown(block.text) if block.kind == "text" else gui.add_html(block_html(block)))
-            add(gui.add_markdown("---\n#### Exercises"))
-            for ex in lesson.exercises:
+                if block.kind == "exercise":  # asked here, before the equations that answer it
+                    self._exercise(lessons.exercise(block.text), inline=True)
+                elif block.kind == "text":
+                    add(gui.add_markdown(block.text))
+                else:
+                    add(gui.add_html(block_html(block)))
+            if lesson.asked_after:
+                add(gui.add_markdown("---\n#### Exercises"))
+            for ex in lesson.asked_after:
                 self._exercise(ex)
             if index + 1 < len(self.course):
                 nxt = gui.add_button(f"Next: {self.course[index + 1].title}", icon=viser.Icon.ARROW_RIGHT)
@@ -189,9 +195,9 @@ class LessonPanel:
                 add(nxt)
         self._update_progress()
 
-    def _exercise(self, ex: lessons.Exercise) -> None:
+    def _exercise(self, ex: lessons.Exercise, inline: bool = False) -> None:
         gui, add = self.gui, self._handles.append
-        add(gui.add_markdown(f"**{ex.prompt}**"))
+        add(gui.add_markdown(f"**{'Exercise: ' if inline else ''}{ex.prompt}**"))
         box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=ex.names_help)
         buttons = gui.add_button_group(f"{ex.quantity}", ("Check", "Hint", "Solution"))
         out = gui.add_html(self._status_html(ex.id))
