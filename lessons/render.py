@@ -42,6 +42,7 @@ from dynamics.symbols import Sym
 from .content import Block, ContentError, LessonSource
 from .names import typed_of, unicode_of
 from .refs import ReferenceError_, resolve, route_steps
+from .wrap import matrix_rows, table, wrapped
 
 # Left-hand sides of the derivation's steps, as the note writes them.
 LHS: dict[str, str] = {
@@ -152,6 +153,15 @@ def eq_block(arg: str, where: str) -> Block:
         lhs = None if index else _default_lhs(kind, target)
         if lhs is None:
             raise ContentError(f"{where}: give the left-hand side: {{{{eq: {ref} | LaTeX}}}}")
+    if isinstance(value, sp.MatrixBase) and value.shape[1] == 1:  # a column: Γ1 = ..., Γ2 = ... if long
+        long = wrapped(lhs, [_entry_latex(e) for e in value])
+    elif not isinstance(value, sp.MatrixBase):
+        long = wrapped(lhs, [_entry_latex(value)])
+    else:
+        rows = [[_entry_latex(value[i, j]) for j in range(value.shape[1])] for i in range(value.shape[0])]
+        long = matrix_rows(lhs, rows)
+    if long is not None:
+        return Block("math", latex=long, label=_label_of(ref))
     rhs = matrix_latex(value) if isinstance(value, sp.MatrixBase) else _entry_latex(value)
     return Block("math", latex=f"{lhs} = {rhs}", label=_label_of(ref))
 
@@ -161,11 +171,11 @@ def model_block(model: str, where: str) -> Block:
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
     W = regressor(model)
-    rows = [r"K & \text{in } \Gamma_{1} & \text{in } \Gamma_{2}"]
-    for j, name in enumerate(parameter_names(model)):
-        rows.append(f"{GLOSSARY[name].latex} & {_entry_latex(W[0, j])} & {_entry_latex(W[1, j])}")
-    table = r"\begin{array}{l|ll} " + r" \\ ".join(rows[:1]) + r" \\ \hline " + r" \\ ".join(rows[1:])
-    return Block("math", latex=table + r" \end{array}", label=f"eq. {MODELS[model].eq}")
+    rows = [
+        (GLOSSARY[name].latex, [(rf"\text{{in }} \Gamma_{{{i + 1}}}", _entry_latex(W[i, j])) for i in (0, 1)])
+        for j, name in enumerate(parameter_names(model))
+    ]
+    return Block("math", latex=table(r"K & & \text{column of } W", rows), label=f"eq. {MODELS[model].eq}")
 
 
 def energy_block(model: str, where: str) -> Block:
@@ -177,11 +187,14 @@ def energy_block(model: str, where: str) -> Block:
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
     h, pi = energy_regressor(model), friction_power_regressor(model)
-    rows = [r"K & \text{in } E + U \; (h) & \text{in } \dot{q}^{T} F \; (\pi)"]
-    for j, name in enumerate(parameter_names(model)):
-        rows.append(f"{GLOSSARY[name].latex} & {_entry_latex(h[0, j])} & {_entry_latex(pi[0, j])}")
-    table = r"\begin{array}{l|ll} " + rows[0] + r" \\ \hline " + r" \\ ".join(rows[1:])
-    return Block("math", latex=table + r" \end{array}", label="energy model")
+    rows = [
+        (
+            GLOSSARY[name].latex,
+            [(r"h \; (E + U)", _entry_latex(h[0, j])), (r"\pi \; (\dot{q}^{T} F)", _entry_latex(pi[0, j]))],
+        )
+        for j, name in enumerate(parameter_names(model))
+    ]
+    return Block("math", latex=table(r"K & & \text{entry}", rows), label="energy model")
 
 
 def cost_block(arg: str, where: str) -> Block:
@@ -210,8 +223,9 @@ def note_blocks(eq: str, where: str) -> list[Block]:
     for e in entries:
         if not e.remark:
             continue
-        printed = f"{e.quantity} = {latex(e.printed())}"
-        derived = f"{e.quantity} = {_entry_latex(e.derived())}"
+        printed_rhs, derived_rhs = latex(e.printed()), _entry_latex(e.derived())
+        printed = wrapped(e.quantity, [printed_rhs]) or f"{e.quantity} = {printed_rhs}"
+        derived = wrapped(e.quantity, [derived_rhs]) or f"{e.quantity} = {derived_rhs}"
         same = [i for i, b in enumerate(out) if b.text == e.remark]
         if same:  # one remark for several entries of the equation (H11 and H22 of (17)): one block
             b = out[same[0]]
@@ -233,9 +247,11 @@ def note_blocks(eq: str, where: str) -> list[Block]:
 
 
 def _stack(a: str, b: str) -> str:
-    """Two formulas one under the other (an array, which latex2mathml renders)."""
-    lines = [*a.removeprefix(r"\begin{array}{l} ").removesuffix(r" \end{array}").split(r" \\ "), b]
-    return r"\begin{array}{l} " + r" \\ ".join(lines) + r" \end{array}"
+    """Two formulas one under the other (an array, which latex2mathml renders); a stack grows by a row."""
+    head, tail = r"\begin{array}{l} ", r" \end{array}"
+    if a.startswith(head) and a.count(r"\begin{array}") == 1:
+        return a.removesuffix(tail) + r" \\ " + b + tail
+    return head + a + r" \\ " + b + tail
 
 
 def slip_block(section: str, where: str) -> Block:

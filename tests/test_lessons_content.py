@@ -93,7 +93,10 @@ def test_equations_come_from_the_derivation_not_from_the_text():
 
     potential = lessons.lesson("potential")
     maths = [b.latex for b in potential.blocks if b.kind == "math"]
-    assert f"U = {note_latex(derive()['U'])}" in maths
+    from lessons.wrap import wrapped
+
+    U = note_latex(derive()["U"])
+    assert (wrapped("U", [U]) or f"U = {U}") in maths  # broken into lines when too wide for the column
 
 
 @pytest.mark.parametrize("exercise", EXERCISES, ids=lambda e: e.id)

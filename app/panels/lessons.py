@@ -48,11 +48,15 @@ def control_label(name: str) -> str:
 
 def block_html(block: lessons.Block) -> str:
     """A math or remark block as HTML (text blocks go to viser's Markdown)."""
-    if block.kind == "math":
+    if block.kind == "math":  # the formula scrolls in its own box, its number in a column beside it
         label = (
-            f'<span style="float:right;color:#666">{html.escape(block.label)}</span>' if block.label else ""
+            f'<span class="idm-eq-label" style="flex:none;color:#666">{html.escape(block.label)}</span>'
+            if block.label
+            else ""
         )
-        return f'<div class="idm-eq">{label}{block.mathml()}</div>'
+        box = 'class="idm-eq-formula" style="flex:1;min-width:0;overflow-x:auto"'
+        formula = f"<div {box}>{block.mathml()}</div>"
+        return f'<div class="idm-eq" style="display:flex;align-items:center;gap:6px">{formula}{label}</div>'
     style = _VERDICT_STYLE.get(block.verdict, "#f1f3f5;border-left:4px solid #868e96")
     title = {"slip": "The note slips here", "extraction": "Our copy of the note"}.get(block.verdict, "Note")
     printed = derived = ""
