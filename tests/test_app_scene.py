@@ -98,3 +98,44 @@ def test_a_render_turns_only_the_nodes_that_moved(view, monkeypatch):
     for name in moved:
         w, _, _, z = nodes[name].wxyz
         assert any(2 * np.arctan2(z, w) == pytest.approx(a, abs=1e-12) for a in turned), name
+
+
+def _world(nodes, name: str, local=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """A point given in node ``name``'s frame, in the world: composing the poses the server sent."""
+    point = np.asarray(local, dtype=np.float64)
+    while name:
+        node = nodes.get(name)
+        if node is not None:
+            w, x, y, z = node.wxyz
+            R = np.array(
+                [
+                    [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                    [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                    [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+                ]
+            )
+            point = R @ point + np.asarray(node.position, dtype=np.float64)
+        name = name.rpartition("/")[0]
+    return point
+
+
+@pytest.mark.parametrize("gravity", [True, False])
+def test_the_g_labels_sit_beside_their_spheres_at_every_pose_under_a_still_parent(view, gravity):
+    """viser's labels read their parent's world matrix a drawn frame late: under a turning link a label
+    lags its sphere (150-200 px in a replay). So each label's parent never moves, and the server puts the
+    label beside its sphere, along the link's y axis, at every render."""
+    from app.panels.scene import LABEL_OFFSET
+    from app.state import ArmState
+
+    nodes = view.scene.scene._handle_from_node_name
+    for q in [(0.0, 0.0), (0.7, -1.9), (-2.5, 2.2)]:
+        view.apply(ArmState(q=q, gravity=gravity))
+        assert view.session.wait_rendered()
+        for label, sphere in (("/labels/G1", "/arm/link1/G1"), ("/labels/G2", "/arm/link1/link2/G2")):
+            link = sphere.rpartition("/")[0]
+            beside = _world(nodes, sphere) + (_world(nodes, link, (0, LABEL_OFFSET, 0)) - _world(nodes, link))
+            np.testing.assert_allclose(_world(nodes, label), beside, atol=1e-12)
+            parents = [n for n in nodes if label.startswith(n + "/")]
+            assert all(
+                np.allclose(nodes[n].wxyz, (1, 0, 0, 0)) and not np.any(nodes[n].position) for n in parents
+            )

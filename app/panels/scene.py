@@ -103,6 +103,24 @@ def marker_angles(values: np.ndarray, full_scale: float) -> np.ndarray:
     return np.clip(np.asarray(values, dtype=np.float64) / full_scale, -1.0, 1.0) * DIAL_SWEEP
 
 
+LABEL_OFFSET = 0.02  # m, from each centre of mass along the link's y axis
+
+
+def label_positions(q: tuple[float, float], p: Params, vertical: bool) -> list[tuple[float, float, float]]:
+    """Where the G1 and G2 labels go in the world frame: beside each sphere (``_build_geometry``), turned
+    with its link (θ1, then θ2 about O2) and with the arm's plane."""
+    c1, s1 = np.cos(q[0]), np.sin(q[0])
+    c12, s12 = np.cos(q[0] + q[1]), np.sin(q[0] + q[1])
+    d = LABEL_OFFSET
+    in_arm = [
+        (p.c1 * c1 - d * s1, p.c1 * s1 + d * c1, THICKNESS),
+        (p.l1 * c1 + p.c2 * c12 - d * s12, p.l1 * s1 + p.c2 * s12 + d * c12, 2 * THICKNESS),
+    ]
+    if not vertical:
+        return [(float(x), float(y), float(z)) for x, y, z in in_arm]
+    return [(float(x), float(-z), float(y)) for x, y, z in in_arm]  # VERTICAL_WXYZ: 90° about x
+
+
 class ArmScene:
     """Owns the arm's scene nodes for one scene (a tab's, or the shared one)."""
 
@@ -112,6 +130,7 @@ class ArmScene:
         self._geometry: tuple | None = None
         self._vertical: bool | None = None
         self._angles: dict[str, float] = {}  # each turning node's angle as last sent, rad
+        self._label_positions: list[tuple[float, float, float]] = []  # the G labels' as last sent, m
         scene.set_up_direction("+z")
         # In a browser without a GPU (software WebGL) every frame is drawn on the CPU, and the page waits
         # for it: no shadows (a third of a frame), and no environment map (its image-based lighting is
@@ -145,6 +164,12 @@ class ArmScene:
             position=(0.1, 0.0, -0.03),
             visible=False,
         )
+        # The G1, G2 labels sit on a still frame and are placed at their spheres by the server at every
+        # render. viser's labels read their parent's world matrix before three.js updates it for the frame:
+        # under a moving link a label lags its sphere by one drawn frame (150-200 px in a GPU-less browser
+        # playing a run), and stays there when that was the last frame drawn.
+        scene.add_frame("/labels", show_axes=False)
+        self.com_labels = [scene.add_label(f"/labels/{name}", name) for name in ("G1", "G2")]
         self._make_dials()
 
     def show_frames(self, visible: bool) -> None:
@@ -161,7 +186,6 @@ class ArmScene:
             "/arm/link1/body", color=LINK_COLOR, dimensions=(l1, WIDTH, THICKNESS), position=(l1 / 2, 0, 0)
         )
         s.add_icosphere("/arm/link1/G1", radius=0.011, color=COM_COLOR, position=(c1, 0, THICKNESS))
-        s.add_label("/arm/link1/G1/label", "G1", position=(0, 0.02, 0.0))
         self.link2.position = (l1, 0.0, 0.0)
         s.add_cylinder("/arm/link1/link2/joint2", radius=0.018, height=0.03, color=JOINT_COLOR)
         s.add_box(
@@ -169,7 +193,6 @@ class ArmScene:
             position=(l2 / 2, 0, THICKNESS),
         )  # fmt: skip
         s.add_icosphere("/arm/link1/link2/G2", radius=0.011, color=COM_COLOR, position=(c2, 0, 2 * THICKNESS))
-        s.add_label("/arm/link1/link2/G2/label", "G2", position=(0, 0.02, 0.0))
 
     def _set_plane(self, vertical: bool) -> None:
         self.arm.wxyz = VERTICAL_WXYZ if vertical else HORIZONTAL_WXYZ
@@ -188,6 +211,11 @@ class ArmScene:
             self._vertical = st.gravity
         self._turn(self.link1, st.q[0])
         self._turn(self.link2, st.q[1])
+        placed = label_positions(st.q, p, st.gravity)
+        if placed != self._label_positions:  # a viser assignment costs its casts even when unchanged
+            for label, position in zip(self.com_labels, placed, strict=True):
+                label.position = position
+            self._label_positions = placed
         for j in (0, 1):  # dial 1 turns with link 1, dial 2 with link 2
             self._draw_dial(j, np.array([*(r.parts[name][j] for name in PARTS), r.total[j]]))
 
