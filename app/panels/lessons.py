@@ -48,11 +48,15 @@ def control_label(name: str) -> str:
 
 def block_html(block: lessons.Block) -> str:
     """A math or remark block as HTML (text blocks go to viser's Markdown)."""
-    if block.kind == "math":
+    if block.kind == "math":  # the formula scrolls in its own box, its number in a column beside it
         label = (
-            f'<span style="float:right;color:#666">{html.escape(block.label)}</span>' if block.label else ""
+            f'<span class="idm-eq-label" style="flex:none;color:#666">{html.escape(block.label)}</span>'
+            if block.label
+            else ""
         )
-        return f'<div class="idm-eq">{label}{block.mathml()}</div>'
+        box = 'class="idm-eq-formula" style="flex:1;min-width:0;overflow-x:auto"'
+        formula = f"<div {box}>{block.mathml()}</div>"
+        return f'<div class="idm-eq" style="display:flex;align-items:center;gap:6px">{formula}{label}</div>'
     style = _VERDICT_STYLE.get(block.verdict, "#f1f3f5;border-left:4px solid #868e96")
     title = {"slip": "The note slips here", "extraction": "Our copy of the note"}.get(block.verdict, "Note")
     printed = derived = ""
@@ -179,9 +183,15 @@ class LessonPanel:
                 button.on_click(lambda _, setup=setup: self.set_control(setup))
                 add(button)
             for block in lesson.blocks:
-                add(gui.add_markdown(block.text) if block.kind == "text" else gui.add_html(block_html(block)))
-            add(gui.add_markdown("---\n#### Exercises"))
-            for ex in lesson.exercises:
+                if block.kind == "exercise":  # asked here, before the equations that answer it
+                    self._exercise(lessons.exercise(block.text), inline=True)
+                elif block.kind == "text":
+                    add(gui.add_markdown(block.text))
+                else:
+                    add(gui.add_html(block_html(block)))
+            if lesson.asked_after:
+                add(gui.add_markdown("---\n#### Exercises"))
+            for ex in lesson.asked_after:
                 self._exercise(ex)
             if index + 1 < len(self.course):
                 nxt = gui.add_button(f"Next: {self.course[index + 1].title}", icon=viser.Icon.ARROW_RIGHT)
@@ -189,9 +199,9 @@ class LessonPanel:
                 add(nxt)
         self._update_progress()
 
-    def _exercise(self, ex: lessons.Exercise) -> None:
+    def _exercise(self, ex: lessons.Exercise, inline: bool = False) -> None:
         gui, add = self.gui, self._handles.append
-        add(gui.add_markdown(f"**{ex.prompt}**"))
+        add(gui.add_markdown(f"**{'Exercise: ' if inline else ''}{ex.prompt}**"))
         box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=ex.names_help)
         buttons = gui.add_button_group(f"{ex.quantity}", ("Check", "Hint", "Solution"))
         out = gui.add_html(self._status_html(ex.id))
