@@ -10,6 +10,9 @@ and q̇ exactly when (the note's eq. (17) with c = cos q2 ranging over [-1, 1]):
 so H(q) ⪰ 0 for all q if [[Ja, l1·mx2], [l1·mx2, zz2]] ⪰ 0 and Ia2 >= 0 (Sousa & Cortesão,
 "Physical feasibility of robot base inertial parameter identification", IJRR 33(6), 2014, treat the
 general case with LMIs). Friction dissipates: Fs_i >= 0 and Fv_i >= 0. The offsets o_i have no sign.
+A set of standard parameters (m_j, mx_j and zz_j of one link, the latter about the joint axis) says
+more: m_j > 0 and, by the parallel-axis theorem, zz_j - mx_j²/m_j >= 0, the inertia about the centre of
+mass -- which a positive definite H(q) alone does not show (DFKI's identified set fails only that test).
 
 The constrained fit minimises the same weighted residual under those constraints with SLSQP (scipy),
 in variables scaled by the column norms of W so that all are of order one. The set is convex (a
@@ -66,9 +69,11 @@ def check_consistency(names: tuple[str, ...], K: Array, l1: float) -> Consistenc
                 f"eigenvalue {min_eig:.3g} kg·m² < 0 (Ja·zz2 = {Ja * zz2:.3g}, (l1·mx2)² = "
                 f"{(l1 * mx2) ** 2:.3g}): some motion would have a negative kinetic energy"
             )
-    Ia2 = _value(names, K, "Ia2")
-    if Ia2 is not None and Ia2 < 0:
-        problems.append(f"Ia2 = {Ia2:.3g} kg·m² < 0: a rotor inertia cannot be negative")
+    problems += _link_problems(names, K)
+    for name in ("Ia1", "Ia2"):
+        Ia = _value(names, K, name)
+        if Ia is not None and Ia < 0:
+            problems.append(f"{name} = {Ia:.3g} kg·m² < 0: a rotor inertia cannot be negative")
     for name, what in (("Fs1", "Coulomb"), ("Fv1", "viscous"), ("Fs2", "Coulomb"), ("Fv2", "viscous")):
         value = _value(names, K, name)
         if value is not None and value < 0:
@@ -76,6 +81,25 @@ def check_consistency(names: tuple[str, ...], K: Array, l1: float) -> Consistenc
                 f"{name} = {value:.3g} < 0: {what} friction cannot push the joint (it dissipates)"
             )
     return Consistency(not problems, tuple(problems), min_eig)
+
+
+def _link_problems(names: tuple[str, ...], K: Array) -> list[str]:
+    """Mass and parallel-axis tests of each link whose m_j, mx_j and zz_j are all in the set."""
+    out = []
+    for j in (1, 2):
+        m, mx, zz = (_value(names, K, f"{n}{j}") for n in ("m", "mx", "zz"))
+        if m is None or mx is None or zz is None:
+            continue
+        if m <= 0:
+            out.append(f"m{j} = {m:.3g} kg: a mass must be positive")
+            continue
+        zz_G = zz - mx**2 / m
+        if zz_G < -_ROUNDING * zz:
+            out.append(
+                f"zz{j} - mx{j}²/m{j} = {zz:.3g} - {mx**2 / m:.3g} = {zz_G:.3g} kg·m² < 0: link {j}'s "
+                f"inertia about its centre of mass G{j} would be negative (zz{j} is about the joint axis)"
+            )
+    return out
 
 
 def constrained_fit(system: System, l1: float, weights: Array | None = None) -> Estimate:
