@@ -4,6 +4,7 @@ own numbers, bad knobs are explained and nothing runs."""
 from __future__ import annotations
 
 import json
+import math
 import re
 import time
 
@@ -133,6 +134,9 @@ def test_monte_carlo_in_the_lab_shows_the_table_and_the_histogram(lab):
     assert "Monte Carlo done: 12 runs" in lab.notice.text
     html = lab.monte_carlo.gui_table.content
     assert 'data-monte-carlo="12"' in html and 'data-ratio="Ja"' in html
+    half = 3 / math.sqrt(2 * (12 - 1))  # the window 12 runs give: 3 standard errors of a log std
+    assert f"only outside {math.exp(-half):.2f}-{math.exp(half):.2f}" in html
+    assert "lag-1 autocorrelation after decimation" in html and "AR(1) ×σ" in html
     centres, density, normal = lab.monte_carlo.gui_histogram.data
     assert len(centres) == len(density) == len(normal) == 48 and density.sum() > 0
     assert lab.gui_progress.value == lab.monte_carlo.gui_progress.value == 100.0

@@ -3,7 +3,9 @@
 The numbers are ``dynamics.identification.monte_carlo``'s; this section reads the repetitions box, runs
 the lab's own config and trajectory N times in the lab's worker (one heavy job per session, with the
 lab's progress bar) and shows the figures: per parameter the bias, spread / mean σ, the share within
-3σ; and the normalised errors (K̂ - K)/σ̂ of every run against N(0, 1), which an honest σ matches.
+3σ, against the window N runs can tell from 1; the residuals' lag-1 autocorrelation and what it does
+to σ (the σ formula assumes white residuals); and the normalised errors (K̂ - K)/σ̂ of every run
+against N(0, 1), which an honest σ matches.
 """
 
 from __future__ import annotations
@@ -31,18 +33,22 @@ def monte_carlo_html(mc: MonteCarlo) -> str:
         rows.append(
             f"<tr{style}><td>{text_html(name)}</td><td>{mc.bias_pct[i]:+.3f}</td>"
             f'<td data-ratio="{text_html(name)}">{mc.ratio[i]:.2f}</td>'
-            f"<td>{100 * mc.within_3sigma[i]:.0f}</td><td>{'yes' if mc.honest[i] else 'no'}</td></tr>"
+            f"<td>{100 * mc.within_3sigma[i]:.0f}</td><td>{mc.ar1_factor[i]:.2f}</td>"
+            f"<td>{'yes' if mc.honest[i] else 'no'}</td></tr>"
         )
+    lo, hi = mc.ratio_interval
     return (
         f'<div style="font-size:0.85em" data-monte-carlo="{mc.repetitions}">{text_html(mc.summary())} '
         f"({mc.seconds:.2f} s)</div>"
+        f'<div style="font-size:0.85em" data-correlation>{text_html(mc.correlation_summary())}</div>'
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
-        "<tr><th align=left>K</th><th>bias %</th><th>spread / σ</th><th>≤ 3σ %</th><th>honest</th></tr>"
-        + "".join(rows)
-        + "</table>"
+        "<tr><th align=left>K</th><th>bias %</th><th>spread / σ</th><th>≤ 3σ %</th><th>AR(1) ×σ</th>"
+        "<th>honest</th></tr>" + "".join(rows) + "</table>"
         '<div style="font-size:0.8em">spread / σ: the scatter of the estimates over the σ the runs '
-        "reported (1 when σ is honest, ±7 % for 100 runs); ≤ 3σ: share of runs whose error is within "
-        "their own 3σ (99.7 % for a Gaussian).</div>"
+        f"reported (1 when σ is honest; {mc.repetitions} runs cannot tell it from 1 within "
+        f"{lo:.2f}-{hi:.2f}, 3 standard errors of 1/√(2(N − 1)) each); ≤ 3σ: share of runs whose error "
+        "is within their own 3σ (99.7 % for a Gaussian); AR(1) ×σ: how much larger σ would be if each "
+        "joint's residual were an AR(1) process with the lag-1 autocorrelation measured.</div>"
     )
 
 

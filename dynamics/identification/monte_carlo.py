@@ -7,9 +7,15 @@ data: the controller sees the true state, so the motion does not depend on the s
 draws of the encoder and torque noise, each identified exactly as the lab does. Per parameter:
 
 - the spread of the N estimates, std(K̂_i), against the mean σ_i the runs reported: their ratio is about
-  1 when σ is honest (with N = 100 the ratio itself is uncertain by about ±7 %, 1/√(2N));
+  1 when σ is honest, and N runs know it only so well: for Gaussian estimates the log of the sample
+  standard deviation has a standard error of 1/√(2(N - 1)) (±7 % for N = 100), so the verdict accepts
+  the ratio within exp(±3/√(2(N - 1))) (0.81-1.24 for 100 runs, 0.93-1.07 for 1000): a parameter
+  whose σ is honest falls outside it in 0.3 % of runs, one whose σ is 25 % off almost always does;
 - the bias, mean(K̂_i) - K_i, in % of K_i and in standard errors of the mean (std / √N);
-- the share of runs whose error is within 3 σ_i: 99.7 % for a Gaussian with an honest σ.
+- the share of runs whose error is within 3 σ_i: 99.7 % for a Gaussian with an honest σ;
+- the residuals' lag-1 autocorrelation per joint after decimation, and the factor by which σ_i would
+  grow if each joint's residual were an AR(1) process of that coefficient (``residual_correlation``):
+  the formula for σ assumes white residuals, and the ratio the runs measure follows that factor.
 
 What makes σ dishonest here, as the README's failures show: no decimation after the parallel filter
 (the residuals are correlated from sample to sample: σ too small by about √(fs / (2 f_p)), the ratio
@@ -32,16 +38,18 @@ import numpy as np
 import numpy.typing as npt
 
 from ..arrays import Array
+from .estimation import joint_weights
 from .measurement import Measurements, sense
 from .pipeline import LabConfig, identify, make_trajectory
+from .residual_correlation import ar1_sigma_factor, joint_lag1
 from .trajectory import FourierTrajectory, sample_times
 
 Progress = Callable[[str, float], None]
 MAX_REPETITIONS = 2000
-# The verdict's thresholds: spread / σ within [1/1.4, 1.4] (N = 100 alone leaves ±7 %, and the Coulomb
-# parameters measure 1.1-1.25 on the default lab), 3σ share >= 0.95, |bias| <= half the spread (then
-# the bias adds at most 12 % to the RMS error: a bias far below σ is real but harmless).
-HONEST_RATIO = 1.4
+# The verdict's thresholds: spread / σ within exp(±RATIO_Z standard errors of a log standard deviation
+# from N runs), 3σ share >= 0.95, |bias| <= half the spread (then the bias adds at most 12 % to the RMS
+# error: a bias far below σ is real but harmless).
+RATIO_Z = 3.0
 HONEST_SHARE = 0.95
 BIAS_SPREAD = 0.5
 
@@ -56,6 +64,8 @@ class MonteCarlo:
     sigmas: Array  # (N, b), the σ each run reported
     method: str
     seconds: float = 0.0
+    lag1: Array | None = None  # (N, 2): each run's residual lag-1 autocorrelation per joint
+    ar1_factors: Array | None = None  # (N, b): σ's growth under AR(1) residuals of that coefficient
 
     @property
     def repetitions(self) -> int:
@@ -82,6 +92,22 @@ class MonteCarlo:
             return self.spread / self.mean_sigma
 
     @property
+    def ratio_interval(self) -> tuple[float, float]:
+        """The ratios that N runs cannot tell from 1: exp(±3/√(2(N - 1)))."""
+        half = RATIO_Z / np.sqrt(2.0 * (self.repetitions - 1))
+        return float(np.exp(-half)), float(np.exp(half))
+
+    @property
+    def residual_lag1(self) -> Array:
+        """Mean over the runs of the residuals' lag-1 autocorrelation, per joint (NaN if not measured)."""
+        return np.full(2, np.nan) if self.lag1 is None else self.lag1.mean(axis=0)
+
+    @property
+    def ar1_factor(self) -> Array:
+        """Mean over the runs of σ_i's growth under AR(1) residuals (NaN if not measured)."""
+        return np.full(len(self.names), np.nan) if self.ar1_factors is None else self.ar1_factors.mean(axis=0)
+
+    @property
     def bias(self) -> Array:
         return self.errors.mean(axis=0)
 
@@ -104,9 +130,10 @@ class MonteCarlo:
     def honest(self) -> npt.NDArray[np.bool_]:
         """Per parameter: is σ honest (ratio near 1, errors within 3σ, bias small beside the spread)?"""
         r = self.ratio
+        lo, hi = self.ratio_interval
         return (
-            (r <= HONEST_RATIO)
-            & (r >= 1 / HONEST_RATIO)
+            (r <= hi)
+            & (r >= lo)
             & (self.within_3sigma >= HONEST_SHARE)
             & (np.abs(self.bias) <= BIAS_SPREAD * self.spread)
         )
@@ -138,19 +165,37 @@ class MonteCarlo:
             f"{100 * self.within_3sigma.min():.0f}-{100 * self.within_3sigma.max():.0f} %"
         )
 
+    def correlation_summary(self) -> str:
+        """One line: the window the runs allow, the residuals' lag-1 autocorrelation and what it does to σ."""
+        lo, hi = self.ratio_interval
+        line = (
+            f"{self.repetitions} runs tell spread / σ from 1 only outside {lo:.2f}-{hi:.2f} "
+            f"(±3 standard errors, 1/√(2(N - 1)) each)"
+        )
+        if self.lag1 is None:
+            return line
+        r1, r2 = self.residual_lag1
+        f = self.ar1_factor
+        worst = int(np.argmax(f))
+        return (
+            f"{line}; residuals' lag-1 autocorrelation after decimation {r1:.2f} (joint 1), {r2:.2f} "
+            f"(joint 2): the σ formula assumes 0; with AR(1) residuals of these coefficients σ would be "
+            f"{f.min():.2f}-{f.max():.2f} × larger ({self.names[worst]} the most)"
+        )
+
     def table(self) -> str:
         head = (
             f"{'param':<6} {'bias %':>9} {'bias/se':>8} {'spread':>11} {'mean σ':>11} {'spread/σ':>9} "
-            f"{'≤3σ %':>6}  honest"
+            f"{'≤3σ %':>6} {'AR(1) f':>8}  honest"
         )
         lines = [head]
         for i, name in enumerate(self.names):
             lines.append(
                 f"{name:<6} {self.bias_pct[i]:>9.3f} {self.bias_se[i]:>8.1f} {self.spread[i]:>11.4g} "
-                f"{self.mean_sigma[i]:>11.4g} {self.ratio[i]:>9.2f} {100 * self.within_3sigma[i]:>6.1f}  "
-                + ("yes" if self.honest[i] else "NO")
+                f"{self.mean_sigma[i]:>11.4g} {self.ratio[i]:>9.2f} {100 * self.within_3sigma[i]:>6.1f} "
+                f"{self.ar1_factor[i]:>8.2f}  " + ("yes" if self.honest[i] else "NO")
             )
-        return "\n".join([self.summary(), *lines])
+        return "\n".join([self.summary(), self.correlation_summary(), *lines])
 
     def as_json(self) -> dict[str, Any]:
         def nums(a: Array) -> list[float | None]:
@@ -170,6 +215,9 @@ class MonteCarlo:
             "spread_over_sigma": nums(self.ratio),
             "within_3sigma": nums(self.within_3sigma),
             "honest": [bool(h) for h in self.honest],
+            "ratio_interval": list(self.ratio_interval),
+            "residual_lag1": nums(self.residual_lag1),
+            "ar1_sigma_factor": nums(self.ar1_factor),
         }
 
 
@@ -204,7 +252,7 @@ def monte_carlo(
         trajectory = make_trajectory(config, t)
     # The motion once (for closed-loop data, the one slow simulation), then only new sensor readings.
     clean = _motion(config, trajectory, truth)
-    K, S = [], []
+    K, S, L, F = [], [], [], []
     names: tuple[str, ...] = ()
     method = config.estimator
     for i in range(int(repetitions)):
@@ -213,10 +261,14 @@ def monte_carlo(
         rng = np.random.default_rng([config.seed, 7919, i])
         q_meas, Gamma_meas = sense(clean.q_true, clean.Gamma_true, truth, m, rng)
         data = replace(clean, q=q_meas, Gamma=Gamma_meas)
-        _, _, _, chosen = identify(config, data, truth)
+        system, _, _, chosen = identify(config, data, truth)
         names, method = chosen.names, chosen.method
         K.append(chosen.K)
         S.append(chosen.sigma)
+        rhos = joint_lag1(system, chosen.K)
+        weights = joint_weights(system)[0] if method == "wls" else np.ones(2)
+        L.append(rhos)
+        F.append(ar1_sigma_factor(system, weights, rhos))
         if progress is not None and (i % 5 == 4 or i == repetitions - 1):
             progress("Monte Carlo", (i + 1) / repetitions)
     if len(K) < 2:
@@ -230,6 +282,8 @@ def monte_carlo(
         np.array(S),
         method,
         time.perf_counter() - start,
+        np.array(L),
+        np.array(F),
     )
 
 
