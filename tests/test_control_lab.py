@@ -36,8 +36,8 @@ def lab(controller: str = "computed_torque", model: str = "true", identified=Non
 
 def test_computed_torque_with_the_true_model_tracks_to_the_hold(identified):
     """No noise, no delay, 1 kHz, the arm starting on the reference: at most 1e-4 rad RMS per joint, and
-    at least 100 times smaller than PD alone with the same ω and ζ (measured: 1.2e-5, 3.0e-5 rad;
-    287 and 277 times)."""
+    at least 100 times smaller than PD alone with the same ω and ζ (the figures measured are README.md's
+    block 'control-table', checked by tests/test_figures.py)."""
     ct, pd = lab("computed_torque"), lab("pd")
     assert (ct.rms_error <= 1e-4).all(), ct.rms_error
     assert (pd.rms_error >= 100 * ct.rms_error).all(), pd.rms_error / ct.rms_error
@@ -45,8 +45,8 @@ def test_computed_torque_with_the_true_model_tracks_to_the_hold(identified):
 
 def test_the_identified_model_tracks_nearly_as_well_as_the_true_one(identified):
     """The lab's estimate (default run, seed 0), base parameters as they are: at most 3 times the true
-    model's RMS error (measured: 0.91 and 1.07 times); every parameter 20 % off is visibly worse
-    (measured: 71 and 47 times)."""
+    model's RMS error; every parameter 20 % off is visibly worse (the ratios measured: README.md's
+    block 'control-table')."""
     true = lab("computed_torque", "true", identified)
     est = lab("computed_torque", "identified", identified)
     off = lab("computed_torque", "perturbed", identified)

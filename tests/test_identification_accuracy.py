@@ -100,8 +100,8 @@ def test_noise_free_estimated_derivatives_cost_almost_nothing(trajectory):
 
 
 def test_sigma_is_honest_over_repeated_seeds(results):
-    """At least 9 errors in 10 within 3σ (measured with 200 seeds: 99 %); and not over-cautious either:
-    the RMS of error/σ is near 1 (measured 1.1)."""
+    """At least 9 errors in 10 within 3σ (`python -m dynamics.bench.accuracy` prints the share over 200
+    seeds); and not over-cautious either: the RMS of error/σ is near 1."""
     z = np.array([(r.estimate.K - r.true_K) / r.estimate.sigma for r in results])
     assert (np.abs(z) <= 3).mean() >= 0.9
     assert 0.7 < np.sqrt(np.mean(z**2)) < 1.5
@@ -120,8 +120,8 @@ def _within_bounds(names, errors):
 
 
 def test_most_seeds_meet_the_issue_bounds(errors_200):
-    """The 'precision' trajectory: measured 96.5 % of the 200 seeds within both bounds (inertial 99 %,
-    friction 97.5 %), against 77 % for the former default ('cond', 5 harmonics)."""
+    """The 'precision' trajectory: most of the 200 seeds within both bounds, inertial and friction (the
+    shares: `python -m dynamics.bench.accuracy`)."""
     inertial, friction = _within_bounds(*errors_200)
     assert (inertial & friction).mean() >= 0.9
     assert inertial.mean() >= 0.95 and friction.mean() >= 0.93
@@ -160,7 +160,7 @@ def test_predicted_sigma_is_what_the_pipeline_measures(trajectory, results):
 
 def test_closed_loop_data_identify_as_well(trajectory):
     """The arm follows the reference only approximately under PD control; the identification uses the
-    motion measured, so it still works (measured: inertial errors within 1σ, validation × 1.01-1.05)."""
+    motion measured, so it still works."""
     r = run(LabConfig(seed=2, measurement=MeasurementConfig(source="closed_loop")), trajectory=trajectory)
     q_ref, *_ = trajectory.evaluate(r.data.t)
     assert np.abs(r.data.q_true - q_ref).max() > 1e-4  # it did not follow the reference exactly

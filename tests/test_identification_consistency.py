@@ -67,7 +67,7 @@ def test_a_single_sine_gives_an_impossible_robot_and_the_constrained_fit_repairs
     assert poor.excitation.poor and not poor.consistency.physical
     assert poor.constrained_consistency is not None and poor.constrained_consistency.physical
     v, c = poor.validation.rms, poor.constrained_validation.rms
-    assert c[0] < v[0] / 3 and c[1] < v[1] / 3, (v, c)  # measured: 65.7 -> 0.16 and 71 -> 0.17 N·m
+    assert c[0] < v[0] / 3 and c[1] < v[1] / 3, (v, c)
 
 
 def test_the_constrained_fit_leaves_a_physical_estimate_alone():

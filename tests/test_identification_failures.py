@@ -50,7 +50,7 @@ def test_cutoff_far_too_high_with_high_noise_biases_zz2_and_sigma_hides_it(traje
     right = run(LabConfig(measurement=high), trajectory=trajectory)
     wrong = run(LabConfig(measurement=high, filters=FilterConfig(cutoff=100.0)), trajectory=trajectory)
     assert abs(err(right, "zz2")) < 3 * sigma_pct(right, "zz2")  # honest at the default cutoff
-    assert err(wrong, "zz2") < -10  # measured -38 % on the optimised trajectory
+    assert err(wrong, "zz2") < -10
     assert abs(err(wrong, "zz2")) > 5 * sigma_pct(wrong, "zz2")  # σ% says a few %: it does not reveal it
 
 
@@ -62,7 +62,7 @@ def test_filtering_the_torques_but_not_w_biases_friction_without_any_noise(traje
     )
     friction = ("Fs1", "Fv1", "Fs2", "Fv2")
     assert max(abs(err(both, n)) for n in friction) < 0.05
-    assert max(abs(err(torque_only, n)) for n in friction) > 3  # measured 5-12 %
+    assert max(abs(err(torque_only, n)) for n in friction) > 3
     assert abs(err(torque_only, "Fs1")) > 3 and abs(err(torque_only, "Fs2")) > 3
 
 
@@ -94,9 +94,8 @@ def test_cutoff_at_or_above_nyquist_is_refused_with_the_numbers():
 @pytest.mark.parametrize("kind", ["single_sine", "one_joint_still", "one_sign_speeds"])
 def test_a_poor_trajectory_is_flagged_before_and_fails_after(kind):
     """Flagged on the motion (rank lost, in the excitation and the base step); the fit then predicts the
-    validation torques far above the noise floor (measured: 27-3800 ×). The normalised cond of the
-    *estimated* W can look fine (5.1 with a still joint: its noise columns seem independent): it is the
-    motion's rank that tells."""
+    validation torques far above the noise floor. The normalised cond of the *estimated* W can look fine
+    (with a still joint its noise columns seem independent): it is the motion's rank that tells."""
     r = run(LabConfig(trajectory=kind))
     assert r.excitation.rank < 11 and r.base.rank < 11 and r.excitation.reasons
     assert max(r.validation.ratio) > 10

@@ -124,13 +124,13 @@ def test_optimiser_beats_the_median_random_trajectory():
     assert violations(result.trajectory, limits, T) == []
     cond = excitation_of(*result.trajectory.evaluate(T)).cond
     assert cond < np.median(random_conds), (cond, np.median(random_conds))
-    assert cond < min(random_conds)  # measured: 3.3 against 3.8-8.4
+    assert cond < min(random_conds)
 
 
 def test_precision_design_lowers_the_worst_predicted_sigma_against_its_bound():
     """The default criterion 'precision': the worst predicted σ% / bound (0.5 % inertial, 1.5 % friction)
-    of the optimised trajectory is below that of every one of 20 random feasible trajectories (measured
-    0.39 against 0.59-1.36), and it is designed for the nominal robot, not the hidden true one."""
+    of the optimised trajectory is below that of every one of 20 random feasible trajectories, and it is
+    designed for the nominal robot, not the hidden true one."""
     from dynamics.identification.optimisation import BOUNDS_PCT, nominal_prior, predicted_sigma_pct
     from dynamics.identification.truth import true_params
 

@@ -1,0 +1,292 @@
+"""The identification lab's figures in dynamics/identification/README.md, each from the command the
+README names (through ``config_from_args``, the CLI's own reading of its options)."""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+
+from dynamics.identification import run
+from dynamics.identification.cli import _parser, config_from_args
+from dynamics.identification.closed_loop_methods import Comparison, compare
+from dynamics.identification.double_pendulum import CONSTANTS, RECORDINGS
+from dynamics.identification.double_pendulum_model import (
+    TheirParameters,
+    compare_on,
+    standard_parameters,
+    their_consistency,
+)
+from dynamics.identification.essential import essential_of, essential_parameters
+from dynamics.identification.recording import RecordingConfig, identify_recording, read_recording
+
+from .formats import listed, p_value, sci, signed, wrap
+
+INERTIAL = ("Ja", "zz2", "mx2", "MXa", "Ia2")
+TABLE_ROWS = (*INERTIAL, "Fs1", "Fs2")
+BOLD = 5.0  # %: an LS error the table sets in bold (five times the lab's 1 % target)
+
+
+def lab(*options: str):
+    """``python -m dynamics.identification OPTIONS``'s result, run here."""
+    return run(config_from_args(_parser().parse_args(list(options))))
+
+
+class ClosedLoopRuns:
+    """``--source closed_loop --dwh`` with the bad filter and with the lab's, on the optimised and the
+    random trajectory; each simulated once per process."""
+
+    @cached_property
+    def bad(self) -> Comparison:
+        return compare(lab("--source", "closed_loop", "--cutoff", "200"))
+
+    @cached_property
+    def good(self) -> Comparison:
+        return compare(lab("--source", "closed_loop"))
+
+    @cached_property
+    def random_bad(self) -> Comparison:
+        return compare(lab("--source", "closed_loop", "--cutoff", "200", "--trajectory", "random"))
+
+
+def _dwh(c: Comparison) -> str:
+    d = c.dwh
+    F = sci(d.statistic, 2) if d.statistic >= 1000 else f"{d.statistic:.2g}"
+    verdict = "**biased**" if d.biased else "not biased"
+    where = f" ({d.shift_name})" if d.biased else ""
+    return f"F = {F}, p = {p_value(d.p_value)}, LS {d.shift:.2g} σ from IV{where}: {verdict}"
+
+
+def closed_loop_table(runs: ClosedLoopRuns) -> str:
+    """Error % of LS, IV and DIDIM against the hidden truth, bad filter and the lab's, the DWH test, and
+    the paragraph that reads them."""
+    bad, good = runs.bad, runs.good
+    lines = [
+        "| | LS, cutoff 200 Hz | IV | DIDIM | LS, the lab's 20 Hz | IV | DIDIM |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name in TABLE_ROWS:
+        cells = []
+        for c in (bad, good):
+            i = c.names.index(name)
+            for key, e in c.estimates().items():
+                x = c.error_pct(e)[i]
+                text = signed(x, 2)
+                cells.append(f"**{text}**" if key == "ls" and abs(x) > BOLD else text)
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines.append(f"| DWH | {_dwh(bad)} | | | {_dwh(good)} | | |")
+    inertial = [bad.names.index(n) for n in INERTIAL]
+    worst_closed = max(
+        float(np.abs(bad.error_pct(e)[inertial]).max()) for e in (bad.iv.estimate, bad.didim.estimate)
+    )
+    ls = bad.error_pct(bad.ls)
+    big = sorted(inertial, key=lambda i: -abs(ls[i]))[:2]
+    r = runs.random_bad
+    ri = [r.names.index(n) for n in INERTIAL]
+    friction = [r.names.index(n) for n in ("Fs1", "Fv1", "Fs2", "Fv2")]
+    closed = {"IV": r.iv.estimate, "DIDIM": r.didim.estimate}
+    worst_random = max(float(np.abs(r.error_pct(e)[ri]).max()) for e in closed.values())
+    fr_err, fr_name, fr_sigma = max(
+        (abs(r.error_pct(e)[i]), r.names[i], abs(e.K[i] - r.true_K[i]) / r.iv.estimate.sigma[i])
+        for e in closed.values()
+        for i in friction
+    )
+    d = r.didim.estimate
+    di = max(friction, key=lambda i: abs(d.K[i] - r.true_K[i]) / d.sigma[i])
+    ls_ia2 = signed(r.error_pct(r.ls)[r.names.index("Ia2")], 0)
+    di_err, di_sigma = signed(r.error_pct(d)[di], 1), abs(d.K[di] - r.true_K[di]) / d.sigma[di]
+    agree = "agree within 3σ" if good.agree() else "disagree beyond 3σ"
+    first, second = big
+    lines += [
+        "",
+        wrap(
+            f"IV and DIDIM are within {worst_closed:.2f} % on every inertial base parameter with the "
+            f"bad filter (target 1 %), LS off by {abs(ls[first]):.1f} % ({bad.names[first]}) and "
+            f"{abs(ls[second]):.1f} % ({bad.names[second]}); with the lab's filters LS, IV and DIDIM "
+            f"{agree}. On the random trajectory (`--trajectory random`) the bad filter gives LS Ia2 "
+            f"{ls_ia2} %, IV and DIDIM within {worst_random:.2f} % on the inertial parameters; their "
+            f"friction errors reach {fr_err:.1f} % ({fr_name}, {fr_sigma:.1f} σ of IV's). "
+            "DIDIM's σ comes from (W_sᵀW_s)⁻¹: it treats W_s as the exact Jacobian, which in closed "
+            "loop it is not for the friction parameters, so its σ on Fs, Fv is optimistic "
+            f"({r.names[di]}: {di_err} %, {di_sigma:.1f} of its σ)."
+        ),
+    ]
+    return "\n".join(lines)
+
+
+def essential() -> str:
+    """The paragraph on essential parameters: the default lab's χ² of removing its least precise
+    parameter, and what stays essential on each real recording."""
+    e, _ = essential_of(lab())
+    if e.removed:
+        lab_text = f"{len(e.kept)} of {len(e.names)} base parameters are essential ({listed(e.removed)} go)"
+    else:
+        s = e.steps[0]
+        lab_text = (
+            f"every base parameter is essential (even {s.removed}, the least precise, raises the residual by "
+            f"χ² = {s.statistic:.0f} > {s.threshold:.3g} when removed)"
+        )
+    parts = []
+    for key in sorted(RECORDINGS):
+        result = identify_recording(read_recording(RECORDINGS[key]), _recording_config())
+        r = essential_parameters(result.system, weighted=True)
+        gone = f": {listed(r.removed)} go" if r.removed else ""
+        parts.append(f"{len(r.kept)} of {len(r.names)} ({key[-2:]}{gone})")
+    return wrap(
+        f"Essential parameters (`--essential`): on the lab's robots {lab_text}; on a robot without offsets "
+        "(`tests/test_identification_monte_carlo.py`) o1 and o2 go and the reduced model predicts the "
+        "validation torques within 1 % of the full one's RMS; on the real recordings below, "
+        f"{' and '.join(parts)} remain."
+    )
+
+
+def _recording_config() -> RecordingConfig:
+    c = CONSTANTS
+    return RecordingConfig(l1=c["l1"], g=c["g"], n1=c["n1"], n2=c["n2"])
+
+
+def dfki() -> str:
+    """The bullet on DFKI's own identified values: their set read right, refused, and what it leaves."""
+    d = TheirParameters()
+    names, K = standard_parameters(d)
+    c = their_consistency(d)
+    problem = c.problems[0].split(":")[0] if c.problems else "no problem"
+    mx2, MXa = d.m2 * d.r2, d.m1 * d.r1 + d.l1 * d.m2
+    bar = d.m2 * 0.3**2 / 3  # a uniform bar of their link 2's mass and length, about its end
+    comparisons = {k: compare_on(RECORDINGS[k], d) for k in sorted(RECORDINGS)}
+    ours = {
+        k: identify_recording(read_recording(RECORDINGS[k]), _recording_config()).estimate
+        for k in comparisons
+    }
+    ratios = [v / e.K[e.names.index(n)] for e in ours.values() for n, v in (("mx2", mx2), ("MXa", MXa))]
+    a, b = (comparisons[k] for k in sorted(comparisons))
+    return wrap(
+        "- Their own identified values (`identified_parameters_model_3.0.yml` in the source) are no truth "
+        "either. Their plant's mass matrix has no m_j r_j² term: their I1, I2 are inertias about the joint "
+        f"axes (the note's zz1, zz2), and their I2 = {d.I2:.4f} kg·m², {d.I2 / bar:.1f} × that of a uniform "
+        f"0.3 m, {d.m2:.2f} kg bar about its end, is below m2 r2² = {d.m2 * d.r2**2:.4f} kg·m²: the lab's "
+        f"consistency check refuses their set ({problem}: a negative inertia about G2). Read so, "
+        f"mx2 = {mx2:.2f} kg·m and MXa = {MXa:.2f} kg·m, {min(ratios):.1f}-{max(ratios):.1f} × ours. Their "
+        f"friction cf·atan(100 q̇) saturates at cf·π/2 = {K[names.index('Fs1')]:.3f} / "
+        f"{K[names.index('Fs2')]:.3f} N·m, the Coulomb level to compare with Fs1, Fs2. On the same filtered "
+        f"rows (the lab's filters, parallel filtering, decimation) their model with their values leaves "
+        f"{a.theirs[0]:.3f} / {a.theirs[1]:.3f} N·m RMS on recording 00 ({b.theirs[0]:.3f} / "
+        f"{b.theirs[1]:.3f} on 03), the least-squares fit of the note's model {a.least_squares[0]:.3f} / "
+        f"{a.least_squares[1]:.3f} ({b.least_squares[0]:.3f} / {b.least_squares[1]:.3f}): "
+        "`dynamics.identification.double_pendulum_model`.",
+        indent="  ",
+    )
+
+
+SETTINGS = (
+    ("the default lab", ()),
+    ("`--no-decimation`", ("--no-decimation",)),
+    ("`--cutoff 200`", ("--cutoff", "200")),
+)
+
+
+def _mc_row(label: str, options: tuple[str, ...]) -> str:
+    from dynamics.identification.monte_carlo import monte_carlo
+
+    result = lab(*options)
+    mc = monte_carlo(result.config, 100, result.trajectory)
+    worst = int(np.argmax(np.abs(np.log(mc.ratio))))
+    b = int(np.argmax(np.abs(mc.bias_pct)))
+    bias_sigma = abs(mc.bias[b]) / mc.mean_sigma[b]
+    r1, r2 = mc.residual_lag1
+    f = mc.ar1_factor
+    return (
+        f"| {label} | {mc.ratio.min():.2f}-{mc.ratio.max():.2f} ({mc.names[worst]} {mc.ratio[worst]:.2f}) "
+        f"| {100 * mc.within_3sigma.min():.0f}-{100 * mc.within_3sigma.max():.0f} % "
+        f"| {mc.names[b]} {signed(mc.bias_pct[b], 1)} % ({bias_sigma:.1f} σ) "
+        f"| {signed(r1, 2)}, {signed(r2, 2)} | {f.min():.2f}-{f.max():.2f} "
+        f"| honest for {int(mc.honest.sum())} of {len(mc.names)} |"
+    )
+
+
+def monte_carlo_table() -> str:
+    """``--monte-carlo 100`` on the default lab, without decimation and with the cutoff at 200 Hz."""
+    from dynamics.identification.monte_carlo import RATIO_Z, MonteCarlo
+
+    probe = MonteCarlo(("x",), np.zeros(1), np.zeros((100, 1)), np.ones((100, 1)), "wls")
+    lo, hi = probe.ratio_interval
+    lines = [
+        "| setting | spread / σ (worst) | errors within 3σ | largest bias | residuals' lag-1 autocorr., "
+        "joint 1, 2 | σ × under AR(1) | verdict |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+        *(_mc_row(label, options) for label, options in SETTINGS),
+        "",
+        wrap(
+            f"The verdict `honest` asks for spread / σ within exp(±{RATIO_Z:g}/√(2(N − 1))), the ratios N "
+            f"runs cannot tell from 1 ({lo:.2f}-{hi:.2f} for 100 runs), 95 % of the errors within 3σ and a "
+            "bias of at most half the spread. The σ formula assumes white residuals: the lag-1 "
+            "autocorrelation after decimation, and σ × under AR(1) (how much larger σ would be if each "
+            "joint's residual were an AR(1) process of that coefficient, `residual_correlation`), show "
+            "what the parallel filter leaves correlated; without decimation it is nearly 1 and σ far "
+            "too small."
+        ),
+    ]
+    return "\n".join(lines)
+
+
+UNITS = {
+    "Ja": "kg·m²", "zz2": "kg·m²", "mx2": "kg·m", "MXa": "kg·m", "Ia2": "kg·m²",
+    "Fs1": "N·m", "Fv1": "N·m·s/rad", "Fs2": "N·m", "Fv2": "N·m·s/rad",
+}  # fmt: skip
+
+
+def _g3(x: float) -> str:
+    """Three significant digits, a typographic minus, 1e-4 and below in scientific notation."""
+    text = sci(x, 3) if 0 < abs(x) < 1e-3 else f"{x:.3g}"
+    return "−" + text[1:] if text.startswith("-") else text
+
+
+def _pct2(x: float) -> str:
+    return f"{x:.0f}" if abs(x) >= 100 else f"{x:.2g}"
+
+
+def recordings_table() -> str:
+    """The two real recordings identified with the lab's defaults, side by side, and each predicting the
+    other (``--data ... --validate-on ...``)."""
+    from dynamics.identification.recording import cross_validate
+
+    keys = sorted(RECORDINGS)
+    recs = {k: read_recording(RECORDINGS[k]) for k in keys}
+    res = {k: identify_recording(recs[k], _recording_config()) for k in keys}
+    a, b = (res[k] for k in keys)
+    cross = {keys[0]: cross_validate(a, recs[keys[1]]), keys[1]: cross_validate(b, recs[keys[0]])}
+    cutoffs = " / ".join(f"{r.cutoff:.1f}" for r in (a, b))
+    decimations = sorted({r.system.decimation for r in (a, b)})
+    lines = [
+        wrap(
+            "`data/` ships two recordings of a real vertical two-link arm (the DFKI double pendulum, "
+            "design C.0, BSD-3; `data/README.md`), converted to the note's angles: θ1 = q1 − π/2, θ2 = q2, "
+            "Γ their measured torques. The sign was checked on the data: with Γ = τ the fit's MXa and mx2 "
+            "are positive by more than 5 σ; with Γ = −τ every inertial parameter is negative. What comes "
+            f"out, with the lab's defaults ({a.estimate.method.upper()}, cutoff {cutoffs} Hz, decimation "
+            f"{' / '.join(str(d) for d in decimations)}):"
+        ),
+        "",
+        "| | recording 00 | σ % | recording 03 | σ % | apart (in σ) |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    ea, eb = a.estimate, b.estimate
+    for name, unit in UNITS.items():
+        i, j = ea.names.index(name), eb.names.index(name)
+        apart = abs(ea.K[i] - eb.K[j]) / np.hypot(ea.sigma[i], eb.sigma[j])
+        lines.append(
+            f"| {name}, {unit} | {_g3(ea.K[i])} | {_pct2(ea.sigma_pct[i])} | {_g3(eb.K[j])} | "
+            f"{_pct2(eb.sigma_pct[j])} | {apart:.1f} |"
+        )
+
+    def pair(x: tuple[float, float]) -> str:
+        return f"{x[0]:.3f} / {x[1]:.3f}"
+
+    lines += [
+        f"| normalised cond | {ea.cond:.0f} | | {eb.cond:.0f} | | |",
+        f"| residual RMS, N·m | {pair(ea.residual_rms)} | | {pair(eb.residual_rms)} | | |",
+        f"| held-out RMS / noise, N·m | {pair(a.validation.rms)} vs {pair(a.torque_noise)} | | "
+        f"{pair(b.validation.rms)} vs {pair(b.torque_noise)} | | |",
+        f"| predicting the other, N·m | {pair(cross[keys[0]].rms)} | | {pair(cross[keys[1]].rms)} | | |",
+    ]
+    return "\n".join(lines)
