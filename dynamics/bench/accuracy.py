@@ -25,7 +25,9 @@ from ..identification import (
     CRITERIA,
     POOR_KINDS,
     FilterConfig,
+    FourierTrajectory,
     LabConfig,
+    LabResult,
     MeasurementConfig,
     OptimiserConfig,
     excitation_of,
@@ -45,13 +47,23 @@ def _line(label: str, values: Sequence[float] | np.ndarray, fmt: str = "8.3f") -
     return f"{label:<26}" + " ".join(format(v, fmt) for v in values)
 
 
+def seed_runs(
+    seeds: int, criterion: str = OptimiserConfig().criterion, harmonics: int = OptimiserConfig().harmonics
+) -> tuple[FourierTrajectory, list[LabResult]]:
+    """The optimised trajectory and the default lab run on it for seeds 0 to ``seeds`` - 1 (the figures
+    this command prints, and the README's, come from these runs)."""
+    t = sample_times(10.0, 1000.0)
+    config = OptimiserConfig(criterion=one_of("criterion", criterion, CRITERIA), harmonics=harmonics)
+    trajectory = optimise_trajectory(t, config=config).trajectory
+    return trajectory, [run(LabConfig(seed=s, optimiser=config), trajectory=trajectory) for s in range(seeds)]
+
+
 def statistics(seeds: int, criterion: str, harmonics: int = OptimiserConfig().harmonics) -> None:
     t = sample_times(10.0, 1000.0)
     start = time.perf_counter()
-    config = OptimiserConfig(criterion=one_of("criterion", criterion, CRITERIA), harmonics=harmonics)
-    trajectory = optimise_trajectory(t, config=config).trajectory
-    print(f"optimised trajectory ({criterion}, {harmonics} harmonics) in {time.perf_counter() - start:.2f} s")
-    results = [run(LabConfig(seed=s, optimiser=config), trajectory=trajectory) for s in range(seeds)]
+    trajectory, results = seed_runs(seeds, criterion, harmonics)
+    print(f"{seeds} runs on the optimised trajectory ({criterion}, {harmonics} harmonics) in "
+          f"{time.perf_counter() - start:.2f} s")  # fmt: skip
     names = results[0].names
     err = np.array([np.abs(r.error_pct) for r in results])
     sig = np.array([r.estimate.sigma_pct for r in results])

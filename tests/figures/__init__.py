@@ -86,6 +86,24 @@ def _recordings(_: Sources) -> str:
     return recordings_table()
 
 
+def _conclusions(_: Sources) -> str:
+    from .identification import recordings_conclusions
+
+    return recordings_conclusions()
+
+
+def _joint1_03(_: Sources) -> str:
+    from .identification import joint1_torque_03
+
+    return joint1_torque_03()
+
+
+def _accuracy(_: Sources) -> str:
+    from .identification import accuracy_table
+
+    return accuracy_table()
+
+
 def _course(_: Sources) -> str:
     from .course import course_counts
 
@@ -106,9 +124,12 @@ FIGURES: tuple[Figure, ...] = (
     Figure("course-counts", README, _course),
     Figure("describe-ja", README, _describe),
     Figure("describe-ja", IDENTIFICATION, _describe),
+    Figure("accuracy", IDENTIFICATION, _accuracy, slow=True),
     Figure("closed-loop-table", IDENTIFICATION, _closed_loop, slow=True),
     Figure("monte-carlo", IDENTIFICATION, _monte_carlo, slow=True),
     Figure("essential", IDENTIFICATION, _essential),
     Figure("recordings", IDENTIFICATION, _recordings),
+    Figure("recordings-conclusions", IDENTIFICATION, _conclusions),
+    Figure("joint1-torque-03", IDENTIFICATION, _joint1_03),
     Figure("dfki", IDENTIFICATION, _dfki),
 )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import textwrap
 
 WIDTH = 105  # the Markdown files' line length
@@ -33,9 +34,10 @@ def signed(x: float, decimals: int) -> str:
 
 
 def wrap(paragraph: str, indent: str = "") -> str:
-    """A paragraph filled to the Markdown files' width (a bullet's lines after the first indented)."""
+    """A paragraph filled to the Markdown files' width (a bullet's lines after the first indented); a
+    no-break space (\\u00a0) keeps two words on one line."""
     return textwrap.fill(
-        " ".join(paragraph.split()), WIDTH, subsequent_indent=indent, break_long_words=False,
+        re.sub(r"[ \n]+", " ", paragraph.strip()), WIDTH, subsequent_indent=indent, break_long_words=False,
         break_on_hyphens=False,
     )  # fmt: skip
 

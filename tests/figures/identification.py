@@ -3,7 +3,7 @@ README names (through ``config_from_args``, the CLI's own reading of its options
 
 from __future__ import annotations
 
-from functools import cached_property
+from functools import cache, cached_property
 
 import numpy as np
 
@@ -27,8 +27,9 @@ TABLE_ROWS = (*INERTIAL, "Fs1", "Fs2")
 BOLD = 5.0  # %: an LS error the table sets in bold (five times the lab's 1 % target)
 
 
+@cache
 def lab(*options: str):
-    """``python -m dynamics.identification OPTIONS``'s result, run here."""
+    """``python -m dynamics.identification OPTIONS``'s result, run here (once per process)."""
     return run(config_from_args(_parser().parse_args(list(options))))
 
 
@@ -288,5 +289,110 @@ def recordings_table() -> str:
         f"| held-out RMS / noise, N·m | {pair(a.validation.rms)} vs {pair(a.torque_noise)} | | "
         f"{pair(b.validation.rms)} vs {pair(b.torque_noise)} | | |",
         f"| predicting the other, N·m | {pair(cross[keys[0]].rms)} | | {pair(cross[keys[1]].rms)} | | |",
+    ]
+    return "\n".join(lines)
+
+
+def recordings_conclusions() -> str:
+    """The first and third conclusions on the recordings: excitation, disagreement, prediction."""
+    from dynamics.identification.recording import cross_validate
+
+    keys = sorted(RECORDINGS)
+    recs = {k: read_recording(RECORDINGS[k]) for k in keys}
+    a, b = (identify_recording(recs[k], _recording_config()) for k in keys)
+    ea, eb = a.estimate, b.estimate
+    apart = {
+        n: abs(ea.K[ea.names.index(n)] - eb.K[eb.names.index(n)])
+        / np.hypot(ea.sigma[ea.names.index(n)], eb.sigma[eb.names.index(n)])
+        for n in UNITS
+    }
+    far = [n for n, x in apart.items() if x > 4]
+    design = lab().estimate.cond
+    held = [x for r in (a, b) for x in r.validation.ratio if x is not None]
+    cross = [cross_validate(a, recs[keys[1]]).rms[j] / b.validation.rms[j] for j in (0, 1)] + [
+        cross_validate(b, recs[keys[0]]).rms[j] / a.validation.rms[j] for j in (0, 1)
+    ]
+    conds = sorted((ea.cond, eb.cond))
+    first = wrap(
+        "- The trajectories were not designed for these parameters: the condition number is "
+        f"{conds[0]:.0f}-{conds[1]:.0f} against the lab's {design:.1f} (the same measure: the weighted W of "
+        "the estimate), and the least-excited combination "
+        "(zz2, Ia2, Ja together) is exactly where the two recordings disagree, by "
+        f"{min(apart[n] for n in far):.1f}-{max(apart[n] for n in far):.1f} σ on {listed(far)}. Their σ is "
+        "the noise's share only; the rest of the difference is the model's.",
+        indent="  ",
+    )
+    second = wrap(
+        "- Neither estimate is a possible robot: 00 has Fs1 < 0 (friction that pushes), 03 an H(q) that is "
+        "not positive definite. The fit uses parameters to absorb what the model does not have.",
+        indent="  ",
+    )
+    third = wrap(
+        f"- The held-out torques are predicted to {min(held):.0f}-{max(held):.0f} × the estimated noise, and "
+        f"each recording's estimate predicts the other {min(cross):.1f}-{max(cross):.1f} × as badly as its "
+        "own held-out part: the model misses something real.",
+        indent="  ",
+    )
+    return "\n".join([first, second, third])
+
+
+def joint1_torque_03() -> str:
+    """The range of joint 1's measured torque in recording 03, whose commanded torque is zero (inline): the
+    samples as shipped (the lab resamples them, which trims the peaks)."""
+    Gamma1 = np.genfromtxt(RECORDINGS["trajectory_03"], delimiter=",", names=True)["Gamma1_Nm"]
+    lo, hi = float(Gamma1.min()), float(Gamma1.max())
+    return f"from {signed(lo, 2)} to {'+' if hi > 0 else ''}{signed(hi, 2)} N·m"
+
+
+def _acc(x: float) -> str:
+    return f"{x:.3f}" if x < 10 else f"{x:.1f}"
+
+
+def accuracy_table() -> str:
+    """``python -m dynamics.bench.accuracy``'s 200 seeds: the table and the three bullets that read it."""
+    from dynamics.bench.accuracy import FRICTION, seed_runs
+    from dynamics.identification import predicted_sigma_pct, sample_times
+
+    trajectory, results = seed_runs(200)
+    names = results[0].names
+    err = np.array([np.abs(r.error_pct) for r in results])
+    sig = np.array([r.estimate.sigma_pct for r in results])
+    z = np.array([(r.estimate.K - r.true_K) / r.estimate.sigma for r in results])
+    ratio = np.array([r.validation.ratio for r in results], dtype=float)
+    t = sample_times(10.0, 1000.0)
+    predicted = predicted_sigma_pct(*trajectory.evaluate(t[500:-500]))  # the 9 s the default trim keeps
+    rows = (
+        ("max abs error %", err.max(axis=0), _acc),
+        ("median σ %", np.median(sig, axis=0), _acc),
+        ("predicted σ % (nominal)", predicted, _acc),
+        ("share within 3σ", (np.abs(z) <= 3).mean(axis=0), lambda x: f"{x:.3f}"),
+    )
+    lines = ["| | " + " | ".join(names) + " |", "| --- |" + " --- |" * len(names)]
+    lines += [f"| {label} | " + " | ".join(fmt(v) for v in values) + " |" for label, values, fmt in rows]
+    bound = np.array([0.5 if n in INERTIAL else 1.5 if n in FRICTION else np.inf for n in names])
+    over = err > bound
+    i_in = [names.index(n) for n in INERTIAL]
+    i_fr = [names.index(n) for n in FRICTION]
+    ok_in, ok_fr = ~over[:, i_in].any(axis=1), ~over[:, i_fr].any(axis=1)
+    failing = ~(ok_in & ok_fr)
+    counts = ", ".join(
+        f"{n} on {int(over[failing, i].sum())}" for i, n in enumerate(names) if over[failing, i].any()
+    )
+    rms_z = np.sqrt(np.mean(z**2, axis=0))
+    lines += [
+        "",
+        wrap(
+            f"- Seeds with every inertial parameter within 0.5 %: {100 * ok_in.mean():.3g} %; every Fs_i, "
+            f"Fv_i within 1.5 %: {100 * ok_fr.mean():.3g} %; both: "
+            f"**{100 * (ok_in & ok_fr).mean():.3g}\u00a0%** ({int(failing.sum())} seeds fail: {counts}).",
+            indent="  ",
+        ),
+        wrap(
+            f"- Errors within 3σ: {100 * (np.abs(z) <= 3).mean():.1f} % of all (target: 90 %); RMS of "
+            f"error/σ {rms_z.min():.2f}-{rms_z.max():.2f} per parameter.",
+            indent="  ",
+        ),
+        f"- Validation RMS / noise floor: max {np.nanmax(ratio):.3f}, median {np.nanmedian(ratio):.4f} "
+        "(target 1.1).",
     ]
     return "\n".join(lines)
