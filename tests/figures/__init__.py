@@ -104,6 +104,12 @@ def _accuracy(_: Sources) -> str:
     return accuracy_table()
 
 
+def _accuracy_lessons(_: Sources) -> str:
+    from .identification import accuracy_lessons
+
+    return accuracy_lessons()
+
+
 def _course(_: Sources) -> str:
     from .course import course_counts
 
@@ -125,6 +131,7 @@ FIGURES: tuple[Figure, ...] = (
     Figure("describe-ja", README, _describe),
     Figure("describe-ja", IDENTIFICATION, _describe),
     Figure("accuracy", IDENTIFICATION, _accuracy, slow=True),
+    Figure("accuracy-lessons", IDENTIFICATION, _accuracy_lessons, slow=True),
     Figure("closed-loop-table", IDENTIFICATION, _closed_loop, slow=True),
     Figure("monte-carlo", IDENTIFICATION, _monte_carlo, slow=True),
     Figure("essential", IDENTIFICATION, _essential),

@@ -396,3 +396,83 @@ def accuracy_table() -> str:
         "(target 1.1).",
     ]
     return "\n".join(lines)
+
+
+def _err(result, name: str) -> float:
+    return float(result.error_pct[result.names.index(name)])
+
+
+def accuracy_lessons() -> str:
+    """The bullets of what the lab teaches by failing: exact data, excitation, the four pre-processing
+    failures and the single sine (``dynamics.bench.accuracy``'s second part, seed 0)."""
+    import math
+
+    from dynamics.identification import (
+        POOR_KINDS,
+        FilterConfig,
+        LabConfig,
+        MeasurementConfig,
+        excitation_of,
+        poor_trajectory,
+        random_trajectory,
+        sample_times,
+    )
+
+    base = lab()
+    trajectory = base.trajectory
+    t = sample_times(10.0, 1000.0)
+
+    def on(config: LabConfig):
+        return run(config, trajectory=trajectory)
+
+    none = MeasurementConfig.with_noise("none")
+    exact = on(LabConfig(derivatives="exact", measurement=none))
+    worst_exact = float(np.abs(exact.error_pct).max()) / 100
+    rng = np.random.default_rng(2024)
+    conds = [excitation_of(*random_trajectory(rng, t).evaluate(t)).cond for _ in range(20)]
+    optimised = excitation_of(*trajectory.evaluate(t)).cond
+    poor = [excitation_of(*poor_trajectory(kind, t).evaluate(t)) for kind in POOR_KINDS]
+    lose = "all lose" if all(e.rank < len(e.names) for e in poor) else "do not all lose"
+    estimated = on(LabConfig(measurement=none))
+    offsets = [estimated.names.index(n) for n in ("o1", "o2")]
+    others = [i for i in range(len(estimated.names)) if i not in offsets]
+    raw = on(LabConfig(filters=FilterConfig.unfiltered()))
+    high = MeasurementConfig.with_noise("high")
+    loose = on(LabConfig(measurement=high, filters=FilterConfig(cutoff=100.0)))
+    tight = on(LabConfig(measurement=high))
+    torque_only = on(LabConfig(measurement=none, filters=FilterConfig(parallel="torque")))
+    both = on(LabConfig(measurement=none, filters=FilterConfig(parallel="both")))
+    nodec = on(LabConfig(filters=FilterConfig(decimate=False)))
+    shrink = float((base.estimate.sigma / nodec.estimate.sigma).mean())
+    fp = base.system.parallel_cutoff or 0.0
+    sine = run(LabConfig(trajectory="single_sine", constrained=True))
+    assert sine.constrained_validation is not None
+    fitted = sine.constrained_validation.rms
+    friction = ("Fs1", "Fv1", "Fs2", "Fv2")
+
+    def zz2(r) -> str:
+        e = _err(r, "zz2")
+        s = float(r.estimate.sigma_pct[r.names.index("zz2")])
+        return f"zz2 {signed(e, 1)} % with σ% {s:.2g} ({abs(e) / s:.1f} σ)"
+
+    bullets = [
+        f"- Noise-free, exact q̇ and q̈: max relative error below 1e-{math.floor(-math.log10(worst_exact))} "
+        "(target 1e-8); every model is tested below 1e-8.",
+        f"- Normalised cond: optimised {optimised:.2f}, 20 random feasible trajectories median "
+        f"{np.median(conds):.2f} ({min(conds):.2f}-{max(conds):.2f}); the poor trajectories (single sine, "
+        f"one joint still, speeds of one sign) {lose} the rank, with the reason.",
+        "- Noise-free with estimated q̇ and q̈ (filter, five-point differences, parallel filter): at most "
+        f"{np.abs(estimated.error_pct[others]).max():.1g} % on the inertial and friction parameters, "
+        f"{np.abs(estimated.error_pct[offsets]).max():.1g} % on the offsets (test: 0.01 % and 0.05 %).",
+        f"- Failures (seed 0): no filter, zz2 {signed(_err(raw, 'zz2'), 0)} %; high noise and cutoff 100 "
+        f"Hz, {zz2(loose)}: σ% does not reveal it; at the default cutoff ({tight.system.cutoff:g} Hz) "
+        f"{zz2(tight)}; Γ filtered but not W, no noise, "
+        + ", ".join(f"{n} {signed(_err(torque_only, n), 1)} %" for n in friction)
+        + f" (at most {max(abs(_err(both, n)) for n in friction):.2f} % when both are filtered); no "
+        f"decimation, σ {shrink:.2f} × smaller (√(fs / 2 fp) = {math.sqrt(1000 / (2 * fp)):.2f}) for the "
+        "same errors.",
+        f"- Single sine (rank lost, {'a physical' if sine.consistency.physical else 'non-physical'} "
+        f"estimate): validation RMS {sine.validation.rms[0]:.2g} / {sine.validation.rms[1]:.2g} N·m, "
+        f"constrained fit {fitted[0]:.2g} / {fitted[1]:.2g} N·m.",
+    ]
+    return "\n".join(wrap(b, indent="  ") for b in bullets)
