@@ -22,6 +22,7 @@ import numpy as np
 from ..identification import (
     FilterConfig,
     LabConfig,
+    LabResult,
     MeasurementConfig,
     optimise_trajectory,
     run,
@@ -46,6 +47,25 @@ def _row(label: str, values: np.ndarray, fmt: str = "8.3f") -> str:
     return f"   {label:<22}" + " ".join(format(float(v), fmt) for v in values)
 
 
+def scenario_runs(seeds: int = 50, interval: float = INTERVAL) -> dict[str, dict[str, list[LabResult]]]:
+    """Per scenario, the lab's runs for seeds 0 to ``seeds`` - 1 by the IDM route ('wls') and the energy
+    model ('energy') on the same measurements (what this command prints, and the README quotes)."""
+    trajectory = optimise_trajectory(sample_times(10.0, 1000.0)).trajectory
+    return {
+        title: {
+            estimator: [
+                run(
+                    LabConfig(seed=s, estimator=estimator, energy_interval=interval, **changes),
+                    trajectory=trajectory,
+                )
+                for s in range(seeds)
+            ]
+            for estimator in ("wls", "energy")
+        }
+        for title, changes in SCENARIOS.items()
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     ap.add_argument("--seeds", type=int, default=50, help="seeds per scenario (default 50)")
@@ -58,19 +78,8 @@ def main(argv: list[str] | None = None) -> int:
     if not 0 < a.interval <= 1:
         ap.error(f"--interval must be in (0, 1] s, got {a.interval:g}")
     start = time.perf_counter()
-    trajectory = optimise_trajectory(sample_times(10.0, 1000.0)).trajectory
-    for title, changes in SCENARIOS.items():
+    for title, results in scenario_runs(a.seeds, a.interval).items():
         print(f"\n{title}, {a.seeds} seeds, energy interval {a.interval:g} s")
-        results = {}
-        for estimator in ("wls", "energy"):
-            runs = [
-                run(
-                    LabConfig(seed=s, estimator=estimator, energy_interval=a.interval, **changes),
-                    trajectory=trajectory,
-                )
-                for s in range(a.seeds)
-            ]
-            results[estimator] = runs
         names = results["wls"][0].names
         print(f"   {'':<22}" + " ".join(f"{n:>8}" for n in names))
         for estimator, label in (("wls", "IDM (WLS)"), ("energy", "energy model")):

@@ -110,6 +110,18 @@ def _accuracy_lessons(_: Sources) -> str:
     return accuracy_lessons()
 
 
+def _energy(_: Sources) -> str:
+    from .identification import energy_block
+
+    return energy_block()
+
+
+def _torque_limits(_: Sources) -> str:
+    from .identification import torque_limits_block
+
+    return torque_limits_block()
+
+
 def _course(_: Sources) -> str:
     from .course import course_counts
 
@@ -132,7 +144,9 @@ FIGURES: tuple[Figure, ...] = (
     Figure("describe-ja", IDENTIFICATION, _describe),
     Figure("accuracy", IDENTIFICATION, _accuracy, slow=True),
     Figure("accuracy-lessons", IDENTIFICATION, _accuracy_lessons, slow=True),
+    Figure("energy", IDENTIFICATION, _energy, slow=True),
     Figure("closed-loop-table", IDENTIFICATION, _closed_loop, slow=True),
+    Figure("torque-limits", IDENTIFICATION, _torque_limits, slow=True),
     Figure("monte-carlo", IDENTIFICATION, _monte_carlo, slow=True),
     Figure("essential", IDENTIFICATION, _essential),
     Figure("recordings", IDENTIFICATION, _recordings),

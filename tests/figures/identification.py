@@ -476,3 +476,114 @@ def accuracy_lessons() -> str:
         f"constrained fit {fitted[0]:.2g} / {fitted[1]:.2g} N·m.",
     ]
     return "\n".join(wrap(b, indent="  ") for b in bullets)
+
+
+def _g3t(x: float) -> str:
+    """Three significant digits, trailing zeros kept: 0.120, 22.0, 569."""
+    return f"{x:#.3g}".rstrip(".")
+
+
+def energy_block() -> str:
+    """``python -m dynamics.bench.energy``'s 50 seeds: the table, the medians and what they teach."""
+    from dynamics.bench.accuracy import FRICTION
+    from dynamics.bench.energy import scenario_runs
+
+    scenarios = scenario_runs(50)
+    titles = list(scenarios)
+    short = ("default data", "'high' noise, cutoff 100 Hz", "0.1° on q, default filter")
+    names = scenarios[titles[0]]["wls"][0].names
+    inertial = [names.index(n) for n in INERTIAL]
+    friction = [names.index(n) for n in FRICTION]
+
+    def stats(runs):
+        err = np.array([r.error_pct for r in runs])
+        z = np.array([(r.estimate.K - r.true_K) / r.estimate.sigma for r in runs])
+        sigma_pct = np.array([r.estimate.sigma_pct for r in runs])
+        a = np.abs(err)
+        ok = (a[:, inertial].max(axis=1) <= 0.5) & (a[:, friction].max(axis=1) <= 1.5)
+        return a, err.mean(axis=0), np.sqrt(np.mean(z**2, axis=0)), ok.mean(), sigma_pct.mean(axis=0)
+
+    s = {(t, e): stats(scenarios[t][e]) for t in titles for e in ("wls", "energy")}
+    lines = [
+        "| max \\|error\\| % over 50 seeds | " + " | ".join(names) + " | all bounds met |",
+        "| --- |" + " --- |" * (len(names) + 1),
+    ]
+    for title, label in zip(titles, short, strict=True):
+        for e, route in (("wls", "IDM (WLS)" if label == short[0] else "IDM"),
+                         ("energy", "energy model" if label == short[0] else "energy")):  # fmt: skip
+            a, *_, ok, _ = s[title, e]
+            lines.append(
+                f"| {label}, {route} | "
+                + " | ".join(_g3t(x) for x in a.max(axis=0))
+                + f" | {100 * ok:.0f} % |"
+            )
+    d_idm, d_en = s[titles[0], "wls"], s[titles[0], "energy"]
+
+    def med(st, n: str) -> str:
+        return f"{np.median(st[0][:, names.index(n)]):.2g} %"
+
+    rms_both = np.concatenate([d_idm[2], d_en[2]])
+    h_idm, h_en = s[titles[1], "wls"], s[titles[1], "energy"]
+    mean = h_idm[1]
+    i = names.index
+    away = abs(mean[i("zz2")]) / h_idm[4][i("zz2")]
+    q_en = s[titles[2], "energy"][1]
+    lines += [
+        "",
+        wrap(
+            f"Medians on the default data: IDM Ja {med(d_idm, 'Ja')}, zz2 {med(d_idm, 'zz2')}, Fs1 "
+            f"{med(d_idm, 'Fs1')}; energy {med(d_en, 'Ja')}, {med(d_en, 'zz2')}, {med(d_en, 'Fs1')}. The RMS "
+            f"of error/σ is {rms_both.min():.1f}-{rms_both.max():.1f} for both routes on the default data."
+        ),
+        "",
+        wrap(
+            "**Which is better with noisy positions, and why.** When the position noise reaches q̈ (a cutoff "
+            "that lets it through: 'high' noise at 100 Hz), the energy model: the IDM's W is then built from "
+            "a q̈ whose noise grows as ω² of its frequency, an errors-in-variables bias (zz2 "
+            f"{signed(mean[i('zz2')], 0)} % on average, Ja {signed(mean[i('Ja')], 1)} %, Ia2 "
+            f"{signed(mean[i('Ia2')], 1)} %, {away:.0f} σ away: σ% does not show it), while the energy model "
+            "needs q̇ only, at the ends of each interval and under an integral (mean errors within "
+            f"±{np.abs(h_en[1][inertial]).max():.1f} % on the inertial parameters, RMS error/σ "
+            f"{h_en[2][inertial].min():.1f}-{h_en[2][inertial].max():.1f} on them). With the filter set for "
+            "the data (the default 20 Hz, even at 0.1° of position noise) the IDM route stays the more "
+            "accurate: it has two equations per sample where the energy model has one per interval -- the "
+            "power is Γ projected on q̇, so the torque across q̇ is lost -- and the energy model's friction "
+            "columns |q̇_j| and q̇_j² rectify the noise of q̇ instead of averaging it (Fs1 "
+            f"{signed(q_en[i('Fs1')], 0)} %, o2 {signed(q_en[i('o2')], 0)} % on average at 0.1°)."
+        ),
+    ]
+    return "\n".join(lines)
+
+
+def torque_limits_block() -> str:
+    """The torque-limit paragraph: the holding torque, what the default design asks, and the designs
+    under ``--torque-limit 3.5 1.2`` and ``--torque-limit 3 1``."""
+    from dynamics import Params
+    from dynamics.identification import predicted_sigma_pct, sample_times
+    from dynamics.identification.torque_limits import NominalTorque, holding_torque
+
+    torque = NominalTorque.for_model(Params(), "vertical_friction")
+    t = sample_times(10.0, 1000.0)
+    free = lab()
+    hold = holding_torque(free.trajectory.q0, torque)
+    asks = np.abs(torque(*free.trajectory.evaluate(t))).max(axis=0)
+    mid = lab("--torque-limit", "3.5", "1.2")
+    low = lab("--torque-limit", "3", "1")
+    mid_asks = np.abs(torque(*mid.trajectory.evaluate(t))).max(axis=0)
+    low_asks = np.abs(torque(*low.trajectory.evaluate(t))).max(axis=0)
+    o1 = predicted_sigma_pct(*low.trajectory.evaluate(t[500:-500]))[low.names.index("o1")]
+    theta1 = float(np.rad2deg(free.trajectory.q0[0]))
+    return wrap(
+        "The nominal robot's torque (the defaults with the known constants: the true one is hidden) is "
+        "checked along the reference with the model's own IDM; after each joint is scaled to its first "
+        "kinematic limit, both joints are scaled down by one factor until the torque fits "
+        "(`torque_limits`). A limit below the torque of holding the arm still at q0 (gravity and Coulomb "
+        f"friction: {hold[0]:.2f} N·m for joint 1 at θ1 = {theta1:.0f}°) is refused with that figure. The "
+        f"default optimised trajectory asks {asks[0]:.2f} / {asks[1]:.2f} N·m of the nominal robot. With "
+        f"`--torque-limit 3.5 1.2`, |Γ1| reaches {mid_asks[0]:.2f} N·m and the design keeps a normalised "
+        f"cond of {mid.excitation.cond:.2f} ({free.excitation.cond:.2f} without the limit). With "
+        f"`--torque-limit 3 1`, |Γ1| reaches {low_asks[0]:.2f} N·m, but only {3 - hold[0]:.1f} N·m is left "
+        f"above the {hold[0]:.1f} N·m of holding link 1 horizontal at q0: the motion shrinks, cos θ1 stays "
+        "nearly constant and gravity can no longer be told from the offset o1 (cond "
+        f"{low.excitation.cond:.0f}, predicted σ% of o1 {o1:.0f}): a lesson in itself."
+    )
