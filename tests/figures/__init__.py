@@ -29,6 +29,15 @@ class Sources:
 
         return ControlRuns()
 
+    def seed_runs(self, criterion: str = "precision", harmonics: int = 8):
+        """``python -m dynamics.bench.accuracy --criterion C --harmonics H``'s 200 runs, once each."""
+        from dynamics.bench.accuracy import seed_runs
+
+        cache = self.__dict__.setdefault("_seed_runs", {})
+        if (criterion, harmonics) not in cache:
+            cache[criterion, harmonics] = seed_runs(200, criterion, harmonics)
+        return cache[criterion, harmonics]
+
     @cached_property
     def closed_loop(self):
         from .identification import ClosedLoopRuns
@@ -98,10 +107,22 @@ def _joint1_03(_: Sources) -> str:
     return joint1_torque_03()
 
 
-def _accuracy(_: Sources) -> str:
+def _accuracy(s: Sources) -> str:
     from .identification import accuracy_table
 
-    return accuracy_table()
+    return accuracy_table(s)
+
+
+def _harmonics(s: Sources) -> str:
+    from .identification import harmonics_shares
+
+    return harmonics_shares(s)
+
+
+def _criteria(s: Sources) -> str:
+    from .identification import other_criteria
+
+    return other_criteria(s)
 
 
 def _accuracy_lessons(_: Sources) -> str:
@@ -142,7 +163,9 @@ FIGURES: tuple[Figure, ...] = (
     Figure("course-counts", README, _course),
     Figure("describe-ja", README, _describe),
     Figure("describe-ja", IDENTIFICATION, _describe),
+    Figure("harmonics", IDENTIFICATION, _harmonics, slow=True),
     Figure("accuracy", IDENTIFICATION, _accuracy, slow=True),
+    Figure("other-criteria", IDENTIFICATION, _criteria, slow=True),
     Figure("accuracy-lessons", IDENTIFICATION, _accuracy_lessons, slow=True),
     Figure("energy", IDENTIFICATION, _energy, slow=True),
     Figure("closed-loop-table", IDENTIFICATION, _closed_loop, slow=True),

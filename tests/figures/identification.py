@@ -348,12 +348,55 @@ def _acc(x: float) -> str:
     return f"{x:.3f}" if x < 10 else f"{x:.1f}"
 
 
-def accuracy_table() -> str:
+def _shares(results) -> tuple[float, float, float]:
+    """The shares of seeds with every inertial parameter within 0.5 %, every Fs_j, Fv_j within 1.5 %, both."""
+    from dynamics.bench.accuracy import FRICTION
+
+    names = results[0].names
+    err = np.array([np.abs(r.error_pct) for r in results])
+    ok_in = (err[:, [names.index(n) for n in INERTIAL]] < 0.5).all(axis=1)
+    ok_fr = (err[:, [names.index(n) for n in FRICTION]] < 1.5).all(axis=1)
+    return float(ok_in.mean()), float(ok_fr.mean()), float((ok_in & ok_fr).mean())
+
+
+def harmonics_shares(sources) -> str:
+    """Why 8 harmonics: the share of seeds meeting both bounds with 5 and 8, for 'precision' and 'cond'."""
+    both = {k: _shares(sources.seed_runs(*k)[1])[2] for k in (("precision", 5), ("precision", 8),
+                                                          ("cond", 5), ("cond", 8))}  # fmt: skip
+    return (
+        f"5 harmonics meet both bounds on {100 * both['precision', 5]:.0f} % of the seeds, 8 on "
+        f"{100 * both['precision', 8]:.0f} % ('cond': {100 * both['cond', 5]:.0f} % and "
+        f"{100 * both['cond', 8]:.0f} %)"
+    )
+
+
+def other_criteria(sources) -> str:
+    """The other criteria on 8 harmonics, and 'precision' on 5: shares, and the σ% and error they pay."""
+
+    def shares(key) -> str:
+        return ", ".join(f"{100 * x:.0f} %" for x in _shares(sources.seed_runs(*key)[1]))
+
+    def worst(key, name: str) -> str:
+        results = sources.seed_runs(*key)[1]
+        i = results[0].names.index(name)
+        sigma = np.median([r.estimate.sigma_pct[i] for r in results])
+        error = max(abs(r.error_pct[i]) for r in results)
+        return f"{name} σ% {sigma:.2g}, max error {error:.2g} %"
+
+    return wrap(
+        f"- Other criteria on the same 8 harmonics (`--criterion`, 200 seeds): 'cond' {shares(('cond', 8))} "
+        f"({worst(('cond', 8), 'Ia2')}), 'logdet' {shares(('logdet', 8))} ({worst(('logdet', 8), 'Fs1')}); "
+        f"with 5 harmonics 'precision' gives {shares(('precision', 5))}.",
+        indent="  ",
+    )
+
+
+def accuracy_table(sources) -> str:
     """``python -m dynamics.bench.accuracy``'s 200 seeds: the table and the three bullets that read it."""
-    from dynamics.bench.accuracy import FRICTION, seed_runs
+    from dynamics.bench.accuracy import FRICTION
     from dynamics.identification import predicted_sigma_pct, sample_times
 
-    trajectory, results = seed_runs(200)
+    trajectory, results = sources.seed_runs()
     names = results[0].names
     err = np.array([np.abs(r.error_pct) for r in results])
     sig = np.array([r.estimate.sigma_pct for r in results])
