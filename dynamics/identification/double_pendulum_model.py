@@ -46,6 +46,7 @@ class TheirParameters:
     g: float = 9.81
     gr: float = 6.0
     l1: float = 0.2
+    l2: float = 0.3  # m, link 2's length (for comparisons; the model needs r2 only)
     m1: float = 0.6416937799349799
     m2: float = 0.563935954099688
     r1: float = 0.2

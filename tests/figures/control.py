@@ -25,18 +25,20 @@ MODELS = ("true", "identified", "perturbed")
 class ControlRuns:
     """The runs the README quotes, each simulated once per process (nothing is kept on disk)."""
 
+    def __init__(self) -> None:
+        self._runs: dict[tuple, Run] = {}
+
     @cached_property
     def identified(self):
         return identified_model(0)
 
     def run(self, controller: str, model: str, **changes: bool) -> Run:
         key = (controller, model, tuple(sorted(changes.items())))
-        cache = self.__dict__.setdefault("_runs", {})
-        if key not in cache:
+        if key not in self._runs:
             estimate, arm = self.identified if model == "identified" else (None, lab_arm(0))
             settings = LabSettings(replace(Controller(controller), **changes), model)
-            cache[key] = run_lab(settings, estimate, arm)
-        return cache[key]
+            self._runs[key] = run_lab(settings, estimate, arm)
+        return self._runs[key]
 
 
 def control_table(runs: ControlRuns) -> str:

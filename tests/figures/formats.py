@@ -19,10 +19,8 @@ def sci(x: float, digits: int = 2) -> str:
 
 
 def signed(x: float, decimals: int) -> str:
-    """A signed figure with a typographic minus, as the tables print errors: −7.47, +6.08, 0.05.
-
-    Positive values get a plus only where the README's tables put one (``plus``-less here: the caller
-    adds emphasis); zero shown at the precision is unsigned.
+    """A figure with a typographic minus, as the tables print errors: −7.47, 0.05; a value that rounds
+    to zero at the shown precision has no sign.
 
     >>> signed(-7.4712, 2), signed(0.0512, 2), signed(-0.001, 2)
     ('−7.47', '0.05', '0.00')

@@ -153,7 +153,7 @@ def dfki() -> str:
     c = their_consistency(d)
     problem = c.problems[0].split(":")[0] if c.problems else "no problem"
     mx2, MXa = d.m2 * d.r2, d.m1 * d.r1 + d.l1 * d.m2
-    bar = d.m2 * 0.3**2 / 3  # a uniform bar of their link 2's mass and length, about its end
+    bar = d.m2 * d.l2**2 / 3  # a uniform bar of their link 2's mass and length, about its end
     comparisons = {k: compare_on(RECORDINGS[k], d) for k in sorted(RECORDINGS)}
     ours = {
         k: identify_recording(read_recording(RECORDINGS[k]), _recording_config()).estimate
@@ -165,8 +165,8 @@ def dfki() -> str:
         "- Their own identified values (`identified_parameters_model_3.0.yml` in the source) are no truth "
         "either. Their plant's mass matrix has no m_j r_j² term: their I1, I2 are inertias about the joint "
         f"axes (the note's zz1, zz2), and their I2 = {d.I2:.4f} kg·m², {d.I2 / bar:.1f} × that of a uniform "
-        f"0.3 m, {d.m2:.2f} kg bar about its end, is below m2 r2² = {d.m2 * d.r2**2:.4f} kg·m²: the lab's "
-        f"consistency check refuses their set ({problem}: a negative inertia about G2). Read so, "
+        f"{d.l2:g} m, {d.m2:.2f} kg bar about its end, is below m2 r2² = {d.m2 * d.r2**2:.4f} kg·m²: the "
+        f"lab's consistency check refuses their set ({problem}: a negative inertia about G2). Read so, "
         f"mx2 = {mx2:.2f} kg·m and MXa = {MXa:.2f} kg·m, {min(ratios):.1f}-{max(ratios):.1f} × ours. Their "
         f"friction cf·atan(100 q̇) saturates at cf·π/2 = {K[names.index('Fs1')]:.3f} / "
         f"{K[names.index('Fs2')]:.3f} N·m, the Coulomb level to compare with Fs1, Fs2. On the same filtered "
