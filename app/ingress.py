@@ -8,10 +8,11 @@ message passes here first, whichever panel it is for:
 
 - a message type the app does not use is refused: viser's share-tunnel request among them (a
   classroom server never publishes itself), forms, scene clicks;
-- a GUI update may only carry a ``value``, for an input the page can edit and that is not disabled,
-  checked against the handle's own bounds: a number finite and within ``min``/``max`` (an integer
-  where the value is one), a choice among ``options``, text of at most ``Limits.max_text`` characters,
-  a button's ``True``. viser itself would set any attribute named in the message;
+- a GUI update may only carry a ``value``, for an input the page can edit and that is neither disabled
+  nor hidden (itself or a folder it is in: "Back to the lecture" while following), checked against
+  the handle's own bounds: a number finite and within ``min``/``max`` (an integer where the value is
+  one), a choice among ``options``, text of at most ``Limits.max_text`` characters, a button's
+  ``True``. viser itself would set any attribute named in the message;
 - numbers in a camera message are finite; a localStorage answer is text; a capture's answer (the page
   answers ``app.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
 - an upload is for an upload button the page shows (not disabled), of a declared size within
@@ -110,10 +111,34 @@ def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str 
     impl = handle._impl
     if getattr(impl.props, "disabled", False):  # the props: the handle's own lookup is much slower
         return "disabled"
+    if hidden(handle):
+        return "hidden"
     new = updates["value"]
     if isinstance(handle, viser.GuiButtonHandle):
         return None if new is True else "a button sends true"
     return value_refusal(handle, impl.value, new, limits)
+
+
+def hidden(handle: Any, depth: int = 64) -> bool:
+    """Whether ``handle`` or a folder, tab group or panel it sits in is hidden (``visible`` false): the
+    page shows no such control, so nobody clicks it (a script may). Tabs are followed to their group."""
+    for _ in range(depth):
+        impl = getattr(handle, "_impl", None)
+        if impl is None:  # a tab (viser's GuiTabHandle has no props): its group decides
+            handle = getattr(handle, "_parent", None)
+            if handle is None:
+                return False
+            continue
+        if getattr(impl.props, "visible", True) is False:
+            return True
+        parent = getattr(impl, "parent_container_id", "root")
+        if parent == "root":
+            return False
+        try:
+            handle = impl.gui_api._resolve_container_handle(parent)
+        except KeyError:  # its container is gone (being removed)
+            return False
+    return False
 
 
 def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | None:

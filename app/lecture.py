@@ -44,7 +44,6 @@ TEACH_PATH = "/teach/"
 MIN_TOKEN = 16  # characters: secrets.token_urlsafe(24) gives 32
 NOT_STARTED = "The lecture has not started (the teacher is not connected)."
 PAUSED = "The lecture is paused (the teacher is not connected)."
-BUSY_WAIT = 30.0  # s a click waits for the client's view to be built or closed
 RELAY_TICK = 0.05  # s between the relay's looks at what each client has received
 TAB_FALLBACK = 0.4  # s between the tab group sent with one tab and whole again (pages render between)
 
@@ -112,6 +111,7 @@ class Member:
     view: ArmView | None = None  # an explorer's own view
     roots: list[Any] = field(default_factory=list)  # that view's top-level GUI elements
     busy: threading.Lock = field(default_factory=threading.Lock)  # held while its view is built or closed
+    recalled: bool = False  # brought back by the teacher while its view was being built
     ui: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -385,18 +385,24 @@ class Lecture:
     # -- explore and back -------------------------------------------------------------------------------
 
     def explore(self, client_id: int) -> bool:
-        """Give this follower an arm of their own, from the lecture's current state. False if not."""
+        """Give this follower an arm of their own, from the lecture's current state. False if not.
+
+        One change of a client's view at a time, and a click that finds it under way returns at once
+        (it used to wait, holding a thread of the callback pool: a student clicking as fast as the page
+        lets them took every thread). The page shows neither button meanwhile."""
         with self._lock:
             member = self._members.get(client_id)
-        # One change of a client's view at a time: a click while its view is built or closed waits.
-        if member is None or member.teacher or not member.busy.acquire(timeout=BUSY_WAIT):
+        if member is None or member.teacher or not member.busy.acquire(blocking=False):
             return False
         try:
             if member.view is not None:
                 return False
+            self._hold_buttons(member)
             return self._explore(client_id, member)
         finally:
             member.busy.release()
+            if member.recalled:  # "Bring everyone back" came while this view was built
+                self.back(client_id)
             self._changed()
 
     def _explore(self, client_id: int, member: Member) -> bool:
@@ -423,16 +429,24 @@ class Lecture:
             view.close()
             return False
         if view is None:
+            self._show_lecture(member, True)  # its buttons back
             return False
         self._show_lecture(member, False)
         return True
 
-    def back(self, client_id: int) -> bool:
-        """Close this explorer's own view and show the lecture again. False if it was not exploring."""
+    def back(self, client_id: int, recall: bool = False) -> bool:
+        """Close this explorer's own view and show the lecture again. False if it was not exploring, or
+        its view is being built or closed (a click returns at once). ``recall``: the teacher's "Bring
+        everyone back"; a view being built is closed as soon as it is."""
         with self._lock:
             member = self._members.get(client_id)
-        if member is None or not member.busy.acquire(timeout=BUSY_WAIT):
+        if member is None:
             return False
+        if recall:
+            member.recalled = True  # before trying: the build ending now sees it, or this call gets in
+        if not member.busy.acquire(blocking=False):
+            return False
+        member.recalled = False
         with self._lock:
             view, roots = member.view, member.roots
             member.view, member.roots = None, []
@@ -440,6 +454,7 @@ class Lecture:
             member.busy.release()
             return False
         try:
+            self._hold_buttons(member)
             view.close()
             view.session.join()  # no render may touch the elements removed below
             for handle in roots:
@@ -456,6 +471,14 @@ class Lecture:
             member.busy.release()
             self._changed()
         return True
+
+    @staticmethod
+    def _hold_buttons(member: Member) -> None:
+        """While a view is built or closed, its page shows neither button (the gate refuses both)."""
+        ui = member.ui
+        if "explore" in ui:
+            ui["explore"].visible = False
+            ui["back"].visible = False
 
     def show_tab(self, label: str) -> None:
         """Open tab ``label`` of the lecture's tab group on every page.
@@ -480,7 +503,7 @@ class Lecture:
         """Every explorer back to following (one whose view is still being built too); how many came back."""
         with self._lock:
             out = [c for c, m in self._members.items() if m.exploring]
-        return sum(self.back(cid) for cid in out)
+        return sum(self.back(cid, recall=True) for cid in out)
 
     def _show_lecture(self, member: Member, shown: bool) -> None:
         """Show or hide the lecture's own panels for this client only, and its banner's buttons."""

@@ -10,6 +10,7 @@ import time
 from concurrent.futures import wait
 
 import pytest
+import viser
 
 from app.callback_pool import IdleExitPool
 from tests.waiting import until
@@ -149,3 +150,67 @@ def test_shutdown_can_cancel_what_has_not_started():
 def test_a_pool_that_could_not_work_is_refused(bad):
     with pytest.raises(ValueError):
         IdleExitPool(**bad)
+
+
+class Element:
+    """A GUI element as the pool sees it: viser's GuiEvent names it by its uuid."""
+
+    def __init__(self, uuid: str) -> None:
+        self._impl = type("Impl", (), {"uuid": uuid})()
+
+
+def event(client_id: int, element: Element) -> viser.GuiEvent:
+    return viser.GuiEvent(None, client_id, element)  # what viser passes a callback of that client
+
+
+def test_one_client_holds_at_most_its_share_and_another_client_s_callback_runs_at_once():
+    pool = IdleExitPool(max_workers=8, idle_seconds=5.0, name="t-share", per_client=2)
+    gate = threading.Event()
+    ran: list[tuple[int, str]] = []
+
+    def blocking(e: viser.GuiEvent) -> None:
+        ran.append((e.client_id, e.target._impl.uuid))
+        gate.wait(10)
+
+    try:
+        flood = [pool.submit(blocking, event(1, Element(f"b{i}"))) for i in range(20)]  # distinct buttons
+        assert until(lambda: len(ran) == 2)
+        assert pool.held(1) == (2, 18) and pool.threads == 2  # 18 wait outside the pool, in its line
+        other = pool.submit(lambda e: e.client_id, event(2, Element("slider")))
+        assert other.result(5) == 2  # not behind client 1's 18
+        gate.set()
+        wait(flood, timeout=10)
+        assert sorted(ran) == sorted((1, f"b{i}") for i in range(20))  # every distinct one ran, in the end
+        assert until(lambda: pool.held(1) == (0, 0))
+    finally:
+        gate.set()
+        pool.shutdown()
+
+
+def test_a_client_s_repeated_callback_replaces_the_one_waiting_and_connects_are_never_held():
+    pool = IdleExitPool(max_workers=8, idle_seconds=5.0, name="t-coalesce", per_client=1)
+    gate = threading.Event()
+    seen: list[object] = []
+    slider = Element("slider")
+
+    def on_update(e: viser.GuiEvent, n: int) -> None:
+        seen.append(n)
+        gate.wait(10)
+
+    def on_connect(client: object) -> str:
+        return "connected"
+
+    try:
+        pool.submit(on_update, event(1, slider), 0)
+        assert until(lambda: seen == [0])
+        later = [pool.submit(on_update, event(1, slider), n) for n in range(1, 30)]
+        assert pool.held(1) == (1, 1) and pool.replaced == 28
+        assert all(f.done() for f in later[:-1]) and not later[-1].done()  # each replaced by the next
+        client = object.__new__(viser.ClientHandle)  # a client's connect: its own, never held back
+        assert pool.submit(on_connect, client).result(5) == "connected"
+        gate.set()
+        later[-1].result(5)
+        assert seen == [0, 29]  # the first, then only the last: it reads the value viser set last
+    finally:
+        gate.set()
+        pool.shutdown()

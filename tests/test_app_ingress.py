@@ -238,6 +238,33 @@ def test_each_kind_of_input_is_checked_against_its_own_props(gui, make, good, ba
         handle.remove()
 
 
+def test_a_hidden_control_is_refused_like_a_disabled_one_itself_or_in_a_hidden_folder_or_tab_group(gui):
+    """A page shows no hidden control, so nobody clicks it; a script may ("Back to the lecture" while
+    following): refused, whether the control, its folder, or the tab group of its tab is hidden."""
+    from app.ingress import update_refusal
+
+    folder = gui.add_folder("outer")
+    with folder:
+        inner = gui.add_folder("inner")
+        with inner:
+            in_folder = gui.add_button("in a folder")
+    tabs = gui.add_tab_group()
+    with tabs.add_tab("a tab"):
+        in_tab = gui.add_slider("in a tab", 0.0, 1.0, 0.1, 0.5)
+    alone = gui.add_checkbox("alone", False)
+    cases = [(alone, alone, False), (in_folder, folder, True), (in_folder, inner, True), (in_tab, tabs, 0.2)]
+    try:
+        for handle, container, value in cases:
+            assert update_refusal(handle, {"value": value}) is None
+            container.visible = False
+            assert update_refusal(handle, {"value": value}) == "hidden", (handle.label, container)
+            container.visible = True
+            assert update_refusal(handle, {"value": value}) is None
+    finally:
+        for h in (alone, folder, tabs):
+            h.remove()
+
+
 def test_an_upload_as_the_page_sends_it_arrives_and_crafted_ones_do_not(served):
     from app.ingress import UPLOAD_CHUNK
 

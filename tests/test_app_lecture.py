@@ -143,6 +143,7 @@ def test_the_token_is_nowhere_in_what_a_follower_receives(served, monkeypatch):
         await lead.send(slider, 45.0)  # the lecture moves; the follower explores and comes back
         await follower.send(follower.find("GuiButtonMessage", "Explore on my own"), True)
         await until(lambda: served.lecture.explorers() != [])
+        await follower.wait_for(lambda: _shown(follower, "Back to the lecture"), 10)
         await follower.send(follower.find("GuiButtonMessage", "Back to the lecture"), True)
         await until(lambda: served.lecture.counts() == (1, 1, 0))
         await asyncio.sleep(0.5)
@@ -206,8 +207,10 @@ def test_explore_and_back_leave_nothing_behind(served):
                 await until(lambda own=own: math.isclose(own.session.state.q[0], math.radians(10.0)))
                 assert math.isclose(served.lecture.view.session.state.q[0], math.radians(60.0))
             del own  # this test's own reference to it
+            await student.wait_for(lambda: _shown(student, "Back to the lecture"), 10)  # as a person waits
             await student.send(back, True)
             await until(lambda: served.lecture.explorers() == [] and served.lecture.counts()[2] == 0)
+            await student.wait_for(lambda: _shown(student, "Explore on my own"), 10)
         await until(lambda: handles(member) == baseline[4])  # every element and node of its view removed
         await until(lambda: our_threads() == baseline[0])
         await until(lambda: alive(ArmView) == baseline[1] and alive(Session) == baseline[2])
@@ -352,3 +355,61 @@ def test_the_two_addresses():
     assert teacher_url == f"http://127.0.0.1:8080/?websocket=ws://127.0.0.1:8080/teach/{TOKEN}"
     lan, _ = addresses("0.0.0.0", 8080, TOKEN)
     assert "0.0.0.0" not in lan
+
+
+def test_a_click_while_a_view_is_built_returns_at_once_and_the_hidden_buttons_are_refused(served):
+    """A student clicking "Explore on my own" / "Back to the lecture" as fast as the gate allows once
+    held a callback thread per click (each waited for the view being built): the whole pool. Now the page
+    shows neither button while the view is built, the gate refuses hidden ones, and a click that gets
+    through finds its member busy and returns at once."""
+    release = threading.Event()
+    build = served.lecture._build
+
+    def slow_build(client, lecture_view):
+        release.wait(30)  # the view takes as long as the test wants
+        return build(client, lecture_view)
+
+    def hidden_refusals() -> int:
+        return sum(1 for _, kind, why in served.gate.recent if why == "hidden")
+
+    async def scenario() -> None:
+        await quiet(served)
+        lead = await teacher(served)
+        student = await ready_client(base(served))
+        await until(lambda: served.lecture.counts() == (1, 1, 0))
+        (cid,) = [c for c, m in served.lecture._members.items() if not m.teacher]
+        member = served.lecture._members[cid]
+        explore = student.find("GuiButtonMessage", "Explore on my own")
+        back = student.find("GuiButtonMessage", "Back to the lecture")
+        refused = hidden_refusals()
+        await student.send(back, True)  # hidden while following: refused by the gate
+        await until(lambda: hidden_refusals() == refused + 1)
+        served.lecture._build = slow_build
+        try:
+            await student.send(explore, True)
+            await until(lambda: member.busy.locked())
+            await student.wait_for(lambda: student.elements[explore].props.get("visible") is False, 10)
+            for i in range(30):  # as fast as the gate lets them in: every one refused, none queued
+                await student.send(explore if i % 2 else back, True)
+            await until(lambda: hidden_refusals() == refused + 31)
+            assert served.callbacks.held(cid) == (1, 0)  # only the build, in one thread
+            # A click that reached the lecture anyway (a message the gate let in just before the
+            # buttons went) returns without waiting for the build, which is still under way.
+            results: list[bool] = []
+            for click in (served.lecture.explore, served.lecture.back):
+                thread = threading.Thread(target=lambda click=click: results.append(click(cid)))
+                thread.start()
+                await until(lambda thread=thread: not thread.is_alive(), timeout=5)
+            assert results == [False, False] and member.busy.locked()
+        finally:
+            release.set()
+            served.lecture._build = build
+        await until(lambda: served.lecture.explorers() == [cid])
+        await student.wait_for(lambda: student.elements[back].props.get("visible") is True, 10)
+        await student.send(back, True)  # shown now: it brings the student back
+        await until(lambda: served.lecture.explorers() == [] and served.lecture.counts() == (1, 1, 0))
+        await student.wait_for(lambda: student.elements[explore].props.get("visible") is True, 10)
+        await asyncio.gather(student.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
