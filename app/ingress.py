@@ -18,6 +18,8 @@ message passes here first, whichever panel it is for:
 - an upload is for an upload button the page shows (not disabled), of a declared size within
   ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client (a button's own,
   smaller limit is ``app.uploads``');
+- one address has at most ``Limits.max_connections_per_address`` tabs open (a script opening
+  thousands is closed with 1013); its views are built a few at a time (``app.presence``);
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
   its connection (websockets' own limit, lowered from viser's 50 MB);
@@ -81,6 +83,7 @@ class Limits:
     max_upload_bytes: int = 50_000_000  # one upload, declared; each button has its own limit below it
     upload_rate: float = 32.0  # 64 KiB units per second: 2 MB/s sustained...
     upload_burst: float = 160.0  # ...10 MB in a burst
+    max_connections_per_address: int = 200  # open websockets of one address (a lab room's NAT: 1 each)
 
 
 class TokenBucket:
@@ -226,6 +229,8 @@ class Gate:
         self.server, self.limits, self.check_origin = server, limits, check_origin
         self.refused: Counter[str] = Counter()  # reason kind -> count
         self.paths: dict[int, str] = {}  # client -> its websocket's request path (the lecture's token)
+        self.addresses: dict[int, str] = {}  # client -> the address it connected from (counted below)
+        self.per_address: Counter[str] = Counter()  # open connections of each address
         # In lecture mode: whether a client may change the GUI every client shares (the teacher may),
         # and what to call (in the event loop, with the client's id) when a client's input is let in.
         self.may_change_server_gui: Callable[[int], bool] | None = None
@@ -245,6 +250,13 @@ class Gate:
             self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
             await connection.close(1008, "this page's origin may not connect")
             return
+        address = str(connection.remote_address[0]) if connection.remote_address else "?"
+        if self.per_address[address] >= self.limits.max_connections_per_address:
+            self._refuse(client_id, "address", f"{address} has {self.per_address[address]} tabs open")
+            await connection.close(1013, "too many tabs open from this address: close some and reload")
+            return
+        self.per_address[address] += 1
+        self.addresses[client_id] = address
         connection.protocol.max_message_size = self.limits.max_message_bytes
         inputs = TokenBucket(self.limits.input_rate, self.limits.input_burst)
         camera = TokenBucket(self.limits.camera_rate, self.limits.camera_burst)
@@ -368,6 +380,11 @@ class Gate:
     async def on_disconnect(self, conn: Any) -> None:
         self._logged.pop(conn.client_id, None)
         self.paths.pop(conn.client_id, None)
+        address = self.addresses.pop(conn.client_id, None)
+        if address is not None:
+            self.per_address[address] -= 1
+            if self.per_address[address] <= 0:
+                del self.per_address[address]
 
     def _refuse(self, client_id: int, kind: str, why: str) -> None:
         self.refused[kind] += 1

@@ -44,12 +44,14 @@ from .panels.presets import PresetPanel
 from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
+from .presence import Builds, ClientGone, connected
 from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
 from .theme import PRESENTATION_CSS
 
 log = logging.getLogger(__name__)
+SHARED = "shared"  # the job owner of the one view of --shared and --lecture
 
 # The Newton–Euler and Properties tabs follow a burst of changes at this period (s) at most, and its last
 # state always: the server cannot tell whether a page shows them, and they cost twice the rest.
@@ -84,7 +86,10 @@ class ArmView:
         jobs: Owner,
         on_checked: Callable[[lessons.Result], None] | None = None,
         motion_fps: float = FPS,
+        still: Callable[[], bool] = lambda: True,
     ) -> None:
+        """``still()``: whether the client is still there; asked between the heavy stages of the build,
+        which stops (what was built closed, ClientGone raised) once it is not."""
         self.session = session
         self.jobs = jobs  # heavy work of this view's panels goes through here
         self._cameras = cameras
@@ -116,23 +121,28 @@ class ArmView:
         # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
         # painted them, app.first_paint): a browser without a GPU takes most of a second to mount the
         # 3D scene and the labs, and the page is usable meanwhile.
+        self._stage(still)
         first = read(session.state)
         self.torques.render(first)
         self.equations.render(first)
         send_first()
+        self._stage(still)
         self.scene = ArmScene(scene)
         with readouts.add_tab("Newton–Euler", viser.Icon.ROUTE):  # beside "Torques and equations"
             self.newton_euler = NewtonEulerPanel(gui, atomic)
         with readouts.add_tab("Properties", viser.Icon.SCALE):
             self.properties = PropertiesPanel(gui, atomic)
+        self._stage(still)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
             self.lessons = LessonPanel(
                 gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked
             )
+        self._stage(still)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
             self.identification = IdentificationPanel(
                 gui, self.jobs, lambda result: self.control.use_estimate(result)
             )
+        self._stage(still)
         with readouts.add_tab("Control", viser.Icon.STEERING_WHEEL):
             self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show)
         self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
@@ -191,11 +201,20 @@ class ArmView:
             for camera in self._cameras():
                 frame_camera(camera, self._vertical)
 
+    def _stage(self, still: Callable[[], bool]) -> None:
+        """Between two heavy stages of the build: stop if the client has left."""
+        if not still():
+            self.close()
+            raise ClientGone
+
     def close(self) -> None:
+        """Stop what the view runs (also a view whose build stopped halfway: what it has)."""
         self.jobs.cancel()
-        self.identification.recording.release_upload()
+        if hasattr(self, "identification"):
+            self.identification.recording.release_upload()
         self.motion.close()
-        self.control.close()
+        if hasattr(self, "control"):
+            self.control.close()
         self.session.close()
 
 
@@ -213,6 +232,7 @@ class Views:
         self._building: set[int] = set()
         self._failed: set[int] = set()
         self._gone: set[int] = set()  # left before their connect callback finished
+        self.gone_while_built = 0  # builds stopped halfway because their client had left
 
     def begin(self, client_id: int) -> bool:
         with self._lock:
@@ -292,6 +312,7 @@ class App:
     views: Views = field(default_factory=Views)
     lecture: Lecture | None = None
     trim: memory.Trim = field(default_factory=memory.Trim)
+    builds: Builds = field(default_factory=Builds)  # views built at once per address
     busy: Busy = field(default_factory=Busy)
 
     def slowest(self) -> float:
@@ -367,7 +388,8 @@ def start(
     check_port_free(host, port)
     viser_speedups.install()
     warm_up()
-    jobs = JobRunner(workers=workers, processes=job_processes)
+    # The lecture's jobs go first, on a worker kept for them: the teacher's run never waits for the hall.
+    jobs = JobRunner(workers=workers, processes=job_processes, lead=(SHARED,) if lecture else ())
     jobs.warm_up()
     # The control lab's reference and compiled loop: seconds, off the serving path.
     warming = threading.Thread(target=warm_control, name="control-warm-up", daemon=True)
@@ -388,7 +410,7 @@ def start(
         cameras = lambda: [c.camera for c in server.get_clients().values()]  # noqa: E731
         session = Session(flush=server.flush, atomic=server.atomic, slowest=app.slowest)
         view = ArmView(
-            server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner("shared"),
+            server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner(SHARED),
             motion_fps=BROADCAST_FPS,
         )  # fmt: skip
         app.views.add(-1, view)
@@ -417,10 +439,16 @@ def start(
         return app
 
     def connect(client: viser.ClientHandle) -> None:
+        app.builds.run(gate.addresses.get(client.client_id, "?"), lambda: build(client))
+
+    def build(client: viser.ClientHandle) -> None:
         if not app.views.begin(client.client_id):
             return  # the tab closed before we started
         view = None
+        still = lambda: connected(server, client)  # noqa: E731
         try:
+            if not still():
+                return  # closed before its turn (its disconnect callback is queued behind)
             frame_camera(client.camera)
             view = ArmView(
                 client.gui,
@@ -431,7 +459,10 @@ def start(
                 client.local_storage,  # each student's lesson progress stays in their own browser
                 client.atomic,
                 jobs=jobs.owner(client.client_id),
+                still=still,
             )
+        except ClientGone:
+            app.views.gone_while_built += 1
         finally:
             stale = app.views.finish(client.client_id, view)
             if stale is not None:  # the tab closed while its view was being built

@@ -156,3 +156,125 @@ def test_the_warning_the_command_line_silences_is_viser_s_closed_tab_notice_only
     )
     assert re.match(CLOSED_CONNECTION, "Queued a GuiUpdateMessage on a closed connection (e.g. via a handle")
     assert not re.match(CLOSED_CONNECTION, "Queued a GuiUpdateMessage twice")
+
+
+def _counting(monkeypatch, module, name: str) -> list[object]:
+    """Replace ``module.name`` (a class) by a subclass that records each instance it makes."""
+    made: list[object] = []
+    base = getattr(module, name)
+
+    class Counted(base):  # type: ignore[misc, valid-type]
+        def __init__(self, *args, **kwargs) -> None:
+            made.append(self)
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(module, name, Counted)
+    return made
+
+
+def _hold_the_line(app, address: str = "127.0.0.1") -> threading.Event:
+    """Take every build slot of ``address`` with builds that wait for the returned event."""
+    release = threading.Event()
+    for _ in range(app.builds.per_address):
+        threading.Thread(target=app.builds.run, args=(address, lambda: release.wait(30)), daemon=True).start()
+    assert until(lambda: app.builds.state(address)[0] == app.builds.per_address)
+    return release
+
+
+@pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+def test_a_tab_that_closed_before_its_turn_gets_no_view_built(served, monkeypatch):
+    """A storm of tabs that open and close at once: their connect callbacks wait in their address's
+    line; by their turn the tabs are gone, and not one view is built (each cost 1-3 s of CPU)."""
+    import app.server as server_module
+
+    settle(served, threads=len(our_threads()))
+    made = _counting(monkeypatch, server_module, "ArmView")
+    release = _hold_the_line(served)
+    port = served.server.get_port()
+
+    async def storm(n: int) -> None:
+        for _ in range(n):
+            client = ViserClient(f"ws://127.0.0.1:{port}")
+            await client.connect()  # the camera message: viser queues our connect callback
+            await client.close()
+
+    try:
+        before = len(served.server.get_clients())
+        run_async(storm(12))
+        assert until(lambda: served.builds.state("127.0.0.1")[1] == 12, timeout=20)  # all in line
+        assert until(lambda: len(served.server.get_clients()) == before)  # and all gone
+    finally:
+        release.set()
+    settle(served, threads=len(our_threads()))
+    assert served.builds.state("127.0.0.1") == (0, 0)
+    assert made == [] and len(served.views) == 0 and served.views.pending() == 0
+
+
+@pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+def test_a_tab_that_closes_while_its_view_is_built_stops_the_build_at_the_next_stage(served, monkeypatch):
+    import app.server as server_module
+
+    settle(served, threads=len(our_threads()))
+    scene = server_module.ArmScene
+    reached, go_on = threading.Event(), threading.Event()
+
+    def slow_scene(*args, **kwargs):
+        reached.set()
+        go_on.wait(30)  # the tab closes meanwhile
+        return scene(*args, **kwargs)
+
+    monkeypatch.setattr(server_module, "ArmScene", slow_scene)
+    lessons_made = _counting(monkeypatch, server_module, "LessonPanel")
+    stopped = served.views.gone_while_built
+    port = served.server.get_port()
+
+    async def visit() -> None:
+        client = ViserClient(f"ws://127.0.0.1:{port}")
+        await client.connect()
+        while not reached.is_set():
+            await asyncio.sleep(0.01)
+        await client.close()
+
+    try:
+        before = len(served.server.get_clients())
+        run_async(visit())
+        assert until(lambda: len(served.server.get_clients()) == before)
+    finally:
+        go_on.set()
+    assert until(lambda: served.views.gone_while_built == stopped + 1, timeout=20)
+    settle(served, threads=len(our_threads()))
+    assert lessons_made == [] and len(served.views) == 0  # nothing after the scene was built
+
+
+@pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+def test_an_address_with_too_many_tabs_open_is_told_so(served):
+    from dataclasses import replace
+
+    limits = served.gate.limits
+    open_now = served.gate.per_address["127.0.0.1"]
+    served.gate.limits = replace(limits, max_connections_per_address=open_now + 2)
+    port = served.server.get_port()
+
+    async def tabs() -> None:
+        clients = [ViserClient(f"ws://127.0.0.1:{port}") for _ in range(3)]
+        for c in clients:
+            await c.connect(camera=False)
+        await clients[2].wait_for(lambda: clients[2].closed_reason is not None, 10)
+        assert clients[2].closed_reason.startswith("1013") and "too many tabs" in clients[2].closed_reason
+        assert clients[0].closed_reason is None and clients[1].closed_reason is None
+        await clients[0].close()
+        await asyncio.sleep(0)
+        deadline = time.monotonic() + 10
+        while served.gate.per_address["127.0.0.1"] > open_now + 1 and time.monotonic() < deadline:
+            await asyncio.sleep(0.02)
+        again = ViserClient(f"ws://127.0.0.1:{port}")  # one closed: room for another
+        await again.connect(camera=False)
+        await again.wait_for(lambda: again.received > 0, 10)  # let in: a refused one is sent nothing
+        assert again.closed_reason is None
+        await asyncio.gather(again.close(), clients[1].close())
+
+    try:
+        run_async(tabs())
+    finally:
+        served.gate.limits = limits
+    assert until(lambda: served.gate.per_address["127.0.0.1"] == open_now)
