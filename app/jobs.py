@@ -6,7 +6,13 @@ every other tab's slider to a crawl), and reports progress through a callback. T
 
 - runs at most ``workers`` jobs at once on the server, at most ``per_owner`` for one owner (a client,
   or everyone together with ``--shared``); more is refused with a message, not queued for ever;
-- keeps the others in a first-come queue and tells each queued job its place in line;
+- runs the ``lead`` owners' jobs (the lecture's) first, on a worker of their own when the others are
+  busy (``reserve``): six explorers' Monte Carlo runs once held the teacher's lab run sixth in line,
+  not started 120 s later. Reserving a worker rather than stopping a student's running job keeps every
+  student's work (minutes of it, for a 2000-repetition Monte Carlo); it costs an idle process;
+- keeps the others in a queue fair between owners (round robin: the next job is of the owner with the
+  fewest running, then the one served longest ago), tells each queued job its place in line, and lets
+  an owner withdraw a queued job (``Owner.withdraw``);
 - runs its workers at a lower priority (``nice``): when the cores are busy, serving comes first;
 - calls the panel's callbacks from one thread of its own, never from the worker: ``on_queued(place)``,
   ``on_start()``, ``on_progress(step, fraction)``, then exactly one of ``on_done(result)`` or
@@ -97,6 +103,10 @@ class Owner:
         """The client left: its queued jobs never run, its running ones report to no one."""
         self.runner.cancel(self.key)
 
+    def withdraw(self, job: Job) -> bool:
+        """Take this owner's ``job`` out of the queue before it starts (True), or False: it has started."""
+        return job.owner == self.key and self.runner.withdraw(job)
+
 
 # -- in the worker process -----------------------------------------------------------------------------
 
@@ -142,9 +152,17 @@ class JobRunner:
         per_owner: int = 1,
         max_queued: int = 100,
         processes: bool = True,
+        lead: tuple[Hashable, ...] = (),
+        reserve: int | None = None,
     ) -> None:
+        """``lead``: owners whose jobs go first; ``reserve`` workers (one by default when there is a
+        lead) run nothing else."""
         self.workers = workers or default_workers()
         self.per_owner, self.max_queued, self.processes = per_owner, max_queued, processes
+        self.lead = frozenset(lead)
+        self.reserve = (1 if self.lead else 0) if reserve is None else reserve
+        self._served: dict[Hashable, int] = {}  # owner -> when its last job started (a count)
+        self._starts = itertools.count()
         self._lock = threading.RLock()  # re-entered when a future is already done as it is submitted
         self._ids = itertools.count(1)
         self._queued: deque[Job] = deque()
@@ -160,21 +178,24 @@ class JobRunner:
 
     def _new_executor(self) -> Executor:
         if not self.processes:
-            return ThreadPoolExecutor(self.workers, thread_name_prefix="job")
+            return ThreadPoolExecutor(self.workers + self.reserve, thread_name_prefix="job")
         # spawn, not fork: the server process has many threads (viser's loop and pool), and a forked
         # child would inherit their locks mid-use.
         context = multiprocessing.get_context("spawn")
         if self._progress is None:
             self._progress = context.SimpleQueue()
         return ProcessPoolExecutor(
-            self.workers, mp_context=context, initializer=_init_worker, initargs=(self._progress,)
+            self.workers + self.reserve,
+            mp_context=context,
+            initializer=_init_worker,
+            initargs=(self._progress,),
         )
 
     def warm_up(self) -> None:
         """Start the worker processes now (each imports numpy and scipy: ~1 s), not at the first job."""
         if self.processes:
-            for _ in range(self.workers):
-                self._executor.submit(time.sleep, 0.0)
+            for _ in range(self.workers + self.reserve):
+                self._executor.submit(time.sleep, 0.1)  # each to a process of its own
 
     def owner(self, key: Hashable) -> Owner:
         return Owner(self, key)
@@ -211,6 +232,16 @@ class JobRunner:
                     job.on_done = job.on_error = _noop
             self._schedule()
 
+    def withdraw(self, job: Job) -> bool:
+        """Take a queued ``job`` out of the queue (True), or False when it is no longer queued."""
+        with self._lock:
+            if job.state != "queued" or job not in self._queued:
+                return False
+            self._queued.remove(job)
+            job.state = "cancelled"
+            self._schedule()
+        return True
+
     def stats(self) -> dict[str, int]:
         with self._lock:
             return {"running": len(self._running), "queued": len(self._queued), "workers": self.workers}
@@ -230,10 +261,11 @@ class JobRunner:
 
     def _schedule(self) -> None:
         """Start queued jobs while there are free workers; tell the others their place (lock held)."""
-        while self._queued and len(self._running) < self.workers:
-            job = self._queued.popleft()
+        while (job := self._next()) is not None:
+            self._queued.remove(job)
             job.state = "running"
             self._running[job.id] = job
+            self._served[job.owner] = next(self._starts)
             self._events.put((job, "start", ()))
             try:
                 future = self._start(job)
@@ -241,10 +273,42 @@ class JobRunner:
                 self._finish(job, error=exc)
                 continue
             future.add_done_callback(lambda f, job=job, pool=self._executor: self._done(job, f, pool))
-        for place, job in enumerate(self._queued, start=1):
+        for place, job in enumerate(self._order(), start=1):
             if job.place != place:
                 job.place = place
                 self._events.put((job, "queued", (place,)))
+
+    def _order(self) -> list[Job]:
+        """The queued jobs in the order they will start: the lead's first (first come), then the others
+        round robin (the owner with fewest running, then served longest ago; its jobs first come)."""
+        running: dict[Hashable, int] = {}
+        for j in self._running.values():
+            running[j.owner] = running.get(j.owner, 0) + 1
+        lead = [j for j in self._queued if j.owner in self.lead]
+        others = sorted(
+            (j for j in self._queued if j.owner not in self.lead),
+            key=lambda j: (running.get(j.owner, 0), self._served.get(j.owner, -1), j.id),
+        )
+        # Fair among owners: each owner's k-th queued job comes after every owner's (k-1)-th.
+        rank: dict[Hashable, int] = {}
+        ranked = []
+        for j in others:
+            rank[j.owner] = rank.get(j.owner, -1) + 1
+            ranked.append((rank[j.owner], len(ranked), j))
+        return lead + [j for _, _, j in sorted(ranked, key=lambda t: (t[0], t[1]))]
+
+    def _next(self) -> Job | None:
+        """The job to start now, or None (no room for what is queued). The lead's jobs may take any
+        worker; the others leave the ``reserve`` free."""
+        total = len(self._running)
+        others = sum(j.owner not in self.lead for j in self._running.values())
+        for job in self._order():
+            if job.owner in self.lead:
+                if total < self.workers + self.reserve:
+                    return job
+            elif others < self.workers and total < self.workers + self.reserve:
+                return job
+        return None
 
     def _start(self, job: Job) -> Future:
         if self.processes:

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from app.jobs import JobRefused, JobRunner
+from tests.waiting import until
 
 
 def slow_square(x: float, seconds: float, progress) -> float:
@@ -204,3 +205,138 @@ def test_no_job_worker_outlives_the_server(stop):
         if server.poll() is None:
             server.kill()
             server.wait()
+
+
+def held(gate: threading.Event, name: str, progress) -> str:
+    """A job that runs until the test lets it finish (threads: the event is shared)."""
+    gate.wait(30)
+    return name
+
+
+def started(rec: Recorder) -> bool:
+    return "start" in rec.kinds()
+
+
+def test_the_lecture_s_job_starts_at_once_on_its_worker_whatever_the_explorers_queued():
+    """Six explorers each start a long job (one worker: one runs, five wait); the teacher's starts at
+    once, on the worker kept for the lecture, and none of the explorers' queued ones starts with it."""
+    runner = JobRunner(workers=1, per_owner=1, processes=False, lead=("shared",))
+    gate = threading.Event()
+    try:
+        explorers = [Recorder() for _ in range(6)]
+        for i, rec in enumerate(explorers):
+            runner.owner(i).submit(held, gate, f"explorer {i}", **rec.callbacks())
+        assert until(lambda: started(explorers[0]))
+        teacher = Recorder()
+        runner.owner("shared").submit(held, gate, "lecture", **teacher.callbacks())
+        assert until(lambda: started(teacher))
+        assert runner.stats() == {"running": 2, "queued": 5, "workers": 1}
+        assert not any(started(rec) for rec in explorers[1:])
+        with pytest.raises(JobRefused, match="already have a computation"):  # one at a time, in words
+            runner.owner("shared").submit(held, gate, "again")
+        gate.set()
+        assert all(rec.finished.wait(30) for rec in (*explorers, teacher))
+    finally:
+        gate.set()
+        runner.close()
+
+
+def test_without_a_free_worker_the_lecture_s_job_is_first_in_line():
+    runner = JobRunner(workers=1, per_owner=1, processes=False, lead=("shared",), reserve=0)
+    gates = {name: threading.Event() for name in ("a", "b", "c", "shared")}
+    try:
+        recs = {name: Recorder() for name in gates}
+        for name in ("a", "b", "c"):
+            runner.owner(name).submit(held, gates[name], name, **recs[name].callbacks())
+        runner.owner("shared").submit(held, gates["shared"], "shared", **recs["shared"].callbacks())
+        assert until(lambda: ("queued", 1) in recs["shared"].events)  # ahead of b and c
+        assert until(lambda: recs["c"].events[-1] == ("queued", 3))  # told it moved back a place
+        gates["a"].set()
+        assert until(lambda: started(recs["shared"]))
+        assert not started(recs["b"]) and not started(recs["c"])
+        for gate in gates.values():
+            gate.set()
+        assert all(rec.finished.wait(30) for rec in recs.values())
+    finally:
+        for gate in gates.values():
+            gate.set()
+        runner.close()
+
+
+def test_the_queue_is_round_robin_between_clients():
+    """Client a has two jobs queued before b's one: b's runs between a's (a has had its turn)."""
+    runner = JobRunner(workers=1, per_owner=3, processes=False)
+    order: list[str] = []
+
+    def note(name: str, progress) -> None:
+        order.append(name)
+
+    gate = threading.Event()
+    try:
+        first = Recorder()
+        runner.owner("a").submit(held, gate, "a0", **first.callbacks())
+        assert until(lambda: started(first))
+        last = Recorder()
+        runner.owner("a").submit(note, "a1")
+        runner.owner("a").submit(note, "a2")
+        runner.owner("b").submit(note, "b1")
+        runner.owner("c").submit(note, "c1", **last.callbacks())
+        gate.set()
+        assert until(lambda: len(order) == 4)
+        assert order == ["b1", "c1", "a1", "a2"]
+    finally:
+        gate.set()
+        runner.close()
+
+
+def test_a_student_can_withdraw_a_queued_job_and_the_others_move_up():
+    runner = JobRunner(workers=1, per_owner=1, processes=False)
+    gate = threading.Event()
+    try:
+        recs = [Recorder() for _ in range(3)]
+        jobs = [runner.owner(i).submit(held, gate, str(i), **rec.callbacks()) for i, rec in enumerate(recs)]
+        assert until(lambda: started(recs[0]) and recs[2].events[-1:] == [("queued", 2)])
+        assert not runner.owner(2).withdraw(jobs[1])  # not its job
+        assert runner.owner(1).withdraw(jobs[1]) and jobs[1].state == "cancelled"
+        assert until(lambda: recs[2].events[-1] == ("queued", 1))
+        assert not runner.owner(0).withdraw(jobs[0])  # running: not withdrawn
+        runner.owner(1).submit(held, gate, "again", **Recorder().callbacks())  # may queue again at once
+        gate.set()
+        assert recs[2].finished.wait(30) and not started(recs[1])
+    finally:
+        gate.set()
+        runner.close()
+
+
+@pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
+def test_a_student_in_line_sees_their_place_and_can_leave_the_queue(served):
+    """Over a real websocket: with every worker busy, the lab says the place in line and shows "Leave
+    the queue"; pressing it takes the job out (it never starts) and says so."""
+    from app.bench.load import HEAVY_BUTTONS, ready_client
+    from tests.aio import run_async
+
+    busy = [Recorder() for _ in range(served.jobs.workers)]
+
+    async def scenario() -> None:
+        client = await ready_client(f"ws://127.0.0.1:{served.server.get_port()}")
+        try:
+            for i, rec in enumerate(busy):  # every worker taken by other clients for a while
+                served.jobs.owner(f"other-{i}").submit(slow_square, 1.0, 8.0, **rec.callbacks())
+            assert until(lambda: all(started(rec) for rec in busy), timeout=30)
+            leave = client.find("GuiButtonMessage", "Leave the queue")
+            assert client.elements[leave].props.get("visible") is False
+            await client.send(client.find("GuiButtonMessage", HEAVY_BUTTONS["run"]), True)
+            await client.wait_for(lambda: client.elements[leave].props.get("visible") is True, 20)
+            said = [e.text for e in client.elements.values() if "in line" in e.text]
+            assert said and "Queued: number 1 in line" in said[0]
+            assert served.jobs.stats()["queued"] == 1
+            await client.send(leave, True)
+            await client.wait_for(
+                lambda: any("You left the queue" in e.text for e in client.elements.values()), 20
+            )
+            assert served.jobs.stats()["queued"] == 0 and client.elements[leave].props.get("visible") is False
+        finally:
+            await client.close()
+
+    run_async(scenario())
+    assert all(rec.finished.wait(30) for rec in busy)

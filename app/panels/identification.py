@@ -255,6 +255,8 @@ class IdentificationPanel:
             self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
             self.gui_progress = gui.add_progress_bar(0.0, animated=False)
             self.notice = Notice(gui)  # may quote what was typed: plain text
+            # Shown while this client's job waits for a worker (its place is said above).
+            self.gui_leave = gui.add_button("Leave the queue", icon=viser.Icon.X, visible=False)
         with gui.add_folder("Results"):
             self.gui_results = gui.add_html("")
             self.gui_essential = gui.add_html("")
@@ -298,6 +300,7 @@ class IdentificationPanel:
             self.closed_loop = ClosedLoopSection(gui, lambda: self._start(job="compare"))
         self.gui_design.on_click(lambda _: self._start(design_only=True))
         self.gui_run.on_click(lambda _: self._start(design_only=False))
+        self.gui_leave.on_click(lambda _: self._leave_queue())
         self.gui_joint.on_update(lambda _: self._plot_derivatives())
         self.gui_csv.on_click(self._download_csv)
         self.gui_json.on_click(self._download_json)
@@ -447,7 +450,7 @@ class IdentificationPanel:
             b.value = 0.0
         try:
             self._job = self.jobs.submit(
-                fn, *args, on_queued=self._queued, on_start=lambda: self.say("Starting…"),
+                fn, *args, on_queued=self._queued, on_start=self._started,
                 on_progress=progress, on_done=done, on_error=failed,
             )  # fmt: skip
         except JobRefused as exc:
@@ -460,8 +463,23 @@ class IdentificationPanel:
 
     def _queued(self, place: int) -> None:
         self.say(f"Queued: number {place} in line for the server's lab workers…")
+        self.gui_leave.visible = True  # hidden again when it starts, ends or leaves
+
+    def _started(self) -> None:
+        self.gui_leave.visible = False
+        self.say("Starting…")
+
+    def _leave_queue(self) -> None:
+        """The student gives up their place: the job is taken out of the queue before it starts."""
+        job = self._job
+        self.gui_leave.visible = False
+        if job is not None and self.jobs.withdraw(job):
+            self.say("You left the queue: nothing was computed.")
+            self._set_busy(False)
 
     def _set_busy(self, busy: bool) -> None:
+        if not busy:
+            self.gui_leave.visible = False
         buttons = (self.gui_design, self.monte_carlo.gui_run, self.closed_loop.gui_run)
         for button in (*buttons, self.recording.gui_identify, self.recording.gui_load, self.gui_run):
             button.disabled = busy  # the run button last: once it is enabled, all of them are
