@@ -223,8 +223,8 @@ class IdleExitPool(Executor):
 
 def install(server: viser.ViserServer, pool: IdleExitPool | None = None) -> IdleExitPool:
     """Run ``server``'s callbacks in ``pool`` (an :class:`IdleExitPool` by default); call it right
-    after making the server, before a client connects. viser's own pool is shut down (it has started
-    no thread: a ThreadPoolExecutor starts them at its first task)."""
+    after making the server. A client that connected before (viser answers as soon as it is made) and
+    took viser's own pool is served by ``pool`` too: that pool's ``submit`` is ``pool``'s."""
     pool = pool or IdleExitPool()
     old = server._thread_executor
     if not isinstance(old, ThreadPoolExecutor):
@@ -232,5 +232,9 @@ def install(server: viser.ViserServer, pool: IdleExitPool | None = None) -> Idle
     server._thread_executor = pool  # type: ignore[assignment]
     for api in (server.gui, server.scene):
         api._thread_executor = pool  # type: ignore[assignment]
-    old.shutdown(wait=False)
+    # viser serves pages from inside ViserServer(): a tab that connected before this line has APIs that
+    # hold the old pool (its callbacks failed: "cannot schedule new futures after shutdown", its sliders
+    # dead). Whatever holds the old pool submits to this one; it has started no thread of its own.
+    old.submit = pool.submit  # type: ignore[method-assign]
+    old.shutdown(wait=False)  # any thread it started leaves
     return pool

@@ -214,3 +214,20 @@ def test_a_client_s_repeated_callback_replaces_the_one_waiting_and_connects_are_
     finally:
         gate.set()
         pool.shutdown()
+
+
+def test_a_tab_that_took_viser_s_own_pool_before_the_install_is_served_by_the_new_one():
+    """viser answers pages from inside ViserServer(), before install() runs: a tab connecting in that
+    moment keeps viser's own pool in its APIs (its callbacks then failed, "cannot schedule new futures
+    after shutdown", and its sliders were dead). What it submits runs in the installed pool."""
+    from app.bench.chromium import free_port
+    from app.callback_pool import install
+
+    server = viser.ViserServer(port=free_port(), verbose=False)
+    try:
+        early = server._thread_executor  # what a client made in that moment holds
+        pool = install(server, IdleExitPool(name="t-early"))
+        name = early.submit(lambda: threading.current_thread().name).result(5)
+        assert name.startswith("t-early-") and server._thread_executor is pool
+    finally:
+        server.stop()
