@@ -34,6 +34,7 @@ from viser import _messages
 import lessons
 
 from .broadcast import share_encodings
+from .presence import ClientGone
 from .safe_text import Notice, text_html
 
 if TYPE_CHECKING:
@@ -44,6 +45,7 @@ TEACH_PATH = "/teach/"
 MIN_TOKEN = 16  # characters: secrets.token_urlsafe(24) gives 32
 NOT_STARTED = "The lecture has not started (the teacher is not connected)."
 PAUSED = "The lecture is paused (the teacher is not connected)."
+EXPLORE_AGAIN = 5.0  # s after "Back to the lecture" before "Explore on my own" is enabled again
 RELAY_TICK = 0.05  # s between the relay's looks at what each client has received
 TAB_FALLBACK = 0.4  # s between the tab group sent with one tab and whole again (pages render between)
 
@@ -112,6 +114,7 @@ class Member:
     roots: list[Any] = field(default_factory=list)  # that view's top-level GUI elements
     busy: threading.Lock = field(default_factory=threading.Lock)  # held while its view is built or closed
     recalled: bool = False  # brought back by the teacher while its view was being built
+    calm_until: float = 0.0  # time.monotonic() before which it may not explore again
     ui: dict[str, Any] = field(default_factory=dict)
 
     @property
@@ -395,7 +398,7 @@ class Lecture:
         if member is None or member.teacher or not member.busy.acquire(blocking=False):
             return False
         try:
-            if member.view is not None:
+            if member.view is not None or time.monotonic() < member.calm_until:
                 return False
             self._hold_buttons(member)
             return self._explore(client_id, member)
@@ -418,6 +421,8 @@ class Lecture:
             pick = self.view.lessons.gui_pick.value
             if view.lessons.gui_pick.value != pick:
                 view.lessons.gui_pick.value = pick  # the lesson the lecture has open
+        except ClientGone:  # the tab left: what was built is closed
+            roots = []
         except Exception:
             log.exception("lecture: building an explorer's view failed")
             roots = []
@@ -467,10 +472,31 @@ class Lecture:
             except Exception:
                 log.debug("lecture: scene reset failed", exc_info=True)
             self._show_lecture(member, True)
+            self._calm(member)
         finally:
             member.busy.release()
             self._changed()
         return True
+
+    def _calm(self, member: Member) -> None:
+        """ "Explore on my own" stays disabled a few seconds after coming back: the whole hall waits while
+        the server builds a view, and a script could ask for one after the other for ever (the gate
+        refuses a disabled button's click)."""
+        member.calm_until = time.monotonic() + EXPLORE_AGAIN
+        button = member.ui.get("explore")
+        if button is None:
+            return
+        button.disabled = True
+
+        def enable() -> None:
+            with self._lock:
+                here = self._members.get(member.client.client_id) is member
+            if here and not button._impl.removed:
+                button.disabled = False
+
+        timer = threading.Timer(EXPLORE_AGAIN, enable)
+        timer.daemon = True
+        timer.start()
 
     @staticmethod
     def _hold_buttons(member: Member) -> None:

@@ -330,6 +330,13 @@ class App:
         self.server.stop()
 
 
+def lecture_first(lecture_view: ArmView) -> bool:
+    """Between the stages of an explorer's build: let a change of the lecture render first (its hall
+    waits for it; the explorer's page can wait a moment). Always True: the build goes on."""
+    lecture_view.session.wait_rendered(timeout=1.0)
+    return True
+
+
 def check_port_free(host: str, port: int) -> None:
     """Raise OSError with a clear message if ``host:port`` cannot be bound (viser would silently move)."""
     with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_STREAM) as sock:
@@ -431,6 +438,7 @@ def start(
                     client.atomic,
                     jobs=jobs.owner(client.client_id),
                     on_checked=app.lecture.record,
+                    still=lambda: lecture_first(lecture_view) and connected(server, client),
                 )
                 own.apply(state)  # its controls show the copy too
                 return own

@@ -176,7 +176,9 @@ def handles(member) -> tuple[int, ...]:
     )
 
 
-def test_explore_and_back_leave_nothing_behind(served):
+def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
+    monkeypatch.setattr(lecture_mod, "EXPLORE_AGAIN", 0.3)  # the cool-down after Back, short here
+
     async def scenario() -> None:
         await quiet(served)
         lead = await teacher(served)
@@ -210,7 +212,7 @@ def test_explore_and_back_leave_nothing_behind(served):
             await student.wait_for(lambda: _shown(student, "Back to the lecture"), 10)  # as a person waits
             await student.send(back, True)
             await until(lambda: served.lecture.explorers() == [] and served.lecture.counts()[2] == 0)
-            await student.wait_for(lambda: _shown(student, "Explore on my own"), 10)
+            await student.wait_for(lambda: _enabled(student, "Explore on my own"), 10)
         await until(lambda: handles(member) == baseline[4])  # every element and node of its view removed
         await until(lambda: our_threads() == baseline[0])
         await until(lambda: alive(ArmView) == baseline[1] and alive(Session) == baseline[2])
@@ -240,6 +242,11 @@ def test_bring_everyone_back_and_the_counts_the_teacher_sees(served):
         await quiet(served)
 
     run_async(scenario())
+
+
+def _enabled(client: ViserClient, label: str) -> bool:
+    props = client.elements[client.find("GuiButtonMessage", label)].props
+    return props.get("visible") is True and props.get("disabled") is False
 
 
 def _shown(client: ViserClient, label: str) -> bool:
@@ -408,7 +415,18 @@ def test_a_click_while_a_view_is_built_returns_at_once_and_the_hidden_buttons_ar
         await student.wait_for(lambda: student.elements[back].props.get("visible") is True, 10)
         await student.send(back, True)  # shown now: it brings the student back
         await until(lambda: served.lecture.explorers() == [] and served.lecture.counts() == (1, 1, 0))
-        await student.wait_for(lambda: student.elements[explore].props.get("visible") is True, 10)
+        # "Explore on my own" shows again, disabled for a few seconds (a view costs the hall a second
+        # of the server's CPU): a click meanwhile is refused, and after it the button works again.
+        await student.wait_for(lambda: _shown(student, "Explore on my own"), 10)
+        assert student.elements[explore].props.get("disabled") is True
+        disabled = sum(1 for c, _, why in served.gate.recent if c == cid and why == "disabled")
+        await student.send(explore, True)
+        await until(
+            lambda: sum(1 for c, _, w in served.gate.recent if c == cid and w == "disabled") > disabled
+        )
+        await student.wait_for(lambda: _enabled(student, "Explore on my own"), 10)
+        await student.send(explore, True)
+        await until(lambda: served.lecture.explorers() == [cid])
         await asyncio.gather(student.close(), lead.close())
         await quiet(served)
 
