@@ -7,9 +7,9 @@ every other tab's slider to a crawl), and reports progress through a callback. T
 - runs at most ``workers`` jobs at once on the server, at most ``per_owner`` for one owner (a client,
   or everyone together with ``--shared``); more is refused with a message, not queued for ever;
 - runs the ``lead`` owners' jobs (the lecture's) first, on a worker of their own when the others are
-  busy (``reserve``): six explorers' Monte Carlo runs once held the teacher's lab run sixth in line,
-  not started 120 s later. Reserving a worker rather than stopping a student's running job keeps every
-  student's work (minutes of it, for a 2000-repetition Monte Carlo); it costs an idle process;
+  busy (``reserve``): the explorers' Monte Carlo runs once held the teacher's lab run behind all of
+  theirs. Reserving a worker rather than stopping a student's running job keeps every student's work
+  (a long Monte Carlo would start again from nothing); it costs an idle process;
 - keeps the others in a queue fair between owners (round robin: the next job is of the owner with the
   fewest running, then the one served longest ago), tells each queued job its place in line, and lets
   an owner withdraw a queued job (``Owner.withdraw``);

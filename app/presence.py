@@ -2,12 +2,12 @@
 
 viser 1.1.1 sees a tab close in its event loop at once (the websocket's state, then its message buffer
 marked done), but runs the app's disconnect callback in the callback pool, behind every callback queued
-before it. A script that opens 300 tabs and closes each at once had the server build 300 whole views
-(1-3 s of CPU each under load) for tabs long gone, the other tabs' sliders waiting seconds behind
-them. So a view is built only for a client that is still connected, checked again between its heavy
-stages (:func:`connected`), and one address has at most ``per_address`` views built at once; its
-other tabs wait in its own line, holding no thread, and each is built when its turn comes, if its tab
-is still open then (:class:`Builds`).
+before it. A script that opens hundreds of tabs and closes each at once had the server build a whole
+view for every one of them, long gone, while the other tabs' sliders waited behind the builds. So a
+view is built only for a client that is still connected, checked again between its heavy stages
+(:func:`connected`), and one address has at most ``per_address`` views built at once; its other tabs
+wait in its own line, holding no thread, and each is built when its turn comes, if its tab is still
+open then (:class:`Builds`).
 """
 
 from __future__ import annotations
