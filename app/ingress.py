@@ -8,15 +8,18 @@ message passes here first, whichever panel it is for:
 
 - a message type the app does not use is refused: viser's share-tunnel request among them (a
   classroom server never publishes itself), forms, scene clicks;
-- a GUI update may only carry a ``value``, for an input the page can edit and that is not disabled,
-  checked against the handle's own bounds: a number finite and within ``min``/``max`` (an integer
-  where the value is one), a choice among ``options``, text of at most ``Limits.max_text`` characters,
-  a button's ``True``. viser itself would set any attribute named in the message;
+- a GUI update may only carry a ``value``, for an input the page can edit and that is neither disabled
+  nor hidden (itself or a folder it is in: "Back to the lecture" while following), checked against
+  the handle's own bounds: a number finite and within ``min``/``max`` (an integer where the value is
+  one), a choice among ``options``, text of at most ``Limits.max_text`` characters, a button's
+  ``True``. viser itself would set any attribute named in the message;
 - numbers in a camera message are finite; a localStorage answer is text; a capture's answer (the page
   answers ``app.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
 - an upload is for an upload button the page shows (not disabled), of a declared size within
   ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client (a button's own,
   smaller limit is ``app.uploads``');
+- one address has at most ``Limits.max_connections_per_address`` tabs open (a script opening
+  thousands is closed with 1013); its views are built a few at a time (``app.presence``);
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
   its connection (websockets' own limit, lowered from viser's 50 MB);
@@ -84,6 +87,7 @@ class Limits:
     upload_burst: float = 160.0  # ...10 MB in a burst
     upload_budget_bytes: int = UPLOAD_BUDGET_BYTES  # all open uploads of the server, declared
     upload_idle_s: float = UPLOAD_IDLE_S  # an upload with no part for this long is dropped
+    max_connections_per_address: int = 200  # open websockets of one address (a lab room's NAT: 1 each)
 
 
 class TokenBucket:
@@ -114,10 +118,34 @@ def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str 
     impl = handle._impl
     if getattr(impl.props, "disabled", False):  # the props: the handle's own lookup is much slower
         return "disabled"
+    if hidden(handle):
+        return "hidden"
     new = updates["value"]
     if isinstance(handle, viser.GuiButtonHandle):
         return None if new is True else "a button sends true"
     return value_refusal(handle, impl.value, new, limits)
+
+
+def hidden(handle: Any, depth: int = 64) -> bool:
+    """Whether ``handle`` or a folder, tab group or panel it sits in is hidden (``visible`` false): the
+    page shows no such control, so nobody clicks it (a script may). Tabs are followed to their group."""
+    for _ in range(depth):
+        impl = getattr(handle, "_impl", None)
+        if impl is None:  # a tab (viser's GuiTabHandle has no props): its group decides
+            handle = getattr(handle, "_parent", None)
+            if handle is None:
+                return False
+            continue
+        if getattr(impl.props, "visible", True) is False:
+            return True
+        parent = getattr(impl, "parent_container_id", "root")
+        if parent == "root":
+            return False
+        try:
+            handle = impl.gui_api._resolve_container_handle(parent)
+        except KeyError:  # its container is gone (being removed)
+            return False
+    return False
 
 
 def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | None:
@@ -205,6 +233,8 @@ class Gate:
         self.server, self.limits, self.check_origin = server, limits, check_origin
         self.refused: Counter[str] = Counter()  # reason kind -> count
         self.paths: dict[int, str] = {}  # client -> its websocket's request path (the lecture's token)
+        self.addresses: dict[int, str] = {}  # client -> the address it connected from (counted below)
+        self.per_address: Counter[str] = Counter()  # open connections of each address
         # In lecture mode: whether a client may change the GUI every client shares (the teacher may),
         # and what to call (in the event loop, with the client's id) when a client's input is let in.
         self.may_change_server_gui: Callable[[int], bool] | None = None
@@ -243,6 +273,13 @@ class Gate:
             self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
             await connection.close(1008, "this page's origin may not connect")
             return
+        address = str(connection.remote_address[0]) if connection.remote_address else "?"
+        if self.per_address[address] >= self.limits.max_connections_per_address:
+            self._refuse(client_id, "address", f"{address} has {self.per_address[address]} tabs open")
+            await connection.close(1013, "too many tabs open from this address: close some and reload")
+            return
+        self.per_address[address] += 1
+        self.addresses[client_id] = address
         connection.protocol.max_message_size = self.limits.max_message_bytes
         self._send[client_id] = conn.queue_message
         conn.queue_message = self.route(conn.queue_message)  # the client's own GUI's acknowledgements
@@ -370,6 +407,11 @@ class Gate:
         self._send.pop(conn.client_id, None)
         self.transfers.leave(conn.client_id)
         self.paths.pop(conn.client_id, None)
+        address = self.addresses.pop(conn.client_id, None)
+        if address is not None:
+            self.per_address[address] -= 1
+            if self.per_address[address] <= 0:
+                del self.per_address[address]
 
     def _refuse(self, client_id: int, kind: str, why: str) -> None:
         self.refused[kind] += 1
