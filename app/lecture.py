@@ -472,8 +472,8 @@ class Lecture:
                 member.client.scene.reset()  # the lecture's nodes of the same names show again
             except Exception:
                 log.debug("lecture: scene reset failed", exc_info=True)
+            self._calm(member)  # disabled before it shows: the page never offers a click the gate refuses
             self._show_lecture(member, True)
-            self._calm(member)
         finally:
             member.busy.release()
             self._changed()
