@@ -8,7 +8,6 @@ import asyncio
 import gc
 import math
 import threading
-import time
 
 import pytest
 
@@ -23,6 +22,7 @@ from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
 from app.server import ArmView, start
 from app.session import Session
 from tests.aio import run_async
+from tests.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 TOKEN = "lecture-test-token-Zq81xA"
@@ -44,17 +44,9 @@ async def teacher(app) -> ViserClient:
     return await ready_client(f"{base(app)}/teach/{TOKEN}")
 
 
-async def until(predicate, timeout: float = 20.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise TimeoutError("condition not reached")
-        await asyncio.sleep(0.05)
-
-
 async def quiet(app) -> None:
     """Every client's connect and disconnect callbacks have run (nobody connected)."""
-    await until(lambda: app.lecture.counts() == (0, 0, 0) and not app.lecture._gone)
+    await eventually(lambda: app.lecture.counts() == (0, 0, 0) and not app.lecture._gone)
 
 
 def status_text(client: ViserClient, app) -> str:
@@ -78,7 +70,7 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
         follower = await ready_client(base(served))
         guesser = await ready_client(f"{base(served)}/teach/{TOKEN[:-1]}X")  # a wrong token: a follower
         lead = await teacher(served)
-        await until(lambda: served.lecture.counts() == (1, 2, 0))
+        await eventually(lambda: served.lecture.counts() == (1, 2, 0))
         slider = lead.find("GuiSliderMessage", THETA1)
         # Followers' controls are disabled on their page, the teacher's are not.
         await follower.wait_for(lambda: follower.elements[slider].props.get("disabled") is True, 10)
@@ -90,7 +82,7 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
         refused = sum(1 for _, _, why in served.gate.recent if why == "only the teacher changes the lecture")
         for intruder in (follower, guesser):
             await intruder.send(slider, 90.0)  # a crafted message: the page would not send it
-        await until(
+        await eventually(
             lambda: (
                 sum(1 for _, _, w in served.gate.recent if w == "only the teacher changes the lecture")
                 == refused + 2
@@ -138,14 +130,14 @@ def test_the_token_is_nowhere_in_what_a_follower_receives(served, monkeypatch):
         lead = await teacher(served)
         monkeypatch.setattr(viser_client, "decode_window", recording)
         follower = await ready_client(base(served))
-        await until(lambda: served.lecture.counts() == (1, 1, 0))
+        await eventually(lambda: served.lecture.counts() == (1, 1, 0))
         slider = lead.find("GuiSliderMessage", THETA1)
         await lead.send(slider, 45.0)  # the lecture moves; the follower explores and comes back
         await follower.send(follower.find("GuiButtonMessage", "Explore on my own"), True)
-        await until(lambda: served.lecture.explorers() != [])
+        await eventually(lambda: served.lecture.explorers() != [])
         await follower.wait_for(lambda: _shown(follower, "Back to the lecture"), 10)
         await follower.send(follower.find("GuiButtonMessage", "Back to the lecture"), True)
-        await until(lambda: served.lecture.counts() == (1, 1, 0))
+        await eventually(lambda: served.lecture.counts() == (1, 1, 0))
         await asyncio.sleep(0.5)
         await asyncio.gather(follower.close(), lead.close())
         await quiet(served)
@@ -184,7 +176,7 @@ def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
         lead = await teacher(served)
         slider = lead.find("GuiSliderMessage", THETA1)
         await lead.send(slider, 60.0)
-        await until(lambda: served.lecture.view.session.state.q[0] > 1.0)
+        await eventually(lambda: served.lecture.view.session.state.q[0] > 1.0)
         student = await ready_client(base(served))
         await asyncio.sleep(1.0)
         (member,) = [m for m in served.lecture._members.values() if not m.teacher]
@@ -193,12 +185,12 @@ def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
         back = student.find("GuiButtonMessage", "Back to the lecture")
         for cycle in range(4):
             await student.send(explore, True)
-            await until(lambda: served.lecture.explorers() != [])
+            await eventually(lambda: served.lecture.explorers() != [])
             (cid,) = served.lecture.explorers()
             own = served.lecture._members[cid].view
             assert own is not None and own.session.state.q == served.lecture.view.session.state.q
             if cycle == 0:  # the explorer's own slider moves its own arm, not the lecture's
-                await until(lambda: len(student.elements) > baseline[3] + 50)
+                await eventually(lambda: len(student.elements) > baseline[3] + 50)
                 mine = [
                     u
                     for u, e in student.elements.items()
@@ -206,16 +198,16 @@ def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
                 ]
                 assert len(mine) == 1
                 await student.send(mine[0], 10.0)
-                await until(lambda own=own: math.isclose(own.session.state.q[0], math.radians(10.0)))
+                await eventually(lambda own=own: math.isclose(own.session.state.q[0], math.radians(10.0)))
                 assert math.isclose(served.lecture.view.session.state.q[0], math.radians(60.0))
             del own  # this test's own reference to it
             await student.wait_for(lambda: _shown(student, "Back to the lecture"), 10)  # as a person waits
             await student.send(back, True)
-            await until(lambda: served.lecture.explorers() == [] and served.lecture.counts()[2] == 0)
+            await eventually(lambda: served.lecture.explorers() == [] and served.lecture.counts()[2] == 0)
             await student.wait_for(lambda: _enabled(student, "Explore on my own"), 10)
-        await until(lambda: handles(member) == baseline[4])  # every element and node of its view removed
-        await until(lambda: our_threads() == baseline[0])
-        await until(lambda: alive(ArmView) == baseline[1] and alive(Session) == baseline[2])
+        await eventually(lambda: handles(member) == baseline[4])  # every element and node of its view removed
+        await eventually(lambda: our_threads() == baseline[0])
+        await eventually(lambda: alive(ArmView) == baseline[1] and alive(Session) == baseline[2])
         await asyncio.gather(student.close(), lead.close())
         await quiet(served)
 
@@ -279,7 +271,7 @@ def test_counts_per_exercise_come_from_the_checkers_verdicts(served):
             await student.send(box, text)
             await student.send(check, "Check")
             await asyncio.sleep(0.3)
-        await until(lambda: served.lecture.tally.row(exercise.id)[0] == before + 3)
+        await eventually(lambda: served.lecture.tally.row(exercise.id)[0] == before + 3)
         table = lead.find("GuiHtmlMessage", contains="commonest mistake")
         row = f'data-exercise="{exercise.id}"'
         await lead.wait_for(lambda: f"<td>{before + 3}</td>" in _row(lead, table, row), 10)
@@ -383,22 +375,22 @@ def test_a_click_while_a_view_is_built_returns_at_once_and_the_hidden_buttons_ar
         await quiet(served)
         lead = await teacher(served)
         student = await ready_client(base(served))
-        await until(lambda: served.lecture.counts() == (1, 1, 0))
+        await eventually(lambda: served.lecture.counts() == (1, 1, 0))
         (cid,) = [c for c, m in served.lecture._members.items() if not m.teacher]
         member = served.lecture._members[cid]
         explore = student.find("GuiButtonMessage", "Explore on my own")
         back = student.find("GuiButtonMessage", "Back to the lecture")
         refused = hidden_refusals()
         await student.send(back, True)  # hidden while following: refused by the gate
-        await until(lambda: hidden_refusals() == refused + 1)
+        await eventually(lambda: hidden_refusals() == refused + 1)
         served.lecture._build = slow_build
         try:
             await student.send(explore, True)
-            await until(lambda: member.busy.locked())
+            await eventually(lambda: member.busy.locked())
             await student.wait_for(lambda: student.elements[explore].props.get("visible") is False, 10)
             for i in range(30):  # as fast as the gate lets them in: every one refused, none queued
                 await student.send(explore if i % 2 else back, True)
-            await until(lambda: hidden_refusals() == refused + 31)
+            await eventually(lambda: hidden_refusals() == refused + 31)
             assert served.callbacks.held(cid) == (1, 0)  # only the build, in one thread
             # A click that reached the lecture anyway (a message the gate let in just before the
             # buttons went) returns without waiting for the build, which is still under way.
@@ -406,27 +398,27 @@ def test_a_click_while_a_view_is_built_returns_at_once_and_the_hidden_buttons_ar
             for click in (served.lecture.explore, served.lecture.back):
                 thread = threading.Thread(target=lambda click=click: results.append(click(cid)))
                 thread.start()
-                await until(lambda thread=thread: not thread.is_alive(), timeout=5)
+                await eventually(lambda thread=thread: not thread.is_alive(), timeout=5)
             assert results == [False, False] and member.busy.locked()
         finally:
             release.set()
             served.lecture._build = build
-        await until(lambda: served.lecture.explorers() == [cid])
+        await eventually(lambda: served.lecture.explorers() == [cid])
         await student.wait_for(lambda: student.elements[back].props.get("visible") is True, 10)
         await student.send(back, True)  # shown now: it brings the student back
-        await until(lambda: served.lecture.explorers() == [] and served.lecture.counts() == (1, 1, 0))
+        await eventually(lambda: served.lecture.explorers() == [] and served.lecture.counts() == (1, 1, 0))
         # "Explore on my own" shows again, disabled for a few seconds (a view costs the hall a second
         # of the server's CPU): a click meanwhile is refused, and after it the button works again.
         await student.wait_for(lambda: _shown(student, "Explore on my own"), 10)
         assert student.elements[explore].props.get("disabled") is True
         disabled = sum(1 for c, _, why in served.gate.recent if c == cid and why == "disabled")
         await student.send(explore, True)
-        await until(
+        await eventually(
             lambda: sum(1 for c, _, w in served.gate.recent if c == cid and w == "disabled") > disabled
         )
         await student.wait_for(lambda: _enabled(student, "Explore on my own"), 10)
         await student.send(explore, True)
-        await until(lambda: served.lecture.explorers() == [cid])
+        await eventually(lambda: served.lecture.explorers() == [cid])
         await asyncio.gather(student.close(), lead.close())
         await quiet(served)
 

@@ -5,7 +5,6 @@ a success: what became of it is said beside the button."""
 
 from __future__ import annotations
 
-import asyncio
 import time
 
 import numpy as np
@@ -13,6 +12,7 @@ import pytest
 
 from app.bench.chromium import free_port
 from app.bench.load import ready_client
+from app.bench.uploads import send_part, start_upload
 from app.bench.viser_client import ViserClient
 from app.ingress import UPLOAD_CHUNK, Limits
 from app.server import start
@@ -20,6 +20,7 @@ from app.transfers import toast_id
 from dynamics.identification import csv_text, make_trajectory, measure, sample_times
 from dynamics.identification.pipeline import LabConfig
 from tests.aio import run_async
+from tests.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 TOKEN = "uploads-test-token-Hq2Zk7"
@@ -34,29 +35,6 @@ def recording_bytes() -> bytes:
     content = csv_text(data).encode()
     assert UPLOAD_CHUNK < len(content) <= 2 * UPLOAD_CHUNK
     return content
-
-
-async def until(predicate, timeout: float = 20.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise TimeoutError("condition not reached")
-        await asyncio.sleep(0.02)
-
-
-async def send_start(client: ViserClient, button: str, transfer: str, size: int, name: str = "") -> None:
-    await client.send_raw({
-        "type": "FileTransferStartUpload", "source_component_uuid": button, "transfer_uuid": transfer,
-        "filename": name or f"{transfer}.csv", "mime_type": "text/csv",
-        "part_count": -(-size // UPLOAD_CHUNK), "size_bytes": size,
-    })  # fmt: skip
-
-
-async def send_part(client: ViserClient, button: str, transfer: str, index: int, content: bytes) -> None:
-    await client.send_raw({
-        "type": "FileTransferPart", "source_component_uuid": button, "transfer_uuid": transfer,
-        "part_index": index, "content": content[index * UPLOAD_CHUNK : (index + 1) * UPLOAD_CHUNK],
-    })  # fmt: skip
 
 
 def acks(log: list[dict]) -> list[dict]:
@@ -100,21 +78,21 @@ def test_a_follower_cannot_write_into_the_leads_upload_nor_hear_of_it(hall):
             button = lead.find("GuiUploadButtonMessage", BUTTON)
             assert other.find("GuiUploadButtonMessage", BUTTON) == button  # the hall's one button
             transfer = "lead-transfer-1"
-            await send_start(lead, button, transfer, len(content), "lead.csv")
+            await start_upload(lead, button, transfer, len(content), "lead.csv")
             await send_part(lead, button, transfer, 0, content)
-            await until(lambda: len(acks(heard_by_lead)) == 1)
+            await eventually(lambda: len(acks(heard_by_lead)) == 1)
             # The follower knows the id (in viser it was told it) and sends the file's rest, then all of it.
             for index in (1, 0):
                 await send_part(other, button, transfer, index, evil)
             refused = lambda: [w for _, k, w in app.gate.recent if k == "FileTransferPart"]  # noqa: E731
             states = app.server.gui._current_file_upload_states
-            await until(lambda: len(refused()) >= 2 or 1 in states.get(transfer, {}).get("parts", {}))
+            await eventually(lambda: len(refused()) >= 2 or 1 in states.get(transfer, {}).get("parts", {}))
             await send_part(lead, button, transfer, 1, content)
             upload = section.gui_upload
-            await until(lambda: upload.value is not None and upload.value.name == "lead.csv")
+            await eventually(lambda: upload.value is not None and upload.value.name == "lead.csv")
             assert upload.value.content == content  # the lab reads the lead's bytes
             assert "another client's upload" in refused()
-            await until(lambda: section.upload_notice.text.startswith("✓ lead.csv: 10000 samples"), 60)
+            await eventually(lambda: section.upload_notice.text.startswith("✓ lead.csv: 10000 samples"), 60)
             assert [a["transferred_bytes"] for a in acks(heard_by_lead)] == [UPLOAD_CHUNK, len(content)]
             assert acks(heard_by_other) == []  # the follower never hears of the lead's transfer
         finally:
@@ -138,16 +116,16 @@ def test_a_start_with_an_id_under_way_is_refused(hall):
         try:
             button = lead.find("GuiUploadButtonMessage", BUTTON)
             before = said()
-            await send_start(lead, button, "lead-transfer-2", 3 * UPLOAD_CHUNK)
-            await send_start(other, button, "lead-transfer-2", 10)
-            await until(lambda: said() > before)
+            await start_upload(lead, button, "lead-transfer-2", 3 * UPLOAD_CHUNK)
+            await start_upload(other, button, "lead-transfer-2", 10)
+            await eventually(lambda: said() > before)
             state = app.server.gui._current_file_upload_states["lead-transfer-2"]
             assert state["total_bytes"] == 3 * UPLOAD_CHUNK and state["filename"] == "lead-transfer-2.csv"
             assert app.gate.transfers.held_bytes == 3 * UPLOAD_CHUNK
         finally:
             await lead.close()
             await other.close()
-        await until(lambda: app.gate.transfers.held_bytes == 0)  # the lead left: its upload goes with it
+        await eventually(lambda: app.gate.transfers.held_bytes == 0)  # the lead left: its upload goes with it
 
     run_async(scenario())
 
@@ -169,7 +147,7 @@ def tabs():
 async def tab(app) -> tuple[ViserClient, object]:
     known = set(app.views)
     client = await ready_client(f"ws://127.0.0.1:{app.server.get_port()}")
-    await until(lambda: bool(set(app.views) - known))
+    await eventually(lambda: bool(set(app.views) - known))
     (view_id,) = set(app.views) - known
     return client, app.views[view_id]
 
@@ -186,7 +164,7 @@ def test_stalled_uploads_are_dropped_and_a_start_beyond_the_budget_is_refused_in
             started = time.monotonic()
             for i, (client, _) in enumerate(clients[:2]):
                 button = client.find("GuiUploadButtonMessage", BUTTON)
-                await send_start(client, button, f"stall-{i}", STALLED, "slow.csv")
+                await start_upload(client, button, f"stall-{i}", STALLED, "slow.csv")
                 for index in range(9):
                     await send_part(client, button, f"stall-{i}", index, blob)
             guis = [view.identification.gui for _, view in clients]
@@ -195,37 +173,37 @@ def test_stalled_uploads_are_dropped_and_a_start_beyond_the_budget_is_refused_in
                 states = [s for gui in guis for s in gui._current_file_upload_states.values()]
                 return sum(len(p) for s in states for p in s["parts"].values())
 
-            await until(lambda: held() == 2 * 9 * UPLOAD_CHUNK)
+            await eventually(lambda: held() == 2 * 9 * UPLOAD_CHUNK)
             assert transfers.held_bytes == 2 * STALLED
             # A third start would pass the budget: refused, said beside its button, the page's upload ended.
             third, third_view = clients[2]
             button = third.find("GuiUploadButtonMessage", BUTTON)
-            await send_start(third, button, "third", 1_000_000, "mine.csv")
+            await start_upload(third, button, "third", 1_000_000, "mine.csv")
             notice = third_view.identification.recording.upload_notice
-            await until(lambda: "the server is receiving other files just now" in notice.text)
+            await eventually(lambda: "the server is receiving other files just now" in notice.text)
             assert (
                 notice.text.startswith("⚠️ mine.csv was not taken") and "Try again in a minute" in notice.text
             )
             ended = ["RemoveNotificationMessage", "FileTransferPartAck"]
-            await until(lambda: [m.get("type") for m in heard[2][-2:]] == ended)
+            await eventually(lambda: [m.get("type") for m in heard[2][-2:]] == ended)
             assert (
                 heard[2][-2]["uuid"] == toast_id("third") and heard[2][-1]["transferred_bytes"] == 1_000_000
             )
             # The stalled ones are dropped after IDLE s: the memory is freed and each page told.
-            await until(lambda: transfers.held_bytes == 0 and held() == 0, 10 * IDLE)
+            await eventually(lambda: transfers.held_bytes == 0 and held() == 0, 10 * IDLE)
             assert time.monotonic() - started >= IDLE and transfers.stalled >= 2
             for (_, view), log in zip(clients[:2], heard[:2], strict=True):
                 said = view.identification.recording.upload_notice.text
                 assert "slow.csv stopped arriving (9 of 10 parts" in said and "Nothing was loaded" in said
                 assert not view.identification.gui._current_file_upload_states
-                await until(lambda log=log: acks(log) and acks(log)[-1]["transferred_bytes"] == STALLED)
+                await eventually(lambda log=log: acks(log) and acks(log)[-1]["transferred_bytes"] == STALLED)
             # With room again, the third one's start is taken.
-            await send_start(third, button, "third-again", 1_000_000, "mine.csv")
-            await until(lambda: transfers.held_bytes == 1_000_000)
+            await start_upload(third, button, "third-again", 1_000_000, "mine.csv")
+            await eventually(lambda: transfers.held_bytes == 1_000_000)
         finally:
             for client, _ in clients:
                 await client.close()
-        await until(lambda: transfers.held_bytes == 0)
+        await eventually(lambda: transfers.held_bytes == 0)
 
     run_async(scenario())
 
@@ -240,15 +218,15 @@ def test_a_finished_upload_hides_the_pages_success_toast_before_its_last_ack(tab
         heard = listen(client)
         try:
             button = client.find("GuiUploadButtonMessage", BUTTON)
-            await send_start(client, button, "small", len(content), "bad.csv")
+            await start_upload(client, button, "small", len(content), "bad.csv")
             await send_part(client, button, "small", 0, content)
-            await until(lambda: bool(acks(heard)))
+            await eventually(lambda: bool(acks(heard)))
             kinds = [
                 m.get("type") for m in heard if "transfer_uuid" in m or m.get("uuid") == toast_id("small")
             ]
             assert kinds == ["RemoveNotificationMessage", "FileTransferPartAck"]
             notice = view.identification.recording.upload_notice
-            await until(lambda: notice.text.startswith("⚠️ bad.csv was not used: missing column(s)"), 30)
+            await eventually(lambda: notice.text.startswith("⚠️ bad.csv was not used: missing column(s)"), 30)
         finally:
             await client.close()
 
@@ -274,13 +252,13 @@ def test_an_empty_file_ends_on_the_page_and_is_explained(tabs):
         heard = listen(client)
         try:
             button = client.find("GuiUploadButtonMessage", BUTTON)
-            await send_start(client, button, "empty", 0, "empty.csv")
-            await until(lambda: bool(acks(heard)))
+            await start_upload(client, button, "empty", 0, "empty.csv")
+            await eventually(lambda: bool(acks(heard)))
             ours = [m for m in heard if m.get("uuid") == toast_id("empty") or "transfer_uuid" in m]
             assert [m.get("type") for m in ours] == ["RemoveNotificationMessage", "FileTransferPartAck"]
             assert tabs.gate.transfers.held_bytes == 0
             notice = view.identification.recording.upload_notice
-            await until(lambda: notice.text == "⚠️ empty.csv was not used: the file is empty", 30)
+            await eventually(lambda: notice.text == "⚠️ empty.csv was not used: the file is empty", 30)
         finally:
             await client.close()
 

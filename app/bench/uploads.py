@@ -25,10 +25,12 @@ from typing import Any
 
 import numpy as np
 
+from app.ingress import UPLOAD_CHUNK
+
 from .chromium import free_port
 from .viser_client import ViserClient
 
-CHUNK = 512 * 1024  # the page's part size
+CHUNK = UPLOAD_CHUNK  # the page's part size
 SIZE = 5_000_000  # a 5 MB recording: 10 parts
 BUTTON = "Upload a recording (CSV)"
 
@@ -62,15 +64,17 @@ async def client_with_button(url: str) -> tuple[ViserClient, str]:
     return client, client.find("GuiUploadButtonMessage", BUTTON)
 
 
-async def start_upload(client: ViserClient, button: str, transfer: str, size: int) -> None:
+async def start_upload(client: ViserClient, button: str, transfer: str, size: int, name: str = "") -> None:
+    """Send the message a page sends to begin an upload of ``size`` bytes (named ``name``)."""
     await client.send_raw({
         "type": "FileTransferStartUpload", "source_component_uuid": button, "transfer_uuid": transfer,
-        "filename": f"{transfer}.csv", "mime_type": "text/csv", "part_count": -(-size // CHUNK),
+        "filename": name or f"{transfer}.csv", "mime_type": "text/csv", "part_count": -(-size // CHUNK),
         "size_bytes": size,
     })  # fmt: skip
 
 
 async def send_part(client: ViserClient, button: str, transfer: str, index: int, content: bytes) -> None:
+    """Send part ``index`` of ``content`` as the page cuts it."""
     await client.send_raw({
         "type": "FileTransferPart", "source_component_uuid": button, "transfer_uuid": transfer,
         "part_index": index, "content": content[index * CHUNK : (index + 1) * CHUNK],
