@@ -129,13 +129,10 @@ def test_most_seeds_meet_the_issue_bounds(errors_200):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="Out of reach at the default noise, for any trajectory. Measured over the 200 seeds: 193 meet "
-    "both bounds (inertial 99 %, friction 97.5 %; max errors Ia2 0.54 %, Fs1 1.9 %, Fs2 1.7 %); the "
-    "Cramér-Rao prediction of the design gives 6 failing seeds in 200. What stands in the way is joint 1's "
-    "friction: σ(Fs1) >= 0.05 N·m / √9000 = 0.44 % of Fs1 (0.55 % for a robot with Fs1 20 % low), and "
-    "telling Fs1 from Fv1 within |q̇1| <= 10 rad/s costs more: even the best conceivable speed profile "
-    "(|q̇1| = 0+ or 10 rad/s, nothing between) leaves 0.69 expected failures of Fs1 or Fv1 over these 200 "
-    "robots, P(no failure) <= 0.54. See dynamics/identification/README.md.",
+    reason="Out of reach at the default noise, for any trajectory: a few of the 200 seeds miss joint 1's "
+    "friction bounds, as the design's Cramér-Rao prediction says they must (telling Fs1 from Fv1 within "
+    "|q̇1| <= 10 rad/s costs more than the noise allows). The shares and errors measured are in "
+    "dynamics/identification/README.md, written by python -m tests.figures (figures:accuracy).",
 )
 def test_accuracy_target_for_every_seed(errors_200):
     """The lab's target: inertial base parameters within 0.5 % and Fs_i, Fv_i within 1.5 %, for every seed
