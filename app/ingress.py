@@ -16,8 +16,9 @@ message passes here first, whichever panel it is for:
 - numbers in a camera message are finite; a localStorage answer is text; a capture's answer (the page
   answers ``app.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
 - an upload is for an upload button the page shows (not disabled), of a declared size within
-  ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client (a button's own,
-  smaller limit is ``app.uploads``');
+  ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client, at most
+  ``Limits.upload_address_bytes`` open from one address (a button's own, smaller limit is
+  ``app.uploads``'; these and the server's budget are ``app.transfers``');
 - one address has at most ``Limits.max_connections_per_address`` tabs open (a script opening
   thousands is closed with 1013); its views are built a few at a time (``app.presence``);
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
@@ -48,7 +49,7 @@ import viser
 from viser import _messages
 
 from .first_paint import MAX_ANSWER_BYTES
-from .transfers import UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
+from .transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
 from .uploads import limit_of
 
 log = logging.getLogger(__name__)
@@ -86,6 +87,7 @@ class Limits:
     upload_rate: float = 32.0  # 64 KiB units per second: 2 MB/s sustained...
     upload_burst: float = 160.0  # ...10 MB in a burst
     upload_budget_bytes: int = UPLOAD_BUDGET_BYTES  # all open uploads of the server, declared
+    upload_address_bytes: int = UPLOAD_ADDRESS_BYTES  # ...of one address (a class behind a NAT: a quarter)
     upload_idle_s: float = UPLOAD_IDLE_S  # an upload with no part for this long is dropped
     max_connections_per_address: int = 200  # open websockets of one address (a lab room's NAT: 1 each)
 
@@ -242,7 +244,9 @@ class Gate:
         self.recent: deque[tuple[int, str, str]] = deque(maxlen=200)  # (client, kind, reason)
         self._logged: Counter[int] = Counter()
         self._send: dict[int, Callable[[Any], None]] = {}  # client -> its own queue (not the hall's)
-        self.transfers = Transfers(self._send_to, limits.upload_budget_bytes, limits.upload_idle_s)
+        self.transfers = Transfers(
+            self._send_to, limits.upload_budget_bytes, limits.upload_idle_s, limits.upload_address_bytes
+        )
 
     def _send_to(self, client_id: int, message: Any) -> None:
         send = self._send.get(client_id)
@@ -367,12 +371,10 @@ class Gate:
             return f"an upload of {m.size_bytes} bytes (at most {self.limits.max_upload_bytes})"
         if m.part_count != -(-m.size_bytes // UPLOAD_CHUNK):
             return "parts of the page's size"
-        if self.transfers.sending(client_id):
-            return "one upload at a time"
         assert api is not None
         limit = limit_of(api, m.source_component_uuid)
         max_bytes = self.limits.max_upload_bytes if limit is None else limit.max_bytes
-        return self.transfers.start(client_id, m, api, max_bytes)
+        return self.transfers.start(client_id, self.addresses.get(client_id, "?"), m, api, max_bytes)
 
     def _may_change(self, client_id: int, handle: Any) -> bool:
         """In lecture mode, a handle of the shared GUI is changed by the teacher only."""

@@ -14,7 +14,14 @@ follower's bytes. So ``app.ingress`` asks this record about every upload message
   hides viser's "File uploaded successfully." toast: the page says beside the button what became of
   the file, which for a refused file is not a success;
 - a transfer with no part for ``idle_s`` is dropped (its bytes freed), and while open uploads declare
-  ``budget_bytes`` in all, a new start is refused: both said, in words, beside the upload button.
+  ``budget_bytes`` in all, a new start is refused: both said, in words, beside the upload button;
+- one tab sends one upload at a time, and one address holds at most ``address_bytes`` of the budget
+  (refused in words too): else a script of 20 tabs from one address, each declaring 5 MB and stalling,
+  held the whole budget and nobody else could upload, renewed every ``idle_s``. One address may be a
+  whole class behind a school's NAT, so its share is a quarter of the budget, not one upload: five
+  files at a button's whole 5 MB at the same moment, more of the lab's smaller recordings, each held only
+  while it is sent; three quarters stay for the other addresses. (Behind a proxy every tab is one
+  address: start the server with ``Limits(upload_address_bytes=UPLOAD_BUDGET_BYTES)`` there.)
 """
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ from .uploads import notice_for
 
 UPLOAD_IDLE_S = 30.0  # s without a part after which an upload is dropped (a page sends a part in ms)
 UPLOAD_BUDGET_BYTES = 100_000_000  # what all open uploads may declare together: twenty 5 MB recordings
+UPLOAD_ADDRESS_BYTES = UPLOAD_BUDGET_BYTES // 4  # what one address's open uploads may declare together
 
 
 def toast_id(transfer_uuid: str) -> str:
@@ -45,6 +53,7 @@ class Transfer:
     """One upload under way, as its start declared it."""
 
     client_id: int
+    address: str  # the address its client connected from
     button: str  # the upload button's uuid
     api: viser.GuiApi  # the GUI that holds the button, and viser's record of the upload
     filename: str
@@ -62,8 +71,15 @@ class Transfers:
     """The server's open uploads (see the module's docstring). Called from the event loop (checks, the
     stall timer) and from any thread (acknowledgements), hence the lock."""
 
-    def __init__(self, send: Send, budget_bytes: int = UPLOAD_BUDGET_BYTES, idle_s: float = UPLOAD_IDLE_S):
+    def __init__(
+        self,
+        send: Send,
+        budget_bytes: int = UPLOAD_BUDGET_BYTES,
+        idle_s: float = UPLOAD_IDLE_S,
+        address_bytes: int = UPLOAD_ADDRESS_BYTES,
+    ) -> None:
         self.send, self.budget_bytes, self.idle_s = send, budget_bytes, idle_s
+        self.address_bytes = address_bytes
         self._open: dict[str, Transfer] = {}
         self._lock = threading.Lock()
         self.stalled = 0  # transfers dropped for want of parts
@@ -74,36 +90,60 @@ class Transfers:
         with self._lock:
             return sum(t.size for t in self._open.values())
 
-    def sending(self, client_id: int) -> bool:
-        """Whether ``client_id`` has an upload under way."""
+    def held_by(self, address: str) -> int:
+        """Bytes the open uploads of one address declared."""
         with self._lock:
-            return any(t.client_id == client_id for t in self._open.values())
+            return sum(t.size for t in self._open.values() if t.address == address)
 
     # -- what a client sends ------------------------------------------------------------------------
 
     def start(
-        self, client_id: int, m: _messages.FileTransferStartUpload, api: viser.GuiApi, max_bytes: int
+        self,
+        client_id: int,
+        address: str,
+        m: _messages.FileTransferStartUpload,
+        api: viser.GuiApi,
+        max_bytes: int,
     ) -> str | None:
         """Record a start the other checks let through; why it is refused instead (None: recorded).
 
-        A refusal a student can meet (the button's limit, the server's budget) is said beside the
-        button, and the page's upload ended there (its button usable again, no toast left)."""
+        A refusal a student can meet (one upload at a time, the button's limit, the address's share,
+        the server's budget) is said beside the button, and the page's upload ended there (its button
+        usable again, no toast left)."""
         size = int(m.size_bytes)
         with self._lock:
             if m.transfer_uuid in self._open:
                 return "an upload with this id is already under way"
+            own = next((t for t in self._open.values() if t.client_id == client_id), None)
             held = sum(t.size for t in self._open.values())
-            if size <= max_bytes and held + size <= self.budget_bytes:
+            here = sum(t.size for t in self._open.values() if t.address == address)
+            fits = (
+                size <= max_bytes and here + size <= self.address_bytes and held + size <= self.budget_bytes
+            )
+            if own is None and fits:
                 self._open[m.transfer_uuid] = Transfer(
-                    client_id, m.source_component_uuid, api, m.filename, size, int(m.part_count),
+                    client_id, address, m.source_component_uuid, api, m.filename, size, int(m.part_count),
                     time.monotonic(),
                 )  # fmt: skip
                 self._watch(m.transfer_uuid)
                 return None
         name = m.filename[:80]
-        if size > max_bytes:
+        if own is not None:
+            words = (
+                f"⚠️ {name} was not taken: this tab is still sending {own.filename[:80]}, and a tab sends "
+                "one file at a time. Wait until it has arrived (or reload the page), then upload again."
+            )
+            why = "one upload at a time per tab"
+        elif size > max_bytes:
             words = f"⚠️ {name} is {size / 1e6:.1f} MB; this button takes at most {max_bytes / 1e6:g} MB."
             why = "larger than its button takes"
+        elif here + size > self.address_bytes:
+            words = (
+                f"⚠️ {name} was not taken: other tabs on your network (the same address) are sending files "
+                f"just now ({here / 1e6:.0f} MB of the {self.address_bytes / 1e6:g} MB one address may send "
+                "at once). Try again in a minute."
+            )
+            why = "beyond its address's share of the budget for open uploads"
         else:
             words = (
                 f"⚠️ {name} was not taken: the server is receiving other files just now "

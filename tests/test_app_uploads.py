@@ -208,6 +208,105 @@ def test_stalled_uploads_are_dropped_and_a_start_beyond_the_budget_is_refused_in
     run_async(scenario())
 
 
+# -- one address's share, one upload per tab -------------------------------------------------------------
+
+FILE = 4 * UPLOAD_CHUNK  # bytes each start declares (4 parts); none is sent: the uploads stay open
+OTHER_ADDRESS = "127.0.0.2"  # loopback as well (127.0.0.0/8): the server sees another address's tab
+
+
+@pytest.fixture(scope="module")
+def shares():
+    """One arm per tab, a budget of four such uploads, two of them for one address (no stall in a test)."""
+    a = start(port=free_port(), limits=Limits(upload_budget_bytes=4 * FILE, upload_address_bytes=2 * FILE))
+    yield a
+    a.stop()
+
+
+async def tab_from(app, address: str | None = None) -> tuple[ViserClient, object, list[dict], str]:
+    """A ready tab (from ``address``), its view, what it hears from now on, and its lab's upload button."""
+    known = set(app.views)
+    client = await ready_client(f"ws://127.0.0.1:{app.server.get_port()}", local_address=address)
+    await eventually(lambda: bool(set(app.views) - known))
+    (view_id,) = set(app.views) - known
+    return client, app.views[view_id], listen(client), client.find("GuiUploadButtonMessage", BUTTON)
+
+
+def ended_on_page(heard: list[dict], transfer: str) -> bool:
+    """The page was told its upload ``transfer`` is over: its toast removed, then its last ack."""
+    ours = [m for m in heard if m.get("uuid") == toast_id(transfer) or m.get("transfer_uuid") == transfer]
+    return [m.get("type") for m in ours] == ["RemoveNotificationMessage", "FileTransferPartAck"]
+
+
+def test_one_address_holds_at_most_its_share_and_another_address_still_uploads(shares):
+    """Before: tabs of one address, each declaring 5 MB and stalling, held the whole budget (20 tabs for
+    100 MB) and every other address's upload was refused until they stopped."""
+    transfers = shares.gate.transfers
+
+    async def scenario() -> None:
+        tabs = [await tab_from(shares) for _ in range(3)] + [await tab_from(shares, OTHER_ADDRESS)]
+        (first, *_), (third, third_view, third_heard, third_button) = tabs[0], tabs[2]
+        here = first._ws.local_address[0]
+        assert {shares.gate.addresses[c] for c in shares.server.get_clients()} == {here, OTHER_ADDRESS}
+        try:
+            for i, (client, _, _, button) in enumerate(tabs[:2]):
+                await start_upload(client, button, f"share-{i}", FILE)
+            await eventually(lambda: transfers.held_by(here) == 2 * FILE)
+            # A third tab of the same address: beyond its share, though the server has room for two more.
+            await start_upload(third, third_button, "share-2", FILE, "mine.csv")
+            notice = third_view.identification.recording.upload_notice
+            await eventually(lambda: "other tabs on your network" in notice.text)
+            assert (
+                notice.text.startswith("⚠️ mine.csv was not taken") and "Try again in a minute" in notice.text
+            )
+            assert f"{2 * FILE / 1e6:.0f} MB of the {2 * FILE / 1e6:g} MB one address may send" in notice.text
+            await eventually(lambda: ended_on_page(third_heard, "share-2"))
+            assert transfers.held_by(here) == 2 * FILE
+            assert "share-2" not in third_view.identification.gui._current_file_upload_states
+            # Another address uploads all the same: viser keeps its transfer, its page told of its part.
+            other, other_view, _, other_button = tabs[3]
+            content = recording_bytes()
+            await start_upload(other, other_button, "elsewhere", len(content), "theirs.csv")
+            await eventually(lambda: transfers.held_by(OTHER_ADDRESS) == len(content))
+            for index in range(2):
+                await send_part(other, other_button, "elsewhere", index, content)
+            upload = other_view.identification.recording.gui_upload
+            await eventually(lambda: upload.value is not None and upload.value.name == "theirs.csv")
+            assert upload.value.content == content
+            await eventually(lambda: transfers.held_by(OTHER_ADDRESS) == 0)  # its last ack: no longer open
+            assert transfers.held_by(here) == 2 * FILE
+        finally:
+            for client, *_ in tabs:
+                await client.close()
+        await eventually(lambda: transfers.held_bytes == 0)
+
+    run_async(scenario())
+
+
+def test_a_second_upload_from_a_tab_sending_one_is_refused_in_words(shares):
+    """Before: refused without a word, the page's second upload left showing its toast."""
+    transfers = shares.gate.transfers
+
+    async def scenario() -> None:
+        client, view, heard, button = await tab_from(shares)
+        try:
+            await start_upload(client, button, "first", FILE, "first.csv")
+            await eventually(lambda: transfers.held_bytes == FILE)
+            await start_upload(client, button, "second", UPLOAD_CHUNK, "second.csv")
+            notice = view.identification.recording.upload_notice
+            await eventually(lambda: "this tab is still sending first.csv" in notice.text)
+            assert (
+                notice.text.startswith("⚠️ second.csv was not taken") and "Nothing was loaded" in notice.text
+            )
+            await eventually(lambda: ended_on_page(heard, "second"))
+            assert transfers.held_bytes == FILE and not ended_on_page(heard, "first")
+            assert set(view.identification.gui._current_file_upload_states) == {"first"}
+        finally:
+            await client.close()
+        await eventually(lambda: transfers.held_bytes == 0)
+
+    run_async(scenario())
+
+
 def test_a_finished_upload_hides_the_pages_success_toast_before_its_last_ack(tabs):
     """viser's page turns its upload toast into "File uploaded successfully." at the last ack; the
     server removes that toast first: whether the file was any good is said beside the button."""
@@ -237,11 +336,12 @@ def test_the_readme_states_the_servers_own_upload_settings():
     """The README's 30 s and 100 MB are the constants the server uses, not figures typed apart."""
     from pathlib import Path
 
-    from app.transfers import UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S
+    from app.transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S
 
     readme = " ".join((Path(__file__).resolve().parents[1] / "README.md").read_text().split())
     assert f"stops arriving for {UPLOAD_IDLE_S:g} s is dropped" in readme
     assert f"share a budget of {UPLOAD_BUDGET_BYTES / 1e6:g} MB" in readme
+    assert f"at most {UPLOAD_ADDRESS_BYTES / 1e6:g} MB of it from one address" in readme
 
 
 def test_an_empty_file_ends_on_the_page_and_is_explained(tabs):

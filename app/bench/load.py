@@ -183,9 +183,10 @@ def serve(app_dir: Path = REPO, extra: tuple[str, ...] = ()) -> Iterator[ServerP
 # -- clients ------------------------------------------------------------------------------------------
 
 
-async def ready_client(url: str, timeout: float = 60.0) -> ViserClient:
-    """A connected client whose whole GUI has arrived (the torque table, and the lab built last)."""
-    client = ViserClient(url)
+async def ready_client(url: str, timeout: float = 60.0, local_address: str | None = None) -> ViserClient:
+    """A connected client whose whole GUI has arrived (the torque table, and the lab built last);
+    ``local_address`` (another loopback address, "127.0.0.2") makes it another address's tab."""
+    client = ViserClient(url, local_address=local_address)
     await client.connect()
     await client.wait_for(lambda: _has(client, "GuiHtmlMessage", contains=TORQUE_TABLE), timeout)
     await client.wait_for(lambda: _has(client, "GuiButtonMessage", label=HEAVY_BUTTONS["run"]), timeout)

@@ -3,7 +3,9 @@
 - ``stalled``: ``--shared``; ``--clients`` clients each start a 5 MB upload to the lab's button, send 9
   of its 10 parts and stall. Printed: how many starts the server kept, the bytes of parts viser holds
   and the server's RSS while they stall, then again ``--wait`` s later (the server drops a stalled
-  upload after ``app.transfers.UPLOAD_IDLE_S``), and after the clients have left.
+  upload after ``app.transfers.UPLOAD_IDLE_S``), and after the clients have left; and meanwhile what
+  that one address holds of the server's uploads, and whether a 5 MB upload from another address
+  (127.0.0.2) is taken.
 - ``hijack``: ``--lecture``; the teacher uploads a recording in two parts; a follower that has the
   transfer's id (heard in an acknowledgement, if the server sends it one) sends its own part 1 first.
   Printed: the acknowledgements the follower heard, and whose bytes the lab read.
@@ -33,6 +35,7 @@ from .viser_client import ViserClient
 CHUNK = UPLOAD_CHUNK  # the page's part size
 SIZE = 5_000_000  # a 5 MB recording: 10 parts
 BUTTON = "Upload a recording (CSV)"
+OTHER_ADDRESS = "127.0.0.2"  # loopback too (127.0.0.0/8): the server sees another address's tab
 
 
 def rss_mb() -> float:
@@ -56,11 +59,11 @@ async def until(predicate: Any, timeout: float) -> bool:
     return True
 
 
-async def client_with_button(url: str) -> tuple[ViserClient, str]:
+async def client_with_button(url: str, local_address: str | None = None) -> tuple[ViserClient, str]:
     """A client whose whole page has arrived (the lab's callbacks attached), and the lab's upload button."""
     from .load import ready_client
 
-    client = await ready_client(url)
+    client = await ready_client(url, local_address=local_address)
     return client, client.find("GuiUploadButtonMessage", BUTTON)
 
 
@@ -103,6 +106,15 @@ async def stalled(n: int, wait: float) -> None:
             f"{n} clients, 9 of 10 parts each: {kept // expected} uploads kept, {kept / 1e6:.0f} MB of parts "
             f"held, RSS {rss_mb():.0f} MB ({rss_mb() - before:+.0f} MB since they connected)"
         )
+        states = app.server.gui._current_file_upload_states  # --shared: the lab's button is the hall's
+        declared = sum(int(s["total_bytes"]) for s in list(states.values()))
+        print(f"one address (127.0.0.1) holds {declared / 1e6:.0f} MB of the server's uploads, declared")
+        other, other_button = await client_with_button(url, local_address=OTHER_ADDRESS)
+        await start_upload(other, other_button, "other-address", SIZE)
+        taken = await until(lambda: "other-address" in states, 3.0)
+        outcome = "taken" if taken else "refused"
+        print(f"a 5 MB upload from another address ({OTHER_ADDRESS}) meanwhile: {outcome}")
+        await other.close()
         started = time.monotonic()
         await until(lambda: held_bytes(app) == 0, wait)
         print(

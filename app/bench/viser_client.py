@@ -71,6 +71,7 @@ class ViserClient:
 
     url: str
     origin: str | None = None
+    local_address: str | None = None  # e.g. "127.0.0.2": the server sees the tab come from that address
     elements: dict[str, GuiElement] = field(default_factory=dict)
     received: int = 0  # messages decoded
     closed_reason: str | None = None
@@ -86,6 +87,8 @@ class ViserClient:
 
     async def connect(self, camera: bool = True, open_timeout: float = 30.0) -> None:
         headers = {"Origin": self.origin} if self.origin else None
+        # Passed on to loop.create_connection: the socket binds to that address before it connects.
+        local: dict[str, Any] = {"local_addr": (self.local_address, 0)} if self.local_address else {}
         self._ws = await websockets.connect(
             self.url,
             subprotocols=[websockets.Subprotocol(SUBPROTOCOL)],
@@ -94,6 +97,7 @@ class ViserClient:
             open_timeout=open_timeout,
             additional_headers=headers,
             ping_interval=None,
+            **local,
         )
         self._reader = asyncio.create_task(self._read())
         if camera:
