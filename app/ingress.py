@@ -19,7 +19,8 @@ message passes here first, whichever panel it is for:
   ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client, at most
   ``Limits.upload_address_bytes`` open from one address (a button's own, smaller limit is
   ``app.uploads``'; these and the server's budget are ``app.transfers``');
-- one address has at most ``Limits.max_connections_per_address`` tabs open (a script opening
+- one address (an IPv6 address's whole /64: :func:`network_of`) has at most
+  ``Limits.max_connections_per_address`` tabs open (a script opening
   thousands is closed with 1013); its views are built a few at a time (``app.presence``);
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
@@ -35,6 +36,7 @@ Refused messages are dropped, counted and logged (a few per client): a real page
 from __future__ import annotations
 
 import asyncio
+import ipaddress
 import logging
 import math
 import time
@@ -209,6 +211,27 @@ def _finite_numbers(obj: Any) -> bool:
     return False
 
 
+def network_of(host: str) -> str:
+    """The address that one person's tabs share, as the per-address limits count it: an IPv4 address,
+    or an IPv6 address's /64 (a home or a phone is given a whole /64 and may pick any address in it:
+    counted one by one, a script's tabs would each be an address of their own).
+
+    >>> network_of("10.0.0.5"), network_of("::ffff:10.0.0.5")
+    ('10.0.0.5', '10.0.0.5')
+    >>> network_of("2001:db8:1:2:aaaa::1"), network_of("2001:db8:1:2:bbbb::2")
+    ('2001:db8:1:2::/64', '2001:db8:1:2::/64')
+    """
+    try:
+        ip = ipaddress.ip_address(host.split("%", 1)[0])  # "fe80::1%eth0": the zone is no part of it
+    except ValueError:
+        return host[:100]
+    if isinstance(ip, ipaddress.IPv6Address):
+        if ip.ipv4_mapped is not None:  # a dual-stack server sees IPv4 clients so
+            return str(ip.ipv4_mapped)
+        return str(ipaddress.IPv6Network((ip, 64), strict=False))
+    return str(ip)
+
+
 def same_origin(origin: str | None, host: str | None) -> bool:
     """A page's websocket may connect only from this server's own pages (``Origin`` == ``Host``).
 
@@ -277,7 +300,7 @@ class Gate:
             self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
             await connection.close(1008, "this page's origin may not connect")
             return
-        address = str(connection.remote_address[0]) if connection.remote_address else "?"
+        address = network_of(str(connection.remote_address[0])) if connection.remote_address else "?"
         if self.per_address[address] >= self.limits.max_connections_per_address:
             self._refuse(client_id, "address", f"{address} has {self.per_address[address]} tabs open")
             await connection.close(1013, "too many tabs open from this address: close some and reload")

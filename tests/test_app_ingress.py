@@ -307,3 +307,20 @@ def test_an_upload_as_the_page_sends_it_arrives_and_crafted_ones_do_not(served):
             await client.close()
 
     run_async(main())
+
+
+def test_the_tabs_of_one_ipv6_network_count_as_one_address():
+    """An IPv6 client picks any address of its /64: counted one by one, a script's 200 tabs from one
+    phone would be 200 addresses, each with its own connections and its own share of the uploads."""
+    import ipaddress
+
+    from app.ingress import network_of
+
+    one = [f"2001:db8:1:2:{i:x}::{i + 1:x}" for i in range(200)]
+    assert {network_of(a) for a in one} == {network_of("2001:db8:1:2::1")}
+    assert network_of("2001:db8:1:3::1") != network_of("2001:db8:1:2::1")  # the next /64: someone else
+    for a in one[:5]:
+        assert ipaddress.ip_address(a) in ipaddress.ip_network(network_of(a))
+    assert network_of("::ffff:192.0.2.7") == network_of("192.0.2.7") == "192.0.2.7"
+    assert network_of("192.0.2.7") != network_of("192.0.2.8")  # IPv4: one address each
+    assert network_of("fe80::1%eth0") == network_of("fe80::2")
