@@ -1,7 +1,8 @@
 """Uploads over real websockets, as the page (or anyone) sends them: a transfer is its sender's alone (a
 follower cannot write into the teacher's file, nor hear of it), a stalled one is dropped and its memory
-freed, the server's open uploads have a budget, and the page's upload toast never stays to call a file
-a success: what became of it is said beside the button."""
+freed, the server's open uploads have a budget, one address a share of it and a tab one upload at a
+time, and the page's upload toast never stays to call a file a success: what became of it is said
+beside the button."""
 
 from __future__ import annotations
 
