@@ -16,9 +16,11 @@ message passes here first, whichever panel it is for:
 - numbers in a camera message are finite; a localStorage answer is text; a capture's answer (the page
   answers ``app.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
 - an upload is for an upload button the page shows (not disabled), of a declared size within
-  ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client (a button's own,
-  smaller limit is ``app.uploads``');
-- one address has at most ``Limits.max_connections_per_address`` tabs open (a script opening
+  ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client, at most
+  ``Limits.upload_address_bytes`` open from one address (a button's own, smaller limit is
+  ``app.uploads``'; these and the server's budget are ``app.transfers``');
+- one address (an IPv6 address's whole /64: :func:`network_of`) has at most
+  ``Limits.max_connections_per_address`` tabs open (a script opening
   thousands is closed with 1013); its views are built a few at a time (``app.presence``);
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
@@ -34,6 +36,7 @@ Refused messages are dropped, counted and logged (a few per client): a real page
 from __future__ import annotations
 
 import asyncio
+import ipaddress
 import logging
 import math
 import time
@@ -48,7 +51,7 @@ import viser
 from viser import _messages
 
 from .first_paint import MAX_ANSWER_BYTES
-from .transfers import UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
+from .transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
 from .uploads import limit_of
 
 log = logging.getLogger(__name__)
@@ -86,6 +89,7 @@ class Limits:
     upload_rate: float = 32.0  # 64 KiB units per second: 2 MB/s sustained...
     upload_burst: float = 160.0  # ...10 MB in a burst
     upload_budget_bytes: int = UPLOAD_BUDGET_BYTES  # all open uploads of the server, declared
+    upload_address_bytes: int = UPLOAD_ADDRESS_BYTES  # ...of one address (a class behind a NAT: a quarter)
     upload_idle_s: float = UPLOAD_IDLE_S  # an upload with no part for this long is dropped
     max_connections_per_address: int = 200  # open websockets of one address (a lab room's NAT: 1 each)
 
@@ -207,6 +211,27 @@ def _finite_numbers(obj: Any) -> bool:
     return False
 
 
+def network_of(host: str) -> str:
+    """The address that one person's tabs share, as the per-address limits count it: an IPv4 address,
+    or an IPv6 address's /64 (a home or a phone is given a whole /64 and may pick any address in it:
+    counted one by one, a script's tabs would each be an address of their own).
+
+    >>> network_of("10.0.0.5"), network_of("::ffff:10.0.0.5")
+    ('10.0.0.5', '10.0.0.5')
+    >>> network_of("2001:db8:1:2:aaaa::1"), network_of("2001:db8:1:2:bbbb::2")
+    ('2001:db8:1:2::/64', '2001:db8:1:2::/64')
+    """
+    try:
+        ip = ipaddress.ip_address(host.split("%", 1)[0])  # "fe80::1%eth0": the zone is no part of it
+    except ValueError:
+        return host[:100]
+    if isinstance(ip, ipaddress.IPv6Address):
+        if ip.ipv4_mapped is not None:  # a dual-stack server sees IPv4 clients so
+            return str(ip.ipv4_mapped)
+        return str(ipaddress.IPv6Network((ip, 64), strict=False))
+    return str(ip)
+
+
 def same_origin(origin: str | None, host: str | None) -> bool:
     """A page's websocket may connect only from this server's own pages (``Origin`` == ``Host``).
 
@@ -242,7 +267,9 @@ class Gate:
         self.recent: deque[tuple[int, str, str]] = deque(maxlen=200)  # (client, kind, reason)
         self._logged: Counter[int] = Counter()
         self._send: dict[int, Callable[[Any], None]] = {}  # client -> its own queue (not the hall's)
-        self.transfers = Transfers(self._send_to, limits.upload_budget_bytes, limits.upload_idle_s)
+        self.transfers = Transfers(
+            self._send_to, limits.upload_budget_bytes, limits.upload_idle_s, limits.upload_address_bytes
+        )
 
     def _send_to(self, client_id: int, message: Any) -> None:
         send = self._send.get(client_id)
@@ -273,7 +300,7 @@ class Gate:
             self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
             await connection.close(1008, "this page's origin may not connect")
             return
-        address = str(connection.remote_address[0]) if connection.remote_address else "?"
+        address = network_of(str(connection.remote_address[0])) if connection.remote_address else "?"
         if self.per_address[address] >= self.limits.max_connections_per_address:
             self._refuse(client_id, "address", f"{address} has {self.per_address[address]} tabs open")
             await connection.close(1013, "too many tabs open from this address: close some and reload")
@@ -367,12 +394,10 @@ class Gate:
             return f"an upload of {m.size_bytes} bytes (at most {self.limits.max_upload_bytes})"
         if m.part_count != -(-m.size_bytes // UPLOAD_CHUNK):
             return "parts of the page's size"
-        if self.transfers.sending(client_id):
-            return "one upload at a time"
         assert api is not None
         limit = limit_of(api, m.source_component_uuid)
         max_bytes = self.limits.max_upload_bytes if limit is None else limit.max_bytes
-        return self.transfers.start(client_id, m, api, max_bytes)
+        return self.transfers.start(client_id, self.addresses.get(client_id, "?"), m, api, max_bytes)
 
     def _may_change(self, client_id: int, handle: Any) -> bool:
         """In lecture mode, a handle of the shared GUI is changed by the teacher only."""
