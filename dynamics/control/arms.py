@@ -25,6 +25,7 @@ import numpy.typing as npt
 from .. import _kernels as k
 from .._engine import evaluate
 from ..arrays import Array
+from ..consistency import check_consistency
 from ..four_solids import FourSolidArm, note_parameter_vector
 from ..glossary import PARTS
 from ..linear_models import FRICTION_NAMES, parameter_names
@@ -111,8 +112,6 @@ class LinearArm:
 
     def problems(self) -> tuple[str, ...]:
         """Why this arm cannot exist (H(q) not positive definite for some q, negative friction...)."""
-        from ..identification.consistency import check_consistency  # light: scipy is not imported
-
         names = parameter_names("vertical_friction")
         return check_consistency(names, self.base_vector(), self.constants.l1).problems
 

@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 
 from ..arrays import Array
+from ..consistency import Consistency, check_consistency
 from ..params import STANDARD_NAMES
-from .consistency import Consistency, check_consistency
 from .double_pendulum import CONSTANTS
 from .estimation import estimate
 from .preprocessing import build_system, lowpass, trim_slice

@@ -21,12 +21,13 @@ import numpy as np
 
 from ..arrays import Array
 from ..base_params import BaseParameters
+from ..consistency import Consistency, check_consistency
 from ..four_solids import Rotor2
 from ..linear_models import MODELS, model_spec
 from ..params import Params
 from ..regressor import regressor, stack
 from .base_set import base_of_data, identifiable
-from .consistency import Consistency, check_consistency, constrained_fit
+from .consistency import constrained_fit
 from .energy import INTERVAL, energy_estimate, energy_system
 from .estimation import Estimate, estimate, ols
 from .excitation import Excitation, excitation_of

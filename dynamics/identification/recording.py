@@ -32,8 +32,8 @@ from typing import Any, Literal
 import numpy as np
 
 from ..arrays import Array
+from ..consistency import Consistency, check_consistency
 from ..params import Params
-from .consistency import Consistency, check_consistency
 from .estimation import Estimate, estimate, ols
 from .excitation import POOR_COND, Excitation, excitation_of
 from .preprocessing import FilterConfig, System, build_system, estimate_derivatives, trim_slice
