@@ -178,7 +178,7 @@ class Scene:
 @dataclass(frozen=True)
 class ControlSetup:
     """A set-up of the app's Control tab that a lesson offers with one button: the control lab's knobs
-    (``dynamics.control.lab.LabSettings``); what is not given keeps the lab's default."""
+    (``dynamics.lab.control.LabSettings``); what is not given keeps the lab's default."""
 
     title: str
     caption: str = ""
@@ -195,9 +195,9 @@ class ControlSetup:
     saturation: tuple[float, float] | None = None
 
     def settings(self):
-        """The ``dynamics.control.lab.LabSettings`` of this set-up (raises ValueError when invalid)."""
+        """The ``dynamics.lab.control.LabSettings`` of this set-up (raises ValueError when invalid)."""
         from dynamics.control import Controller, Hardware
-        from dynamics.control.lab import LabSettings
+        from dynamics.lab.control import LabSettings
 
         controller = Controller(
             self.controller,

@@ -15,7 +15,7 @@ import lessons
 from app.panels.control import MODEL_LABELS, REFERENCE_LABELS, ControlPanel, _choice
 from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
 from dynamics.control import CONTROLLERS
-from dynamics.control.lab import run_lab
+from dynamics.lab.control import run_lab
 
 
 def finish(panel, timeout: float = 60.0) -> None:

@@ -10,8 +10,8 @@ import pytest
 
 from dynamics import Params
 from dynamics.control import Controller, LinearArm
-from dynamics.control.cli import main
-from dynamics.control.lab import (
+from dynamics.lab.cli import main
+from dynamics.lab.control import (
     LabSettings,
     check_physical,
     identified_model,

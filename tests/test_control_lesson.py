@@ -13,7 +13,7 @@ import pytest
 from scipy.signal import lsim
 
 from dynamics import inertia_matrix, parameter_vector, regressor
-from dynamics.control.lab import lab_arm, run_lab, true_model
+from dynamics.lab.control import lab_arm, run_lab, true_model
 from lessons.course import lesson
 
 ARM = lab_arm(0)

@@ -196,7 +196,7 @@ def test_the_appendix_arm_is_tracked_exactly_with_its_primed_parameters():
     """The four solids of the appendix move by their own model; computed torque with the note's form
     of them (the primed parameters) tracks as the exact model does, the unprimed ones do not, and the
     applied torque still splits exactly into four parts."""
-    from dynamics.control.lab import true_model
+    from dynamics.lab.control import true_model
 
     arm = FourSolidArm(P, Rotor2(mr2=0.08))
     ct = Controller("computed_torque", omega=60.0)

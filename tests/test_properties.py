@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from dynamics import Params, breakdown, coriolis_matrix, inertia_matrix, kinetic_energy, potential_energy
+from dynamics.control.release import release
 from dynamics.properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
-from dynamics.simulation import release, sinusoid
+from dynamics.simulation import sinusoid
 
 RNG = np.random.default_rng(3)
 

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from dynamics import Params, idm
-from dynamics.simulation import SimulationError, release, sinusoid
+from dynamics.control.release import release
+from dynamics.simulation import SimulationError, sinusoid
 
 
 def test_sinusoid_derivatives_match_finite_differences():

@@ -1,6 +1,6 @@
 """The Control tab: the arm follows a reference under a controller that uses (or not) the IDM.
 
-The knobs make a ``dynamics.control.lab.LabSettings``, every value checked here on the server against
+The knobs make a ``dynamics.lab.control.LabSettings``, every value checked here on the server against
 the options and bounds the page shows. Run simulates in a thread of this session (the loop is compiled:
 milliseconds); the run is then played in the 3D scene -- the arm follows the simulated motion, a
 translucent ghost shows the reference -- and charted (tracking error, the torque's four parts per
@@ -23,7 +23,8 @@ import viser.uplot
 
 from dynamics import Params
 from dynamics.control import CONTROLLERS, Controller, Gains, Hardware, LinearArm, Run, Sinusoid
-from dynamics.control.lab import (
+from dynamics.four_solids import FourSolidArm
+from dynamics.lab.control import (
     BASE_NAMES,
     LabSettings,
     arm_of,
@@ -33,7 +34,6 @@ from dynamics.control.lab import (
     lab_reference,
     run_lab,
 )
-from dynamics.four_solids import FourSolidArm
 from dynamics.simulation import SimulationError
 
 from ..inputs import parse_number

@@ -20,7 +20,8 @@ import viser
 import viser.uplot
 
 from dynamics import breakdown
-from dynamics.simulation import Motion, release, sinusoid
+from dynamics.control.release import release
+from dynamics.simulation import Motion, sinusoid
 
 from ..player import Player
 from ..readout import PARTS

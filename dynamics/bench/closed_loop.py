@@ -173,7 +173,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f" largest difference in q, q̇, q̈, Γ: {difference:.1e}"
     )
 
-    from ..control.lab import true_model
+    from ..lab.control import true_model
 
     controller, belief = Controller("computed_torque"), true_model(p)
     runs: list = []

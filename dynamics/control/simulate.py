@@ -2,7 +2,7 @@
 
 One simulator for everything that closes the loop: the control lab, the identification lab's
 closed-loop data (``dynamics.identification.closed_loop``) and the released arm of the motion player
-(``dynamics.simulation.release``). Per control period of 1/``rate`` s: the sensors read the arm, the
+(``dynamics.control.release``). Per control period of 1/``rate`` s: the sensors read the arm, the
 law computes Γ (``dynamics.control.controllers``), Γ is held (zero-order hold) while fourth-order
 Runge-Kutta integrates q̈ = H⁻¹(Γ - C q̇ - G - F), eq. (2), over ``substeps`` steps. The loop runs
 compiled (``dynamics.control._loop``); here the inputs are checked and prepared and the results

@@ -8,8 +8,8 @@ from dataclasses import replace
 from functools import cached_property
 
 from dynamics.control import Controller
-from dynamics.control.lab import LabSettings, identified_model, lab_arm, run_lab
 from dynamics.control.simulate import Run
+from dynamics.lab.control import LabSettings, identified_model, lab_arm, run_lab
 
 from .formats import sci, wrap
 

@@ -17,13 +17,15 @@ from functools import cache
 
 import numpy as np
 
+from ..control.arms import LinearArm, note_form
+from ..control.controllers import Controller
+from ..control.reference import Reference, Sinusoid
+from ..control.simulate import ClosedLoop, Hardware, Run
 from ..four_solids import FourSolidArm
+from ..identification.pipeline import LabConfig, LabResult, make_trajectory, run
+from ..identification.trajectory import sample_times
 from ..linear_models import parameter_names
 from ..params import Params
-from .arms import LinearArm, note_form
-from .controllers import Controller
-from .reference import Reference, Sinusoid
-from .simulate import ClosedLoop, Hardware, Run
 
 MODELS: dict[str, str] = {
     "true": "the true model",
@@ -38,8 +40,6 @@ _design_lock = threading.Lock()
 
 def lab_arm(seed: int | None = 0) -> Params:
     """The identification lab's hidden robot for ``seed`` (its defaults perturbed by ±20 %)."""
-    from ..identification.pipeline import LabConfig
-
     return LabConfig(seed=0 if seed is None else seed).robot
 
 
@@ -51,9 +51,6 @@ def lab_reference() -> Reference:
 
 @cache
 def _design() -> Reference:
-    from ..identification.pipeline import LabConfig, make_trajectory
-    from ..identification.trajectory import sample_times
-
     config = LabConfig()
     return make_trajectory(config, sample_times(config.measurement.duration, config.measurement.fs))
 
@@ -91,8 +88,6 @@ def perturbed_model(
 
 def estimate_model(result: object) -> LinearArm:
     """The identification lab's estimate (a ``LabResult``) as a model: its base parameters as they are."""
-    from ..identification.pipeline import LabResult
-
     if not isinstance(result, LabResult):
         raise TypeError(f"expected a dynamics.identification.LabResult, got {type(result).__name__}")
     seed = result.config.seed
@@ -102,8 +97,6 @@ def estimate_model(result: object) -> LinearArm:
 def arm_of(result: object) -> Params | FourSolidArm:
     """The arm the identification lab's data came from: its true robot, as the note models it, or the
     appendix's four solids when the lab generated its data with them."""
-    from ..identification.pipeline import LabResult
-
     if not isinstance(result, LabResult):
         raise TypeError(f"expected a dynamics.identification.LabResult, got {type(result).__name__}")
     if result.config.true_model == "appendix":
@@ -113,8 +106,6 @@ def arm_of(result: object) -> Params | FourSolidArm:
 
 def identified_model(seed: int = 0) -> tuple[LinearArm, Params | FourSolidArm]:
     """Run the identification lab with its defaults and ``seed``: its estimate, and the arm it was run on."""
-    from ..identification.pipeline import LabConfig, run
-
     trajectory = lab_reference()
     result = run(LabConfig(seed=seed), trajectory=trajectory)  # type: ignore[arg-type]
     return estimate_model(result), arm_of(result)

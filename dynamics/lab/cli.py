@@ -26,12 +26,21 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..control.controllers import CONTROLLERS, Controller
+from ..control.gains import GAIN_MAX, OMEGA_MAX, Gains
+from ..control.reference import Sinusoid
+from ..control.simulate import RATE_RANGE, Hardware, Run
 from ..simulation import SimulationError
-from .controllers import CONTROLLERS, Controller
-from .gains import GAIN_MAX, OMEGA_MAX, Gains
-from .lab import BASE_NAMES, MODELS, PERCENT_MAX, REFERENCES, LabSettings, identified_model, lab_arm, run_lab
-from .reference import Sinusoid
-from .simulate import RATE_RANGE, Hardware, Run
+from .control import (
+    BASE_NAMES,
+    MODELS,
+    PERCENT_MAX,
+    REFERENCES,
+    LabSettings,
+    identified_model,
+    lab_arm,
+    run_lab,
+)
 
 
 def _parser() -> argparse.ArgumentParser:
