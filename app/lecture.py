@@ -27,7 +27,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Generic, Protocol, TypeVar
 
 import viser
 from viser import _messages
@@ -39,7 +39,9 @@ from .presence import ClientGone
 from .safe_text import Notice, text_html
 
 if TYPE_CHECKING:
-    from .server import App, ArmView
+    from .ingress import Gate
+    from .panels.lessons import LessonPanel
+    from .session import Session
 
 log = logging.getLogger(__name__)
 TEACH_PATH = "/teach/"
@@ -49,6 +51,33 @@ PAUSED = "The lecture is paused (the teacher is not connected)."
 EXPLORE_AGAIN = 5.0  # s after "Back to the lecture" before "Explore on my own" is enabled again
 RELAY_TICK = 0.05  # s between the relay's looks at what each client has received
 TAB_FALLBACK = 0.4  # s between the tab group sent with one tab and whole again (pages render between)
+
+
+class HallView(Protocol):
+    """What the lecture uses of a view (the server's ``ArmView``): the server composes the lecture and
+    hands it its views, so the lecture never imports the server."""
+
+    @property
+    def lessons(self) -> LessonPanel: ...
+    @property
+    def tabs(self) -> viser.GuiTabGroupHandle: ...
+    @property
+    def readouts(self) -> viser.PanelHandle: ...
+    @property
+    def session(self) -> Session: ...
+    def close(self) -> None: ...
+
+
+class Hall(Protocol):
+    """What the lecture uses of the running server (the server's ``App``): its viser server and gate."""
+
+    @property
+    def server(self) -> viser.ViserServer: ...
+    @property
+    def gate(self) -> Gate: ...
+
+
+View = TypeVar("View", bound=HallView)
 
 
 def token_refusal(token: str) -> str | None:
@@ -111,7 +140,7 @@ class Member:
 
     client: viser.ClientHandle
     teacher: bool
-    view: ArmView | None = None  # an explorer's own view
+    view: HallView | None = None  # an explorer's own view
     roots: list[Any] = field(default_factory=list)  # that view's top-level GUI elements
     busy: threading.Lock = field(default_factory=threading.Lock)  # held while its view is built or closed
     recalled: bool = False  # brought back by the teacher while its view was being built
@@ -202,15 +231,15 @@ def _disable(uuids: list[str]) -> list[Any]:
     return [_messages.GuiUpdateMessage(uuid, {"disabled": True}) for uuid in uuids]
 
 
-class Lecture:
+class Lecture(Generic[View]):
     """The lecture of one server: its view, its teacher(s), followers and explorers, and their counts."""
 
     def __init__(
         self,
-        app: App,
-        view: ArmView,
+        app: Hall,
+        view: View,
         token: str,
-        build: Callable[[viser.ClientHandle, ArmView], ArmView],
+        build: Callable[[viser.ClientHandle, View], View],
     ) -> None:
         self.app, self.view, self.token = app, view, token
         self._build = build  # makes an explorer's own view, its state a copy of the lecture's

@@ -310,7 +310,7 @@ class App:
     callbacks: callback_pool.IdleExitPool
     warming: threading.Thread  # the control lab's warm-up (benchmarks in this process wait for it)
     views: Views = field(default_factory=Views)
-    lecture: Lecture | None = None
+    lecture: Lecture[ArmView] | None = None
     trim: memory.Trim = field(default_factory=memory.Trim)
     builds: Builds = field(default_factory=Builds)  # views built at once per address
     busy: Busy = field(default_factory=Busy)
