@@ -61,6 +61,8 @@ def css() -> str:
         f"src:url(data:font/ttf;base64,{data}) format('truetype');}}"
         "math{font-family:'STIX Two Math',math;font-size:1.05em}"
         ".idm-eq{overflow-x:auto;padding:2px 0}"
+        # Chromium (MathML Core) ignores columnalign: a broken formula's lines would stand centred.
+        "mtd[columnalign=left]{text-align:left}mtd[columnalign=right]{text-align:right}"
         ".idm-values{font-family:ui-monospace,monospace;font-size:0.85em;margin:0 0 6px 0}"
         # Formulas and their values in two elements, rows of one height: the values' table is pulled
         # up over the formulas' last column by its own height (viser stacks two HTML elements with no gap).

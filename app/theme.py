@@ -29,4 +29,6 @@ def torque(value: float) -> str:
 
 
 # Presentation mode: everything in rem (Mantine's sizes) grows with the root font size.
-PRESENTATION_CSS = "<style>html{font-size:130%!important}math{font-size:1.15em}</style>"
+# The torque bars are drawn in px (they do not grow): narrowed so that the breakdown's larger labels and
+# numbers still fit the side panel (it scrolled sideways, 570 px in 540).
+PRESENTATION_CSS = "<style>html{font-size:130%!important}math{font-size:1.15em}.idm-bar{zoom:0.75}</style>"

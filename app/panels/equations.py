@@ -19,6 +19,7 @@ from dynamics import symbols as s
 from dynamics.derivation import derive
 from dynamics.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.printing import mathml, note_latex
+from lessons.wrap import lines, wrapped
 
 from ..readout import PARTS, Readout
 from ..theme import PART_COLORS, torque
@@ -40,11 +41,22 @@ def part_latex(part: str, joint: int) -> str:
 
 
 @cache
-def part_mathml(part: str, joint: int) -> tuple[str, str]:
-    """(sign, MathML) of one part of Γ_joint, leading minus pulled out so rows read '+ …' or '− …'."""
+def part_mathml(part: str, joint: int) -> tuple[str, str, int]:
+    """(sign, MathML, lines) of one part of Γ_joint, leading minus pulled out so rows read '+ …' or
+    '− …'. A part wider than the formulas' column holds with presentation mode's larger text (Γ1's
+    gravity) is broken between its terms into lines of one row each, continued lines starting with
+    their sign: a browser does not break MathML."""
     tex = part_latex(part, joint)
     sign, tex = ("−", tex[1:]) if tex.startswith("-") else ("+", tex)
-    return sign, mathml(tex, display=False)
+    rows = lines(tex)
+    if len(rows) > 1:
+        tex = r"\begin{array}{l} " + r" \\ ".join(rows) + r" \end{array}"
+    return sign, mathml(tex, display=False), len(rows)
+
+
+def row_height(n_lines: int) -> str:
+    """The style of a row of ``n_lines`` lines, the same in the formulas' table and the values' one."""
+    return "" if n_lines == 1 else f"height:calc({n_lines}*var(--idm-row))"
 
 
 @cache
@@ -61,11 +73,12 @@ def formulas_html(joint: int, gravity: bool, friction: bool) -> str:
     """Γ_joint, one row a part in its colour, and an empty last column where the values go."""
     rows = []
     for k, part in enumerate(shown_parts(gravity, friction)):
-        sign, formula = part_mathml(part, joint)
+        sign, formula, n_lines = part_mathml(part, joint)
         lead = gamma_mathml(joint) if k == 0 else ""
         op = "" if k == 0 and sign == "+" else sign
         rows.append(
-            f'<tr style="color:{PART_COLORS[part]}"><td style="color:#222">{lead}</td><td>{op}</td>'
+            f'<tr style="color:{PART_COLORS[part]};{row_height(n_lines)}"><td style="color:#222">{lead}</td>'
+            f"<td>{op}</td>"
             f'<td class="idm-eq">{formula}</td><td class="idm-slot"></td></tr>'
         )
     rows.append(
@@ -78,23 +91,27 @@ def formulas_html(joint: int, gravity: bool, friction: bool) -> str:
 def values_html(r: Readout, joint: int) -> str:
     """The values of ``formulas_html``'s rows, in a table laid over its last column."""
     parts = shown_parts(r.state.gravity, r.state.friction)
+    heights = [part_mathml(part, joint)[2] for part in parts]
+    rows = ["<tr>" if n == 1 else f'<tr style="{row_height(n)}">' for n in heights]
     cells = [
-        f'<tr><td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="color:{PART_COLORS[part]}">'
+        f'{row}<td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="color:{PART_COLORS[part]}">'
         f"{torque(float(r.parts[part][joint]))}</td></tr>"
-        for part in parts
+        for part, row in zip(parts, rows, strict=True)
     ]
     cells.append(f'<tr><td class="idm-values"><b>{torque(float(r.total[joint]))}</b></td></tr>')
-    return f'<table class="idm-rows idm-overlay" style="--idm-n:{len(cells)}">{"".join(cells)}</table>'
+    n = sum(heights) + 1  # the rows' height in lines: the overlay is pulled up by all of it
+    return f'<table class="idm-rows idm-overlay" style="--idm-n:{n}">{"".join(cells)}</table>'
 
 
 @cache
 def inertia_mathml() -> dict[str, str]:
     """MathML of H11, H12, H22, eq. (17), in the note's term order."""
     H = derive()["H"]
-    return {
-        f"H{i + 1}{j + 1}": mathml(rf"H_{{{i + 1}{j + 1}}} = {note_latex(H[i, j])}")
-        for i, j in ((0, 0), (0, 1), (1, 1))
-    }
+    out = {}
+    for i, j in ((0, 0), (0, 1), (1, 1)):
+        lhs, rhs = f"H_{{{i + 1}{j + 1}}}", note_latex(H[i, j])
+        out[f"H{i + 1}{j + 1}"] = mathml(wrapped(lhs, [rhs]) or f"{lhs} = {rhs}")  # H11: broken in two
+    return out
 
 
 @cache

@@ -19,6 +19,7 @@ from dynamics import idm
 from dynamics.newton_euler import STEPS, derive, recursion
 from dynamics.printing import mathml, note_latex
 from dynamics.symbols import Sym
+from lessons.wrap import wrapped
 
 from ..readout import Readout
 from ..theme import torque
@@ -36,11 +37,18 @@ def vector_latex(v: Sym) -> str:
     return r"\begin{bmatrix} " + r" \\ ".join(note_latex(e) for e in v) + r" \end{bmatrix}"
 
 
+def step_latex(lhs: str, v: Sym) -> str:
+    """'lhs = column', or one named row per component (long ones broken between their terms) when the
+    column is wider than the side panel holds with presentation mode's larger text (¹n₁ and Γ were two
+    and three panels wide)."""
+    return wrapped(lhs, [note_latex(e) for e in v]) or f"{lhs} = {vector_latex(v)}"
+
+
 @cache
 def step_mathml() -> dict[str, str]:
-    """MathML of every step, 'lhs = formula', from the derivation (built once per process)."""
+    """MathML of every step (``step_latex``), from the derivation (built once per process)."""
     d = derive()
-    return {st.key: mathml(f"{st.latex} = {vector_latex(d[st.key])}") for st in STEPS}
+    return {st.key: mathml(step_latex(st.latex, d[st.key])) for st in STEPS}
 
 
 def number(value: float) -> str:

@@ -24,6 +24,7 @@ from dynamics import coriolis_matrix, skew_test
 from dynamics.printing import mathml, note_latex
 from dynamics.properties import coriolis_matrix_alt, coriolis_powers, power_balance
 from dynamics.properties_form import LATEX, properties
+from lessons.wrap import matrix_rows, wrapped
 
 from ..readout import Readout
 from ..theme import TOTAL_COLOR, torque
@@ -49,29 +50,39 @@ def matrix_latex(M) -> str:
     return r"\begin{bmatrix} " + r" \\ ".join(rows) + r" \end{bmatrix}"
 
 
+def formula_latex(lhs: str, M) -> str:
+    """'lhs = matrix', or entry by entry (lhs_ij = ..., long entries broken between their terms) when
+    the matrix is wider than the side panel holds with presentation mode's larger text: a browser does
+    not break MathML, and Ḣ − 2C's entry 12 ran past the panel's edge."""
+    entries = [[note_latex(M[i, j]) for j in range(M.shape[1])] for i in range(M.shape[0])]
+    return matrix_rows(lhs, entries) or f"{lhs} = {matrix_latex(M)}"
+
+
 @cache
 def formula_mathml() -> dict[str, str]:
-    """MathML of each property's formula, 'lhs = matrix'."""
+    """MathML of each property's formula (see ``formula_latex``)."""
     d = properties()
-    return {
-        key: mathml(f"{LATEX[key]} = {matrix_latex(d[key])}") for key in ("C", "Hdot", "N", "C_alt", "N_alt")
-    }
+    return {key: mathml(formula_latex(LATEX[key], d[key])) for key in ("C", "Hdot", "N", "C_alt", "N_alt")}
 
 
 @cache
 def coriolis_power_mathml() -> dict[str, str]:
-    """MathML of each power's name and formula, 'lhs = expression' (the rest: '= 0', as derived)."""
+    """MathML of each power's name and formula, 'lhs = expression' (the rest: '= 0', as derived), broken
+    between its terms when wider than the panel holds beside its value."""
     d = properties()
-    return {
-        key: mathml(f"{LATEX[step]} = {note_latex(d[step])}", display=False) for key, step in CORIOLIS_POWERS
-    }
+    out = {}
+    for key, step in CORIOLIS_POWERS:
+        lhs, rhs = LATEX[step], note_latex(d[step])
+        out[key] = mathml(wrapped(lhs, [rhs]) or f"{lhs} = {rhs}", display=False)
+    return out
 
 
 def coriolis_power_html(w: dict[str, np.ndarray]) -> str:
     """The three powers now, in W: the first two equal and not zero, the third zero to rounding."""
     m = coriolis_power_mathml()
     rows = "".join(
-        f'<tr><td>{m[key]}</td><td data-quantity="power-{key}" style="text-align:right;padding-left:8px">'
+        f'<tr><td class="idm-eq">{m[key]}</td>'
+        f'<td data-quantity="power-{key}" style="text-align:right;padding-left:8px">'
         f"{float(w[key]):+.3e}</td></tr>"
         for key, _ in CORIOLIS_POWERS
     )
