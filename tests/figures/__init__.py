@@ -12,6 +12,7 @@ Nothing is kept between runs: every figure is computed afresh, so none can go st
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -59,121 +60,44 @@ class Figure:
         return ROOT / self.path
 
 
-def _control(s: Sources) -> str:
-    from .control import control_table
+def by(module: str, function: str, takes: str = "") -> Callable[[Sources], str]:
+    """The figure ``tests.figures.<module>.<function>`` computes, imported when it is first asked for (the
+    lab is heavy). ``takes``: what of the shared runs it is given ("sources": all of them, or one of
+    their names), nothing when empty."""
 
-    return control_table(s.control)
+    def compute(s: Sources) -> str:
+        f = getattr(importlib.import_module(f"{__name__}.{module}"), function)
+        if not takes:
+            return f()
+        return f(s if takes == "sources" else getattr(s, takes))
 
-
-def _closed_loop(s: Sources) -> str:
-    from .identification import closed_loop_table
-
-    return closed_loop_table(s.closed_loop)
-
-
-def _essential(_: Sources) -> str:
-    from .identification import essential
-
-    return essential()
-
-
-def _dfki(_: Sources) -> str:
-    from .identification import dfki
-
-    return dfki()
-
-
-def _monte_carlo(_: Sources) -> str:
-    from .identification import monte_carlo_table
-
-    return monte_carlo_table()
-
-
-def _recordings(_: Sources) -> str:
-    from .identification import recordings_table
-
-    return recordings_table()
-
-
-def _conclusions(_: Sources) -> str:
-    from .identification import recordings_conclusions
-
-    return recordings_conclusions()
-
-
-def _joint1_03(_: Sources) -> str:
-    from .identification import joint1_torque_03
-
-    return joint1_torque_03()
-
-
-def _accuracy(s: Sources) -> str:
-    from .identification import accuracy_table
-
-    return accuracy_table(s)
-
-
-def _harmonics(s: Sources) -> str:
-    from .identification import harmonics_shares
-
-    return harmonics_shares(s)
-
-
-def _criteria(s: Sources) -> str:
-    from .identification import other_criteria
-
-    return other_criteria(s)
-
-
-def _accuracy_lessons(_: Sources) -> str:
-    from .identification import accuracy_lessons
-
-    return accuracy_lessons()
-
-
-def _energy(_: Sources) -> str:
-    from .identification import energy_block
-
-    return energy_block()
-
-
-def _torque_limits(_: Sources) -> str:
-    from .identification import torque_limits_block
-
-    return torque_limits_block()
-
-
-def _course(_: Sources) -> str:
-    from .course import course_counts
-
-    return course_counts()
-
-
-def _describe(_: Sources) -> str:
-    from .course import describe_ja
-
-    return describe_ja()
+    return compute
 
 
 README = "README.md"
 IDENTIFICATION = "dynamics/identification/README.md"
 
 FIGURES: tuple[Figure, ...] = (
-    Figure("control-table", README, _control, slow=True),
-    Figure("course-counts", README, _course),
-    Figure("describe-ja", README, _describe),
-    Figure("describe-ja", IDENTIFICATION, _describe),
-    Figure("harmonics", IDENTIFICATION, _harmonics, slow=True),
-    Figure("accuracy", IDENTIFICATION, _accuracy, slow=True),
-    Figure("other-criteria", IDENTIFICATION, _criteria, slow=True),
-    Figure("accuracy-lessons", IDENTIFICATION, _accuracy_lessons, slow=True),
-    Figure("energy", IDENTIFICATION, _energy, slow=True),
-    Figure("closed-loop-table", IDENTIFICATION, _closed_loop, slow=True),
-    Figure("torque-limits", IDENTIFICATION, _torque_limits, slow=True),
-    Figure("monte-carlo", IDENTIFICATION, _monte_carlo, slow=True),
-    Figure("essential", IDENTIFICATION, _essential),
-    Figure("recordings", IDENTIFICATION, _recordings),
-    Figure("recordings-conclusions", IDENTIFICATION, _conclusions),
-    Figure("joint1-torque-03", IDENTIFICATION, _joint1_03),
-    Figure("dfki", IDENTIFICATION, _dfki),
+    Figure("control-table", README, by("control", "control_table", "control"), slow=True),
+    Figure("course-counts", README, by("course", "course_counts")),
+    Figure("describe-ja", README, by("course", "describe_ja")),
+    Figure("describe-ja", IDENTIFICATION, by("course", "describe_ja")),
+    Figure("harmonics", IDENTIFICATION, by("identification", "harmonics_shares", "sources"), slow=True),
+    Figure("accuracy", IDENTIFICATION, by("identification", "accuracy_table", "sources"), slow=True),
+    Figure("other-criteria", IDENTIFICATION, by("identification", "other_criteria", "sources"), slow=True),
+    Figure("accuracy-lessons", IDENTIFICATION, by("identification", "accuracy_lessons"), slow=True),
+    Figure("energy", IDENTIFICATION, by("identification", "energy_block"), slow=True),
+    Figure(
+        "closed-loop-table",
+        IDENTIFICATION,
+        by("identification", "closed_loop_table", "closed_loop"),
+        slow=True,
+    ),
+    Figure("torque-limits", IDENTIFICATION, by("identification", "torque_limits_block"), slow=True),
+    Figure("monte-carlo", IDENTIFICATION, by("identification", "monte_carlo_table"), slow=True),
+    Figure("essential", IDENTIFICATION, by("identification", "essential")),
+    Figure("recordings", IDENTIFICATION, by("identification", "recordings_table")),
+    Figure("recordings-conclusions", IDENTIFICATION, by("identification", "recordings_conclusions")),
+    Figure("joint1-torque-03", IDENTIFICATION, by("identification", "joint1_torque_03")),
+    Figure("dfki", IDENTIFICATION, by("identification", "dfki")),
 )
