@@ -19,7 +19,8 @@ server that the gate let in (its ``Origin`` is this server's own). Now (issue 28
   without it (:func:`page_answer`): the student's link opens this server's page;
 - the teacher's address is ``/teach/<token>``, served as the page itself: viser's client derives its
   websocket's address from the page's own (``ws://HOST:PORT/teach/<token>``, ``app.lecture``), so the
-  teacher's link names no websocket. Any ``/teach/...`` is the same page (a wrong token follows).
+  teacher's link names no websocket. Any ``/teach/...`` is the same page (a wrong token follows); so
+  is a homework link, ``/homework/<code>/<student id>`` (``app.panels.homework`` reads its path).
 
 viser 1.1.1 starts ``websockets.asyncio.server.serve`` itself with its own ``process_request`` (the
 client's files) and no ``process_response``, and keeps the server it made to itself. :func:`install`
@@ -50,6 +51,7 @@ from websockets.datastructures import Headers
 from websockets.http11 import Request, Response
 
 from .lecture import TEACH_PATH
+from .panels.homework import HOMEWORK_PATH
 
 CLIENT_INDEX = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
 # viser 1.1.1's loader (index.html): the client's CSS and JS, zstd-compressed, in a base-88 attribute.
@@ -158,7 +160,7 @@ def page_answer(request: Request) -> Request | Response:
     if foreign_websocket(request.path, request.headers.get("Host")):
         location = "/" + quote(path.lstrip("/"), safe="/-._~!$&'()*+,;=:@%")  # never //other.host
         return Response(http.HTTPStatus.SEE_OTHER, "See Other", Headers(Location=location), b"")
-    if path.startswith(TEACH_PATH):
+    if path.startswith((TEACH_PATH, HOMEWORK_PATH)):
         return dataclasses.replace(request, path="/")  # the page; its websocket goes to its own path
     return request
 

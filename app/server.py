@@ -35,6 +35,7 @@ from .panels.control import ControlPanel
 from .panels.control import warm as warm_control
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.homework import HomeworkPanel
 from .panels.identification import IdentificationPanel
 from .panels.lessons import LessonPanel
 from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
@@ -87,9 +88,13 @@ class ArmView:
         on_checked: Callable[[lessons.Result], None] | None = None,
         motion_fps: float = FPS,
         still: Callable[[], bool] = lambda: True,
+        download: Callable[[str, bytes], None] | None = None,
+        link: str | None = None,
     ) -> None:
         """``still()``: whether the client is still there; asked between the heavy stages of the build,
-        which stops (what was built closed, ClientGone raised) once it is not."""
+        which stops (what was built closed, ClientGone raised) once it is not. ``download`` sends one
+        client a file: a view that has it (one student's own) gets the Homework tab, opened at
+        ``link`` (its websocket's path) when that is a homework link."""
         self.session = session
         self.jobs = jobs  # heavy work of this view's panels goes through here
         self._cameras = cameras
@@ -137,6 +142,10 @@ class ArmView:
             self.lessons = LessonPanel(
                 gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked
             )
+        self.homework: HomeworkPanel | None = None
+        if download is not None:  # one student's own view: a shared one would show everyone's answers
+            with readouts.add_tab("Homework", viser.Icon.CERTIFICATE):
+                self.homework = HomeworkPanel(gui, storage, download, link)
         self._stage(still)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
             self.identification = IdentificationPanel(
@@ -440,6 +449,7 @@ def start(
                     jobs=jobs.owner(client.client_id),
                     on_checked=app.lecture.record,
                     still=lambda: lecture_first(lecture_view) and connected(server, client),
+                    download=lambda name, data: client.send_file_download(name, data, save_immediately=True),
                 )
                 own.apply(state)  # its controls show the copy too
                 return own
@@ -469,6 +479,8 @@ def start(
                 client.atomic,
                 jobs=jobs.owner(client.client_id),
                 still=still,
+                download=lambda name, data: client.send_file_download(name, data, save_immediately=True),
+                link=gate.paths.get(client.client_id),
             )
         except ClientGone:
             app.views.gone_while_built += 1

@@ -295,3 +295,16 @@ def lessons_check_message(exercise_id: str, text: str) -> str:
     import lessons
 
     return lessons.check(exercise_id, text).message
+
+
+def test_a_formula_exercise_may_draw_what_is_asked_per_student():
+    text = 'name = "mine"\n[[exercise]]\nid = "mine.part"\nlessons = ["idm.gravity1", "idm.coriolis1"]\n'
+    hs = parse_set(text, "mine.toml")
+    key = keys.set_key(SECRET, hs.name)
+    picked = {s_id: variant(hs, key, s_id).asked[0].lesson for s_id in ROSTER}
+    assert set(picked.values()) == {"idm.gravity1", "idm.coriolis1"}
+    import lessons
+
+    for s_id, lesson in list(picked.items())[:6]:
+        right = {"mine.part": lessons.solution(lesson).text}
+        assert mark(hs, variant(hs, key, s_id), right).marks["mine.part"].status == "right"
