@@ -62,6 +62,7 @@ def link_parts(path: str | None) -> tuple[str, str] | None:
 
 def _value(name: str, x: float) -> str:
     unit = GLOSSARY[name].unit if name in GLOSSARY else ""
+    unit = "" if unit in ("1", "-") else unit  # a gear ratio has none
     return f"{html.escape(unicode_of(name))} = {x:g} {html.escape(unit)}".rstrip()
 
 

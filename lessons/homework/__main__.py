@@ -15,11 +15,18 @@ import json
 import sys
 from pathlib import Path
 
+from dynamics import GLOSSARY
+
 from . import gradebook
 from .keys import HomeworkError, check_student, make_code, read_secret, set_key
 from .sets import HomeworkSet, load
 from .validate import validate
 from .variants import variant
+
+
+def _unit(name: str) -> str:
+    unit = GLOSSARY[name].unit
+    return "" if unit in ("", "1", "-") else unit
 
 
 def _warn(message: str) -> None:
@@ -89,7 +96,9 @@ def main(argv: list[str] | None = None) -> int:
                 for v in variants:
                     print(f"== {v['student']}: {hs.title}")
                     for ex in v["exercises"]:
-                        values = ", ".join(f"{n} = {x:g}" for n, x in ex["values"].items())
+                        values = ", ".join(
+                            f"{n} = {x:g} {_unit(n)}".rstrip() for n, x in ex["values"].items()
+                        )
                         print(f"- {ex['id']}: {ex['prompt']}" + (f" ({values})" if values else ""))
         else:
             roster = set(read_roster(args.students)) if args.students else None
