@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import random
 import re
+from collections.abc import Iterator
 
 import pytest
 import sympy as sp
@@ -129,7 +130,7 @@ def _forms(ref: sp.Expr) -> list[sp.Expr]:
     return out
 
 
-def _mutations(ref: sp.Expr) -> list[sp.Expr]:
+def _mutations(ref: sp.Expr) -> Iterator[sp.Expr]:
     """Wrong formulas near ``ref``, each checked wrong by sympy (not by the checker's numbers)."""
     e = sp.expand(ref)
     terms = sp.Add.make_args(e)
@@ -147,12 +148,10 @@ def _mutations(ref: sp.Expr) -> list[sp.Expr]:
         out += [k * e, e / k, e + k * syms[0] if syms else e + k]
     out += [e + sym for sym in syms] + [e * sym for sym in syms] + [e + a * b for a in syms for b in syms]
     out += [e + k for k in (1, 2, sp.Rational(1, 2))] + [e**2, e**3, sp.sqrt(sp.Abs(e))]
-    wrong = []
-    for m in out:
+    for m in out:  # checked as they are taken: the test stops once it has refused enough
         diff = sp.expand(sp.expand_trig(m - ref))
         if diff != 0 and m.free_symbols <= ref.free_symbols | {s.q1, s.q2} & m.free_symbols:
-            wrong.append(m)
-    return wrong
+            yield m
 
 
 def _expr(v, exercise_id: str, text: str) -> sp.Expr:
