@@ -18,8 +18,10 @@ True
 
 from __future__ import annotations
 
+import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from importlib import resources
 
 import numpy as np
 
@@ -71,13 +73,14 @@ class ConceptQuestion:
     pose: Callable[[HallState], Posed]
 
 
-# Misconceptions that are not a typed-formula mistake of lessons.mistakes: id -> what the student holds.
-MISCONCEPTIONS: dict[str, str] = {
-    "inertia_dominates_always": "the inertial part H q̈ is always the largest part of the torque",
-    "coriolis_dominates_always": "speed alone makes the Coriolis/centrifugal part the largest",
-    "friction_negligible": "friction is always negligible beside the other parts",
-    "gravity_ignored": "gravity plays no part when the arm moves",
-}
+def _misconceptions() -> dict[str, str]:
+    text = (resources.files("lessons") / "content" / "misconceptions.toml").read_text(encoding="utf-8")
+    return {name: entry["holds"].strip() for name, entry in tomllib.loads(text).items()}
+
+
+# Misconceptions that are not a typed-formula mistake of lessons.mistakes: id -> what the student holds
+# (lessons/content/misconceptions.toml).
+MISCONCEPTIONS: dict[str, str] = _misconceptions()
 
 _PARTS_SHOWN = {
     "inertial": ("inertial (H q̈)", "inertia_dominates_always"),
