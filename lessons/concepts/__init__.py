@@ -13,118 +13,27 @@ the teaching content only and imports nothing of the app.
 >>> posed.choices[posed.answer].misconception is None
 True
 >>> [c.text for c in posed.choices][posed.answer]
-'gravity'
+'the gravity part'
+>>> len(concepts.bank()) >= 30
+True
+
+Modules: ``base`` (the types, ``MISCONCEPTIONS`` from ``content/misconceptions.toml``, and how a number
+becomes a choice: a sign, a change, the largest), ``torques`` (the parts of Γ: the largest, their
+directions, how they change with the speeds or link 2's mass), ``structure`` (H and the energies, the
+linear form, the base parameters, identification's limits, the PD). Where a state makes a question
+ill-posed (two parts equal, a part zero, a speed zero), a choice says so and is then the right one
+("no single part...", "zero", "stays the same"), or the prompt poses it about a decided state (each
+template's docstring says which).
 """
 
 from __future__ import annotations
 
-import tomllib
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from importlib import resources
+from . import structure, torques
+from .base import MISCONCEPTIONS, Choice, ConceptQuestion, HallState, Posed
 
-import numpy as np
+__all__ = ["MISCONCEPTIONS", "Choice", "ConceptQuestion", "HallState", "Posed", "bank", "question"]
 
-import dynamics
-from dynamics import Params
-
-
-@dataclass(frozen=True)
-class HallState:
-    """The arm as the hall sees it (SI units, radians): what a question is posed about."""
-
-    q: tuple[float, float] = (0.0, 0.0)  # rad
-    qd: tuple[float, float] = (0.0, 0.0)  # rad/s
-    qdd: tuple[float, float] = (0.0, 0.0)  # rad/s²
-    params: Params = field(default_factory=Params)
-    gravity: bool = True  # vertical plane
-    friction: bool = True
-
-
-@dataclass(frozen=True)
-class Choice:
-    """One choice, as plain text (never markup); ``misconception`` is None for the right one."""
-
-    text: str
-    misconception: str | None = None
-
-
-@dataclass(frozen=True)
-class Posed:
-    """A question asked at one state: the right choice is ``choices[answer]``.
-
-    ``evidence`` is the arm's answer: the model's numbers that decide it, in plain text, for the teacher
-    to show after the vote.
-    """
-
-    question_id: str
-    prompt: str
-    choices: tuple[Choice, ...]
-    answer: int
-    evidence: str
-
-
-@dataclass(frozen=True)
-class ConceptQuestion:
-    """A template: ``pose`` computes the prompt, the choices and the right one from the model."""
-
-    id: str
-    topic: str
-    pose: Callable[[HallState], Posed]
-
-
-def _misconceptions() -> dict[str, str]:
-    text = (resources.files("lessons") / "content" / "misconceptions.toml").read_text(encoding="utf-8")
-    return {name: entry["holds"].strip() for name, entry in tomllib.loads(text).items()}
-
-
-# Misconceptions that are not a typed-formula mistake of lessons.mistakes: id -> what the student holds
-# (lessons/content/misconceptions.toml).
-MISCONCEPTIONS: dict[str, str] = _misconceptions()
-
-_PARTS_SHOWN = {
-    "inertial": ("inertial (H q̈)", "inertia_dominates_always"),
-    "coriolis": ("Coriolis/centrifugal (C q̇)", "coriolis_dominates_always"),
-    "gravity": ("gravity", "gravity_ignored"),
-    "friction": ("friction", "friction_negligible"),
-}
-
-
-def _dominant_part(joint: int) -> Callable[[HallState], Posed]:
-    def pose(state: HallState) -> Posed:
-        parts = dynamics.breakdown(
-            np.array(state.q),
-            np.array(state.qd),
-            np.array(state.qdd),
-            state.params,
-            state.gravity,
-            state.friction,
-        )
-        sizes = {name: abs(float(v[joint])) for name, v in parts.items()}
-        right = max(sizes, key=lambda name: sizes[name])
-        names = list(_PARTS_SHOWN)
-        choices = tuple(
-            Choice(
-                "gravity" if name == "gravity" else _PARTS_SHOWN[name][0],
-                None if name == right else _PARTS_SHOWN[name][1],
-            )
-            for name in names
-        )
-        evidence = ", ".join(f"{_PARTS_SHOWN[n][0]}: {v[joint]:+.3g} N·m" for n, v in parts.items())
-        return Posed(
-            question_id=f"dominant-part-gamma{joint + 1}",
-            prompt=f"At the arm's state now, which part of Γ{joint + 1} is the largest in magnitude?",
-            choices=choices,
-            answer=names.index(right),
-            evidence=f"Γ{joint + 1}: {evidence}",
-        )
-
-    return pose
-
-
-_BANK: tuple[ConceptQuestion, ...] = (
-    ConceptQuestion("dominant-part-gamma2", "the torque parts", _dominant_part(1)),
-)
+_BANK: tuple[ConceptQuestion, ...] = (*torques.questions(), *structure.questions())
 
 
 def bank() -> tuple[ConceptQuestion, ...]:

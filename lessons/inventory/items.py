@@ -16,7 +16,9 @@ VERSION = "v0, not yet validated"
 
 _ID = re.compile(r"^[a-z0-9][a-z0-9-]*$")
 _LETTERS = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
-_MARKUP = re.compile(r"[<>`*_\[\]\\$]")  # the app shows a choice as text: none of Markdown's or HTML's signs
+# What would be markup if a page did not escape it (HTML tags and entities, Markdown's code, emphasis and
+# links, LaTeX): the app shows every text escaped, and the data holds none, so that no view need render it.
+_MARKUP = re.compile(r"<[A-Za-z/!]|&[a-z#]|`|\*|_|\]\(|\$|\\")
 
 
 class InventoryError(ValueError):
@@ -49,7 +51,7 @@ def _text(table: dict[str, Any], key: str, where: str) -> str:
     if not isinstance(value, str) or not value.strip():
         raise InventoryError(f"{where}: '{key}' must be a non-empty text")
     if _MARKUP.search(value):
-        raise InventoryError(f"{where}: '{key}' must be plain text (no markup such as < > ` * _ [ ] $ \\)")
+        raise InventoryError(f"{where}: '{key}' must be plain text (no HTML tag, no ` * _ $ or backslash)")
     return " ".join(value.split())
 
 
