@@ -86,7 +86,7 @@ def test_scores_of_a_small_class_against_an_independent_computation():
         if np.ptp(POST[:, j]) == 0:  # everyone right after: the correlation is undefined
             assert row["discrimination"] is None
         else:
-            assert row["discrimination"] == pytest.approx(pearsonr(POST[:, j], total).statistic)
+            assert row["discrimination"] == pytest.approx(pearsonr(POST[:, j], total)[0])
     assert result["misconceptions"] == {
         "absolute_for_relative": {"pre": 1, "post": 1},  # s2 before, s3 after (s5 is left out)
         "gravity_in_horizontal_plane": {"pre": 2, "post": 0},
@@ -198,3 +198,50 @@ def _item(prompt: str, *choices: str) -> str:
 def test_a_broken_inventory_file_names_the_item_and_the_problem(text, words):
     with pytest.raises(InventoryError, match=words):
         parse(text)
+
+
+def _right_text(item_id: str) -> str:
+    item = inventory.by_id()[item_id]
+    return item.choices[item.answer].text
+
+
+def test_the_items_right_answers_hold_in_the_model():
+    """What the right choices claim, checked against dynamics (one derivation, many views)."""
+    import dynamics
+    from dynamics.base_params import base_parameters_of, random_states, stacked_regressor
+
+    p, rng = dynamics.Params(), np.random.default_rng(5)
+    q, qd, qdd = random_states(40, rng)
+    names = dynamics.parameter_names("standard")
+    W = stacked_regressor(q, qd, qdd, p, "standard")
+    assert "appears nowhere" in _right_text("m1-unidentifiable") and not W[:, names.index("m1")].any()
+    vf = dynamics.parameter_names("vertical_friction")
+    W_flat = stacked_regressor(q, qd, qdd, dynamics.Params(g=0.0), "vertical_friction")
+    assert [vf[j] for j in base_parameters_of(W_flat, vf).dependent] == ["MXa"]
+    assert _right_text("identification-horizontal").startswith("MXa")
+    E = dynamics.kinetic_energy(q, qd, p)
+    np.testing.assert_allclose(dynamics.kinetic_energy(q, 2 * qd, p), 4 * E, rtol=1e-12)
+    assert "multiplied by 4" in _right_text("kinetic-energy-speed-doubles")
+    H = dynamics.inertia_matrix(q, p)
+    H_more = dynamics.inertia_matrix(q, dynamics.Params(Ia1=2 * p.Ia1))
+    np.testing.assert_allclose(H_more[..., 0, 0] - H[..., 0, 0], p.n1**2 * p.Ia1, rtol=1e-9)
+    assert _right_text("rotor-reflected-inertia") == "n1² Ia1"
+    spin = np.column_stack([q[:, 0], q[:, 1]]), np.column_stack([qd[:, 0], 0 * qd[:, 0]]), np.zeros((40, 2))
+    centrifugal = dynamics.breakdown(*spin, p, gravity=False, friction=False)["coriolis"][:, 1]
+    np.testing.assert_allclose(centrifugal, p.l1 * p.mx2 * np.sin(q[:, 1]) * qd[:, 0] ** 2, rtol=1e-9)
+    at_rest = dynamics.breakdown(q, np.zeros((40, 2)), qdd, p)["friction"][:, 0]
+    np.testing.assert_allclose(at_rest, p.o1)
+    assert "o1 alone" in _right_text("friction-at-rest")
+    backwards = dynamics.breakdown(q, -np.abs(qd), qdd, dynamics.Params(o1=0.0, Fv1=0.0))["friction"][:, 0]
+    assert (backwards < 0).all() and _right_text("coulomb-direction").startswith("Negative")
+    # Joint 1 held still: Ja, Fs1, Fv1 unexcited, MXa's column a multiple of o1's (the rank drops by 4).
+    still = np.column_stack([np.full(40, 0.3), q[:, 1]]), qd * [0, 1], qdd * [0, 1]
+    W_still = stacked_regressor(*still, p, "vertical_friction")
+    assert (
+        base_parameters_of(W_still, vf).rank
+        == base_parameters_of(stacked_regressor(q, qd, qdd, p, "vertical_friction"), vf).rank - 4
+    )
+    assert base_parameters_of(W_still[:, [vf.index("MXa"), vf.index("o1")]], ("MXa", "o1")).rank == 1
+    assert {"Ja", "Fs1", "Fv1", "MXa"} <= {
+        w.strip(",.'s") for w in _right_text("identification-excitation").split()
+    }

@@ -224,13 +224,18 @@ def _constants(p: dynamics.Params, gravity: bool) -> dynamics.Params:
 
 
 @lru_cache(maxsize=32)
-def _base_labels(constants: dynamics.Params) -> tuple[str, ...]:
-    """The rank test's base parameters for those constants (cached: a hall asks again and again)."""
-    return dynamics.base_parameters(constants, "standard").labels(constants)
+def _rank_test(constants: dynamics.Params) -> tuple[int, tuple[str, ...]]:
+    """The rank of the vertical-plane model's W, eqs. (35)-(36), for those constants, and the columns it
+    finds dependent (cached: a hall asks again and again)."""
+    names = dynamics.parameter_names("vertical_friction")
+    q, qd, qdd = random_states(60, np.random.default_rng(0))
+    b = base_parameters_of(stacked_regressor(q, qd, qdd, constants, "vertical_friction"), names)
+    return b.rank, tuple(names[j] for j in b.dependent)
 
 
 def horizontal_unidentifiable() -> ConceptQuestion:
-    """Which base parameter the rank test loses when g = 0 (the state's l1, n1, n2 kept)."""
+    """Which parameter of the vertical plane's model the rank test loses when g = 0 (the state's l1,
+    n1, n2 kept)."""
     qid = "horizontal-unidentifiable"
     options = {
         "MXa = mx1 + l1 m2": "MXa",
@@ -247,8 +252,7 @@ def horizontal_unidentifiable() -> ConceptQuestion:
 
     def pose(state: HallState) -> Posed:
         p = state.params
-        vertical, horizontal = _base_labels(_constants(p, True)), _base_labels(_constants(p, False))
-        lost = [name for name in vertical if name not in horizontal]
+        (rank_v, _), (rank_h, lost) = _rank_test(_constants(p, True)), _rank_test(_constants(p, False))
         right = next(text for text, name in options.items() if name in lost)
         return posed(
             qid,
@@ -256,8 +260,8 @@ def horizontal_unidentifiable() -> ConceptQuestion:
             "of these can then not be identified, though it can be in the vertical plane?",
             [(text, wrong[name]) for text, name in options.items()],
             right,
-            f"rank test: {len(vertical)} base parameters in the vertical plane ({', '.join(vertical)}), "
-            f"{len(horizontal)} in the horizontal one ({', '.join(horizontal)})",
+            f"rank test on W of eqs. (35)-(36): rank {rank_v} with gravity, {rank_h} with g = 0; the "
+            f"column lost: {', '.join(lost)}",
         )
 
     return ConceptQuestion(qid, "base parameters", pose)
