@@ -36,6 +36,7 @@ from .panels.control import warm as warm_control
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.identification import IdentificationPanel
+from .panels.inventory import InventoryPanel
 from .panels.lessons import LessonPanel
 from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
@@ -137,6 +138,7 @@ class ArmView:
             self.lessons = LessonPanel(
                 gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked
             )
+            self.inventory = InventoryPanel(gui, storage)  # the concept inventory, for self-study
         self._stage(still)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
             self.identification = IdentificationPanel(

@@ -18,15 +18,17 @@ True
 from __future__ import annotations
 
 from .items import VERSION, InventoryError, Item, by_id, items, letter
-from .scoring import Row, RowError, read_csv, read_csv_text, score, write_csv
+from .scoring import PHASES, Row, RowError, by_topic, read_csv, read_csv_text, score, write_csv
 
 __all__ = [
+    "PHASES",
     "VERSION",
     "InventoryError",
     "Item",
     "Row",
     "RowError",
     "by_id",
+    "by_topic",
     "items",
     "letter",
     "read_csv",

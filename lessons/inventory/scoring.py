@@ -206,3 +206,16 @@ def score(rows: Iterable[Row], inventory: tuple[Item, ...] | None = None) -> dic
         "items": per_item,
         "misconceptions": dict(sorted(counts.items())),
     }
+
+
+def by_topic(
+    answers: dict[str, int], inventory: tuple[Item, ...] | None = None
+) -> dict[str, tuple[int, int]]:
+    """One student's test, item id -> the choice picked: (right, items) per topic, in the inventory's
+    order of topics; an item left unanswered counts as wrong, as in ``score``."""
+    inventory = items() if inventory is None else inventory
+    out: dict[str, tuple[int, int]] = {}
+    for item in inventory:
+        right, total = out.get(item.topic, (0, 0))
+        out[item.topic] = (right + (answers.get(item.id) == item.answer), total + 1)
+    return out
