@@ -21,7 +21,10 @@ def main() -> int:
     total = sum(len(lesson.exercises) for lesson in course)
     for lesson in course:
         print(f"{lesson.number:2d}. {lesson.title}  ({lesson.source}; {len(lesson.exercises)} exercises)")
+    from .teaching import sections
+
     print(f"{len(course)} lessons, {total} exercises: all answer keys check.")
+    print(f"{len(sections())} section(s) for the teacher: {', '.join(s.id for s in sections())}.")
     return 0
 
 

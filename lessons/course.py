@@ -85,6 +85,9 @@ def validate() -> list[str]:
         presets()
     except ContentError as err:
         problems.append(str(err))
+    from .teaching import problems as teaching_problems  # the sections for the teacher, beside the lessons
+
+    problems += teaching_problems()
     hints = mistake_hints()
     for name in rules():
         if name not in hints:

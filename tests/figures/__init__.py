@@ -80,6 +80,7 @@ IDENTIFICATION = "dynamics/identification/README.md"
 FIGURES: tuple[Figure, ...] = (
     Figure("control-table", README, by("control", "control_table", "control"), slow=True),
     Figure("course-counts", README, by("course", "course_counts")),
+    Figure("concepts", README, by("concepts", "concept_counts")),
     Figure("describe-ja", README, by("course", "describe_ja")),
     Figure("describe-ja", IDENTIFICATION, by("course", "describe_ja")),
     Figure("harmonics", IDENTIFICATION, by("identification", "harmonics_shares", "sources"), slow=True),
