@@ -31,7 +31,7 @@ from __future__ import annotations
 from . import structure, torques
 from .base import MISCONCEPTIONS, Choice, ConceptQuestion, HallState, Posed
 
-__all__ = ["MISCONCEPTIONS", "Choice", "ConceptQuestion", "HallState", "Posed", "bank", "question"]
+__all__ = ["MISCONCEPTIONS", "Choice", "ConceptQuestion", "HallState", "Posed", "bank", "question", "warm"]
 
 _BANK: tuple[ConceptQuestion, ...] = (*torques.questions(), *structure.questions())
 
@@ -47,3 +47,12 @@ def question(question_id: str) -> ConceptQuestion:
         if q.id == question_id:
             return q
     raise KeyError(f"no concept question {question_id!r}")
+
+
+def warm() -> None:
+    """Pose every question once, at the default state and in both planes: the first pose of the rank
+    tests' questions imports scipy and runs them (most of a second); a server calls this at its start
+    so that the teacher's first question does not wait for it (python -m tests.benchmarks.concepts)."""
+    for q in _BANK:
+        q.pose(HallState())
+        q.pose(HallState(gravity=False))

@@ -1,0 +1,1 @@
+"""Measurement programs (``python -m tests.benchmarks.<name>``): each prints its figures, ``--json`` too."""
