@@ -124,4 +124,5 @@ def change_word(before: float, after: float, offered: Sequence[str] = CHANGES) -
 
 
 def newton_metres(value: float) -> str:
-    return f"{value:+.4g} N·m"
+    """A torque as the evidence shows it: signed, four significant digits (a zero as +0, never −0)."""
+    return f"{value + 0.0:+.4g} N·m"

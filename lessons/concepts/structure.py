@@ -413,8 +413,8 @@ def ja_largest_term() -> ConceptQuestion:
         right = tie if ranked[0][1] - ranked[1][1] <= SAME * ranked[0][1] else ranked[0][0]
         return posed(
             qid,
-            "The base parameter Ja = zz1 + n1² Ia1 + l1² m2 gathers what joint 1 alone carries. With these "
-            "parameters, which of its three terms is largest?",
+            "The base parameter Ja = zz1 + n1² Ia1 + l1² m2 holds link 1, rotor 1 and link 2's mass seen at "
+            "O2. With these parameters, which of its three terms is largest?",
             [
                 ("zz1", "link_inertia_only"),
                 ("n1² Ia1", "rotor_dominates_always"),

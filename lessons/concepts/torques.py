@@ -70,20 +70,24 @@ _SIGN_MISCONCEPTION_ZERO = {
     "friction": "friction_negligible",
 }
 _SIGN_MISCONCEPTION_NONZERO = {
-    "coriolis": "coriolis_needs_acceleration",
+    "coriolis": "coriolis_whenever_moving",
     "gravity": "gravity_in_horizontal_plane",
     "friction": "friction_at_rest_zero",
 }
 _SIGN_PROMPT = {
-    "coriolis": "Which way does the Coriolis/centrifugal torque (C q̇) on joint {j} act now?",
-    "gravity": "Which way does the gravity torque on joint {j} act now?",
-    "friction": "Which way does the friction torque on joint {j} act now?",
+    "coriolis": "What is the sign of the Coriolis/centrifugal part of Γ{j} now (C q̇, the torque motor {j} "
+    "supplies for it)?",
+    "gravity": "What is the sign of the gravity part of Γ{j} now (the torque motor {j} supplies to hold "
+    "against gravity)?",
+    "friction": "What is the sign of the friction part of Γ{j} now (the torque motor {j} supplies to "
+    "overcome friction)?",
 }
 
 
 def direction(part: str, joint: int) -> ConceptQuestion:
-    """The sign of one part of Γj. Ill-posed when that part is zero (a joint at rest, the horizontal
-    plane, friction off): 'zero' is a choice, the right one there."""
+    """The sign of one part of Γj: of the torque the motor supplies for it (gravity's own torque on the
+    link is the opposite, which the prompt avoids by naming Γ's part). Ill-posed when that part is zero
+    (a joint at rest, the horizontal plane, friction off): 'zero' is a choice, the right one there."""
     qid = f"{part}-direction-joint{joint + 1}"
 
     def pose(state: HallState) -> Posed:
@@ -98,7 +102,8 @@ def direction(part: str, joint: int) -> ConceptQuestion:
             options = [(k, _SIGN_MISCONCEPTION_NONZERO[part] if k != "zero" else m) for k, m in options]
         return posed(
             qid,
-            _SIGN_PROMPT[part].format(j=joint + 1) + f" (positive: the direction of increasing θ{joint + 1})",
+            _SIGN_PROMPT[part].format(j=joint + 1)
+            + f" Positive: in the direction of increasing θ{joint + 1}.",
             options,
             right,
             f"{_PART_TEXT[part]} of Γ{joint + 1}: {newton_metres(value)}",
@@ -157,7 +162,7 @@ def coriolis_speeds_double(joint: int) -> ConceptQuestion:
         {
             "stays the same": "coriolis_needs_acceleration",
             "doubles": "coriolis_linear_in_speed",
-            "is multiplied by 4": "coriolis_vanishes_for_still_joint",  # wrong only where it is zero
+            "is multiplied by 4": "coriolis_whenever_moving",  # wrong only where it is zero
         },
     )
 
