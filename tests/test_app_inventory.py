@@ -6,12 +6,13 @@ already left) counts nothing and the server keeps serving."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import pytest
 
 from app.bench.viser_client import ViserClient
-from app.panels.inventory import answers_from
+from app.panels.inventory import InventoryPanel, answers_from
 from lessons import inventory
 from tests.aio import run_async
 from tests.test_app_ingress import connect
@@ -159,3 +160,46 @@ def test_saved_answers_are_checked_when_read_back():
     dropped = []
     assert answers_from({"student": "<script>", "answers": []}, dropped)[0] is None
     assert dropped == ["the saved id is not one of ours"]
+
+
+class FakeStorage:
+    """Stands in for a browser's localStorage: what a client sends back is untrusted."""
+
+    def __init__(self, value):
+        self.value, self.saved = value, None
+
+    def get_item(self, key, timeout=None):
+        return self.value
+
+    def set_item(self, key, value):
+        self.saved = value
+
+
+def test_the_answers_saved_in_the_browser_come_back_and_a_test_begun_meanwhile_is_kept(served):
+    a, b = ITEMS[0], ITEMS[1]
+    saved = {
+        "student": "s-00ff00ff",
+        "answers": {"pre": {a.id: inventory.letter(a.answer)}, "post": {b.id: inventory.letter(b.answer)}},
+    }
+
+    async def main():
+        client, view = await connect(served)
+        try:
+            panel = InventoryPanel(view.inventory.gui)
+            panel._storage = FakeStorage(json.dumps(saved))
+            panel.start("post-test")  # begun before the browser answered: its answers are not replaced
+            panel.answer("post", 0, "Skip")
+            panel._restore()
+            assert panel.student == "s-00ff00ff"
+            assert panel.answers == {"pre": {a.id: a.answer}, "post": {}}
+            assert "1/" in panel.gui_results.content  # the restored pre-test is scored on the page
+            panel.answer("post", 1, inventory.letter(b.answer))
+            assert json.loads(panel._storage.saved)["answers"]["post"] == {b.id: inventory.letter(b.answer)}
+            for junk in ("x" * 100_000, "[" * 40_000, 5):
+                panel._storage = FakeStorage(junk)
+                panel._restore()
+                assert "could not be read" in panel.notice.text
+        finally:
+            await client.close()
+
+    run_async(main())
