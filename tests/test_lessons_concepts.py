@@ -204,3 +204,18 @@ def test_the_pd_leaves_the_static_error_of_gravity_and_offsets():
 )
 def test_an_ill_posed_or_telling_state_still_has_its_one_right_choice(question_id, state, right):
     assert _right(question_id, state) == right
+
+
+def test_what_is_shown_leaves_out_what_the_state_makes_degenerate():
+    """'Ask about what is shown': at rest no speed question is offered, nor one whose answer is a zero or
+    a tie; moving, the Coriolis ones are; the structural questions (rank tests, W K) never are."""
+    at_rest = {p.question_id for p in concepts.shown(HallState(q=(0.5, 1.0)))}
+    moving = {p.question_id for p in concepts.shown(HallState(q=(0.5, 1.0), qd=(1.0, -1.5), qdd=(2.0, 1.0)))}
+    assert not any(i.startswith("coriolis") for i in at_rest) and "gravity-direction-joint1" in at_rest
+    assert {"coriolis-direction-joint1", "coriolis-direction-joint2", "coriolis-power"} <= moving
+    structural = {q.id for q in concepts.bank() if not q.about_state}
+    assert {"horizontal-unidentifiable", "linear-form-k-doubles", "h22-links-aligned"} <= structural
+    assert not structural & (at_rest | moving)
+    for state in STATES:
+        for posed in concepts.shown(state):
+            assert posed.telling and posed.choices[posed.answer].text not in ("zero", "stays the same")

@@ -31,7 +31,17 @@ from __future__ import annotations
 from . import structure, torques
 from .base import MISCONCEPTIONS, Choice, ConceptQuestion, HallState, Posed
 
-__all__ = ["MISCONCEPTIONS", "Choice", "ConceptQuestion", "HallState", "Posed", "bank", "question", "warm"]
+__all__ = [
+    "MISCONCEPTIONS",
+    "Choice",
+    "ConceptQuestion",
+    "HallState",
+    "Posed",
+    "bank",
+    "question",
+    "shown",
+    "warm",
+]
 
 _BANK: tuple[ConceptQuestion, ...] = (*torques.questions(), *structure.questions())
 
@@ -47,6 +57,13 @@ def question(question_id: str) -> ConceptQuestion:
         if q.id == question_id:
             return q
     raise KeyError(f"no concept question {question_id!r}")
+
+
+def shown(state: HallState) -> tuple[Posed, ...]:
+    """ "Ask about what is shown": the questions about the arm's state that it makes telling (none of
+    zero, a tie, or no change), posed at it, in the bank's order."""
+    posed = (q.pose(state) for q in _BANK if q.about_state)
+    return tuple(p for p in posed if p.telling)
 
 
 def warm() -> None:

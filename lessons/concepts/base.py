@@ -54,6 +54,9 @@ class Posed:
     choices: tuple[Choice, ...]
     answer: int
     evidence: str
+    # False where the state leaves the question degenerate (the part asked about is zero, two parts tie,
+    # nothing changes): still one right choice, but not one to ask "about what is shown".
+    telling: bool = True
 
 
 @dataclass(frozen=True)
@@ -63,6 +66,9 @@ class ConceptQuestion:
     id: str
     topic: str
     pose: Callable[[HallState], Posed]
+    # False for a question whose answer the arm's state does not change (the model's structure: H22,
+    # the rank tests, Γ = W K): asked at any time, not "about what is shown".
+    about_state: bool = True
 
 
 def _misconceptions() -> dict[str, str]:
@@ -91,7 +97,23 @@ def posed(
     misconception is dropped (it is the right choice)."""
     keys = [k for k, _ in options]
     choices = tuple(Choice(k, None if k == right else m) for k, m in options)
-    return Posed(question_id, prompt, choices, keys.index(right), evidence)
+    telling = not any(right.startswith(d) for d in DEGENERATE)
+    return Posed(question_id, prompt, choices, keys.index(right), evidence, telling)
+
+
+# The right choices that say the state decides nothing telling: a zero, a tie, no change.
+DEGENERATE = (
+    "zero",
+    "it is zero",
+    "stays the same",
+    "its magnitude stays the same",
+    "it stays the same",
+    "the same",
+    "neither",
+    "no single part",
+    "two of them are equal",
+    "equal within",
+)
 
 
 def sign_word(value: float, zero: float = ZERO_TORQUE) -> str:

@@ -51,7 +51,7 @@ def h_entry_links_aligned(i: int, j: int) -> ConceptQuestion:
             f"{name} = {before:.5g} kg·m² now, {after:.5g} kg·m² with θ2 = 0",
         )
 
-    return ConceptQuestion(qid, "energies and H", pose)
+    return ConceptQuestion(qid, "energies and H", pose, about_state=(i, j) != (1, 1))
 
 
 def h_theta1_turns() -> ConceptQuestion:
@@ -73,7 +73,7 @@ def h_theta1_turns() -> ConceptQuestion:
             f"{turned[0, 0]:.5g}, {turned[0, 1]:.5g}, {turned[1, 1]:.5g} after",
         )
 
-    return ConceptQuestion(qid, "energies and H", pose)
+    return ConceptQuestion(qid, "energies and H", pose, about_state=False)
 
 
 def h11_or_h22() -> ConceptQuestion:
@@ -214,7 +214,7 @@ def linear_k_doubles() -> ConceptQuestion:
             f"Γ1 = W K = {before:+.4g} N·m now, W (2K) = {after:+.4g} N·m",
         )
 
-    return ConceptQuestion(qid, "the linear form", pose)
+    return ConceptQuestion(qid, "the linear form", pose, about_state=False)
 
 
 def _constants(p: dynamics.Params, gravity: bool) -> dynamics.Params:
@@ -264,7 +264,7 @@ def horizontal_unidentifiable() -> ConceptQuestion:
             f"column lost: {', '.join(lost)}",
         )
 
-    return ConceptQuestion(qid, "base parameters", pose)
+    return ConceptQuestion(qid, "base parameters", pose, about_state=False)
 
 
 def no_effect_parameter() -> ConceptQuestion:
@@ -292,7 +292,7 @@ def no_effect_parameter() -> ConceptQuestion:
             + ", ".join(f"{n} {v:.3g}" for n, v in norms.items()),
         )
 
-    return ConceptQuestion(qid, "base parameters", pose)
+    return ConceptQuestion(qid, "base parameters", pose, about_state=False)
 
 
 def at_rest_identifies() -> ConceptQuestion:
@@ -365,7 +365,7 @@ def one_sign_speed() -> ConceptQuestion:
             + ", ".join(f"{t}: {n}" for t, n in zip(pairs, columns, strict=True)),
         )
 
-    return ConceptQuestion(qid, "identification", pose)
+    return ConceptQuestion(qid, "identification", pose, about_state=False)
 
 
 def pd_static_error() -> ConceptQuestion:
