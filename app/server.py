@@ -37,6 +37,7 @@ from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.homework import HomeworkPanel
 from .panels.identification import IdentificationPanel
+from .panels.inventory import InventoryPanel
 from .panels.lessons import LessonPanel
 from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
@@ -142,6 +143,7 @@ class ArmView:
             self.lessons = LessonPanel(
                 gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked
             )
+            self.inventory = InventoryPanel(gui, storage)  # the concept inventory, for self-study
         self.homework: HomeworkPanel | None = None
         if download is not None:  # one student's own view: a shared one would show everyone's answers
             with readouts.add_tab("Homework", viser.Icon.CERTIFICATE):

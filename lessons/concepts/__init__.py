@@ -13,115 +13,37 @@ the teaching content only and imports nothing of the app.
 >>> posed.choices[posed.answer].misconception is None
 True
 >>> [c.text for c in posed.choices][posed.answer]
-'gravity'
+'the gravity part'
+>>> len(concepts.bank()) >= 30
+True
+
+Modules: ``base`` (the types, ``MISCONCEPTIONS`` from ``content/misconceptions.toml``, and how a number
+becomes a choice: a sign, a change, the largest), ``torques`` (the parts of Γ: the largest, their
+directions, how they change with the speeds or link 2's mass), ``structure`` (H and the energies, the
+linear form, the base parameters, identification's limits, the PD). Where a state makes a question
+ill-posed (two parts equal, a part zero, a speed zero), a choice says so and is then the right one
+("no single part...", "zero", "stays the same"), or the prompt poses it about a decided state (each
+template's docstring says which).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from . import structure, torques
+from .base import MISCONCEPTIONS, Choice, ConceptQuestion, HallState, Posed
 
-import numpy as np
+__all__ = [
+    "MISCONCEPTIONS",
+    "Choice",
+    "ConceptQuestion",
+    "HallState",
+    "Posed",
+    "bank",
+    "question",
+    "shown",
+    "warm",
+]
 
-import dynamics
-from dynamics import Params
-
-
-@dataclass(frozen=True)
-class HallState:
-    """The arm as the hall sees it (SI units, radians): what a question is posed about."""
-
-    q: tuple[float, float] = (0.0, 0.0)  # rad
-    qd: tuple[float, float] = (0.0, 0.0)  # rad/s
-    qdd: tuple[float, float] = (0.0, 0.0)  # rad/s²
-    params: Params = field(default_factory=Params)
-    gravity: bool = True  # vertical plane
-    friction: bool = True
-
-
-@dataclass(frozen=True)
-class Choice:
-    """One choice, as plain text (never markup); ``misconception`` is None for the right one."""
-
-    text: str
-    misconception: str | None = None
-
-
-@dataclass(frozen=True)
-class Posed:
-    """A question asked at one state: the right choice is ``choices[answer]``.
-
-    ``evidence`` is the arm's answer: the model's numbers that decide it, in plain text, for the teacher
-    to show after the vote.
-    """
-
-    question_id: str
-    prompt: str
-    choices: tuple[Choice, ...]
-    answer: int
-    evidence: str
-
-
-@dataclass(frozen=True)
-class ConceptQuestion:
-    """A template: ``pose`` computes the prompt, the choices and the right one from the model."""
-
-    id: str
-    topic: str
-    pose: Callable[[HallState], Posed]
-
-
-# Misconceptions that are not a typed-formula mistake of lessons.mistakes: id -> what the student holds.
-MISCONCEPTIONS: dict[str, str] = {
-    "inertia_dominates_always": "the inertial part H q̈ is always the largest part of the torque",
-    "coriolis_dominates_always": "speed alone makes the Coriolis/centrifugal part the largest",
-    "friction_negligible": "friction is always negligible beside the other parts",
-    "gravity_ignored": "gravity plays no part when the arm moves",
-}
-
-_PARTS_SHOWN = {
-    "inertial": ("inertial (H q̈)", "inertia_dominates_always"),
-    "coriolis": ("Coriolis/centrifugal (C q̇)", "coriolis_dominates_always"),
-    "gravity": ("gravity", "gravity_ignored"),
-    "friction": ("friction", "friction_negligible"),
-}
-
-
-def _dominant_part(joint: int) -> Callable[[HallState], Posed]:
-    def pose(state: HallState) -> Posed:
-        parts = dynamics.breakdown(
-            np.array(state.q),
-            np.array(state.qd),
-            np.array(state.qdd),
-            state.params,
-            state.gravity,
-            state.friction,
-        )
-        sizes = {name: abs(float(v[joint])) for name, v in parts.items()}
-        right = max(sizes, key=lambda name: sizes[name])
-        names = list(_PARTS_SHOWN)
-        choices = tuple(
-            Choice(
-                "gravity" if name == "gravity" else _PARTS_SHOWN[name][0],
-                None if name == right else _PARTS_SHOWN[name][1],
-            )
-            for name in names
-        )
-        evidence = ", ".join(f"{_PARTS_SHOWN[n][0]}: {v[joint]:+.3g} N·m" for n, v in parts.items())
-        return Posed(
-            question_id=f"dominant-part-gamma{joint + 1}",
-            prompt=f"At the arm's state now, which part of Γ{joint + 1} is the largest in magnitude?",
-            choices=choices,
-            answer=names.index(right),
-            evidence=f"Γ{joint + 1}: {evidence}",
-        )
-
-    return pose
-
-
-_BANK: tuple[ConceptQuestion, ...] = (
-    ConceptQuestion("dominant-part-gamma2", "the torque parts", _dominant_part(1)),
-)
+_BANK: tuple[ConceptQuestion, ...] = (*torques.questions(), *structure.questions())
 
 
 def bank() -> tuple[ConceptQuestion, ...]:
@@ -135,3 +57,19 @@ def question(question_id: str) -> ConceptQuestion:
         if q.id == question_id:
             return q
     raise KeyError(f"no concept question {question_id!r}")
+
+
+def shown(state: HallState) -> tuple[Posed, ...]:
+    """ "Ask about what is shown": the questions about the arm's state that it makes telling (none of
+    zero, a tie, or no change), posed at it, in the bank's order."""
+    posed = (q.pose(state) for q in _BANK if q.about_state)
+    return tuple(p for p in posed if p.telling)
+
+
+def warm() -> None:
+    """Pose every question once, at the default state and in both planes: the first pose of the rank
+    tests' questions imports scipy and runs them (most of a second); a server calls this at its start
+    so that the teacher's first question does not wait for it (python -m tests.benchmarks.concepts)."""
+    for q in _BANK:
+        q.pose(HallState())
+        q.pose(HallState(gravity=False))

@@ -1,1 +1,1 @@
-"""Benchmarks that print their figures (``python -m tests.benchmarks.NAME``); never timed assertions."""
+"""Measurement programs (``python -m tests.benchmarks.<name>``): each prints its figures, ``--json`` too."""
