@@ -1,0 +1,7 @@
+"""``python -m dynamics.export``: see ``dynamics.export.cli``."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
