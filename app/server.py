@@ -35,6 +35,7 @@ from .panels.control import ControlPanel
 from .panels.control import warm as warm_control
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.export import ExportFolder
 from .panels.identification import IdentificationPanel
 from .panels.lessons import LessonPanel
 from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
@@ -118,6 +119,7 @@ class ArmView:
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
+            self.export = ExportFolder(gui, session, self.parameters.show, lambda: self.identification.result)
         # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
         # painted them, app.first_paint): a browser without a GPU takes most of a second to mount the
         # 3D scene and the labs, and the page is usable meanwhile.
