@@ -214,6 +214,8 @@ class ArmView:
         self.jobs.cancel()
         if hasattr(self, "identification"):
             self.identification.recording.release_upload()
+        if hasattr(self, "export"):
+            self.export.release_upload()
         self.motion.close()
         if hasattr(self, "control"):
             self.control.close()

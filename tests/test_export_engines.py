@@ -89,3 +89,20 @@ def test_double_pendulum_read_from_its_urdf_has_pinocchios_torques(cases):
     # a torque error of m1 g 2.2e-6 ≈ 6e-6 N·m at most, against torques of about 0.3 N·m.
     got = idm(theta, qd, qdd, p.replace(Fs1=0.0, o1=0.0, Fs2=0.0, o2=0.0), friction=False)
     assert np.abs(got - want).max() <= 2 * p.m1 * p.g * 2.2e-6
+
+
+def test_mujocos_armature_misses_exactly_the_appendixs_coupling_of_rotor_2(cases):
+    """The lesson's measure (tests.figures.export.armature_gap) against the hand derivation of
+    ½ Ia2 (θ̇1 + n2 θ̇2)²: what an armature misses is Ia2 (θ̈1 + n2 θ̈2) on joint 1, n2 Ia2 θ̈1 on joint 2."""
+    from dynamics.four_solids import Rotor2
+    from tests.figures import export
+
+    p, rotor = Params(n2=5.0, Ia2=1e-4), Rotor2()
+    top, rms, size = export.armature_gap(p, rotor)
+    t = np.arange(0.0, export.DURATION, 1.0 / export.RATE)
+    w = 2 * np.pi * np.array(export.FREQUENCY_HZ)
+    qdd = -np.deg2rad(export.AMPLITUDE_DEG) * w**2 * np.sin(np.outer(t, w))
+    want = np.abs(np.stack([p.Ia2 * (qdd[:, 0] + p.n2 * qdd[:, 1]), p.n2 * p.Ia2 * qdd[:, 0]], axis=1))
+    assert top == pytest.approx(want.max(axis=0), rel=1e-9)
+    assert rms == pytest.approx(np.sqrt((want**2).mean(axis=0)), rel=1e-9)
+    assert (size > 0).all()

@@ -76,6 +76,7 @@ def by(module: str, function: str, takes: str = "") -> Callable[[Sources], str]:
 
 README = "README.md"
 IDENTIFICATION = "dynamics/identification/README.md"
+ROTORS = "lessons/content/17-appendix-rotors.md"
 
 FIGURES: tuple[Figure, ...] = (
     Figure("control-table", README, by("control", "control_table", "control"), slow=True),
@@ -100,4 +101,5 @@ FIGURES: tuple[Figure, ...] = (
     Figure("recordings-conclusions", IDENTIFICATION, by("identification", "recordings_conclusions")),
     Figure("joint1-torque-03", IDENTIFICATION, by("identification", "joint1_torque_03")),
     Figure("dfki", IDENTIFICATION, by("identification", "dfki")),
+    Figure("armature", ROTORS, by("export", "armature_block")),
 )
