@@ -285,6 +285,7 @@ def test_the_module_runs_as_a_program(tmp_path):
         ({"m2": "heavy"}, "numpy", "m2 in p.json must be a number, got 'heavy'"),
         ({"zz1": 1e-4}, "urdf", "the inertia of link 1 about its centre of mass"),
         ({"Ja": 0.05}, "mjcf", "MJCF needs each link's mass, centre of mass and inertia"),
+        ({"zz2": 0.036**2 / 0.26}, "mjcf", "MJCF: link 2 is a point mass"),
         ({"Ja": 0.05, "m2": 0.3}, "c", "gives both Ja and m2"),
         ({"MXa": 0.1, "Ja": 1e-4}, "sheet", "H(q) is not positive definite"),
         ([1, 2], "c", "must be a JSON object"),

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from xml.sax.saxutils import escape
 
-from .model import Exportable
+from .model import Exportable, ExportError
 from .printing import number
 from .urdf import AXIS, THIN, inertia_at_com
 
@@ -27,6 +27,13 @@ def _body(j: int, x: float, m: float, mx: float, zz: float, armature: float, inn
 
 def source(model: Exportable) -> str:
     p = model.rigid_bodies("MJCF")
+    for j in (1, 2):
+        zz, mx, m = (getattr(p, f"{n}{j}") for n in ("zz", "mx", "m"))
+        if inertia_at_com(zz, mx, m) <= 1e-12 * zz:
+            raise ExportError(
+                f"MJCF: link {j} is a point mass (zz{j} = mx{j}²/m{j}), and MuJoCo needs an inertia about "
+                f"its centre of mass above zero: make zz{j} a little larger than {mx * mx / m:.6g} kg·m²"
+            )
     tip = f'        <site name="tip" pos="{number(p.l2)} 0 0"/>\n'
     link2 = _body(2, p.l1, p.m2, p.mx2, p.zz2, p.n2**2 * p.Ia2, tip)
     link1 = _body(1, 0.0, p.m1, p.mx1, p.zz1, p.n1**2 * p.Ia1, link2)
