@@ -299,6 +299,23 @@ def test_cli_refuses_bad_parameters_in_one_line(tmp_path, content, fmt, says):
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "out").exists()
 
 
+def test_a_file_name_cannot_break_the_files_it_is_quoted_in(tmp_path, sets):
+    """The source's name goes into C and XML comments, a docstring, typst: '*/', '--', quotes, newlines
+    and markup are made harmless (the C still compiles, the Python imports, the XML parses)."""
+    import xml.etree.ElementTree as ET
+
+    model = Exportable.from_params(sets[0], source='evil */ #x """ -- <b>\n.json')
+    assert set(model.source) <= set("abcdefghijklmnopqrstuvwxyz ._'")
+    c = formats.write(model, "c", tmp_path / "c")
+    result = subprocess.run(
+        ["gcc", "-std=c99", "-Wall", "-Werror", "-fsyntax-only", str(c[1])], capture_output=True
+    )
+    assert result.returncode == 0, result.stderr
+    _numpy_module(formats.write(model, "numpy", tmp_path / "n")[0], "evil_model")
+    ET.fromstring(formats.files(model, "urdf")["idm2r.urdf"])
+    ET.fromstring(formats.files(model, "mjcf")["idm2r.xml"])
+
+
 def test_cli_writes_and_reads_back(tmp_path):
     (tmp_path / "p.json").write_text(json.dumps({"m2": 0.3, "Fv2": 0.03}))
     r = _cli("--params", "p.json", "--format", "urdf", "--out", "out", cwd=tmp_path)

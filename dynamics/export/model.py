@@ -40,6 +40,12 @@ class Exportable:
     params: Params | None
     source: str = "the parameters"
 
+    def __post_init__(self) -> None:
+        # The source (a file's name) is quoted in C and XML comments, a Python docstring and typst: only
+        # letters, digits, spaces and ._-' pass, so no name can close a comment or a string ("*/", "--").
+        clean = "".join(c if c.isalnum() or c in " ._'" else "_" for c in self.source)[:80]
+        object.__setattr__(self, "source", clean.replace("__", "_") or "the parameters")
+
     @classmethod
     def from_params(cls, p: Params, source: str = "the parameters") -> Exportable:
         K = parameter_vector(p, MODEL)
