@@ -121,7 +121,7 @@ class ExportFolder:
             self._say(f"⚠️ Nothing to download: {exc}")
             return
         if event.client is not None:
-            event.client.send_file_download(name, content)
+            event.client.send_file_download(name, content, save_immediately=True)  # one click, one file
             self._say(f"{name} sent ({len(content) / 1e3:.0f} kB).")
 
     def uploaded(self) -> None:
