@@ -316,6 +316,16 @@ def test_a_file_name_cannot_break_the_files_it_is_quoted_in(tmp_path, sets):
     ET.fromstring(formats.files(model, "mjcf")["idm2r.xml"])
 
 
+def test_cli_says_when_it_cannot_write(tmp_path):
+    (tmp_path / "taken").write_text("a file, not a folder")
+    r = _cli("--format", "c", "--out", "taken", cwd=tmp_path)
+    assert (
+        r.returncode == 2 and r.stderr.startswith("error: cannot write") and len(r.stderr.splitlines()) == 1
+    )
+    r = _cli("--format", "c", cwd=tmp_path)
+    assert r.returncode == 2 and "give --format and --out" in r.stderr
+
+
 def test_cli_writes_and_reads_back(tmp_path):
     (tmp_path / "p.json").write_text(json.dumps({"m2": 0.3, "Fv2": 0.03}))
     r = _cli("--params", "p.json", "--format", "urdf", "--out", "out", cwd=tmp_path)
