@@ -35,6 +35,7 @@ from .panels.control import ControlPanel
 from .panels.control import warm as warm_control
 from .panels.controls import JointControls
 from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.export import ExportFolder
 from .panels.homework import HomeworkPanel
 from .panels.identification import IdentificationPanel
 from .panels.inventory import InventoryPanel
@@ -124,6 +125,7 @@ class ArmView:
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
+            self.export = ExportFolder(gui, session, self.parameters.show, lambda: self.identification.result)
         # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
         # painted them, app.first_paint): a browser without a GPU takes most of a second to mount the
         # 3D scene and the labs, and the page is usable meanwhile.
@@ -223,6 +225,8 @@ class ArmView:
         self.jobs.cancel()
         if hasattr(self, "identification"):
             self.identification.recording.release_upload()
+        if hasattr(self, "export"):
+            self.export.release_upload()
         self.motion.close()
         if hasattr(self, "control"):
             self.control.close()
