@@ -12,13 +12,14 @@ import threading
 import pytest
 
 import lessons
-from app import lecture as lecture_mod
 from app.bench import viser_client
 from app.bench.chromium import free_port
 from app.bench.load import THETA1, TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
 from app.broadcast import share_encodings
 from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
+from app.lecture import hall as hall_mod
+from app.safe_text import text_html
 from app.server import ArmView, start
 from app.session import Session
 from tests.aio import run_async
@@ -46,7 +47,7 @@ async def teacher(app) -> ViserClient:
 
 async def quiet(app) -> None:
     """Every client's connect and disconnect callbacks have run (nobody connected)."""
-    await eventually(lambda: app.lecture.counts() == (0, 0, 0) and not app.lecture._gone)
+    await eventually(lambda: app.lecture.counts() == (0, 0, 0) and not app.lecture.members.gone)
 
 
 def status_text(client: ViserClient, app) -> str:
@@ -169,7 +170,7 @@ def handles(member) -> tuple[int, ...]:
 
 
 def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
-    monkeypatch.setattr(lecture_mod, "EXPLORE_AGAIN", 0.3)  # the cool-down after Back, short here
+    monkeypatch.setattr(hall_mod, "EXPLORE_AGAIN", 0.3)  # the cool-down after Back, short here
 
     async def scenario() -> None:
         await quiet(served)
@@ -179,7 +180,7 @@ def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
         await eventually(lambda: served.lecture.view.session.state.q[0] > 1.0)
         student = await ready_client(base(served))
         await asyncio.sleep(1.0)
-        (member,) = [m for m in served.lecture._members.values() if not m.teacher]
+        (member,) = [m for m in served.lecture.members.all() if not m.teacher]
         baseline = (our_threads(), alive(ArmView), alive(Session), len(student.elements), handles(member))
         explore = student.find("GuiButtonMessage", "Explore on my own")
         back = student.find("GuiButtonMessage", "Back to the lecture")
@@ -187,7 +188,7 @@ def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
             await student.send(explore, True)
             await eventually(lambda: served.lecture.explorers() != [])
             (cid,) = served.lecture.explorers()
-            own = served.lecture._members[cid].view
+            own = served.lecture.members.by_id[cid].view
             assert own is not None and own.session.state.q == served.lecture.view.session.state.q
             if cycle == 0:  # the explorer's own slider moves its own arm, not the lecture's
                 await eventually(lambda: len(student.elements) > baseline[3] + 50)
@@ -276,7 +277,7 @@ def test_counts_per_exercise_come_from_the_checkers_verdicts(served):
         row = f'data-exercise="{exercise.id}"'
         await lead.wait_for(lambda: f"<td>{before + 3}</td>" in _row(lead, table, row), 10)
         shown = _row(lead, table, row)
-        assert lecture_mod.text_html(verdicts[0].message, 160) in shown
+        assert text_html(verdicts[0].message, 160) in shown
         if before == 0:
             assert "<td>33 %</td>" in shown and "(2×)" in shown
         await asyncio.gather(student.close(), lead.close())
@@ -376,8 +377,8 @@ def test_a_click_while_a_view_is_built_returns_at_once_and_the_hidden_buttons_ar
         lead = await teacher(served)
         student = await ready_client(base(served))
         await eventually(lambda: served.lecture.counts() == (1, 1, 0))
-        (cid,) = [c for c, m in served.lecture._members.items() if not m.teacher]
-        member = served.lecture._members[cid]
+        (cid,) = [c for c, m in served.lecture.members.by_id.items() if not m.teacher]
+        member = served.lecture.members.by_id[cid]
         explore = student.find("GuiButtonMessage", "Explore on my own")
         back = student.find("GuiButtonMessage", "Back to the lecture")
         refused = hidden_refusals()

@@ -87,11 +87,11 @@ OLD_IMPORTS = [
     ),
     (
         "lecture",
-        "app/lecture.py",
-        "if TYPE_CHECKING:\n    from .server import App, ArmView",
-        "app.lecture -> app.server",
+        "app/lecture/hall.py",
+        "if TYPE_CHECKING:\n    from ..server import App, ArmView",
+        "app.lecture.hall -> app.server",
     ),
-    ("acyclic", "app/lecture.py", "from . import server", "No cycles are allowed in app."),
+    ("acyclic", "app/lecture/hall.py", "from .. import server", "No cycles are allowed in app."),
     (
         "acyclic",
         "dynamics/control/arms.py",

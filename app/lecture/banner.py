@@ -1,0 +1,62 @@
+"""The followers' banner: whether this page follows or explores, and the two buttons that switch."""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+import viser
+
+FOLLOWING = (
+    '<div data-lecture="following" style="background:#e7f5ff;border-left:4px solid #1c7ed6;'
+    'padding:6px 8px;font-weight:600">Following the lecture</div>'
+)
+EXPLORING = (
+    '<div data-lecture="exploring" style="background:#fff9db;border-left:4px solid #f08c00;'
+    'padding:6px 8px;font-weight:600">Exploring on my own (the lecture goes on)</div>'
+)
+
+
+class Banner:
+    """One follower's banner, on its own GUI (``client.gui``), at the top of the right panel."""
+
+    def __init__(self, gui: viser.GuiApi, explore: Callable[[], object], back: Callable[[], object]) -> None:
+        self.gui_banner = gui.add_html(FOLLOWING, order=-1e8)
+        self.gui_explore = gui.add_button("Explore on my own", icon=viser.Icon.COMPASS, order=-1e8 + 1)
+        self.gui_back = gui.add_button(
+            "Back to the lecture", icon=viser.Icon.ARROW_BACK_UP, order=-1e8 + 2, visible=False
+        )
+
+        @self.gui_explore.on_click
+        def _(_: viser.GuiEvent) -> None:
+            explore()
+
+        @self.gui_back.on_click
+        def _(_: viser.GuiEvent) -> None:
+            back()
+
+    def show(self, following: bool) -> None:
+        """Say what the page shows now, and offer the other one."""
+        self.gui_banner.content = FOLLOWING if following else EXPLORING
+        self.gui_explore.visible = following
+        self.gui_back.visible = not following
+
+    def hold(self) -> None:
+        """While a view is built or closed, the page shows neither button (the gate refuses both)."""
+        self.gui_explore.visible = False
+        self.gui_back.visible = False
+
+    def calm(self, seconds: float, here: Callable[[], bool]) -> None:
+        """ "Explore on my own" disabled for ``seconds`` (then enabled again if ``here()``): the whole hall
+        waits while the server builds a view, and a script could ask for one after the other for ever
+        (the gate refuses a disabled button's click)."""
+        button = self.gui_explore
+        button.disabled = True
+
+        def enable() -> None:
+            if here() and not button._impl.removed:
+                button.disabled = False
+
+        timer = threading.Timer(seconds, enable)
+        timer.daemon = True
+        timer.start()

@@ -1,0 +1,63 @@
+"""What the teacher learns of the hall's answers: anonymous counts per exercise, in memory only."""
+
+from __future__ import annotations
+
+import threading
+from collections import Counter
+from dataclasses import dataclass, field
+
+import lessons
+
+from ..safe_text import text_html
+
+
+@dataclass
+class Tally:
+    """Anonymous counts per exercise: attempts, correct answers, typical mistakes recognised."""
+
+    attempts: Counter[str] = field(default_factory=Counter)
+    correct: Counter[str] = field(default_factory=Counter)
+    mistakes: dict[str, Counter[str]] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self._lock = threading.Lock()
+
+    def record(self, result: lessons.Result) -> None:
+        if not result.counts:  # a typo of the syntax is not an attempt
+            return
+        with self._lock:
+            self.attempts[result.exercise] += 1
+            if result.ok:
+                self.correct[result.exercise] += 1
+            if result.kind == "mistake":  # told by the hint the checker gave for it
+                self.mistakes.setdefault(result.exercise, Counter())[result.message] += 1
+
+    def row(self, exercise_id: str) -> tuple[int, float, str, int]:
+        """(attempts, share correct in [0, 1] or nan, the commonest typical mistake's hint or "", how
+        often it came)."""
+        with self._lock:
+            n, ok = self.attempts[exercise_id], self.correct[exercise_id]
+            common = self.mistakes.get(exercise_id, Counter()).most_common(1)
+        name, times = common[0] if common else ("", 0)
+        return n, (ok / n if n else float("nan")), name, times
+
+
+def exercises_html(tally: Tally, opened: list[int]) -> str:
+    """The counts per exercise of the lessons ``opened`` (their indices in the course), as an HTML table."""
+    course = lessons.catalog()
+    rows = []
+    for index in opened:
+        for ex in course[index].exercises:
+            n, share, mistake, times = tally.row(ex.id)
+            right = f"{100 * share:.0f} %" if n else "–"
+            common = f"{text_html(mistake, 160)} ({times}×)" if mistake else "–"
+            rows.append(
+                f'<tr data-exercise="{text_html(ex.id)}"><td>{text_html(ex.quantity)}</td>'
+                f"<td>{n}</td><td>{right}</td><td>{common}</td></tr>"
+            )
+    if not rows:
+        return ""
+    return (
+        '<table style="font-size:0.8em;width:100%"><tr><th>exercise</th><th>attempts</th>'
+        "<th>correct</th><th>commonest mistake</th></tr>" + "".join(rows) + "</table>"
+    )
