@@ -40,6 +40,7 @@ from .panels.lessons import LessonPanel
 from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
 from .panels.parameters import ParameterControls
+from .panels.presentation import Presentation
 from .panels.presets import PresetPanel
 from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
 from .panels.scene import ArmScene
@@ -48,7 +49,6 @@ from .presence import Builds, ClientGone, connected
 from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
-from .theme import PRESENTATION_CSS
 
 log = logging.getLogger(__name__)
 SHARED = "shared"  # the job owner of the one view of --shared and --lecture
@@ -87,9 +87,12 @@ class ArmView:
         on_checked: Callable[[lessons.Result], None] | None = None,
         motion_fps: float = FPS,
         still: Callable[[], bool] = lambda: True,
+        presentation: bool = True,
     ) -> None:
         """``still()``: whether the client is still there; asked between the heavy stages of the build,
-        which stops (what was built closed, ClientGone raised) once it is not."""
+        which stops (what was built closed, ClientGone raised) once it is not. ``presentation``: whether
+        the view has its own presentation-mode checkbox (a lecture's views have none: each page's is
+        the lecture's, ``app.lecture``)."""
         self.session = session
         self.jobs = jobs  # heavy work of this view's panels goes through here
         self._cameras = cameras
@@ -110,9 +113,8 @@ class ArmView:
             self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
             self.gui_reset = gui.add_button("Reset to defaults", icon=viser.Icon.REFRESH)
             with gui.add_folder("Lecture presets"):
-                self.gui_presentation = gui.add_checkbox(
-                    "Presentation mode (larger text)", initial_value=False
-                )
+                # In lecture mode each page has its own (app.lecture): the hall's view has none.
+                self.presentation = Presentation(gui) if presentation else None
                 self.presets = PresetPanel(gui, self.apply)
         with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps)
@@ -146,12 +148,6 @@ class ArmView:
         with readouts.add_tab("Control", viser.Icon.STEERING_WHEEL):
             self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show)
         self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
-        self.gui_style = gui.add_html("")  # presentation mode's CSS, when on
-        self.gui_presentation.on_update(
-            lambda _: setattr(
-                self.gui_style, "content", PRESENTATION_CSS if self.gui_presentation.value else ""
-            )
-        )
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
         for panel in (self.scene, self.torques, self.equations, self.lessons):
@@ -419,7 +415,7 @@ def start(
         session = Session(flush=server.flush, atomic=server.atomic, slowest=app.slowest)
         view = ArmView(
             server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner(SHARED),
-            motion_fps=BROADCAST_FPS,
+            motion_fps=BROADCAST_FPS, presentation=not lecture,
         )  # fmt: skip
         app.views.add(-1, view)
         server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
@@ -440,6 +436,7 @@ def start(
                     jobs=jobs.owner(client.client_id),
                     on_checked=app.lecture.record,
                     still=lambda: lecture_first(lecture_view) and connected(server, client),
+                    presentation=False,  # the page's own stays in the banner
                 )
                 own.apply(state)  # its controls show the copy too
                 return own

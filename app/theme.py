@@ -30,5 +30,10 @@ def torque(value: float) -> str:
 
 # Presentation mode: everything in rem (Mantine's sizes) grows with the root font size.
 # The torque bars are drawn in px (they do not grow): narrowed so that the breakdown's larger labels and
-# numbers still fit the side panel (it scrolled sideways, 570 px in 540).
-PRESENTATION_CSS = "<style>html{font-size:130%!important}math{font-size:1.15em}.idm-bar{zoom:0.75}</style>"
+# numbers still fit the side panel (it scrolled sideways, 570 px in 540). The tabs keep their usual size
+# (zoom 1/1.3): larger, the left panel's six wrapped into three rows and pushed its content down.
+PRESENTATION_SCALE = 1.3
+PRESENTATION_CSS = (
+    f"<style>html{{font-size:{100 * PRESENTATION_SCALE:.0f}%!important}}math{{font-size:1.15em}}"
+    f".idm-bar{{zoom:0.75}}[role=tab]{{zoom:{1 / PRESENTATION_SCALE:.4f}}}</style>"
+)

@@ -19,9 +19,12 @@ from app.bench.viser_client import ViserClient
 from app.broadcast import share_encodings
 from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
 from app.lecture import hall as hall_mod
+from app.lecture.tally import exercise_label
+from app.panels.presentation import LABEL as PRESENTATION
 from app.safe_text import text_html
 from app.server import ArmView, start
 from app.session import Session
+from app.theme import PRESENTATION_CSS
 from tests.aio import run_async
 from tests.waiting import eventually
 
@@ -421,6 +424,151 @@ def test_a_click_while_a_view_is_built_returns_at_once_and_the_hidden_buttons_ar
         await student.send(explore, True)
         await eventually(lambda: served.lecture.explorers() == [cid])
         await asyncio.gather(student.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def test_presentation_mode_is_each_pages_own(served):
+    """Each page has one presentation checkbox, its own and enabled; ticking it styles that page only
+    (the hall's shared GUI has none: a follower got the teacher's large text, its checkbox greyed)."""
+    shared = [
+        h
+        for h in served.server.gui._gui_input_handle_from_uuid.values()
+        if getattr(h, "label", None) == PRESENTATION
+    ]
+    assert shared == []
+
+    def styled(client: ViserClient) -> int:
+        return sum(PRESENTATION_CSS in e.text for e in client.elements.values())
+
+    async def scenario() -> None:
+        await quiet(served)
+        lead = await teacher(served)
+        follower = await ready_client(base(served))
+        await eventually(lambda: served.lecture.counts() == (1, 1, 0))
+        boxes = {}
+        for who, client in (("teacher", lead), ("follower", follower)):
+            (box,) = [u for u, e in client.elements.items() if e.props.get("label") == PRESENTATION]
+            await client.wait_for(lambda c=client, b=box: c.elements[b].props.get("disabled") is False, 10)
+            boxes[who] = box
+        refused = len(served.gate.recent)
+        await lead.send(boxes["teacher"], True)
+        await lead.wait_for(lambda: styled(lead) == 1, 10)
+        await follower.send(boxes["follower"], True)  # the follower's own: let in, its page styled
+        await follower.wait_for(lambda: styled(follower) == 1, 10)
+        await follower.send(boxes["follower"], False)
+        await follower.wait_for(lambda: styled(follower) == 0, 10)
+        assert styled(lead) == 1 and len(served.gate.recent) == refused
+        await lead.send(boxes["teacher"], False)
+        await lead.wait_for(lambda: styled(lead) == 0, 10)
+        await asyncio.gather(follower.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def test_a_follower_answers_in_the_lecture_their_answers_their_own(served):
+    """A follower answers the open lesson's exercises in their own boxes without leaving the lecture:
+    the verdicts are theirs (no other page gets them), the teacher's table counts them by exercise,
+    the lesson's own boxes stay the teacher's, and the teacher's next lesson brings its exercises."""
+    course = lessons.catalog()
+    ex = course[0].exercises[1]  # the lesson the lecture opens first
+    wrong, right = ex.wrong[0].text, lessons.solution(ex.id).text
+    verdicts = [lessons.check(ex.id, text) for text in (wrong, right)]
+    assert [v.kind for v in verdicts] == ["mistake", "correct"]
+    label = f"{ex.quantity} ="
+
+    async def scenario() -> None:
+        await quiet(served)
+        served.lecture.view.lessons.gui_pick.value = served.lecture.view.lessons.gui_pick.options[0]
+        before = served.lecture.tally.row(ex.id)[0]
+        lead = await teacher(served)
+        student, neighbour = await ready_client(base(served)), await ready_client(base(served))
+        await eventually(lambda: served.lecture.counts() == (1, 2, 0))
+        hall = set(served.server.gui._gui_input_handle_from_uuid)  # the lecture's inputs, the teacher's
+        shared = [
+            u for u in hall if getattr(served.server.gui._gui_input_handle_from_uuid[u], "label", "") == label
+        ]
+        assert len(shared) == 1
+        await student.wait_for(lambda: _own(student, hall, "GuiTextMessage", label) is not None, 20)
+        box = _own(student, hall, "GuiTextMessage", label)
+        check = _own(student, hall, "GuiButtonGroupMessage", ex.quantity)
+        assert box is not None and check is not None
+        assert student.elements[box].props.get("disabled") is False
+        refused = sum(1 for _, _, why in served.gate.recent if why == "only the teacher changes the lecture")
+        await student.send(shared[0], right)  # the lesson's own box: the teacher's
+        await eventually(
+            lambda: (
+                sum(1 for _, _, w in served.gate.recent if w == "only the teacher changes the lecture")
+                == refused + 1
+            )
+        )
+        for text, verdict in zip((wrong, right), verdicts, strict=True):
+            await student.send(box, text)
+            await student.send(check, "Check")
+            await student.wait_for(
+                lambda v=verdict: any(f'data-result="{v.kind}"' in e.text for e in student.elements.values()),
+                10,
+            )
+        table = lead.find("GuiHtmlMessage", contains="commonest mistake")
+        row = f'data-exercise="{ex.id}"'
+        await lead.wait_for(lambda: f"<td>{before + 2}</td>" in _row(lead, table, row), 10)
+        assert f">{exercise_label(ex)}</td>" in _row(lead, table, row)
+        # The verdicts and the answer reached the student alone (the teacher's table names the mistake).
+        for other in (lead, neighbour):
+            shown = " ".join(e.text for e in other.elements.values())
+            assert not any(f'data-result="{v.kind}"' in shown for v in verdicts)
+            assert all(e.value != right for e in other.elements.values())
+        assert text_html(verdicts[0].message) not in " ".join(e.text for e in neighbour.elements.values())
+        # The teacher opens lesson 2: the student's boxes become lesson 2's.
+        pick = lead.find("GuiDropdownMessage", "Lesson")
+        await lead.send(pick, served.lecture.view.lessons.gui_pick.options[1])
+        second = course[1].exercises[0]
+        await student.wait_for(
+            lambda: _own(student, hall, "GuiTextMessage", f"{second.quantity} =") is not None, 20
+        )
+        assert _own(student, hall, "GuiTextMessage", label) is None or ex.quantity == second.quantity
+        await lead.send(pick, served.lecture.view.lessons.gui_pick.options[0])
+        await asyncio.gather(student.close(), neighbour.close(), lead.close())
+        await quiet(served)
+
+    run_async(scenario())
+
+
+def test_every_exercise_of_a_lesson_has_a_label_of_its_own():
+    for lesson in lessons.catalog():
+        labels = [exercise_label(ex) for ex in lesson.exercises]
+        assert len(set(labels)) == len(labels), (lesson.number, labels)
+    two = lessons.catalog()[1].exercises
+    assert len({ex.quantity for ex in two}) < len(two)  # lesson 2 asks for U twice: the quantity would not do
+
+
+def test_the_hall_can_be_shown_every_tab_the_left_panels_too(served):
+    """The teacher's "Show the hall this tab" offers every tab of the page, the left panel's too, and a
+    left-panel tab opens in each follower's left panel (sent alone, then the whole strip again)."""
+    view = served.lecture.view
+    right, left = tuple(view.tabs._tab_labels), tuple(view.readouts._tab_labels)
+    assert {"Lessons", "Identification lab", "Control"} <= set(left)
+
+    async def scenario() -> None:
+        await quiet(served)
+        lead = await teacher(served)
+        follower = await ready_client(base(served))
+        await eventually(lambda: served.lecture.counts() == (1, 1, 0))
+        dropdown = lead.find("GuiDropdownMessage", "Show the hall this tab")
+        assert tuple(lead.elements[dropdown].props["options"]) == right + left
+        panel = view.readouts._impl.uuid
+        sent: list[tuple[str, ...]] = []
+        follower.on_message = lambda m: (
+            sent.append(tuple(m["updates"]["_tab_labels"]))
+            if m.get("uuid") == panel and "_tab_labels" in m.get("updates", {})
+            else None
+        )
+        await lead.send(dropdown, "Lessons")
+        await follower.wait_for(lambda: sent == [("Lessons",), left], 10)
+        assert not served.lecture.show_tab("<script>")  # no such tab: nothing sent
+        await asyncio.gather(follower.close(), lead.close())
         await quiet(served)
 
     run_async(scenario())

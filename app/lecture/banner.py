@@ -7,6 +7,8 @@ from collections.abc import Callable
 
 import viser
 
+from ..panels.presentation import Presentation
+
 FOLLOWING = (
     '<div data-lecture="following" style="background:#e7f5ff;border-left:4px solid #1c7ed6;'
     'padding:6px 8px;font-weight:600">Following the lecture</div>'
@@ -26,6 +28,7 @@ class Banner:
         self.gui_back = gui.add_button(
             "Back to the lecture", icon=viser.Icon.ARROW_BACK_UP, order=-1e8 + 2, visible=False
         )
+        self.presentation = Presentation(gui, order=-1e8 + 3)  # this page's own, following or exploring
 
         @self.gui_explore.on_click
         def _(_: viser.GuiEvent) -> None:

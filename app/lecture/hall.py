@@ -17,6 +17,7 @@ import lessons
 from ..broadcast import share_encodings
 from ..presence import ClientGone
 from ..safe_text import Notice
+from .answers import Answers
 from .banner import Banner
 from .members import Member, Members
 from .protocols import Hall, View
@@ -91,10 +92,14 @@ class Lecture(Generic[View]):
             return
         try:
             if member.teacher:
-                tabs = tuple(self.view.tabs._tab_labels)
-                member.panel = TeacherPanel(client.gui, tabs, self.bring_everyone_back, self.show_tab)
+                member.panel = TeacherPanel(
+                    client.gui, self.tab_labels(), self.bring_everyone_back, self.show_tab
+                )
             else:
                 member.banner = Banner(client.gui, lambda: self.explore(cid), lambda: self.back(cid))
+                member.answers = Answers(client.gui, client.local_storage, self.record, order=-1e8 + 4)
+                member.answers.show(self._open_lesson())
+                member.answers.restore()
                 self.relay.send(client, disable(input_uuids(self.app.server.gui)))
         except Exception:  # the tab may have closed meanwhile
             log.exception("lecture: setting up client %d failed", cid)
@@ -132,15 +137,26 @@ class Lecture(Generic[View]):
             opened = list(self.opened)
         return exercises_html(self.tally, opened)
 
+    def _open_lesson(self) -> int:
+        pick = self.view.lessons.gui_pick
+        return pick.options.index(pick.value)
+
     def _lesson_opened(self) -> None:
-        index = self.view.lessons.gui_pick.options.index(self.view.lessons.gui_pick.value)
+        """The teacher opened a lesson: it is counted, and each follower gets its exercises to answer."""
+        index = self._open_lesson()
         with self.members.lock:
             if index not in self.opened:
                 self.opened.append(index)
+        for member in self.members.all():
+            if member.answers is not None and member.answers.index != index:
+                try:
+                    member.answers.show(index)
+                except Exception:  # the tab may have left meanwhile
+                    log.debug("lecture: a follower's answers were not refilled", exc_info=True)
         self._changed()
 
     def record(self, result: lessons.Result) -> None:
-        """A student's answer was checked (in their own view): count it."""
+        """A student's answer was checked (their own answer box, following or exploring): count it."""
         self.tally.record(result)
         self._changed()
 
@@ -252,6 +268,10 @@ class Lecture(Generic[View]):
             conn.queue_message(_messages.GuiUpdateMessage(handle._impl.uuid, {"visible": shown}))
         if member.banner is not None:
             member.banner.show(shown)
+        if member.answers is not None:  # an explorer answers in their own lesson panel
+            member.answers.visible = shown
+            if shown:
+                member.answers.restore()  # what they answered while exploring
 
     def lecture_roots(self) -> list[Any]:
         """The lecture view's top-level elements that take room on the page (its panel, its tabs)."""
@@ -259,16 +279,23 @@ class Lecture(Generic[View]):
 
     # -- the tab the hall sees --------------------------------------------------------------------------
 
-    def show_tab(self, label: str) -> None:
-        """Open tab ``label`` of the lecture's tab group on every page.
+    def tab_labels(self) -> tuple[str, ...]:
+        """Every tab the hall can be shown: the right panel's (Arm, Motion, Parameters), then the left's."""
+        return tuple(self.view.tabs._tab_labels) + tuple(self.view.readouts._tab_labels)
+
+    def show_tab(self, label: str) -> bool:
+        """Open tab ``label`` on every page: one of the right panel's tab group, or of the left panel
+        (the followers' left panel goes where the teacher sends it). False if there is no such tab.
 
         viser keeps which tab is open in each page and offers no way to set it; a page whose tab group
         loses the open tab falls back to the first one left. So the group is sent with only the wanted
         tab, and then whole again: the wanted tab stays open. The handle's own props never change."""
-        tabs = self.view.tabs
-        labels = tuple(tabs._tab_labels)
-        if label not in labels:
-            return
+        for tabs in (self.view.tabs, self.view.readouts):
+            labels = tuple(tabs._tab_labels)
+            if label in labels:
+                break
+        else:
+            return False
         i = labels.index(label)
         ws = self.app.server._websock_server
         uuid = tabs._impl.uuid
@@ -277,6 +304,7 @@ class Lecture(Generic[View]):
             ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: (getattr(tabs, k)[i],) for k in keys}))
             time.sleep(TAB_FALLBACK)
             ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(tabs, k)) for k in keys}))
+        return True
 
     def close(self) -> None:
         with self.members.lock:

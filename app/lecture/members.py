@@ -8,6 +8,7 @@ from typing import Any
 
 import viser
 
+from .answers import Answers
 from .banner import Banner
 from .protocols import HallView
 from .teacher import TeacherPanel
@@ -25,6 +26,7 @@ class Member:
     recalled: bool = False  # brought back by the teacher while its view was being built
     calm_until: float = 0.0  # time.monotonic() before which it may not explore again
     banner: Banner | None = None  # a follower's
+    answers: Answers | None = None  # a follower's own answers to the lecture's lesson
     panel: TeacherPanel | None = None  # a teacher's
 
     @property

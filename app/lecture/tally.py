@@ -42,6 +42,16 @@ class Tally:
         return n, (ok / n if n else float("nan")), name, times
 
 
+def exercise_label(ex: lessons.Exercise) -> str:
+    """The exercise's own name in its lesson (its id without the lesson's): two exercises of one lesson
+    may ask for the same quantity (lesson 2's U, with c1, c2 and with mx1, mx2), never share a name.
+
+    >>> exercise_label(lessons.catalog()[1].exercises[-1])
+    'U'
+    """
+    return ex.id.partition(".")[2] or ex.id
+
+
 def exercises_html(tally: Tally, opened: list[int]) -> str:
     """The counts per exercise of the lessons ``opened`` (their indices in the course), as an HTML table."""
     course = lessons.catalog()
@@ -52,8 +62,8 @@ def exercises_html(tally: Tally, opened: list[int]) -> str:
             right = f"{100 * share:.0f} %" if n else "–"
             common = f"{text_html(mistake, 160)} ({times}×)" if mistake else "–"
             rows.append(
-                f'<tr data-exercise="{text_html(ex.id)}"><td>{text_html(ex.quantity)}</td>'
-                f"<td>{n}</td><td>{right}</td><td>{common}</td></tr>"
+                f'<tr data-exercise="{text_html(ex.id)}"><td title="{text_html(ex.prompt, 300)}">'
+                f"{text_html(exercise_label(ex))}</td><td>{n}</td><td>{right}</td><td>{common}</td></tr>"
             )
     if not rows:
         return ""

@@ -7,6 +7,8 @@ from collections.abc import Callable
 
 import viser
 
+from ..panels.presentation import Presentation
+
 
 def counts_html(followers: int, explorers: int) -> str:
     return (
@@ -28,6 +30,7 @@ class TeacherPanel:
         self.gui = gui
         self.folder = gui.add_folder("Lecture: the hall", order=-1e8)
         with self.folder:
+            self.presentation = Presentation(gui)  # the teacher's page's own (the hall chooses its own)
             self.gui_counts = gui.add_html("")
             self.gui_bring = gui.add_button("Bring everyone back", icon=viser.Icon.USERS_GROUP)
             self.gui_exercises = gui.add_html("")

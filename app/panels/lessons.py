@@ -77,6 +77,62 @@ def result_html(r: lessons.Result) -> str:
     return f'<div data-result="{r.kind}" style="color:{color}">{text_html(r.message)}</div>{read}'
 
 
+def add_exercise(
+    gui: viser.GuiApi,
+    ex: lessons.Exercise,
+    progress: Callable[[], lessons.Progress],
+    answered: Callable[[lessons.Result | None], None],
+    inline: bool = False,
+) -> list[viser.GuiMarkdownHandle | viser.GuiTextHandle | viser.GuiButtonGroupHandle | viser.GuiHtmlHandle]:
+    """One exercise's prompt, answer box, Check / Hint / Solution and verdict, on ``gui``; its handles.
+
+    ``progress()``: the student's progress now (it may be replaced when the browser's record arrives);
+    ``answered(result)`` after each click (the checker's verdict, None for a hint or the solution)."""
+    prompt = gui.add_markdown(f"**{'Exercise: ' if inline else ''}{ex.prompt}**")
+    box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=ex.names_help)
+    buttons = gui.add_button_group(f"{ex.quantity}", ("Check", "Hint", "Solution"))
+    out = gui.add_html(status_html(progress(), ex.id))
+
+    def on_click(_: viser.GuiEvent) -> None:
+        result = None
+        if buttons.value == "Check":
+            result = progress().check(ex.id, box.value)
+            out.content = result_html(result)
+        elif buttons.value == "Hint":
+            out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
+        else:
+            progress().reveal(ex.id)
+            sol = lessons.solution(ex.id)
+            out.content = (
+                f'<div data-result="solution">Solution: {mathml(sol.latex, display=False)}'
+                f"<br><small>typed: <code>{text_html(sol.text)}</code></small></div>"
+            )
+        answered(result)
+
+    buttons.on_click(on_click)
+    return [prompt, box, buttons, out]
+
+
+def status_html(progress: lessons.Progress, exercise_id: str) -> str:
+    status = progress.status(exercise_id)
+    return "" if status == "new" else f'<div style="color:#666">({status} before)</div>'
+
+
+def progress_from_text(text: object, dropped: list[str]) -> lessons.Progress:
+    """The progress a browser kept (``STORAGE_KEY``), untrusted: any type, any size, any depth. What
+    cannot be read is left out and said in ``dropped``."""
+    if not isinstance(text, str) or len(text) > MAX_STORED:
+        dropped.append("the saved record is not text of a sensible size")
+        data = None
+    else:
+        try:
+            data = json.loads(text)
+        except (ValueError, RecursionError):  # not JSON, or nested too deep to read
+            dropped.append("the saved record is not readable JSON")
+            data = None
+    return lessons.Progress.from_dict(data, dropped)
+
+
 class LessonPanel:
     """Lesson picker, lesson content, scene button, exercises and progress for one session."""
 
@@ -124,16 +180,7 @@ class LessonPanel:
         if text is None or text == "":
             return
         dropped: list[str] = []
-        if not isinstance(text, str) or len(text) > MAX_STORED:
-            dropped.append("the saved record is not text of a sensible size")
-            data = None
-        else:
-            try:
-                data = json.loads(text)
-            except (ValueError, RecursionError):  # not JSON, or nested too deep to read
-                dropped.append("the saved record is not readable JSON")
-                data = None
-        self.progress = lessons.Progress.from_dict(data, dropped)
+        self.progress = progress_from_text(text, dropped)
         if dropped:
             self.restore_notice.text = (
                 "Part of the progress saved in this browser could not be read and was left out ("
@@ -200,37 +247,13 @@ class LessonPanel:
         self._update_progress()
 
     def _exercise(self, ex: lessons.Exercise, inline: bool = False) -> None:
-        gui, add = self.gui, self._handles.append
-        add(gui.add_markdown(f"**{'Exercise: ' if inline else ''}{ex.prompt}**"))
-        box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=ex.names_help)
-        buttons = gui.add_button_group(f"{ex.quantity}", ("Check", "Hint", "Solution"))
-        out = gui.add_html(self._status_html(ex.id))
-        for handle in (box, buttons, out):
-            add(handle)
-
-        def on_click(_: viser.GuiEvent) -> None:
-            if buttons.value == "Check":
-                result = self.progress.check(ex.id, box.value)
-                out.content = result_html(result)
-                if self._on_checked is not None:
-                    self._on_checked(result)
-            elif buttons.value == "Hint":
-                out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
-            else:
-                self.progress.reveal(ex.id)
-                sol = lessons.solution(ex.id)
-                out.content = (
-                    f'<div data-result="solution">Solution: {mathml(sol.latex, display=False)}'
-                    f"<br><small>typed: <code>{text_html(sol.text)}</code></small></div>"
-                )
+        def answered(result: lessons.Result | None) -> None:
+            if result is not None and self._on_checked is not None:
+                self._on_checked(result)
             self._update_progress()
             self._save()
 
-        buttons.on_click(on_click)
-
-    def _status_html(self, exercise_id: str) -> str:
-        status = self.progress.status(exercise_id)
-        return "" if status == "new" else f'<div style="color:#666">({status} before)</div>'
+        self._handles.extend(add_exercise(self.gui, ex, lambda: self.progress, answered, inline))
 
     def _update_progress(self) -> None:
         rows = self.progress.summary()

@@ -1,0 +1,24 @@
+"""Presentation mode (larger text): one checkbox and the style it puts on its page.
+
+It is each page's own choice: in lecture mode it sits on each client's own GUI (the lecture's banner
+or the teacher's panel), never on the GUI the hall shares, so a follower keeps their own size."""
+
+from __future__ import annotations
+
+import viser
+
+from ..theme import PRESENTATION_CSS
+
+LABEL = "Presentation mode (larger text)"
+
+
+class Presentation:
+    """The checkbox and the page's style element (empty while it is off)."""
+
+    def __init__(self, gui: viser.GuiApi, order: float | None = None) -> None:
+        self.gui_presentation = gui.add_checkbox(LABEL, initial_value=False, order=order)
+        self.gui_style = gui.add_html("")
+
+        @self.gui_presentation.on_update
+        def _(_: viser.GuiEvent) -> None:
+            self.gui_style.content = PRESENTATION_CSS if self.gui_presentation.value else ""
