@@ -88,8 +88,8 @@ def test_the_teacher_leads_the_follower_mirrors_explores_and_comes_back(browser,
     follower.screenshot(path=str(ARTIFACTS / "lecture-follower.png"))
 
     # The teacher shows the hall the Parameters tab: the follower's page opens it, and keeps it open
-    # once the tab group is whole again; then back to the Arm tab.
-    for tab in ("Parameters", "Arm"):
+    # once the tab group is whole again; then the left panel's Lessons, and back to the Arm tab.
+    for tab in ("Parameters", "Lessons", "Arm"):
         choose(teacher, "Show the hall this tab", tab)
         follower.wait_for_function(
             "(t) => [...document.querySelectorAll('[role=tab]')].some("
