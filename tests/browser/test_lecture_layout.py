@@ -2,7 +2,7 @@
 scrolls sideways, no equation is cut or drawn under its value, no tab strip wraps into more rows than
 at the usual text size; presentation mode is each page's own (a follower got the teacher's large text,
 its checkbox greyed); and a follower answers the open lesson's exercise in the lecture, counted for
-the teacher. Pages are opened once per viewport; ~40 s."""
+the teacher. Pages are opened once per viewport; 105 s for the three tests on 2 busy cores (marked slow)."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from app.panels.presentation import LABEL
 from .conftest import ARTIFACTS, HIDE_NOTIFICATIONS, free_port
 from .layout import equations_cut, sideways_scrolls
 
+pytestmark = pytest.mark.slow
 TOKEN = "browser-lecture-layout-token-4Rt"
 VIEWPORTS = ((1280, 720), (1920, 1080))
 FONT = "() => parseFloat(getComputedStyle(document.documentElement).fontSize)"
