@@ -49,6 +49,8 @@ from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
 from .theme import PRESENTATION_CSS
+from .votes import Votes, inventory_content
+from .votes.hall import hall_state
 
 log = logging.getLogger(__name__)
 SHARED = "shared"  # the job owner of the one view of --shared and --lecture
@@ -311,6 +313,7 @@ class App:
     warming: threading.Thread  # the control lab's warm-up (benchmarks in this process wait for it)
     views: Views = field(default_factory=Views)
     lecture: Lecture[ArmView] | None = None
+    votes: Votes | None = None  # the lecture's peer instruction (app.votes)
     trim: memory.Trim = field(default_factory=memory.Trim)
     builds: Builds = field(default_factory=Builds)  # views built at once per address
     busy: Busy = field(default_factory=Busy)
@@ -445,6 +448,10 @@ def start(
                 return own
 
             app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
+            app.votes = Votes(
+                server, app.lecture.leads, lambda: hall_state(view.session.state),
+                lambda: str(view.lessons.gui_pick.value), *inventory_content(),
+            )  # fmt: skip
         return app
 
     def connect(client: viser.ClientHandle) -> None:

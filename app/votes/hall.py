@@ -1,0 +1,400 @@
+"""Peer instruction in the lecture hall, on viser: the teacher's panel, every other tab's voting box.
+
+Each tab has its own elements (``client.gui``): its box, its vote, its inventory answers; nobody is sent
+another's vote. The teacher's panel sits on the teacher's page only, so no other tab can even address
+its buttons (the gate finds them in no GUI of that tab), and each of its callbacks asks ``leads``
+again. A box's button group is hidden while no vote is open (the gate refuses a hidden control's
+value), its options are the choices' letters (the gate refuses any other), and ``Rounds`` refuses a
+vote for a round that is not the one open. Explorers keep their box: it is no part of the lecture's
+panels that "Explore on my own" hides; a tab that joins mid-round is shown the round open.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib
+import io
+import logging
+import secrets
+import threading
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import viser
+import viser.uplot
+
+from lessons import concepts
+
+from ..safe_text import text_html
+from ..state import ArmState
+from . import views
+from .inventory_run import CSV_HEADER as INVENTORY_HEADER
+from .inventory_run import PHASES, InventoryRun, ItemLike, choice_text
+from .rounds import CSV_HEADER as ROUND_HEADER
+from .rounds import LETTERS, Phase, Refused, Rounds
+from .shown import about_shown
+
+log = logging.getLogger(__name__)
+ASK_SHOWN = "Ask about what is shown"
+PRINTED = "<code>python -m app --lecture</code>"
+INVENTORY_TITLE = "Concept inventory (v0, not yet validated)"
+Score = Callable[[list[tuple[str, str, str, str]]], Any]
+
+
+@dataclass
+class Tab:
+    """One connected tab: its random anonymous id and its own elements."""
+
+    client: viser.ClientHandle
+    id: str
+    teacher: bool
+    ui: dict[str, Any] = field(default_factory=dict)
+    shown_round: int = 0  # the round its box shows (a vote names it)
+    shown_item: int | None = None  # the inventory item its box shows
+    lock: threading.Lock = field(default_factory=threading.Lock)
+
+
+def _csv(header: Sequence[str], rows: Sequence[Sequence[str]]) -> bytes:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows(rows)
+    return out.getvalue().encode()
+
+
+class Votes:
+    """The hall's rounds and inventory run, and the elements that show them on each tab."""
+
+    def __init__(
+        self,
+        server: viser.ViserServer,
+        leads: Callable[[int], bool],
+        state: Callable[[], concepts.HallState],
+        shown: Callable[[], str],
+        items: Sequence[ItemLike] = (),
+        score: Score | None = None,
+    ) -> None:
+        """``leads(client_id)``: whether that tab is the teacher's; ``state()``: the arm the hall sees;
+        ``shown()``: what the lecture shows now (the lesson open), for "Ask about what is shown";
+        ``items``, ``score``: the inventory's items and its scoring of the CSV rows."""
+        self.server, self.leads, self.state, self.shown = server, leads, state, shown
+        self.rounds = Rounds()
+        self.inventory = InventoryRun(items)
+        self.score = score
+        self._lock = threading.Lock()
+        self._tabs: dict[int, Tab] = {}
+        self._bank = {f"{q.topic}: {q.id}": q for q in concepts.bank()}
+        server.on_client_connect(self._connect)
+        server.on_client_disconnect(self._disconnect)
+
+    # -- tabs -------------------------------------------------------------------------------------------
+
+    def _connect(self, client: viser.ClientHandle) -> None:
+        tab = Tab(client, secrets.token_hex(6), self.leads(client.client_id))
+        try:
+            if tab.teacher:
+                self._teacher_panel(tab)
+            else:
+                self._voting_box(tab)
+        except Exception:  # the tab may have closed meanwhile
+            log.exception("votes: setting up client %d failed", client.client_id)
+            return
+        with self._lock:
+            self._tabs[client.client_id] = tab
+        if tab.teacher:
+            self._show_teacher([tab])
+        else:
+            self._show_box(tab)
+            self._show_item(tab)
+
+    def _disconnect(self, client: viser.ClientHandle) -> None:
+        with self._lock:
+            self._tabs.pop(client.client_id, None)
+
+    def tabs(self, teacher: bool) -> list[Tab]:
+        with self._lock:
+            return [t for t in self._tabs.values() if t.teacher == teacher]
+
+    # -- a student's box --------------------------------------------------------------------------------
+
+    def _voting_box(self, tab: Tab) -> None:
+        gui, ui = tab.client.gui, tab.ui
+        ui["folder"] = folder = gui.add_folder("Concept question", order=-1e8 + 5, visible=False)
+        with folder:
+            ui["box"] = gui.add_html("")
+            ui["vote"] = gui.add_button_group("Your vote", ("A", "B"), visible=False)
+        ui["inv"] = inv = gui.add_folder(INVENTORY_TITLE, order=-1e8 + 6, visible=False)
+        with inv:
+            ui["item"] = gui.add_html("")
+            ui["answer"] = gui.add_button_group("Your answer", ("A", "B"), visible=False)
+        ui["vote"].on_click(lambda _: self._voted(tab))
+        ui["answer"].on_click(lambda _: self._answered(tab))
+
+    def _voted(self, tab: Tab) -> None:
+        letter = tab.ui["vote"].value
+        choice = LETTERS.index(letter) if letter in LETTERS else -1
+        why = self.rounds.vote(tab.id, tab.shown_round, choice)
+        self._show_box(tab, why or "")
+        if why is None:
+            self._show_teacher(self.tabs(teacher=True))
+
+    def _show_box(self, tab: Tab, refusal: str = "") -> None:
+        r = self.rounds.snapshot()
+        ui = tab.ui
+        with tab.lock:  # one tab's box at a time (its vote and the teacher's move may race)
+            if r is None:
+                ui["folder"].visible = False
+                ui["vote"].visible = False
+                return
+            mine = r.votes().get(tab.id) if r.phase is not Phase.CLOSED else r.first.get(tab.id)
+            if r.phase is Phase.DONE:
+                mine = r.second.get(tab.id)
+            tab.shown_round = r.number
+            letters = tuple(LETTERS[: len(r.posed.choices)])
+            if tuple(ui["vote"].options) != letters:
+                ui["vote"].options = letters
+            ui["box"].content = views.voter_html(r, mine, refusal)
+            ui["vote"].visible = r.phase in (Phase.VOTING, Phase.REVOTING)
+            ui["folder"].visible = True
+
+    def _answered(self, tab: Tab) -> None:
+        index = tab.shown_item
+        letter = tab.ui["answer"].value
+        if index is None or index >= len(self.inventory.items):
+            return
+        choice = LETTERS.index(letter) if letter in LETTERS else -1
+        why = self.inventory.answer(tab.id, self.inventory.items[index].id, choice)
+        self._show_item(tab, why or "")
+        if why is None:
+            self._show_teacher(self.tabs(teacher=True), rounds=False)
+
+    def _show_item(self, tab: Tab, refusal: str = "") -> None:
+        ui, run = tab.ui, self.inventory
+        with tab.lock:
+            phase = run.phase
+            if phase is None:
+                tab.shown_item = None
+                ui["inv"].visible = False
+                ui["answer"].visible = False
+                return
+            index = run.next_item(tab.id)
+            tab.shown_item = index
+            ui["inv"].visible = True
+            if index is None:
+                ui["answer"].visible = False
+                done = "Done: thank you. Your answers stay anonymous."
+                ui["item"].content = f"<div data-inventory-done='{phase}'>{done}</div>"
+                return
+            item = run.items[index]
+            letters = tuple(LETTERS[: len(item.choices)])
+            if tuple(ui["answer"].options) != letters:
+                ui["answer"].options = letters
+            choices = "".join(
+                f"<li><b>{LETTERS[i]}</b> {text_html(choice_text(c), 300)}</li>"
+                for i, c in enumerate(item.choices)
+            )
+            warn = f"<div style='color:#c92a2a'>{text_html(refusal, 200)}</div>" if refusal else ""
+            ui["item"].content = (
+                f"<div data-inventory-item='{text_html(item.id)}' data-phase='{phase}'>"
+                f"<div style='font-size:0.85em'>{phase}-test, item {index + 1} of {len(run.items)}: alone, "
+                f"no marks</div><p style='font-weight:600;margin:4px 0'>{text_html(item.prompt, 600)}</p>"
+                f"<ul style='list-style:none;padding-left:0;margin:0'>{choices}</ul>{warn}</div>"
+            )
+            ui["answer"].visible = True
+
+    # -- the teacher's panel ----------------------------------------------------------------------------
+
+    def _teacher_panel(self, tab: Tab) -> None:
+        gui, ui = tab.client.gui, tab.ui
+        options = (ASK_SHOWN, *self._bank)
+        with gui.add_folder("Peer instruction", order=-1e8 + 1):
+            ui["question"] = gui.add_dropdown("Question", options, initial_value=ASK_SHOWN)
+            ui["open"] = gui.add_button("Open the vote", icon=viser.Icon.PLAYER_PLAY)
+            ui["close"] = gui.add_button("Close the vote", icon=viser.Icon.PLAYER_STOP)
+            ui["reveal"] = gui.add_button("Show the hall the histogram", icon=viser.Icon.CHART_BAR)
+            ui["revote"] = gui.add_button("Discuss with your neighbour, then revote", icon=viser.Icon.USERS)
+            ui["answer"] = gui.add_button("Show the arm's answer", icon=viser.Icon.BULB)
+            ui["reset"] = gui.add_button("End the round", icon=viser.Icon.X)
+            ui["csv"] = gui.add_button("Download the round (CSV)", icon=viser.Icon.DOWNLOAD)
+            ui["round"] = gui.add_html("")
+        with gui.add_folder(INVENTORY_TITLE, order=-1e8 + 2, expand_by_default=False):
+            ui["phase"] = gui.add_dropdown("Test", PHASES, initial_value=PHASES[0])
+            ui["inv_open"] = gui.add_button("Open the test", icon=viser.Icon.PLAYER_PLAY)
+            ui["inv_close"] = gui.add_button("Close the test", icon=viser.Icon.PLAYER_STOP)
+            ui["inv_csv"] = gui.add_button("Download the answers (CSV)", icon=viser.Icon.DOWNLOAD)
+            ui["inv_counts"] = gui.add_html("")
+            n = max(1, len(self.inventory.items))
+            ui["inv_plot"] = gui.add_uplot(
+                (np.arange(1.0, n + 2), np.zeros(n + 1), np.zeros(n + 1)),
+                (
+                    viser.uplot.Series(label="item (the last: overall)"),
+                    viser.uplot.Series(label="pre % right", stroke="#868e96", width=2),
+                    viser.uplot.Series(label="post % right", stroke=views.BAR, width=2),
+                ),
+                title="share right per item, pre and post",
+                scales={
+                    "x": viser.uplot.Scale(time=False, auto=True),
+                    "y": viser.uplot.Scale(range=(0, 100)),
+                },
+                aspect=1.8,
+            )
+        with gui.add_folder("Students' address", order=-1e8 + 3, expand_by_default=False):
+            ui["qr"] = gui.add_html(self._qr(tab.client))
+        rounds, run = self.rounds, self.inventory
+        actions: dict[str, Callable[[], Any]] = {
+            "open": lambda: self._open(str(ui["question"].value)), "close": rounds.close,
+            "reveal": rounds.reveal, "revote": rounds.revote, "answer": rounds.show_answer,
+            "reset": rounds.reset, "inv_open": lambda: run.open(str(ui["phase"].value)),
+            "inv_close": run.close,
+        }  # fmt: skip
+        for name, action in actions.items():
+            ui[name].on_click(self._teacher_only(action, rounds=not name.startswith("inv")))
+        ui["csv"].on_click(lambda e: self._download(e, round_csv=True))
+        ui["inv_csv"].on_click(lambda e: self._download(e, round_csv=False))
+
+    def _qr(self, client: viser.ClientHandle) -> str:
+        """The address the teacher's page came from, as the students' (the teacher opens the LAN address
+        ``python -m app --lecture`` prints); a Host header that is not a plain host:port shows none."""
+        conn = self.server._websock_server._live_connections.get(client.client_id)
+        request = getattr(conn, "request", None)
+        host = views.safe_host(request.headers.get("Host") if request is not None else None)
+        if host is None:
+            return f"<div>The students' address: the first one {PRINTED} printed.</div>"
+        return views.qr_html(f"http://{host}/")
+
+    def _teacher_only(self, action: Callable[[], Any], rounds: bool) -> Callable[[viser.GuiEvent], None]:
+        def run(event: viser.GuiEvent) -> None:
+            if event.client_id is None or not self.leads(
+                event.client_id
+            ):  # not reachable from another tab; asked all the same
+                log.warning("votes: client %d is not the teacher", event.client_id)
+                return
+            try:
+                action()
+            except Refused as exc:
+                log.info("votes: %s", exc)
+            self._show_everyone(rounds)
+
+        return run
+
+    def _open(self, label: str) -> None:
+        """A round on the question picked (or the one about what the lecture shows), at the hall's state."""
+        question = about_shown(self.shown(), concepts.bank()) if label == ASK_SHOWN else self._bank[label]
+        self.rounds.open(question.pose(self.state()))
+
+    def open_question(self, question: concepts.ConceptQuestion) -> int:
+        """Open a round on ``question`` at the hall's state now (the panel's "Open the vote")."""
+        number = self.rounds.open(question.pose(self.state()))
+        self._show_everyone(True)
+        return number
+
+    def _show_everyone(self, rounds: bool) -> None:
+        if rounds:
+            for tab in self.tabs(teacher=False):
+                self._show_box(tab)
+        else:
+            for tab in self.tabs(teacher=False):
+                self._show_item(tab)
+        self._show_teacher(self.tabs(teacher=True), rounds=rounds)
+
+    def _show_teacher(self, tabs: list[Tab], rounds: bool = True) -> None:
+        if rounds:
+            r = self.rounds.snapshot()
+            html = views.teacher_html(r)
+            phase = r.phase if r is not None else Phase.NONE
+            allowed = {
+                "open": True,
+                "close": phase in (Phase.VOTING, Phase.REVOTING),
+                "reveal": phase in (Phase.CLOSED, Phase.DONE),
+                "revote": phase is Phase.CLOSED,
+                "answer": phase in (Phase.CLOSED, Phase.DONE),
+                "reset": phase is not Phase.NONE,
+                "csv": r is not None and bool(r.first or r.second),
+            }
+            for tab in tabs:
+                tab.ui["round"].content = html
+                for name, ok in allowed.items():
+                    if tab.ui[name].disabled == ok:
+                        tab.ui[name].disabled = not ok
+        self._show_inventory(tabs)
+
+    def _show_inventory(self, tabs: list[Tab]) -> None:
+        run = self.inventory
+        students = run.students()
+        phase = run.phase
+        counts = (
+            f"<div data-inventory-phase='{phase or 'closed'}' data-pre='{students['pre']}' "
+            f"data-post='{students['post']}' style='font-size:0.9em'>"
+            f"{'the ' + phase + '-test is open' if phase else 'closed'}; answered: {students['pre']} pre, "
+            f"{students['post']} post ({len(run.items)} items)</div>"
+        )
+        plot = self._plot()
+        for tab in tabs:
+            tab.ui["inv_counts"].content = counts + (plot[1] if plot else "")
+            if plot is not None:
+                tab.ui["inv_plot"].data = plot[0]
+            tab.ui["inv_open"].disabled = phase is not None or not run.items
+            tab.ui["inv_close"].disabled = phase is None
+
+    def _plot(self) -> tuple[tuple[np.ndarray, ...], str] | None:
+        """The class's pre/post share right per item and overall (``lessons.inventory``'s scoring)."""
+        rows = self.inventory.rows()
+        if self.score is None or not rows:
+            return None
+        try:
+            result = self.score(rows)
+        except Exception:
+            log.exception("votes: scoring the inventory failed")
+            return None
+        ids = [item.id for item in self.inventory.items]
+        per = _get(result, "items") or {}
+        pre = [100 * _nan(_get(per.get(i), "pre_difficulty")) for i in ids]
+        post = [100 * _nan(_get(per.get(i), "post_difficulty")) for i in ids]
+        pre_mean, post_mean = _nan(_get(result, "pre_mean")), _nan(_get(result, "post_mean"))
+        gain = _nan(_get(result, "gain"))
+        x = np.arange(1.0, len(ids) + 2)
+        data = (x, np.array([*pre, pre_mean]), np.array([*post, post_mean]))
+        line = (
+            f"<div data-inventory-result data-gain='{gain:.3f}' style='font-size:0.9em'>over the tabs that "
+            f"took both: pre {pre_mean:.0f} %, post {post_mean:.0f} %, class gain ⟨g⟩ {gain:.2f}</div>"
+        )
+        return data, line
+
+    def _download(self, event: viser.GuiEvent, round_csv: bool) -> None:
+        if event.client_id is None or event.client is None or not self.leads(event.client_id):
+            return
+        if round_csv:
+            r = self.rounds.snapshot()
+            if r is None:
+                return
+            name, data = f"round-{r.number}-{r.posed.question_id}.csv", _csv(ROUND_HEADER, r.csv_rows())
+        else:
+            name, data = "inventory.csv", _csv(INVENTORY_HEADER, self.inventory.rows())
+        event.client.send_file_download(name, data, save_immediately=True)
+
+
+def hall_state(state: ArmState) -> concepts.HallState:
+    """The arm the hall sees, as the question bank reads it."""
+    return concepts.HallState(state.q, state.qd, state.qdd, state.params, state.gravity, state.friction)
+
+
+def inventory_content() -> tuple[Sequence[ItemLike], Score | None]:
+    """The inventory's items and its scoring (``lessons.inventory``), or none while it is not there."""
+    try:
+        inventory = importlib.import_module("lessons.inventory")
+    except ImportError:
+        return (), None
+    return tuple(inventory.items()), inventory.score
+
+
+def _get(obj: Any, key: str) -> Any:
+    """A field of the scoring's result, whether a mapping or an object."""
+    if obj is None:
+        return None
+    return obj.get(key) if isinstance(obj, dict) else getattr(obj, key, None)
+
+
+def _nan(x: Any) -> float:
+    return float("nan") if x is None else float(x)

@@ -1,0 +1,122 @@
+"""The concept inventory taken in the hall: the teacher opens the pre-test or the post-test, each tab
+answers the items alone, one after the other; the answers are the inventory's own CSV rows
+(``student,phase,item,choice``, the student a random per-tab id) that ``lessons.inventory`` scores.
+
+No viser here: the hall's module (``app.votes.hall``) shows the items and takes the clicks. The items
+come from ``lessons.inventory`` (read through :class:`ItemLike`, so that this module holds no content).
+
+>>> run = InventoryRun([_Item("e1", ("a", "b")), _Item("e2", ("a", "b", "c"))])
+>>> run.open("pre")
+>>> run.answer("s1", "e1", 1), run.answer("s1", "e2", 5), run.next_item("s1")
+(None, "that choice is not one of this item's", 1)
+>>> run.rows()
+[('s1', 'pre', 'e1', 'B')]
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from .rounds import LETTERS
+
+PHASES = ("pre", "post")
+CSV_HEADER = ("student", "phase", "item", "choice")
+
+
+class ItemLike(Protocol):
+    """What the run reads of an inventory item (``lessons.inventory.Item``)."""
+
+    @property
+    def id(self) -> str: ...
+    @property
+    def prompt(self) -> str: ...
+    @property
+    def choices(self) -> Sequence[Any]: ...  # plain text, or choices with a ``text``
+
+
+@dataclass(frozen=True)
+class _Item:
+    """An item for the doctests."""
+
+    id: str
+    choices: tuple[str, ...]
+    prompt: str = "?"
+
+
+def choice_text(choice: Any) -> str:
+    """A choice's text, whether the item holds strings or choices with a ``text``."""
+    return str(getattr(choice, "text", choice))
+
+
+class InventoryRun:
+    """Answers per (student, phase, item), kept in memory; one phase open at a time, or none."""
+
+    def __init__(self, items: Sequence[ItemLike]) -> None:
+        self.items = tuple(items)
+        self._index = {item.id: i for i, item in enumerate(self.items)}
+        self._lock = threading.Lock()
+        self._phase: str | None = None
+        self._answers: dict[tuple[str, str, str], int] = {}
+
+    @property
+    def phase(self) -> str | None:
+        """The phase open now ("pre" or "post"), or None."""
+        with self._lock:
+            return self._phase
+
+    def open(self, phase: str) -> None:
+        if phase not in PHASES:
+            raise ValueError(f"an inventory phase is one of {PHASES}, not {phase!r}")
+        with self._lock:
+            self._phase = phase
+
+    def close(self) -> None:
+        with self._lock:
+            self._phase = None
+
+    def reset(self) -> None:
+        """Forget every answer (a new class)."""
+        with self._lock:
+            self._phase = None
+            self._answers.clear()
+
+    def answer(self, student: str, item_id: str, choice: int) -> str | None:
+        """Record ``student``'s answer to an item of the open phase; why not (None: recorded)."""
+        with self._lock:
+            if self._phase is None:
+                return "the inventory is closed"
+            i = self._index.get(item_id)
+            if i is None:
+                return "no such item"
+            if not 0 <= choice < len(self.items[i].choices):
+                return "that choice is not one of this item's"
+            self._answers[student, self._phase, item_id] = choice
+            return None
+
+    def next_item(self, student: str) -> int | None:
+        """The index of the first item ``student`` has not answered in the open phase (None: done)."""
+        with self._lock:
+            phase = self._phase
+            if phase is None:
+                return None
+            for i, item in enumerate(self.items):
+                if (student, phase, item.id) not in self._answers:
+                    return i
+            return None
+
+    def students(self) -> dict[str, int]:
+        """Phase -> how many tabs answered at least one item."""
+        with self._lock:
+            keys = list(self._answers)
+        return {phase: len({s for s, p, _ in keys if p == phase}) for phase in PHASES}
+
+    def rows(self) -> list[tuple[str, str, str, str]]:
+        """The answers as the inventory's CSV rows (student, phase, item, choice letter)."""
+        with self._lock:
+            answers = sorted(self._answers.items(), key=lambda kv: (kv[0][1] != "pre", kv[0][0]))
+        order = self._index
+        answers.sort(key=lambda kv: (kv[0][1] != "pre", kv[0][0], order[kv[0][2]]))
+        return [(s, p, item, LETTERS[c]) for (s, p, item), c in answers]
