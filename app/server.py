@@ -49,7 +49,7 @@ from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
 from .theme import PRESENTATION_CSS
-from .votes import Votes, inventory_content
+from .votes import Votes
 from .votes.hall import hall_state
 
 log = logging.getLogger(__name__)
@@ -450,7 +450,7 @@ def start(
             app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
             app.votes = Votes(
                 server, app.lecture.leads, lambda: hall_state(view.session.state),
-                lambda: str(view.lessons.gui_pick.value), *inventory_content(),
+                lambda: str(view.lessons.gui_pick.value),
             )  # fmt: skip
         return app
 

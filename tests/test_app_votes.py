@@ -19,6 +19,7 @@ from app.bench.viser_client import ViserClient
 from app.server import start
 from app.votes.hall import ASK_SHOWN
 from app.votes.rounds import LETTERS, Phase
+from lessons import inventory
 from tests.aio import run_async
 from tests.waiting import eventually
 
@@ -183,3 +184,64 @@ def _tabs(app, clients: list[ViserClient]):
     """The votes' record of each client, in the clients' order (matched by the vote box's uuid)."""
     by_uuid = {t.ui["vote"]._impl.uuid: t for t in app.votes.tabs(teacher=False)}
     return [by_uuid[c.find("GuiButtonGroupMessage", "Your vote")] for c in clients]
+
+
+def test_the_inventory_pre_and_post_in_the_hall(served):
+    items = served.votes.inventory.items
+    downloads: list[dict] = []
+
+    async def take(s: ViserClient, phase: str, right: bool) -> None:
+        """Answer every item as the page shows it, one after the other."""
+        for item in items:
+            shows = f"data-inventory-item='{item.id}' data-phase='{phase}'"
+            await s.wait_for(lambda shows=shows: shows in _item(s), 10)
+            pick = item.answer if right else (item.answer + 1) % len(item.choices)
+            await s.send(s.find("GuiButtonGroupMessage", "Your answer"), LETTERS[pick])
+        await s.wait_for(lambda: f"data-inventory-done='{phase}'" in _item(s), 10)
+
+    async def scenario() -> None:
+        lead = await ready_client(f"{base(served)}/teach/{TOKEN}")
+        lead.on_message = lambda m: downloads.append(m) if "FileTransfer" in m.get("type", "") else None
+        students = [await ready_client(base(served)) for _ in range(2)]
+        port = served.server.get_port()
+        qr = lead.elements[lead.find("GuiHtmlMessage", contains="data-students-qr")].text
+        assert f"http://127.0.0.1:{port}/" in qr and "<svg" in qr  # the address the teacher's page came from
+        for s in students:  # a student cannot open the test
+            await s.send(lead.find("GuiButtonMessage", "Open the test"), True)
+        await asyncio.sleep(0.3)
+        assert served.votes.inventory.phase is None
+        phase = lead.find("GuiDropdownMessage", "Test")
+        (mine,) = [t for t in served.votes.tabs(teacher=True) if t.ui["phase"]._impl.uuid == phase]
+        for name, rights in (("pre", (True, False)), ("post", (True, True))):
+            await lead.send(phase, name)
+            await eventually(lambda name=name: mine.ui["phase"].value == name)
+            await lead.send(lead.find("GuiButtonMessage", "Open the test"), True)
+            await asyncio.gather(*(take(s, name, r) for s, r in zip(students, rights, strict=True)))
+            await lead.send(lead.find("GuiButtonMessage", "Close the test"), True)
+            await eventually(lambda: served.votes.inventory.phase is None)
+        counts = lead.find("GuiHtmlMessage", contains="data-inventory-phase")
+        await lead.wait_for(lambda: "data-inventory-result" in lead.elements[counts].text, 10)
+        # One right on every item, the other wrong, then both right: 50 % -> 100 %, ⟨g⟩ = 1.
+        shown = lead.elements[counts].text
+        assert "data-pre-mean='50 %' data-post-mean='100 %' data-gain='1.00'" in shown
+        _, pre, post = mine.ui["inv_plot"].data
+        assert pre.tolist() == [50.0] * (len(items) + 1) and post.tolist() == [100.0] * (len(items) + 1)
+        await lead.send(lead.find("GuiButtonMessage", "Download the answers (CSV)"), True)
+        await eventually(lambda: any(m["type"] == "FileTransferPart" for m in downloads))
+        text = b"".join(m["content"] for m in downloads if m["type"] == "FileTransferPart").decode()
+        assert text.splitlines()[0] == "student,phase,item,choice"
+        rows = inventory.read_csv_text(text)  # the inventory's own reader takes it as it is
+        assert len(rows) == 4 * len(items) and {r.student for r in rows} == {
+            t.id for t in _tabs(served, students)
+        }
+        assert inventory.score(rows)["gain"] == 1.0
+        await asyncio.gather(*(s.close() for s in students), lead.close())
+
+    run_async(scenario())
+
+
+def _item(client: ViserClient) -> str:
+    try:
+        return client.elements[client.find("GuiHtmlMessage", contains="data-inventory")].text
+    except KeyError:
+        return ""

@@ -9,7 +9,7 @@ import pytest
 
 from app.votes.inventory_run import InventoryRun
 from app.votes.rounds import LETTERS, Phase, Refused, Rounds
-from lessons import concepts
+from lessons import concepts, inventory
 
 
 def posed(n: int = 4, answer: int = 2) -> concepts.Posed:
@@ -84,24 +84,24 @@ def test_histogram_switches_and_shares_against_numpy():
     assert all((row[6] == "") == (row[5] == "1") for row in rows)  # a wrong choice names its misconception
 
 
-def test_the_inventory_run_gives_its_csv_rows_in_the_items_order():
-    class Item:
-        def __init__(self, id: str, k: int) -> None:
-            self.id, self.prompt, self.choices = id, "p", tuple("x" * k)
-
-    run = InventoryRun([Item("i1", 3), Item("i2", 2)])
-    assert run.answer("s", "i1", 0) == "the inventory is closed"
+def test_the_inventory_run_gives_the_inventorys_rows_in_the_items_order():
+    items = inventory.items()[:2]
+    i1, i2 = (item.id for item in items)
+    run = InventoryRun(items)
+    assert run.answer("s", i1, 0) == "the inventory is closed"
     run.open("pre")
     assert run.next_item("s") == 0
-    assert run.answer("s", "i2", 1) is None and run.next_item("s") == 0
-    assert run.answer("s", "i1", 2) is None and run.next_item("s") is None
-    assert run.answer("s", "i1", 3) is not None and run.answer("s", "nope", 0) is not None
+    assert run.answer("s", i2, 1) is None and run.next_item("s") == 0  # the first still to answer
+    assert run.answer("s", i1, 2) is None and run.next_item("s") is None
+    assert run.answer("s", i1, len(items[0].choices)) is not None and run.answer("s", "nope", 0) is not None
     run.open("post")
-    run.answer("s", "i1", 1)
-    run.answer("r", "i1", 0)
-    assert run.rows() == [
-        ("s", "pre", "i1", "C"), ("s", "pre", "i2", "B"), ("r", "post", "i1", "A"), ("s", "post", "i1", "B"),
-    ]  # fmt: skip
+    run.answer("s", i1, 1)
+    run.answer("r", i1, 0)
+    got = [(r.student, r.phase, r.item, r.choice) for r in run.rows()]
+    assert got == [("s", "pre", i1, 2), ("s", "pre", i2, 1), ("r", "post", i1, 0), ("s", "post", i1, 1)]
+    text = inventory.write_csv(run.rows())
+    assert text.splitlines()[0] == "student,phase,item,choice"
+    assert [(r.student, r.choice) for r in inventory.read_csv_text(text)] == [(g[0], g[3]) for g in got]
     assert run.students() == {"pre": 1, "post": 2}
     with pytest.raises(ValueError):
         run.open("mid")

@@ -9,6 +9,6 @@ concept inventory taken pre and post.
 The questions and the inventory are teaching content (``lessons.concepts``, ``lessons.inventory``).
 """
 
-from .hall import Votes, inventory_content
+from .hall import Votes
 
-__all__ = ["Votes", "inventory_content"]
+__all__ = ["Votes"]

@@ -12,7 +12,6 @@ panels that "Explore on my own" hides; a tab that joins mid-round is shown the r
 from __future__ import annotations
 
 import csv
-import importlib
 import io
 import logging
 import secrets
@@ -25,13 +24,12 @@ import numpy as np
 import viser
 import viser.uplot
 
-from lessons import concepts
+from lessons import concepts, inventory
 
 from ..safe_text import text_html
 from ..state import ArmState
 from . import views
-from .inventory_run import CSV_HEADER as INVENTORY_HEADER
-from .inventory_run import PHASES, InventoryRun, ItemLike, choice_text
+from .inventory_run import PHASES, InventoryRun
 from .rounds import CSV_HEADER as ROUND_HEADER
 from .rounds import LETTERS, Phase, Refused, Rounds
 from .shown import about_shown
@@ -40,7 +38,6 @@ log = logging.getLogger(__name__)
 ASK_SHOWN = "Ask about what is shown"
 PRINTED = "<code>python -m app --lecture</code>"
 INVENTORY_TITLE = "Concept inventory (v0, not yet validated)"
-Score = Callable[[list[tuple[str, str, str, str]]], Any]
 
 
 @dataclass
@@ -73,16 +70,14 @@ class Votes:
         leads: Callable[[int], bool],
         state: Callable[[], concepts.HallState],
         shown: Callable[[], str],
-        items: Sequence[ItemLike] = (),
-        score: Score | None = None,
+        items: Sequence[inventory.Item] | None = None,
     ) -> None:
         """``leads(client_id)``: whether that tab is the teacher's; ``state()``: the arm the hall sees;
         ``shown()``: what the lecture shows now (the lesson open), for "Ask about what is shown";
-        ``items``, ``score``: the inventory's items and its scoring of the CSV rows."""
+        ``items``: the inventory's (all of ``lessons.inventory.items()`` by default)."""
         self.server, self.leads, self.state, self.shown = server, leads, state, shown
         self.rounds = Rounds()
-        self.inventory = InventoryRun(items)
-        self.score = score
+        self.inventory = InventoryRun(inventory.items() if items is None else items)
         self._lock = threading.Lock()
         self._tabs: dict[int, Tab] = {}
         self._bank = {f"{q.topic}: {q.id}": q for q in concepts.bank()}
@@ -155,9 +150,9 @@ class Votes:
             letters = tuple(LETTERS[: len(r.posed.choices)])
             if tuple(ui["vote"].options) != letters:
                 ui["vote"].options = letters
-            ui["box"].content = views.voter_html(r, mine, refusal)
-            ui["vote"].visible = r.phase in (Phase.VOTING, Phase.REVOTING)
+            ui["vote"].visible = r.phase in (Phase.VOTING, Phase.REVOTING)  # before the text asks for it
             ui["folder"].visible = True
+            ui["box"].content = views.voter_html(r, mine, refusal)
 
     def _answered(self, tab: Tab) -> None:
         index = tab.shown_item
@@ -191,9 +186,9 @@ class Votes:
             letters = tuple(LETTERS[: len(item.choices)])
             if tuple(ui["answer"].options) != letters:
                 ui["answer"].options = letters
+            ui["answer"].visible = True  # before the text asks for it
             choices = "".join(
-                f"<li><b>{LETTERS[i]}</b> {text_html(choice_text(c), 300)}</li>"
-                for i, c in enumerate(item.choices)
+                f"<li><b>{LETTERS[i]}</b> {text_html(c.text, 300)}</li>" for i, c in enumerate(item.choices)
             )
             warn = f"<div style='color:#c92a2a'>{text_html(refusal, 200)}</div>" if refusal else ""
             ui["item"].content = (
@@ -202,7 +197,6 @@ class Votes:
                 f"no marks</div><p style='font-weight:600;margin:4px 0'>{text_html(item.prompt, 600)}</p>"
                 f"<ul style='list-style:none;padding-left:0;margin:0'>{choices}</ul>{warn}</div>"
             )
-            ui["answer"].visible = True
 
     # -- the teacher's panel ----------------------------------------------------------------------------
 
@@ -341,24 +335,22 @@ class Votes:
     def _plot(self) -> tuple[tuple[np.ndarray, ...], str] | None:
         """The class's pre/post share right per item and overall (``lessons.inventory``'s scoring)."""
         rows = self.inventory.rows()
-        if self.score is None or not rows:
+        if not rows:
             return None
-        try:
-            result = self.score(rows)
-        except Exception:
-            log.exception("votes: scoring the inventory failed")
-            return None
+        result = inventory.score(rows, self.inventory.items)
         ids = [item.id for item in self.inventory.items]
-        per = _get(result, "items") or {}
-        pre = [100 * _nan(_get(per.get(i), "pre_difficulty")) for i in ids]
-        post = [100 * _nan(_get(per.get(i), "post_difficulty")) for i in ids]
-        pre_mean, post_mean = _nan(_get(result, "pre_mean")), _nan(_get(result, "post_mean"))
-        gain = _nan(_get(result, "gain"))
+        per = result["items"]
+        pre = [100 * _nan(per[i]["pre_difficulty"]) for i in ids]
+        post = [100 * _nan(per[i]["post_difficulty"]) for i in ids]
+        pre_mean, post_mean, gain = (_nan(result[k]) for k in ("pre_mean", "post_mean", "gain"))
         x = np.arange(1.0, len(ids) + 2)
         data = (x, np.array([*pre, pre_mean]), np.array([*post, post_mean]))
+        shown = ["–" if np.isnan(x) else f"{x:.0f} %" for x in (pre_mean, post_mean)]
         line = (
-            f"<div data-inventory-result data-gain='{gain:.3f}' style='font-size:0.9em'>over the tabs that "
-            f"took both: pre {pre_mean:.0f} %, post {post_mean:.0f} %, class gain ⟨g⟩ {gain:.2f}</div>"
+            f"<div data-inventory-result data-pre-mean='{shown[0]}' data-post-mean='{shown[1]}' "
+            f"data-gain='{'–' if np.isnan(gain) else f'{gain:.2f}'}' style='font-size:0.9em'>over the tabs "
+            f"that took both: pre {shown[0]}, post {shown[1]}, class gain ⟨g⟩ "
+            f"{'–' if np.isnan(gain) else f'{gain:.2f}'}</div>"
         )
         return data, line
 
@@ -371,29 +363,13 @@ class Votes:
                 return
             name, data = f"round-{r.number}-{r.posed.question_id}.csv", _csv(ROUND_HEADER, r.csv_rows())
         else:
-            name, data = "inventory.csv", _csv(INVENTORY_HEADER, self.inventory.rows())
+            name, data = "inventory.csv", inventory.write_csv(self.inventory.rows()).encode()
         event.client.send_file_download(name, data, save_immediately=True)
 
 
 def hall_state(state: ArmState) -> concepts.HallState:
     """The arm the hall sees, as the question bank reads it."""
     return concepts.HallState(state.q, state.qd, state.qdd, state.params, state.gravity, state.friction)
-
-
-def inventory_content() -> tuple[Sequence[ItemLike], Score | None]:
-    """The inventory's items and its scoring (``lessons.inventory``), or none while it is not there."""
-    try:
-        inventory = importlib.import_module("lessons.inventory")
-    except ImportError:
-        return (), None
-    return tuple(inventory.items()), inventory.score
-
-
-def _get(obj: Any, key: str) -> Any:
-    """A field of the scoring's result, whether a mapping or an object."""
-    if obj is None:
-        return None
-    return obj.get(key) if isinstance(obj, dict) else getattr(obj, key, None)
 
 
 def _nan(x: Any) -> float:

@@ -1,60 +1,33 @@
 """The concept inventory taken in the hall: the teacher opens the pre-test or the post-test, each tab
-answers the items alone, one after the other; the answers are the inventory's own CSV rows
-(``student,phase,item,choice``, the student a random per-tab id) that ``lessons.inventory`` scores.
+answers the items alone, one after the other; the answers are ``lessons.inventory``'s own rows (the
+CSV ``student,phase,item,choice``, the student a random per-tab id), which it scores.
 
-No viser here: the hall's module (``app.votes.hall``) shows the items and takes the clicks. The items
-come from ``lessons.inventory`` (read through :class:`ItemLike`, so that this module holds no content).
+No viser here: the hall's module (``app.votes.hall``) shows the items and takes the clicks.
 
->>> run = InventoryRun([_Item("e1", ("a", "b")), _Item("e2", ("a", "b", "c"))])
+>>> from lessons import inventory
+>>> run = InventoryRun(inventory.items()[:2])
 >>> run.open("pre")
->>> run.answer("s1", "e1", 1), run.answer("s1", "e2", 5), run.next_item("s1")
+>>> first = run.items[0].id
+>>> run.answer("s1", first, 1), run.answer("s1", run.items[1].id, 9), run.next_item("s1")
 (None, "that choice is not one of this item's", 1)
->>> run.rows()
-[('s1', 'pre', 'e1', 'B')]
+>>> [(r.student, r.phase, r.item == first, r.choice) for r in run.rows()]
+[('s1', 'pre', True, 1)]
 """
 
 from __future__ import annotations
 
 import threading
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any, Protocol
 
-from .rounds import LETTERS
+from lessons import inventory
 
 PHASES = ("pre", "post")
-CSV_HEADER = ("student", "phase", "item", "choice")
-
-
-class ItemLike(Protocol):
-    """What the run reads of an inventory item (``lessons.inventory.Item``)."""
-
-    @property
-    def id(self) -> str: ...
-    @property
-    def prompt(self) -> str: ...
-    @property
-    def choices(self) -> Sequence[Any]: ...  # plain text, or choices with a ``text``
-
-
-@dataclass(frozen=True)
-class _Item:
-    """An item for the doctests."""
-
-    id: str
-    choices: tuple[str, ...]
-    prompt: str = "?"
-
-
-def choice_text(choice: Any) -> str:
-    """A choice's text, whether the item holds strings or choices with a ``text``."""
-    return str(getattr(choice, "text", choice))
 
 
 class InventoryRun:
     """Answers per (student, phase, item), kept in memory; one phase open at a time, or none."""
 
-    def __init__(self, items: Sequence[ItemLike]) -> None:
+    def __init__(self, items: Sequence[inventory.Item]) -> None:
         self.items = tuple(items)
         self._index = {item.id: i for i, item in enumerate(self.items)}
         self._lock = threading.Lock()
@@ -113,10 +86,10 @@ class InventoryRun:
             keys = list(self._answers)
         return {phase: len({s for s, p, _ in keys if p == phase}) for phase in PHASES}
 
-    def rows(self) -> list[tuple[str, str, str, str]]:
-        """The answers as the inventory's CSV rows (student, phase, item, choice letter)."""
+    def rows(self) -> list[inventory.Row]:
+        """The answers as the inventory's rows: pre first, then post; by student, then item."""
         with self._lock:
-            answers = sorted(self._answers.items(), key=lambda kv: (kv[0][1] != "pre", kv[0][0]))
+            answers = list(self._answers.items())
         order = self._index
         answers.sort(key=lambda kv: (kv[0][1] != "pre", kv[0][0], order[kv[0][2]]))
-        return [(s, p, item, LETTERS[c]) for (s, p, item), c in answers]
+        return [inventory.Row(s, "pre" if p == "pre" else "post", item, c) for (s, p, item), c in answers]
