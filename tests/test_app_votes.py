@@ -18,6 +18,7 @@ from app.bench.load import ready_client
 from app.bench.viser_client import ViserClient
 from app.server import start
 from app.votes.hall import ASK_SHOWN
+from app.votes.inventory_run import InventoryRun
 from app.votes.rounds import LETTERS, Phase
 from lessons import inventory
 from tests.aio import run_async
@@ -81,6 +82,9 @@ def test_a_whole_round_over_websockets(served):
             await s.send(open_, True)
         await asyncio.sleep(0.5)
         assert served.votes.rounds.current is None
+        # Student 2 explores on its own: it votes all the same.
+        await students[2].send(students[2].find("GuiButtonMessage", "Explore on my own"), True)
+        await eventually(lambda: len(served.lecture.explorers()) == 1)
         assert lead.elements[lead.find("GuiDropdownMessage", "Question")].value == ASK_SHOWN
         await lead.send(open_, True)
         await eventually(lambda: served.votes.rounds.phase is Phase.VOTING)
@@ -186,7 +190,8 @@ def _tabs(app, clients: list[ViserClient]):
     return [by_uuid[c.find("GuiButtonGroupMessage", "Your vote")] for c in clients]
 
 
-def test_the_inventory_pre_and_post_in_the_hall(served):
+def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
+    monkeypatch.setattr(served.votes, "inventory", InventoryRun(inventory.items()[:3]))  # a few: bounded
     items = served.votes.inventory.items
     downloads: list[dict] = []
 
@@ -234,7 +239,7 @@ def test_the_inventory_pre_and_post_in_the_hall(served):
         assert len(rows) == 4 * len(items) and {r.student for r in rows} == {
             t.id for t in _tabs(served, students)
         }
-        assert inventory.score(rows)["gain"] == 1.0
+        assert inventory.score(rows, items)["gain"] == 1.0
         await asyncio.gather(*(s.close() for s in students), lead.close())
 
     run_async(scenario())

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from app.votes import views
 from app.votes.inventory_run import InventoryRun
 from app.votes.rounds import LETTERS, Phase, Refused, Rounds
 from lessons import concepts, inventory
@@ -105,3 +106,21 @@ def test_the_inventory_run_gives_the_inventorys_rows_in_the_items_order():
     assert run.students() == {"pre": 1, "post": 2}
     with pytest.raises(ValueError):
         run.open("mid")
+
+
+def test_the_boxes_show_text_as_text():
+    hostile = '<img src=x onerror="alert(1)">'
+    choices = (concepts.Choice(hostile), concepts.Choice("b", "friction_negligible"))
+    r = Rounds()
+    n = r.open(concepts.Posed("q<", hostile, choices, 0, hostile))
+    r.vote("t", n, 1)
+    r.close()
+    r.reveal()
+    r.show_answer()
+    rnd = r.snapshot()
+    for html in (views.voter_html(rnd, 1), views.teacher_html(rnd)):
+        assert "<img" not in html and "&lt;img src=x onerror=&quot;alert(1)&quot;&gt;" in html
+    assert concepts.MISCONCEPTIONS["friction_negligible"] in views.teacher_html(rnd)  # named for the teacher
+    assert concepts.MISCONCEPTIONS["friction_negligible"] not in views.voter_html(rnd, 1)
+    assert views.safe_host("10.0.0.5:8080") and views.safe_host("[::1]:8080")
+    assert views.safe_host('x"><script>') is None and views.safe_host(None) is None

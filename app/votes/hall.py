@@ -143,9 +143,7 @@ class Votes:
                 ui["folder"].visible = False
                 ui["vote"].visible = False
                 return
-            mine = r.votes().get(tab.id) if r.phase is not Phase.CLOSED else r.first.get(tab.id)
-            if r.phase is Phase.DONE:
-                mine = r.second.get(tab.id)
+            mine = r.votes().get(tab.id)  # its own vote of the vote now (the first, or the revote)
             tab.shown_round = r.number
             letters = tuple(LETTERS[: len(r.posed.choices)])
             if tuple(ui["vote"].options) != letters:
