@@ -240,6 +240,12 @@ def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
             t.id for t in _tabs(served, students)
         }
         assert inventory.score(rows, items)["gain"] == 1.0
+        forget = lead.find("GuiButtonMessage", "Forget every answer (a new class)")
+        await students[0].send(forget, True)  # not a student's to press
+        await asyncio.sleep(0.3)
+        assert len(served.votes.inventory.rows()) == 4 * len(items)
+        await lead.send(forget, True)
+        await eventually(lambda: served.votes.inventory.rows() == [])
         await asyncio.gather(*(s.close() for s in students), lead.close())
 
     run_async(scenario())

@@ -26,7 +26,7 @@ import viser.uplot
 
 from lessons import concepts, inventory
 
-from ..safe_text import text_html
+from ..safe_text import Notice, text_html
 from ..state import ArmState
 from . import views
 from .inventory_run import PHASES, InventoryRun
@@ -107,6 +107,10 @@ class Votes:
     def _disconnect(self, client: viser.ClientHandle) -> None:
         with self._lock:
             self._tabs.pop(client.client_id, None)
+
+    def _tab(self, client_id: int | None) -> Tab | None:
+        with self._lock:
+            return self._tabs.get(client_id) if client_id is not None else None
 
     def tabs(self, teacher: bool) -> list[Tab]:
         with self._lock:
@@ -210,12 +214,14 @@ class Votes:
             ui["answer"] = gui.add_button("Show the arm's answer", icon=viser.Icon.BULB)
             ui["reset"] = gui.add_button("End the round", icon=viser.Icon.X)
             ui["csv"] = gui.add_button("Download the round (CSV)", icon=viser.Icon.DOWNLOAD)
+            ui["said"] = Notice(gui, style="font-size:0.9em;color:#c92a2a")
             ui["round"] = gui.add_html("")
         with gui.add_folder(INVENTORY_TITLE, order=-1e8 + 2, expand_by_default=False):
             ui["phase"] = gui.add_dropdown("Test", PHASES, initial_value=PHASES[0])
             ui["inv_open"] = gui.add_button("Open the test", icon=viser.Icon.PLAYER_PLAY)
             ui["inv_close"] = gui.add_button("Close the test", icon=viser.Icon.PLAYER_STOP)
             ui["inv_csv"] = gui.add_button("Download the answers (CSV)", icon=viser.Icon.DOWNLOAD)
+            ui["inv_reset"] = gui.add_button("Forget every answer (a new class)", icon=viser.Icon.TRASH)
             ui["inv_counts"] = gui.add_html("")
             n = max(1, len(self.inventory.items))
             ui["inv_plot"] = gui.add_uplot(
@@ -234,12 +240,12 @@ class Votes:
             )
         with gui.add_folder("Students' address", order=-1e8 + 3, expand_by_default=False):
             ui["qr"] = gui.add_html(self._qr(tab.client))
-        rounds, run = self.rounds, self.inventory
+        rounds = self.rounds
         actions: dict[str, Callable[[], Any]] = {
             "open": lambda: self._open(str(ui["question"].value)), "close": rounds.close,
             "reveal": rounds.reveal, "revote": rounds.revote, "answer": rounds.show_answer,
-            "reset": rounds.reset, "inv_open": lambda: run.open(str(ui["phase"].value)),
-            "inv_close": run.close,
+            "reset": rounds.reset, "inv_open": lambda: self.inventory.open(str(ui["phase"].value)),
+            "inv_close": lambda: self.inventory.close(), "inv_reset": lambda: self.inventory.reset(),
         }  # fmt: skip
         for name, action in actions.items():
             ui[name].on_click(self._teacher_only(action, rounds=not name.startswith("inv")))
@@ -258,15 +264,15 @@ class Votes:
 
     def _teacher_only(self, action: Callable[[], Any], rounds: bool) -> Callable[[viser.GuiEvent], None]:
         def run(event: viser.GuiEvent) -> None:
-            if event.client_id is None or not self.leads(
-                event.client_id
-            ):  # not reachable from another tab; asked all the same
-                log.warning("votes: client %d is not the teacher", event.client_id)
+            teacher = self._tab(event.client_id)
+            if teacher is None or not teacher.teacher or not self.leads(teacher.client.client_id):
+                log.warning("votes: client %s is not the teacher", event.client_id)  # no tab can reach it
                 return
             try:
                 action()
-            except Refused as exc:
-                log.info("votes: %s", exc)
+                teacher.ui["said"].text = ""
+            except Refused as exc:  # a click that crossed another teacher's (the buttons follow the phase)
+                teacher.ui["said"].text = f"Not now: {exc}."
             self._show_everyone(rounds)
 
         return run
@@ -294,7 +300,7 @@ class Votes:
     def _show_teacher(self, tabs: list[Tab], rounds: bool = True) -> None:
         if rounds:
             r = self.rounds.snapshot()
-            html = views.teacher_html(r)
+            html = views.teacher_html(r, len(self.tabs(teacher=False)))
             phase = r.phase if r is not None else Phase.NONE
             allowed = {
                 "open": True,
@@ -329,6 +335,7 @@ class Votes:
                 tab.ui["inv_plot"].data = plot[0]
             tab.ui["inv_open"].disabled = phase is not None or not run.items
             tab.ui["inv_close"].disabled = phase is None
+            tab.ui["inv_reset"].disabled = not (students["pre"] or students["post"])
 
     def _plot(self) -> tuple[tuple[np.ndarray, ...], str] | None:
         """The class's pre/post share right per item and overall (``lessons.inventory``'s scoring)."""

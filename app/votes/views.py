@@ -115,14 +115,15 @@ def voter_html(r: Round | None, mine: int | None, refusal: str = "") -> str:
     return "".join(parts)
 
 
-def teacher_html(r: Round | None) -> str:
-    """The teacher's live view of the round: counts and histogram(s), hidden from the hall until revealed."""
+def teacher_html(r: Round | None, tabs: int = 0) -> str:
+    """The teacher's live view of the round: counts and histogram(s), hidden from the hall until revealed;
+    ``tabs``: how many tabs could vote (following or exploring)."""
     if r is None:
         return "<div data-vote-phase='none'>No round: pick a question and open the vote.</div>"
     counted = len(r.votes())
     parts = [
         f"<div data-vote-phase='{r.phase.value}' data-vote-count='{counted}' "
-        f"style='font-size:0.9em'>Round {r.number}, {r.phase.value}"
+        f"style='font-size:0.9em'>Round {r.number}, {r.phase.value}: {counted} of {tabs} tabs voted"
         f"{' (the hall sees the histogram)' if r.revealed else ''}</div>",
         question_html(r),
         histogram_html(r, False, teacher=True),

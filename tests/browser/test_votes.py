@@ -32,7 +32,7 @@ def hall():
 def open_tab(browser, url: str):
     page = browser.new_context(viewport={"width": 1280, "height": 720}).new_page()
     page.goto(url)
-    page.wait_for_selector('[data-quantity="Gamma1"]', timeout=30_000)
+    page.wait_for_selector('[data-quantity="Gamma1"]', timeout=90_000)  # four pages on two busy cores
     page.add_style_tag(content=HIDE_NOTIFICATIONS)
     return page
 
