@@ -100,6 +100,7 @@ class Votes:
             self._tabs[client.client_id] = tab
         if tab.teacher:
             self._show_teacher([tab])
+            self._show_inventory([tab])
         else:
             self._show_box(tab)
             self._show_item(tab)
@@ -165,7 +166,7 @@ class Votes:
         why = self.inventory.answer(tab.id, self.inventory.items[index].id, choice)
         self._show_item(tab, why or "")
         if why is None:
-            self._show_teacher(self.tabs(teacher=True), rounds=False)
+            self._show_inventory(self.tabs(teacher=True))
 
     def _show_item(self, tab: Tab, refusal: str = "") -> None:
         ui, run = tab.ui, self.inventory
@@ -295,28 +296,31 @@ class Votes:
         else:
             for tab in self.tabs(teacher=False):
                 self._show_item(tab)
-        self._show_teacher(self.tabs(teacher=True), rounds=rounds)
-
-    def _show_teacher(self, tabs: list[Tab], rounds: bool = True) -> None:
+        teachers = self.tabs(teacher=True)
         if rounds:
-            r = self.rounds.snapshot()
-            html = views.teacher_html(r, len(self.tabs(teacher=False)))
-            phase = r.phase if r is not None else Phase.NONE
-            allowed = {
-                "open": True,
-                "close": phase in (Phase.VOTING, Phase.REVOTING),
-                "reveal": phase in (Phase.CLOSED, Phase.DONE),
-                "revote": phase is Phase.CLOSED,
-                "answer": phase in (Phase.CLOSED, Phase.DONE),
-                "reset": phase is not Phase.NONE,
-                "csv": r is not None and bool(r.first or r.second),
-            }
-            for tab in tabs:
-                tab.ui["round"].content = html
-                for name, ok in allowed.items():
-                    if tab.ui[name].disabled == ok:
-                        tab.ui[name].disabled = not ok
-        self._show_inventory(tabs)
+            self._show_teacher(teachers)
+        else:
+            self._show_inventory(teachers)
+
+    def _show_teacher(self, tabs: list[Tab]) -> None:
+        """The round on the teachers' panels (each vote: the inventory's part is not recomputed)."""
+        r = self.rounds.snapshot()
+        html = views.teacher_html(r, len(self.tabs(teacher=False)))
+        phase = r.phase if r is not None else Phase.NONE
+        allowed = {
+            "open": True,
+            "close": phase in (Phase.VOTING, Phase.REVOTING),
+            "reveal": phase in (Phase.CLOSED, Phase.DONE),
+            "revote": phase is Phase.CLOSED,
+            "answer": phase in (Phase.CLOSED, Phase.DONE),
+            "reset": phase is not Phase.NONE,
+            "csv": r is not None and bool(r.first or r.second),
+        }
+        for tab in tabs:
+            tab.ui["round"].content = html
+            for name, ok in allowed.items():
+                if tab.ui[name].disabled == ok:
+                    tab.ui[name].disabled = not ok
 
     def _show_inventory(self, tabs: list[Tab]) -> None:
         run = self.inventory
