@@ -225,10 +225,10 @@ def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
             await lead.send(lead.find("GuiButtonMessage", "Close the test"), True)
             await eventually(lambda: served.votes.inventory.phase is None)
         counts = lead.find("GuiHtmlMessage", contains="data-inventory-phase")
-        await lead.wait_for(lambda: "data-inventory-result" in lead.elements[counts].text, 10)
-        # One right on every item, the other wrong, then both right: 50 % -> 100 %, ⟨g⟩ = 1.
-        shown = lead.elements[counts].text
-        assert "data-pre-mean='50 %' data-post-mean='100 %' data-gain='1.00'" in shown
+        # One right on every item, the other wrong, then both right: 50 % -> 100 %, ⟨g⟩ = 1. Waited for,
+        # not read once: the pre-test's result is already shown while the post-test's last answer travels.
+        result = "data-pre-mean='50 %' data-post-mean='100 %' data-gain='1.00'"
+        await lead.wait_for(lambda: result in lead.elements[counts].text, 10)
         _, pre, post = mine.ui["inv_plot"].data
         assert pre.tolist() == [50.0] * (len(items) + 1) and post.tolist() == [100.0] * (len(items) + 1)
         await lead.send(lead.find("GuiButtonMessage", "Download the answers (CSV)"), True)
