@@ -41,7 +41,7 @@ from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
 from .panels.newton_euler import NewtonEulerPanel, step_mathml
 from .panels.parameters import ParameterControls
 from .panels.presets import PresetPanel
-from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
+from .panels.properties import PropertiesPanel, balance_mathml, coriolis_power_mathml, formula_mathml
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
 from .presence import Builds, ClientGone, connected
@@ -49,6 +49,7 @@ from .readout import PARTS, Readout, read
 from .session import Session
 from .state import ArmState
 from .theme import PRESENTATION_CSS
+from .warming import Warming
 
 log = logging.getLogger(__name__)
 SHARED = "shared"  # the job owner of the one view of --shared and --lecture
@@ -308,7 +309,7 @@ class App:
     jobs: JobRunner
     gate: ingress.Gate
     callbacks: callback_pool.IdleExitPool
-    warming: threading.Thread  # the control lab's warm-up (benchmarks in this process wait for it)
+    warming: Warming  # what warms after the first page (a benchmark in this process joins it)
     views: Views = field(default_factory=Views)
     lecture: Lecture[ArmView] | None = None
     trim: memory.Trim = field(default_factory=memory.Trim)
@@ -358,7 +359,9 @@ def frame_camera(camera: viser.CameraHandle, vertical: bool = True) -> None:
 
 
 def warm_up() -> None:
-    """Derive and print the equations before the first client arrives (sympy takes a while, once)."""
+    """Load what the first page shows and depends only on the code (the equations' MathML, the rendered
+    course): read from ``dynamics.cache`` in milliseconds, derived with sympy (seconds) only when the code
+    changed. The rest warms after the first page (``app.warming``)."""
     for part in PARTS:
         for joint in (0, 1):
             part_mathml(part, joint)
@@ -366,8 +369,9 @@ def warm_up() -> None:
     note_comparison_html()
     step_mathml()
     formula_mathml()
+    coriolis_power_mathml()
     balance_mathml()
-    lessons.warm()
+    lessons.catalog()
     mathfont.css()
 
 
@@ -398,10 +402,9 @@ def start(
     warm_up()
     # The lecture's jobs go first, on a worker kept for them: the teacher's run never waits for the hall.
     jobs = JobRunner(workers=workers, processes=job_processes, lead=(SHARED,) if lecture else ())
-    jobs.warm_up()
-    # The control lab's reference and compiled loop: seconds, off the serving path.
-    warming = threading.Thread(target=warm_control, name="control-warm-up", daemon=True)
-    warming.start()
+    # Seconds of work off the first page's path: the workers' processes start (each imports numpy and
+    # scipy) on the core the server does not use, then the checker's preparation and the control lab's.
+    warming = Warming((jobs.warm_up, lessons.warm, warm_control))
     server = viser.ViserServer(host=host, port=port, label="2R dynamics", verbose=verbose)
     callbacks = callback_pool.install(server)  # its threads leave when idle (viser's own keeps them)
     gate = ingress.install(server, limits or ingress.Limits())
@@ -412,6 +415,7 @@ def start(
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
     app = App(server, shared, jobs, gate, callbacks, warming)
     app.busy.start()
+    warming.start()
     server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
 
     if shared or lecture:
@@ -422,7 +426,12 @@ def start(
             motion_fps=BROADCAST_FPS,
         )  # fmt: skip
         app.views.add(-1, view)
-        server.on_client_connect(lambda client: frame_camera(client.camera, view.session.state.gravity))
+
+        def mirrored(client: viser.ClientHandle) -> None:
+            frame_camera(client.camera, view.session.state.gravity)
+            warming.served()  # built before listening: served once viser has sent it to a first tab
+
+        server.on_client_connect(mirrored)
         if lecture:
 
             def explorer(client: viser.ClientHandle, lecture_view: ArmView) -> ArmView:
@@ -476,6 +485,7 @@ def start(
             stale = app.views.finish(client.client_id, view)
             if stale is not None:  # the tab closed while its view was being built
                 stale.close()
+            warming.served()  # the first page is out (or its tab gone): the warm-up may begin
 
     def disconnect(client: viser.ClientHandle) -> None:
         view = app.views.leave(client.client_id)

@@ -15,12 +15,12 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from functools import cache
 
 import sympy as sp
 from sympy import Matrix, Rational, cos, sign, sin
 
 from . import symbols as s
+from .cache import stored
 from .glossary import PARTS
 from .symbols import Sym
 
@@ -83,7 +83,7 @@ def kinetic_energy_eq8(omega: Sym, J: Sym, m: Sym, v_O: Sym, ms: Sym) -> Sym:
     return sp.expand(rotation + translation + coupling)
 
 
-@cache
+@stored("dynamics.derivation")
 def derive() -> Derivation:
     """Run the whole derivation of §2 (a few tenths of a second; cached)."""
     q1, q2, qd1, qd2 = s.q1, s.q2, s.qd1, s.qd2
@@ -196,7 +196,7 @@ def christoffel_matrix(H: Sym) -> Sym:
     return C
 
 
-@cache
+@stored("dynamics.appendix")
 def appendix() -> Derivation:
     """§4: the rotors as solids of their own, the IDM of those four solids, and the reinterpreted
     parameters that give the note's IDM (24) exactly that torque.

@@ -17,11 +17,10 @@ Each is asserted when derived, so a change to the derivation that broke one woul
 
 from __future__ import annotations
 
-from functools import cache
-
 import sympy as sp
 
 from . import symbols as s
+from .cache import stored
 from .derivation import Derivation, Step, ddt, derive
 from .symbols import Sym
 
@@ -48,7 +47,7 @@ def _skew_residual(M: Sym) -> Sym:
     return (M + M.T).applyfunc(sp.expand)
 
 
-@cache
+@stored("dynamics.properties")
 def properties() -> Derivation:
     """The steps: ``Hdot``, ``C``, ``N`` (= Ḣ - 2C), ``C_alt``, ``N_alt``, ``P_C`` (q̇ᵀC q̇),
     ``P_Hdot`` (½ q̇ᵀḢ q̇), ``P_C_rest`` (q̇ᵀ(C - ½Ḣ)q̇, zero), ``dE_dt``, ``dU_dt``, ``P_friction``,

@@ -7,7 +7,8 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
+
+from dynamics.cache import stored
 
 from .checker import check
 from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
@@ -41,7 +42,7 @@ class Lesson:
         return to_markdown(f"{self.number}. {self.title}", self.blocks)
 
 
-@cache
+@stored("lessons.catalog", ("lessons", "dynamics"))
 def catalog() -> tuple[Lesson, ...]:
     """The lessons in the course's order, equations rendered (about a second the first time; cached)."""
     return tuple(

@@ -16,6 +16,7 @@ import sympy as sp
 import viser
 
 from dynamics import symbols as s
+from dynamics.cache import stored
 from dynamics.derivation import derive
 from dynamics.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.printing import mathml, note_latex
@@ -23,6 +24,8 @@ from lessons.wrap import lines, wrapped
 
 from ..readout import PARTS, Readout
 from ..theme import PART_COLORS, torque
+
+APP = ("app", "lessons", "dynamics")  # the code its MathML is computed from (dynamics.cache)
 
 _H = sp.Matrix([[sp.Symbol("H11"), sp.Symbol("H12")], [sp.Symbol("H12"), sp.Symbol("H22")]])
 EQ_NUMBER = {
@@ -40,7 +43,7 @@ def part_latex(part: str, joint: int) -> str:
     return note_latex(expr)
 
 
-@cache
+@stored("app.part_mathml", APP)
 def part_mathml(part: str, joint: int) -> tuple[str, str, int]:
     """(sign, MathML, lines) of one part of Γ_joint, leading minus pulled out so rows read '+ …' or
     '− …'. A part wider than the formulas' column holds with presentation mode's larger text (Γ1's
@@ -103,7 +106,7 @@ def values_html(r: Readout, joint: int) -> str:
     return f'<table class="idm-rows idm-overlay" style="--idm-n:{n}">{"".join(cells)}</table>'
 
 
-@cache
+@stored("app.inertia_mathml", APP)
 def inertia_mathml() -> dict[str, str]:
     """MathML of H11, H12, H22, eq. (17), in the note's term order."""
     H = derive()["H"]
@@ -114,7 +117,7 @@ def inertia_mathml() -> dict[str, str]:
     return out
 
 
-@cache
+@stored("app.note_comparison_html", APP)
 def note_comparison_html() -> str:
     """Where the course note as printed differs from the derivation (from ``dynamics.note``)."""
     items = [

@@ -10,12 +10,12 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from contextlib import AbstractContextManager, nullcontext
-from functools import cache
 
 import numpy as np
 import viser
 
 from dynamics import idm
+from dynamics.cache import stored
 from dynamics.newton_euler import STEPS, derive, recursion
 from dynamics.printing import mathml, note_latex
 from dynamics.symbols import Sym
@@ -23,6 +23,8 @@ from lessons.wrap import wrapped
 
 from ..readout import Readout
 from ..theme import torque
+
+APP = ("app", "lessons", "dynamics")  # the code its MathML is computed from (dynamics.cache)
 
 PHASES = {
     "forward": "Forward, base to tip: how each link moves",
@@ -44,7 +46,7 @@ def step_latex(lhs: str, v: Sym) -> str:
     return wrapped(lhs, [note_latex(e) for e in v]) or f"{lhs} = {vector_latex(v)}"
 
 
-@cache
+@stored("app.step_mathml", APP)
 def step_mathml() -> dict[str, str]:
     """MathML of every step (``step_latex``), from the derivation (built once per process)."""
     d = derive()

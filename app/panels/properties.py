@@ -21,6 +21,7 @@ import viser
 import viser.uplot
 
 from dynamics import coriolis_matrix, skew_test
+from dynamics.cache import stored
 from dynamics.printing import mathml, note_latex
 from dynamics.properties import coriolis_matrix_alt, coriolis_powers, power_balance
 from dynamics.properties_form import LATEX, properties
@@ -28,6 +29,8 @@ from lessons.wrap import matrix_rows, wrapped
 
 from ..readout import Readout
 from ..theme import TOTAL_COLOR, torque
+
+APP = ("app", "lessons", "dynamics")  # the code its MathML is computed from (dynamics.cache)
 
 HISTORY = 300  # renders kept for the chart
 CHART_PERIOD = 0.25  # s between chart updates
@@ -58,14 +61,14 @@ def formula_latex(lhs: str, M) -> str:
     return matrix_rows(lhs, entries) or f"{lhs} = {matrix_latex(M)}"
 
 
-@cache
+@stored("app.formula_mathml", APP)
 def formula_mathml() -> dict[str, str]:
     """MathML of each property's formula (see ``formula_latex``)."""
     d = properties()
     return {key: mathml(formula_latex(LATEX[key], d[key])) for key in ("C", "Hdot", "N", "C_alt", "N_alt")}
 
 
-@cache
+@stored("app.coriolis_power_mathml", APP)
 def coriolis_power_mathml() -> dict[str, str]:
     """MathML of each power's name and formula, 'lhs = expression' (the rest: '= 0', as derived), broken
     between its terms when wider than the panel holds beside its value."""

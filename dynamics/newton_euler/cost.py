@@ -28,6 +28,7 @@ from functools import cache
 import sympy as sp
 from sympy import Matrix
 
+from ..cache import stored
 from ..symbols import Sym
 
 
@@ -247,7 +248,7 @@ def newton_euler_cost(n: int) -> Cost:
     return cost_after_cse([e for _, e in program] + list(Gamma), extra_trig=2 * n)
 
 
-@cache
+@stored("dynamics.lagrange_cost")
 def lagrange_cost(n: int) -> Cost:
     """The closed form's cost for ``n`` joints (its derivation and CSE take longer with every joint)."""
     return cost_after_cse(list(lagrange_closed_form(n)))

@@ -11,12 +11,11 @@ cos θ1 sin θ2 -> sin(θ1 + θ2)): what a student writing the recursion by hand
 
 from __future__ import annotations
 
-from functools import cache
-
 import sympy as sp
 from sympy import Matrix, sign
 
 from .. import symbols as s
+from ..cache import stored
 from ..derivation import Derivation, Step, rot_z
 from ..symbols import Sym
 from .steps import BY_KEY
@@ -44,7 +43,7 @@ def cross(a: Sym, b: Sym) -> Sym:
     return a.cross(b)
 
 
-@cache
+@stored("dynamics.newton_euler")
 def derive() -> Derivation:
     """Run the recursion symbolically (about a second; cached). Steps are named as in ``STEPS``,
     plus the rotations ``R10``, ``R21`` (ʲA_{j-1}), ``P2``, ``MS1``, ``MS2`` and ``Gamma_n``: Γ written
