@@ -17,8 +17,6 @@ from dynamics.identification.trajectory import FourierTrajectory, sample_times
 from dynamics.linear_form import K_symbols
 from dynamics.linear_models import MODELS
 
-RNG = np.random.default_rng(5)
-
 
 @pytest.mark.parametrize("model", list(MODELS))
 def test_h_times_K_is_the_energy_of_the_derivation(model):
@@ -30,18 +28,18 @@ def test_h_times_K_is_the_energy_of_the_derivation(model):
 
 
 @pytest.mark.parametrize("model", list(MODELS))
-def test_numeric_h_gives_the_energies(model):
+def test_numeric_h_gives_the_energies(model, rng):
     p = Params()
-    q, qd = RNG.uniform(-3, 3, (200, 2)), RNG.uniform(-5, 5, (200, 2))
+    q, qd = rng.uniform(-3, 3, (200, 2)), rng.uniform(-5, 5, (200, 2))
     E_U = kinetic_energy(q, qd, p) + potential_energy(q, p, MODELS[model].gravity)
     np.testing.assert_allclose(h_numeric(q, qd, p, model) @ parameter_vector(p, model), E_U, rtol=1e-12)
 
 
 @pytest.mark.parametrize("model", list(MODELS))
-def test_power_row_is_qd_transpose_W(model):
+def test_power_row_is_qd_transpose_W(model, rng):
     """d/dt(h K) + π K = q̇ᵀ W K: the numeric h by finite differences along a motion, against W."""
     p = Params()
-    q0, qd, qdd = RNG.uniform(-3, 3, 2), RNG.uniform(-5, 5, 2), RNG.uniform(-10, 10, 2)
+    q0, qd, qdd = rng.uniform(-3, 3, 2), rng.uniform(-5, 5, 2), rng.uniform(-10, 10, 2)
     dt = 1e-6
     h = [h_numeric(q0 + qd * t + 0.5 * qdd * t**2, qd + qdd * t, p, model) for t in (-dt, dt)]
     row = (h[1] - h[0]) / (2 * dt) + pi_numeric(qd, p, model)

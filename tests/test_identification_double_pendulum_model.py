@@ -23,8 +23,8 @@ from dynamics.identification.double_pendulum_model import (
 from dynamics.identification.recording import parse_recording
 from tests.test_identification_recording import SOURCE
 
-RNG = np.random.default_rng(3)
-Q, QD, QDD = (RNG.uniform(-3, 3, (200, 2)) for _ in range(3))
+# 200 states, the same at every run: a generator of their own, not one shared by the module's tests.
+Q, QD, QDD = np.random.default_rng(3).uniform(-3, 3, (3, 200, 2))
 
 
 @pytest.mark.skipif(not SOURCE.exists(), reason="the shared data folder is not beside this checkout")

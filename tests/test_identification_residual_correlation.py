@@ -16,8 +16,6 @@ from dynamics.identification.monte_carlo import monte_carlo
 from dynamics.identification.preprocessing import System
 from dynamics.identification.residual_correlation import ar1_covariance_factor, ar1_sigma_factor, lag1
 
-RNG = np.random.default_rng(11)
-
 
 def ar1(rho: float, n: int, size: int, rng: np.random.Generator) -> np.ndarray:
     """``size`` AR(1) series of unit marginal variance, by the recursion itself (not by the filter)."""
@@ -30,13 +28,13 @@ def ar1(rho: float, n: int, size: int, rng: np.random.Generator) -> np.ndarray:
 
 
 @pytest.mark.parametrize("rho", [0.0, 0.2, 0.6, -0.3])
-def test_lag1_recovers_the_coefficient_of_a_synthetic_series(rho):
-    x = ar1(rho, 20000, 1, RNG)[0]
+def test_lag1_recovers_the_coefficient_of_a_synthetic_series(rho, rng):
+    x = ar1(rho, 20000, 1, rng)[0]
     assert lag1(x) == pytest.approx(rho, abs=4 / np.sqrt(20000))
 
 
-def test_the_ar1_covariance_is_the_dense_toeplitz_product():
-    X = RNG.normal(size=(60, 4))
+def test_the_ar1_covariance_is_the_dense_toeplitz_product(rng):
+    X = rng.normal(size=(60, 4))
     for rho in (0.0, 0.5, -0.7):
         R = rho ** np.abs(np.subtract.outer(np.arange(60), np.arange(60)))
         np.testing.assert_allclose(ar1_covariance_factor(X, rho), X.T @ R @ X, rtol=1e-12, atol=1e-12)
@@ -51,7 +49,7 @@ def system_of(W1: np.ndarray, W2: np.ndarray) -> System:
     return System(W, np.zeros(2 * n), names, tuple(range(W.shape[1])), np.arange(n) * 0.01, "synthetic")
 
 
-def test_sigma_growth_under_ar1_noise_matches_the_scatter_of_many_fits():
+def test_sigma_growth_under_ar1_noise_matches_the_scatter_of_many_fits(rng):
     """A slow column, a fast (alternating) one and a constant: under AR(1) noise of ρ = 0.5 the first
     and the constant's σ grow by about √3, the alternating one's shrinks; white noise changes nothing."""
     n, runs = 300, 3000
@@ -61,7 +59,7 @@ def test_sigma_growth_under_ar1_noise_matches_the_scatter_of_many_fits():
     system = system_of(W1, W2)
     rho = 0.5
     factor = ar1_sigma_factor(system, np.ones(2), (rho, rho))
-    noise = np.hstack([ar1(rho, n, runs, RNG), ar1(rho, n, runs, RNG)])  # (runs, 2n), unit variance
+    noise = np.hstack([ar1(rho, n, runs, rng), ar1(rho, n, runs, rng)])  # (runs, 2n), unit variance
     fits = np.linalg.lstsq(system.W, noise.T, rcond=None)[0].T  # (runs, 3): the estimates' errors
     naive = np.sqrt(np.diag(np.linalg.inv(system.W.T @ system.W)))  # σ's formula with σ_e = 1
     measured = fits.std(axis=0) / naive

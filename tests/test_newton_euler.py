@@ -22,11 +22,9 @@ from dynamics.newton_euler.cost import (
     newton_euler_program,
 )
 
-RNG = np.random.default_rng(10)
 
-
-def _states(n: int):
-    return RNG.uniform(-np.pi, np.pi, (n, 2)), RNG.uniform(-10, 10, (n, 2)), RNG.uniform(-50, 50, (n, 2))
+def _states(rng: np.random.Generator, n: int):
+    return rng.uniform(-np.pi, np.pi, (n, 2)), rng.uniform(-10, 10, (n, 2)), rng.uniform(-50, 50, (n, 2))
 
 
 def _rotate(angle, v):  # ʲ⁻¹A_j v, written again here to bring vectors back to R0
@@ -50,18 +48,18 @@ def test_gamma_from_the_joint_moments_is_gamma():
 
 @pytest.mark.parametrize("gravity", [True, False])
 @pytest.mark.parametrize("friction", [True, False])
-def test_rnea_equals_idm_to_rounding_on_ten_thousand_states(gravity, friction):
-    q, qd, qdd = _states(10_000)
+def test_rnea_equals_idm_to_rounding_on_ten_thousand_states(rng, gravity, friction):
+    q, qd, qdd = _states(rng, 10_000)
     ne, lg = rnea(q, qd, qdd, Params(), gravity, friction), idm(q, qd, qdd, Params(), gravity, friction)
     rel = np.linalg.norm(ne - lg, axis=-1) / np.linalg.norm(lg, axis=-1)
     assert rel.max() < 1e-12
 
 
-def test_every_numeric_step_is_its_symbolic_formula():
+def test_every_numeric_step_is_its_symbolic_formula(rng):
     p = Params()
     values = {sym: getattr(p, name) for name, sym in s.by_name.items() if hasattr(p, name)}
     values |= {s.c1: p.mx1 / p.m1, s.c2: p.mx2 / p.m2}
-    q, qd, qdd = _states(50)
+    q, qd, qdd = _states(rng, 50)
     numeric = recursion(q, qd, qdd, p)
     d = derive()
     for st in STEPS:
@@ -73,9 +71,9 @@ def test_every_numeric_step_is_its_symbolic_formula():
         np.testing.assert_allclose(numeric[st.key], expected, rtol=1e-12, atol=1e-12, err_msg=st.key)
 
 
-def test_columns_of_H_from_unit_accelerations():
+def test_columns_of_H_from_unit_accelerations(rng):
     """Modern Robotics' check: with q̇ = 0, no gravity, no friction, Γ = H e_i is H's column i."""
-    q = RNG.uniform(-np.pi, np.pi, (20, 2))
+    q = rng.uniform(-np.pi, np.pi, (20, 2))
     H = inertia_matrix(q, Params())
     for i in (0, 1):
         e = np.zeros((20, 2))
@@ -83,18 +81,18 @@ def test_columns_of_H_from_unit_accelerations():
         np.testing.assert_allclose(rnea(q, 0 * q, e, Params(), False, False), H[..., i], rtol=1e-13)
 
 
-def test_the_base_carries_the_weight_of_the_arm_at_rest():
+def test_the_base_carries_the_weight_of_the_arm_at_rest(rng):
     p = Params()
-    q = RNG.uniform(-np.pi, np.pi, (20, 2))
+    q = rng.uniform(-np.pi, np.pi, (20, 2))
     r = recursion(q, 0 * q, 0 * q, p, friction=False)
     f0 = _rotate(q[:, 0], r["force1"])  # in R0
     np.testing.assert_allclose(f0, np.broadcast_to([0.0, (p.m1 + p.m2) * p.g, 0.0], f0.shape), atol=1e-12)
 
 
-def test_newton_for_the_whole_arm():
+def test_newton_for_the_whole_arm(rng):
     """f1 = m1 a_G1 + m2 a_G2 - (m1 + m2) g: the base's force moves the centres of mass, all in R0."""
     p = Params()
-    q, qd, qdd = _states(100)
+    q, qd, qdd = _states(rng, 100)
     r = recursion(q, qd, qdd, p)
     aG1 = _rotate(q[:, 0], r["vdG1"])
     aG2 = _rotate(q[:, 0], _rotate(q[:, 1], r["vdG2"]))
@@ -132,10 +130,10 @@ def test_shapes_and_bad_inputs():
         rnea([0.0, 0.0], [0.0, 0.0], [0.0, 0.0], {"m1": 1.0})
 
 
-def test_the_torque_parts_by_newton_euler():
+def test_the_torque_parts_by_newton_euler(rng):
     """Each part of the breakdown from the recursion with what it needs: gravity at rest, and so on."""
     p = Params()
-    q, qd, qdd = _states(100)
+    q, qd, qdd = _states(rng, 100)
     parts = breakdown(q, qd, qdd, p)
     z = np.zeros_like(q)
     np.testing.assert_allclose(rnea(q, z, z, p, friction=False), parts["gravity"], atol=1e-12)

@@ -10,22 +10,20 @@ from dynamics.control.release import release
 from dynamics.properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
 from dynamics.simulation import sinusoid
 
-RNG = np.random.default_rng(3)
+
+def _states(rng: np.random.Generator, n: int = 500):
+    return rng.uniform(-np.pi, np.pi, (n, 2)), rng.uniform(-5, 5, (n, 2)), rng.uniform(-20, 20, (n, 2))
 
 
-def _states(n: int = 500):
-    return RNG.uniform(-np.pi, np.pi, (n, 2)), RNG.uniform(-5, 5, (n, 2)), RNG.uniform(-20, 20, (n, 2))
-
-
-def test_inertia_rate_is_the_derivative_of_H_along_a_motion():
-    q, qd, _ = _states(50)
+def test_inertia_rate_is_the_derivative_of_H_along_a_motion(rng):
+    q, qd, _ = _states(rng, 50)
     h = 1e-6
     numeric = (inertia_matrix(q + h * qd, Params()) - inertia_matrix(q - h * qd, Params())) / (2 * h)
     np.testing.assert_allclose(inertia_rate(q, qd, Params()), numeric, rtol=1e-7, atol=1e-9)
 
 
-def test_hdot_minus_2c_is_skew_symmetric_for_the_christoffel_c():
-    q, qd, _ = _states()
+def test_hdot_minus_2c_is_skew_symmetric_for_the_christoffel_c(rng):
+    q, qd, _ = _states(rng)
     N = skew_test(q, qd, Params())
     np.testing.assert_allclose(N, -np.swapaxes(N, -1, -2), atol=1e-15)
     assert np.abs(N).max() > 0.01  # and not because it is zero
@@ -35,10 +33,10 @@ def test_hdot_minus_2c_is_skew_symmetric_for_the_christoffel_c():
     np.testing.assert_allclose(Cq, 0.5 * Hq, atol=1e-12)
 
 
-def test_the_coriolis_torques_take_the_power_half_qd_hdot_qd_and_only_c_minus_half_hdot_does_no_work():
+def test_the_coriolis_torques_take_the_power_half_qd_hdot_qd_and_only_c_minus_half_hdot_does_no_work(rng):
     """Independently: C q̇ from the breakdown, Ḣ from H by finite differences, and dE/dt at q̈ = 0 from
     the kinetic energy itself: the motors' power for C q̇ is the rate of E as H(θ2) changes."""
-    q, qd, _ = _states(200)
+    q, qd, _ = _states(rng, 200)
     p, h = Params(), 1e-6
     w = coriolis_powers(q, qd, p)
     Cqd = breakdown(q, qd, np.zeros_like(q), p)["coriolis"]
@@ -59,8 +57,8 @@ def test_the_coriolis_torques_take_the_power_half_qd_hdot_qd_and_only_c_minus_ha
     np.testing.assert_allclose(at_scene["coriolis"], expected, rtol=1e-12)
 
 
-def test_the_second_c_gives_the_same_torques_but_no_skew_symmetry():
-    q, qd, qdd = _states()
+def test_the_second_c_gives_the_same_torques_but_no_skew_symmetry(rng):
+    q, qd, qdd = _states(rng)
     p = Params()
     C2 = coriolis_matrix_alt(q, qd, p)
     np.testing.assert_allclose(
@@ -75,8 +73,8 @@ def test_the_second_c_gives_the_same_torques_but_no_skew_symmetry():
 
 @pytest.mark.parametrize("gravity", [True, False])
 @pytest.mark.parametrize("friction", [True, False])
-def test_the_power_balance_holds_at_every_state(gravity, friction):
-    q, qd, qdd = _states()
+def test_the_power_balance_holds_at_every_state(gravity, friction, rng):
+    q, qd, qdd = _states(rng)
     b = power_balance(q, qd, qdd, Params(), gravity, friction)
     scale = np.abs(b["kinetic"]) + np.abs(b["potential"]) + np.abs(b["friction"])
     assert np.all(np.abs(b["residual"]) <= 1e-12 * scale + 1e-13)
