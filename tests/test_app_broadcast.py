@@ -13,6 +13,7 @@ from viser.infra._async_message_buffer import AsyncMessageBuffer
 from app import broadcast
 from app.bench.viser_client import decode_window
 from tests.aio import run_async
+from tests.waiting import eventually
 
 
 class RecordingSocket:
@@ -32,7 +33,7 @@ async def producers(leader: int, clients: int, scenario) -> list[tuple[int, byte
     sent: list[tuple[int, bytes]] = []
     order = [c for c in range(clients) if c != leader] + [leader]
     tasks = [asyncio.ensure_future(broadcast._producer(RecordingSocket(c, sent), buffer, c)) for c in order]
-    await asyncio.sleep(0.05)  # every producer waits for a message
+    await asyncio.sleep(0.05)  # pause: every producer starts and waits for a message
     await scenario(buffer, cache, sent)
     buffer.set_done()
     await asyncio.wait_for(asyncio.gather(*tasks), 5)
@@ -40,10 +41,7 @@ async def producers(leader: int, clients: int, scenario) -> list[tuple[int, byte
 
 
 async def until(condition, timeout: float = 5.0) -> None:
-    deadline = asyncio.get_running_loop().time() + timeout
-    while not condition():
-        assert asyncio.get_running_loop().time() < deadline, "timed out"
-        await asyncio.sleep(0.005)
+    await eventually(condition, timeout, every=0.005)
 
 
 def table(text: str) -> _messages.GuiUpdateMessage:
@@ -102,7 +100,7 @@ def test_followers_get_every_message_once_and_in_order_through_one_fan_out():
             buffer.push(cell(i))
             if i % 3 == 0:
                 buffer.flush()
-            await asyncio.sleep(0.001 * (i % 3))  # joins happen while messages keep coming
+            await asyncio.sleep(0.001 * (i % 3))  # pause: joins happen while messages keep coming
             if i == N // 2:
                 tasks.append(connect(4))
 
@@ -116,7 +114,7 @@ def test_followers_get_every_message_once_and_in_order_through_one_fan_out():
         await until(
             lambda: all(r[-1:] == [f"cell-{N - 1}"] for r in received().values()) and len(received()) == 5
         )
-        await asyncio.sleep(0.05)  # nothing more comes
+        await asyncio.sleep(0.05)  # pause: nothing more comes
         members = set(cache.fan_out.members)
         cursors = {c: buffer.generator_cursors.get(c, -1) for c in members}
         last = buffer.message_counter - 1
@@ -173,7 +171,7 @@ def test_a_follower_that_takes_nothing_is_dropped_once_too_far_behind(monkeypatc
         for i in range(1, 20):
             buffer.push(cell(i))
             buffer.flush()
-            await asyncio.sleep(0.01)
+            await asyncio.sleep(0.01)  # pause: a message every 10 ms, which the stuck client cannot take
         await until(lambda: stuck.closed is not None)
         members = set(cache.fan_out.members)
         zstd = zstandard.ZstdDecompressor()
@@ -234,7 +232,7 @@ def test_the_hall_waits_while_the_teachers_change_is_in_flight():
         leader.open.clear()  # ...and its answer takes a while to go out
         buffer.push(cell(1))
         buffer.flush()
-        await asyncio.sleep(broadcast.LEAD_HOLD / 5)
+        await asyncio.sleep(broadcast.LEAD_HOLD / 5)  # pause: within the teacher's hold
         assert sent == []  # nobody has it before the teacher
         leader.open.set()
         await until(lambda: len(sent) == 4)

@@ -51,7 +51,7 @@ def test_a_real_watch_sees_this_process_busy_then_calm():
         while time.monotonic() < end and not b():
             sum(i * i for i in range(20000))  # one core, fully
         assert b()
-        time.sleep(0.7)
+        time.sleep(0.7)  # pause: an idle window longer than the one busy is judged over
         assert not b()
     finally:
         b.close()

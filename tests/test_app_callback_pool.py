@@ -81,7 +81,7 @@ def test_a_task_submitted_as_threads_time_out_still_runs():
     jitter = random.Random(7)
     try:
         for i in range(300):
-            time.sleep(0.01 + jitter.uniform(-0.004, 0.004))  # about when the threads give up
+            time.sleep(0.01 + jitter.uniform(-0.004, 0.004))  # pause: about when the threads give up
             futures = [pool.submit(lambda i=i: i) for _ in range(jitter.choice((1, 2, 3)))]
             assert [f.result(2) for f in futures] == [i] * len(futures)
     finally:
@@ -105,7 +105,7 @@ class SlowToGiveUp:
         try:
             return self.inner.get(timeout=timeout)
         except queue.Empty:
-            time.sleep(self.hold)
+            time.sleep(self.hold)  # pause: a thread slow to leave, the race tested
             raise
 
 
@@ -115,7 +115,7 @@ def test_a_task_submitted_while_the_last_thread_is_leaving_still_runs():
     try:
         for i in range(3):
             assert pool.submit(lambda i=i: i).result(2) == i
-            time.sleep(0.1)  # the thread has timed out and is held before leaving
+            time.sleep(0.1)  # pause: the thread has timed out and is held before leaving
             assert pool.threads == 1
             assert pool.submit(lambda i=i: -i).result(2) == -i
     finally:

@@ -16,7 +16,7 @@ from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views
 from app.session import Session
 from tests.aio import run_async
-from tests.waiting import until
+from tests.waiting import eventually, until
 
 OURS = ("session-render", "motion-player", "lessons-restore")
 
@@ -33,11 +33,7 @@ def alive(kind: type) -> int:
 def settle(app, threads: int = 0, timeout: float = 60.0) -> None:
     """Until every connect and disconnect callback has run and only ``threads`` of ours are left
     (other tests' servers may hold views of their own)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if len(app.views) == 0 and app.views.pending() == 0 and len(our_threads()) <= threads:
-            return
-        time.sleep(0.1)
+    until(lambda: len(app.views) == 0 and app.views.pending() == 0 and len(our_threads()) <= threads, timeout)
 
 
 # The tabs close while their views are built: viser warns that it drops what is queued for them.
@@ -56,7 +52,7 @@ def test_quick_connect_and_close_cycles_leave_nothing_behind(served):
             client = ViserClient(f"ws://127.0.0.1:{served.server.get_port()}")
             await client.connect()  # the camera message: viser now calls our connect callback...
             if i % 3:
-                await asyncio.sleep(0.02 * (i % 5))  # ...and the tab closes at various points of the build
+                await asyncio.sleep(0.02 * (i % 5))  # pause: ...and the tab closes mid-build
             await client.close()
 
     run_async(cycles(30))
@@ -65,9 +61,7 @@ def test_quick_connect_and_close_cycles_leave_nothing_behind(served):
     assert sorted(our_threads()) == baseline["threads"]
     # The last callback may still hold its view in a local for a moment after the bookkeeping said
     # done (it is closing it): give the views a few seconds to go, then they must be gone.
-    deadline = time.monotonic() + 10.0
-    while alive(ArmView) > baseline["views"] and time.monotonic() < deadline:
-        time.sleep(0.2)
+    until(lambda: alive(ArmView) <= baseline["views"], timeout=10.0)
     assert alive(ArmView) == baseline["views"] and alive(Session) == baseline["sessions"]
     assert alive(viser.ClientHandle) <= baseline["clients"]
 
@@ -129,8 +123,8 @@ def test_a_hall_that_leaves_leaves_none_of_the_callback_threads_it_started(serve
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and served.views.pending() + len(served.views) < 8:
             most = max(most, pool.threads)
-            await asyncio.sleep(0.01)
-        await asyncio.sleep(0.5)
+            await asyncio.sleep(0.01)  # pause: the pool's size is sampled while the views build
+        await asyncio.sleep(0.5)  # pause: ...and a moment after, when its threads could still grow
         most = max(most, pool.threads)
         await asyncio.gather(*(c.close() for c in clients))
         return most
@@ -233,8 +227,7 @@ def test_a_tab_that_closes_while_its_view_is_built_stops_the_build_at_the_next_s
     async def visit() -> None:
         client = ViserClient(f"ws://127.0.0.1:{port}")
         await client.connect()
-        while not reached.is_set():
-            await asyncio.sleep(0.01)
+        await eventually(reached.is_set, every=0.01)
         await client.close()
 
     try:
@@ -265,10 +258,7 @@ def test_an_address_with_too_many_tabs_open_is_told_so(served):
         assert clients[2].closed_reason.startswith("1013") and "too many tabs" in clients[2].closed_reason
         assert clients[0].closed_reason is None and clients[1].closed_reason is None
         await clients[0].close()
-        await asyncio.sleep(0)
-        deadline = time.monotonic() + 10
-        while served.gate.per_address["127.0.0.1"] > open_now + 1 and time.monotonic() < deadline:
-            await asyncio.sleep(0.02)
+        await eventually(lambda: served.gate.per_address["127.0.0.1"] <= open_now + 1, timeout=10)
         again = ViserClient(f"ws://127.0.0.1:{port}")  # one closed: room for another
         await again.connect(camera=False)
         await again.wait_for(lambda: again.received > 0, 10)  # let in: a refused one is sent nothing

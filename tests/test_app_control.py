@@ -16,13 +16,11 @@ from app.panels.control import MODEL_LABELS, REFERENCE_LABELS, ControlPanel, _ch
 from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
 from dynamics.control import CONTROLLERS
 from dynamics.lab.control import run_lab
+from tests.waiting import until
 
 
 def finish(panel, timeout: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout
-    time.sleep(0.01)
-    while (panel.busy or panel.gui_run.disabled) and time.monotonic() < deadline:
-        time.sleep(0.02)
+    until(lambda: not panel.busy and not panel.gui_run.disabled, timeout)
     assert not panel.busy and not panel.gui_run.disabled, "the run did not finish"
 
 
@@ -66,7 +64,7 @@ def test_a_run_shows_the_labs_own_numbers_and_joins_the_table(control):
 def test_the_run_plays_in_the_scene_with_the_ghost_of_the_reference(control, view):
     control.start()
     finish(control)
-    time.sleep(0.4)
+    time.sleep(0.4)  # pause: the run plays a moment in the scene
     control.pause()
     assert control.ghost.root.visible
     q = np.array(view.session.state.q)

@@ -3,14 +3,13 @@ until it has painted them (app.first_paint); the page's answer is let in, a craf
 
 from __future__ import annotations
 
-import asyncio
-
 import pytest
 
 from app.bench.load import HEAVY_BUTTONS, TORQUE_TABLE
 from app.bench.viser_client import ViserClient
 from app.first_paint import MAX_ANSWER_BYTES
 from tests.aio import run_async
+from tests.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 
@@ -66,8 +65,7 @@ def test_a_capture_answer_is_let_in_when_small_and_refused_when_big(served, payl
                 {"type": "GetRenderResponseMessage", "payload": payload, "render_uuid": "x"}
             )
             await client.send_raw({"type": "ShareUrlRequest"})  # refused after it: the gate has read both
-            while served.gate.refused["ShareUrlRequest"] == 0:
-                await asyncio.sleep(0.02)
+            await eventually(lambda: served.gate.refused["ShareUrlRequest"] > 0)
         finally:
             await client.close()
 

@@ -14,6 +14,7 @@ import viser
 from app.bench.load import TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
 from tests.aio import run_async
+from tests.waiting import eventually
 
 # Clients here leave abruptly (a closed flooder, a refused origin): viser warns when something is still
 # queued for them, and says it drops it.
@@ -28,9 +29,7 @@ async def connect(app) -> tuple[ViserClient, object]:
     """A client with its whole GUI, and the server's view of it."""
     known = set(app.views)
     client = await ready_client(url(app))
-    deadline = time.monotonic() + 10
-    while not (set(app.views) - known) and time.monotonic() < deadline:
-        await asyncio.sleep(0.02)
+    await eventually(lambda: set(app.views) - known, timeout=10)
     (view_id,) = set(app.views) - known
     return client, app.views[view_id]
 
@@ -42,7 +41,7 @@ async def round_trip(client: ViserClient, value: float) -> None:
     waiting = asyncio.ensure_future(
         client.wait_message(lambda m: m.get("type") == "GuiUpdateMessage" and m.get("uuid") == table, 10)
     )
-    await asyncio.sleep(0)
+    await asyncio.sleep(0)  # pause: one turn of the loop, so that the waiter listens before the send
     await client.send(slider, value)
     await waiting
 
@@ -124,7 +123,7 @@ def test_the_share_tunnel_is_refused(served):
         try:
             await client.send_raw({"type": "ShareUrlRequest"})
             await round_trip(client, 14.0)
-            await asyncio.sleep(0.5)  # viser's handler runs in its thread pool
+            await asyncio.sleep(0.5)  # pause: viser's handler runs in its thread pool; a crash would show
         finally:
             await client.close()
 
@@ -188,12 +187,12 @@ def test_a_page_from_another_origin_cannot_connect(served):
         await evil.connect()
         await evil.wait_for(lambda: evil.closed_reason is not None, 10)
         assert evil.closed_reason.startswith("1008")
-        await asyncio.sleep(0.5)
+        await asyncio.sleep(0.5)  # pause: time for a wrongly admitted client's view to appear
         assert not set(served.views) - before and not evil.elements  # no view was built for it
         own = ViserClient(url(served), origin=f"http://127.0.0.1:{port}")
         await own.connect()
         await own.wait_for(lambda: any(TORQUE_TABLE in e.text for e in own.elements.values()), 30)
-        await asyncio.sleep(2.0)  # let its view finish building before it leaves
+        await eventually(lambda: set(served.views) - before, timeout=30)  # its view built before it leaves
         await own.close()
 
     run_async(main())
@@ -295,11 +294,7 @@ def test_an_upload_as_the_page_sends_it_arrives_and_crafted_ones_do_not(served):
             await upload(client, box, "not-a-button", content)
             await upload(client, button, "fine", content)
             await round_trip(client, 33.0)
-            deadline = time.monotonic() + 10
-            while (
-                uploaded.value is None or uploaded.value.name != "fine.csv"
-            ) and time.monotonic() < deadline:
-                await asyncio.sleep(0.05)
+            await eventually(lambda: uploaded.value is not None and uploaded.value.name == "fine.csv", 10)
             assert uploaded.value is not None and uploaded.value.content == content
             refused = [why for _, kind, why in served.gate.recent if kind == "FileTransferStartUpload"]
             assert "parts of the page's size" in refused and "not an upload button of this page" in refused

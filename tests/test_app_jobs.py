@@ -18,7 +18,7 @@ def slow_square(x: float, seconds: float, progress) -> float:
     """A job: reports progress, takes ``seconds``, returns x² and the worker's pid."""
     for i in range(4):
         progress("working", i / 4)
-        time.sleep(seconds / 4)
+        time.sleep(seconds / 4)  # pause: the job's work
     return x * x, os.getpid()
 
 
@@ -113,7 +113,7 @@ def test_the_server_bound_holds_and_a_full_queue_is_refused():
             with lock:
                 running.append(1)
                 peak[0] = max(peak[0], len(running))
-            time.sleep(0.2)
+            time.sleep(0.2)  # pause: the job's work, long enough for the others to overlap
             with lock:
                 running.pop()
 
@@ -137,7 +137,7 @@ def test_a_client_that_leaves_has_its_queued_jobs_dropped():
         runner.owner("leaves").submit(slow_square, 2.0, 0.0, **second.callbacks())
         runner.owner("leaves").cancel()
         assert first.finished.wait(30)
-        time.sleep(0.2)
+        time.sleep(0.2)  # pause: a cancelled job, wrongly started, would say so meanwhile
         assert "start" not in second.kinds() and not second.finished.is_set()
         assert runner.stats()["queued"] == 0
         runner.owner("leaves").submit(slow_square, 2.0, 0.0, **second.callbacks())  # may come back
@@ -181,26 +181,26 @@ def test_no_job_worker_outlives_the_server(stop):
         stderr=subprocess.DEVNULL,
     )
     try:
-        deadline = time.monotonic() + 90
-        while True:
+
+        def answers() -> bool:
             try:
                 with urllib.request.urlopen(f"http://127.0.0.1:{port}/", timeout=1):
-                    break
+                    return True
             except OSError:
-                assert time.monotonic() < deadline and server.poll() is None, "the server did not start"
-                time.sleep(0.2)
-        while len(workers := _worker_pids(server.pid)) < 3:  # two workers, warmed up at start, and
-            assert time.monotonic() < deadline, "no worker processes"  # multiprocessing's tracker
-            time.sleep(0.2)
-        time.sleep(2.0)  # each has imported what it needs and is waiting for work
+                return server.poll() is not None  # it exited: no use waiting
+
+        assert until(answers, timeout=90) and server.poll() is None, "the server did not start"
+        # Two workers, started once the first page is out or app.warming.FALLBACK s after listening, and
+        # multiprocessing's tracker.
+        assert until(lambda: len(_worker_pids(server.pid)) >= 3, timeout=60), "no worker processes"
+        workers = _worker_pids(server.pid)
+        time.sleep(2.0)  # pause: each has imported what it needs and is waiting for work
         server.send_signal(getattr(signal, stop))
         assert server.wait(30) == (0 if stop == "SIGTERM" else -signal.SIGKILL)
-        deadline = time.monotonic() + 15
-        while left := [w for w in workers if _alive(w)]:
-            if time.monotonic() > deadline:
-                names = [Path(f"/proc/{w}/cmdline").read_text().replace("\0", " ")[:120] for w in left]
-                raise AssertionError(f"processes left running after {stop}: {names}")
-            time.sleep(0.1)
+        if not until(lambda: not any(_alive(w) for w in workers), timeout=15):
+            left = [w for w in workers if _alive(w)]
+            names = [Path(f"/proc/{w}/cmdline").read_text().replace("\0", " ")[:120] for w in left]
+            raise AssertionError(f"processes left running after {stop}: {names}")
     finally:
         if server.poll() is None:
             server.kill()

@@ -15,6 +15,7 @@ from app.jobs import JobRunner
 from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
 from app.panels.lab_work import lab_job
 from dynamics.identification import run
+from tests.waiting import until
 
 
 def finish(lab: IdentificationPanel, timeout: float = 60.0) -> None:
@@ -25,8 +26,7 @@ def finish(lab: IdentificationPanel, timeout: float = 60.0) -> None:
     def idle() -> bool:
         return not lab.busy and not lab.gui_run.disabled and not lab.gui_design.disabled
 
-    while not idle() and time.monotonic() < deadline:
-        time.sleep(0.02)
+    until(idle, max(0.0, deadline - time.monotonic()))
     assert idle(), "the lab did not finish"
 
 
@@ -247,9 +247,7 @@ def test_ten_students_queue_and_each_sees_its_place(app):
                 lab_job, config, 1.0, None, "design", 0,
                 on_queued=places[i].append, on_done=lambda outcome, i=i: done.append(i),
             )  # fmt: skip
-        deadline = time.monotonic() + 120
-        while len(done) < 10 and time.monotonic() < deadline:
-            time.sleep(0.05)
+        until(lambda: len(done) >= 10, timeout=120)
         assert sorted(done) == list(range(10)) and done == sorted(done)  # first come, first served
         assert places[0] == [] and places[9] == list(range(9, 0, -1))
     finally:

@@ -94,7 +94,7 @@ def test_only_the_teacher_changes_the_lecture_and_a_wrong_token_follows(served):
         waiting = asyncio.ensure_future(
             follower.wait_message(lambda m: m.get("uuid") == table and "updates" in m, 10)
         )
-        await asyncio.sleep(0)
+        await asyncio.sleep(0)  # pause: one turn of the loop, so that the waiter listens first
         let_in: list[int] = []  # the inputs the gate lets in, told to the fan-out (which holds the hall)
         told = served.gate.on_input
         served.gate.on_input = lambda cid: (let_in.append(cid), told(cid))
@@ -138,7 +138,7 @@ def test_the_token_is_nowhere_in_what_a_follower_receives(served, monkeypatch):
         await follower.wait_for(lambda: _shown(follower, "Back to the lecture"), 10)
         await follower.send(follower.find("GuiButtonMessage", "Back to the lecture"), True)
         await eventually(lambda: served.lecture.counts() == (1, 1, 0))
-        await asyncio.sleep(0.5)
+        await asyncio.sleep(0.5)  # pause: the explorer's closed view would send late messages meanwhile
         await asyncio.gather(follower.close(), lead.close())
         await quiet(served)
 
@@ -178,7 +178,8 @@ def test_explore_and_back_leave_nothing_behind(served, monkeypatch):
         await lead.send(slider, 60.0)
         await eventually(lambda: served.lecture.view.session.state.q[0] > 1.0)
         student = await ready_client(base(served))
-        await asyncio.sleep(1.0)
+        await eventually(lambda: any(not m.teacher for m in served.lecture._members.values()), 10)
+        await asyncio.sleep(0.5)  # pause: the student's joining settles (its threads, its elements)
         (member,) = [m for m in served.lecture._members.values() if not m.teacher]
         baseline = (our_threads(), alive(ArmView), alive(Session), len(student.elements), handles(member))
         explore = student.find("GuiButtonMessage", "Explore on my own")
@@ -270,7 +271,7 @@ def test_counts_per_exercise_come_from_the_checkers_verdicts(served):
         for text in (wrong, wrong, right):
             await student.send(box, text)
             await student.send(check, "Check")
-            await asyncio.sleep(0.3)
+            await asyncio.sleep(0.3)  # pause: the checks come one after the other, as a student's would
         await eventually(lambda: served.lecture.tally.row(exercise.id)[0] == before + 3)
         table = lead.find("GuiHtmlMessage", contains="commonest mistake")
         row = f'data-exercise="{exercise.id}"'

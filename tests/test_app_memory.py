@@ -11,6 +11,7 @@ import pytest
 from app import memory
 from app.bench.viser_client import ViserClient
 from tests.aio import run_async
+from tests.waiting import until
 
 
 class Calls:
@@ -32,14 +33,13 @@ def test_a_burst_of_departures_is_trimmed_once_after_the_last():
     for _ in range(10):  # a hall leaving over half a second
         trim.left()
         last = time.monotonic()
-        time.sleep(0.05)
+        time.sleep(0.05)  # pause: the departures spread over half a second
     assert calls.done.wait(5)
-    time.sleep(0.4)
+    time.sleep(0.4)  # pause: a second trim, wrongly, would come meanwhile
     assert len(calls.times) == 1 and calls.times[0] >= last + 0.2
     assert trim.trims == 1
     trim.left()  # a later departure: another trim
-    time.sleep(0.5)
-    assert len(calls.times) == 2
+    assert until(lambda: len(calls.times) == 2)
 
 
 def test_closing_cancels_a_pending_trim_and_no_glibc_means_nothing_to_do():
@@ -47,12 +47,12 @@ def test_closing_cancels_a_pending_trim_and_no_glibc_means_nothing_to_do():
     trim = memory.Trim(quiet=0.2, trim=calls)
     trim.left()
     trim.close()
-    time.sleep(0.4)
+    time.sleep(0.4)  # pause: past the quiet time, when a trim would wrongly come
     assert calls.times == []
     nothing = memory.Trim(quiet=0.01, trim=None)
     nothing.left()
-    time.sleep(0.1)
-    assert nothing.trims == 0 and not any(t.name == "memory-trim" for t in threading.enumerate())
+    assert until(lambda: not any(t.name == "memory-trim" for t in threading.enumerate()))
+    assert nothing.trims == 0
 
 
 def test_a_failing_trim_is_logged_not_raised(caplog):
@@ -61,8 +61,8 @@ def test_a_failing_trim_is_logged_not_raised(caplog):
 
     trim = memory.Trim(quiet=0.01, trim=broken)
     trim.left()
-    time.sleep(0.3)
-    assert trim.trims == 0 and "malloc_trim failed" in caplog.text
+    assert until(lambda: "malloc_trim failed" in caplog.text)
+    assert trim.trims == 0
 
 
 @pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")

@@ -15,15 +15,15 @@ from app.readout import read
 from app.server import EQUATIONS_PLAYING_EVERY, SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
 from dynamics import Params
 from dynamics.simulation import sinusoid
+from tests.waiting import until
 
 
 def test_playing_a_sinusoid_puts_its_states_in_the_session(view):
     m = view.motion
     m.gui_kind.value = SINUSOID
     m.play()
-    time.sleep(0.5)
-    m.pause()
-    time.sleep(0.1)
+    assert until(lambda: m.player.clock > 0.3, timeout=10)
+    m.pause()  # returns once no frame is being shown
     clock = m.player.clock
     st = view.session.state
     expected = sinusoid([clock], [0, 0], np.deg2rad([40.0, 60.0]), [0.3, 0.5])
@@ -40,7 +40,7 @@ def test_the_joint_sliders_follow_a_playing_motion_twice_a_second_and_catch_up_o
     m._on_frame = lambda st: (follows.append(time.monotonic()), shown(st))
     try:
         m.play()
-        time.sleep(1.6)
+        assert until(lambda: len(follows) >= 4, timeout=10)
         m.stop()  # the Pause button
     finally:
         m._on_frame = shown
@@ -73,13 +73,14 @@ def test_the_equations_follow_a_playing_motion_ten_times_a_second_and_show_its_l
     monkeypatch.setattr(torques, "table_html", counted("table", torques.table_html))
     monkeypatch.setattr(equations, "values_html", counted("values", equations.values_html))
     view.motion.gui_kind.value = SINUSOID
+    start = time.monotonic()
     view.motion.play()
-    time.sleep(1.0)
+    assert until(lambda: len(sent["table"]) >= 20, timeout=10)  # the torque table follows every frame
+    seconds = time.monotonic() - start
     table, values = len(sent["table"]), len(sent["values"]) // 2  # two joints a pass
     view.motion.stop()
     assert view.session.wait_rendered()
-    assert table >= 20  # the torque table follows every frame (40 a second at most)
-    assert values <= 1.0 / EQUATIONS_PLAYING_EVERY + 2 < table
+    assert values <= seconds / EQUATIONS_PLAYING_EVERY + 2 < table
     shown = view.equations.gui_values[0].content
     assert shown == equations.values_html(read(view.session.state), 0), "the last state, not a stale one"
 
@@ -88,12 +89,12 @@ def test_the_player_keeps_real_time_when_frames_are_slow(view):
     """A frame that takes longer than its slot is dropped: the motion's clock follows the wall clock."""
     m = view.motion
     m.gui_kind.value = SINUSOID
-    slow = lambda _: time.sleep(0.12)  # noqa: E731 -- a browser, or a server, that cannot keep up
+    slow = lambda _: time.sleep(0.12)  # noqa: E731 -- pause: a browser, or a server, that cannot keep up
     view.session.subscribe(slow)
     try:
         m.play()
         start = time.monotonic()
-        time.sleep(1.0)
+        time.sleep(1.0)  # pause: a second of wall clock, which the motion's clock must follow
         clock, wall = m.player.clock, time.monotonic() - start
         m.pause()
     finally:

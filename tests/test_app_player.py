@@ -27,7 +27,7 @@ class Frames:
             raise RuntimeError("a broken frame")
         with self.lock:
             self.seen.append((time.monotonic(), clock, due))
-        time.sleep(self.cost)
+        time.sleep(self.cost)  # pause: a frame that costs this long
 
 
 @pytest.fixture
@@ -76,7 +76,7 @@ def test_looping_wraps_the_clock_and_pause_stops_after_the_frame_being_shown(mak
     )  # wrapped to the start
     player.pause()
     n = len(frames.seen)
-    time.sleep(0.1)
+    time.sleep(0.1)  # pause: a frame after the pause, wrongly, would come meanwhile
     assert len(frames.seen) == n and not player.playing
 
 

@@ -9,7 +9,6 @@ import asyncio
 import math
 import re
 import threading
-import time
 
 import pytest
 from viser import _messages
@@ -20,12 +19,11 @@ from dynamics.identification import csv_text, make_trajectory, measure, sample_t
 from dynamics.identification.double_pendulum import CONSTANTS, RECORDINGS
 from dynamics.identification.pipeline import LabConfig
 from dynamics.identification.recording import RecordingConfig, identify_recording, read_recording
+from tests.waiting import until
 
 
 def finish(lab, timeout: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout
-    while (lab.busy or lab.gui_run.disabled) and time.monotonic() < deadline:
-        time.sleep(0.02)
+    until(lambda: not lab.busy and not lab.gui_run.disabled, timeout)
     assert not lab.busy and not lab.gui_run.disabled, "the lab did not finish"
 
 

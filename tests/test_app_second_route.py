@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import re
-import time
 
 import numpy as np
 
@@ -15,6 +14,7 @@ from app.state import ArmState
 from app.theme import torque
 from dynamics import Params, breakdown, idm, power_balance, skew_test
 from dynamics.newton_euler import STEPS, recursion, rnea
+from tests.waiting import until
 
 STATE = ArmState(q=(0.4, -1.1), qd=(1.3, -0.7), qdd=(2.0, 3.0))
 
@@ -98,7 +98,7 @@ def test_the_power_balance_is_shown_and_charted_during_a_motion(view):
     m = view.motion
     m.gui_kind.value = SINUSOID
     m.play()
-    time.sleep(1.2)
+    assert until(lambda: m.player.clock > 1.0, timeout=10)  # past a second of the motion
     m.pause()
     assert view.session.wait_rendered()
     st = view.session.state

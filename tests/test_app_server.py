@@ -73,7 +73,7 @@ def test_a_burst_of_out_of_order_callbacks_ends_on_the_latest_state(view):
     rng = random.Random(1)
 
     def late(cb, event):
-        time.sleep(rng.random() * 0.01)
+        time.sleep(rng.random() * 0.01)  # pause: a callback that runs late
         cb(event)
 
     with ThreadPoolExecutor(8) as pool:

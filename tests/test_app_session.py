@@ -39,7 +39,7 @@ def test_a_throttled_renderer_follows_a_burst_at_its_period_and_ends_on_the_last
     while time.monotonic() - start < 1.0:  # a slider held down: a change every 10 ms
         n += 1
         session.set(q=(0.001 * n, 0.0))
-        time.sleep(0.01)
+        time.sleep(0.01)  # pause: a slider held down
     assert session.wait_rendered()
     final = 0.001 * n
     assert fast.seen[-1][1] == slow.seen[-1][1] == pytest.approx(final)  # nothing left stale
@@ -55,7 +55,7 @@ def test_the_first_change_after_a_pause_reaches_a_throttled_renderer_without_wai
     slow = Recorder()
     session.subscribe(slow, every=every)
     assert session.wait_rendered()
-    time.sleep(every + 0.1)  # a pause longer than its period
+    time.sleep(every + 0.1)  # pause: longer than its period
     changed = time.monotonic()
     session.set(q=(0.5, 0.0))
     assert session.wait_rendered()
@@ -69,7 +69,7 @@ def test_wait_rendered_waits_for_the_throttled_renderers_too(session):
     assert session.wait_rendered()
     session.set(q=(0.1, 0.0))
     session.set(q=(0.2, 0.0))
-    time.sleep(0.02)
+    time.sleep(0.02)  # pause: the third change comes while the second renders
     session.set(q=(0.3, 0.0))
     assert session.wait_rendered()
     assert slow.seen[-1][1] == 0.3
@@ -140,7 +140,7 @@ def test_while_the_server_is_busy_the_renderers_that_shed_follow_at_its_slowest_
             while time.monotonic() - start < seconds:
                 n += 1
                 session.set(q=(round(time.monotonic() - start, 3) + 0.001 * n, 0.0))
-                time.sleep(0.01)
+                time.sleep(0.01)  # pause: a change every 10 ms
             assert session.wait_rendered()
             return start
 
@@ -151,7 +151,7 @@ def test_while_the_server_is_busy_the_renderers_that_shed_follow_at_its_slowest_
         assert len(kept) >= 6  # its own 0.2 s
         assert side.seen[-1][1] == fast.seen[-1][1]  # nothing left stale
         busy["now"] = False  # calm again: the side tab follows at its own period
-        time.sleep(1.1)
+        time.sleep(1.1)  # pause: a calm second, past the busy period
         start = burst(1.0)
         assert len([t for t, _ in side.seen if t >= start]) >= 4
     finally:

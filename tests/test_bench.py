@@ -30,12 +30,12 @@ def test_the_bare_page_plays_and_pauses():
         frames = []
         client.on_message = lambda m: frames.append(m) if m.get("uuid") == cell else None
         await client.send(client.find("GuiButtonMessage", label="Play from the current state"), True)
-        await asyncio.sleep(1.0)
+        await asyncio.sleep(1.0)  # pause: a second of playback is what is counted
         played, shown_clock = len(frames), float(client.elements[clock].value)
         await client.send(client.find("GuiButtonMessage", label="Pause"), True)
-        await asyncio.sleep(0.3)
+        await asyncio.sleep(0.3)  # pause: the frames in flight arrive
         paused = len(frames)
-        await asyncio.sleep(0.5)
+        await asyncio.sleep(0.5)  # pause: none may follow once paused
         after = len(frames)
         await client.close()
         return played, paused, shown_clock, after
@@ -64,11 +64,11 @@ def test_a_held_client_decodes_later_what_arrived_and_at_its_arrival_time():
         client.hold()
         sent = time.perf_counter()
         await client.send(client.find("GuiButtonMessage", label="Play from the current state"), True)
-        await asyncio.sleep(0.5)
+        await asyncio.sleep(0.5)  # pause: the client holds its messages this long
         held = len(seen)
         released = time.perf_counter()
         waiting = asyncio.ensure_future(client.wait_message(lambda m: m.get("uuid") == cell, 5))
-        await asyncio.sleep(0)
+        await asyncio.sleep(0)  # pause: one turn of the loop, so that the waiter listens first
         await client.release()
         first = await waiting
         await client.send(client.find("GuiButtonMessage", label="Pause"), True)

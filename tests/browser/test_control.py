@@ -3,9 +3,9 @@ the comparison table shows its RMS errors beside the true model's, and the ghost
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
+
+from tests.waiting import until
 
 from .conftest import ARTIFACTS
 
@@ -28,9 +28,7 @@ def rms_of(page, model: str) -> list[float]:
 def test_a_run_with_the_identified_estimate_joins_the_table(open_page, served):
     known = set(served.views)
     page = open_page()
-    deadline = time.monotonic() + 10
-    while not set(served.views) - known and time.monotonic() < deadline:
-        time.sleep(0.05)
+    until(lambda: set(served.views) - known, timeout=10)
     view = served.views[(set(served.views) - known).pop()]
 
     page.get_by_role("tab", name="Identification lab").click()

@@ -10,6 +10,7 @@ import pytest
 
 from app.theme import torque
 from dynamics import Params, idm
+from tests.waiting import until
 
 from .conftest import ARTIFACTS, HIDE_NOTIFICATIONS, free_port
 
@@ -40,11 +41,8 @@ def shown_gamma1(page) -> str:
 
 
 def wait_gamma1(page, text: str, timeout: float = 15.0) -> None:
-    deadline = time.monotonic() + timeout
-    while (got := shown_gamma1(page)) != text:
-        if time.monotonic() > deadline:
-            raise AssertionError(f"Γ1 shows {got!r}, expected {text!r}")
-        time.sleep(0.05)
+    if not until(lambda: shown_gamma1(page) == text, timeout):
+        raise AssertionError(f"Γ1 shows {shown_gamma1(page)!r}, expected {text!r}")
 
 
 def theta1_slider(page):
@@ -97,7 +95,7 @@ def test_the_teacher_leads_the_follower_mirrors_explores_and_comes_back(browser,
             arg=tab,
             timeout=10_000,
         )
-        time.sleep(1.0)
+        time.sleep(1.0)  # pause: a wrongly followed tab change of the teacher would come back meanwhile
         selected = follower.locator("[role=tab][aria-selected=true]").all_inner_texts()
         assert tab in [t.strip() for t in selected]
         assert follower.get_by_role("tab").count() >= 9  # every tab is back
@@ -115,7 +113,7 @@ def test_the_teacher_leads_the_follower_mirrors_explores_and_comes_back(browser,
         "(u) => window.__viserMutable.sendMessage({type: 'GuiUpdateMessage', uuid: u, updates: {value: 90}})",
         uuid,
     )
-    time.sleep(1.0)  # give a wrongly accepted change time to come back
+    time.sleep(1.0)  # pause: give a wrongly accepted change time to come back
     assert np.isclose(lecture.lecture.view.session.state.q[0], np.deg2rad(20.0))
     assert shown_gamma1(teacher) == expected_gamma1(20.0)
 
@@ -128,7 +126,7 @@ def test_the_teacher_leads_the_follower_mirrors_explores_and_comes_back(browser,
     assert float(own.get_attribute("aria-valuenow")) == 20.0
     press(follower, own, 15)
     wait_gamma1(follower, expected_gamma1(35.0))
-    time.sleep(0.5)
+    time.sleep(0.5)  # pause: time for the explorer's move to leak to the teacher, wrongly
     assert shown_gamma1(teacher) == expected_gamma1(20.0)
     follower.screenshot(path=str(ARTIFACTS / "lecture-explorer.png"))
 

@@ -15,6 +15,7 @@ from app.readout import PARTS
 from app.theme import torque
 from dynamics import Params, idm
 from lessons.content import exercises
+from tests.waiting import until
 
 from .conftest import ARTIFACTS, free_port
 
@@ -87,13 +88,9 @@ def test_moving_a_slider_updates_the_torques_to_the_idm(open_page):
 
 def _new_view(served, known: set[int]) -> int:
     """The client id of the view that a page just opened created (waiting for it to appear)."""
-    deadline = time.monotonic() + 10
-    while time.monotonic() < deadline:
-        new = set(served.views) - known
-        if new:
-            return new.pop()
-        time.sleep(0.05)
-    raise AssertionError("opening a page made no view")
+    if not until(lambda: set(served.views) - known, timeout=10):
+        raise AssertionError("opening a page made no view")
+    return (set(served.views) - known).pop()
 
 
 def test_each_tab_has_its_own_arm_and_leaving_frees_it(open_page, served):
@@ -107,13 +104,11 @@ def test_each_tab_has_its_own_arm_and_leaving_frees_it(open_page, served):
     rest = torque(idm([0, 0], [0, 0], [0, 0], Params())[0])
     move_slider(a, 0, 30)
     wait_for_text(a, GAMMA1, torque(idm(np.deg2rad([30.0, 0.0]), [0, 0], [0, 0], Params())[0]))
-    time.sleep(0.3)  # give a wrongly shared update time to arrive
+    time.sleep(0.3)  # pause: give a wrongly shared update time to arrive
     assert b.locator(GAMMA1).inner_text().strip() == rest
     assert float(b.get_by_role("slider").nth(0).get_attribute("aria-valuenow")) == 0.0
     a.context.close()
-    deadline = time.monotonic() + 10
-    while id_a in served.views and time.monotonic() < deadline:
-        time.sleep(0.1)
+    until(lambda: id_a not in served.views, timeout=10)
     assert id_a not in served.views and id_b in served.views  # the leaver's session is freed, not the other
 
 

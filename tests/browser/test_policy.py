@@ -37,7 +37,7 @@ server.on_client_connect(lambda client: print("connected", flush=True))
 server.gui.add_html(sys.argv[2])
 print("ready", server.get_port(), flush=True)
 while True:
-    time.sleep(3600)
+    time.sleep(3600)  # pause: the served script idles until the test stops it
 """
 
 
