@@ -10,7 +10,9 @@ from pathlib import Path
 
 import pytest
 
+from app.bench.load import close_all, ready_client
 from app.jobs import JobRefused, JobRunner
+from tests.aio import run_async
 from tests.waiting import until
 
 
@@ -190,8 +192,9 @@ def test_no_job_worker_outlives_the_server(stop):
                 return server.poll() is not None  # it exited: no use waiting
 
         assert until(answers, timeout=90) and server.poll() is None, "the server did not start"
-        # Two workers, started once the first page is out or app.warming.FALLBACK s after listening, and
-        # multiprocessing's tracker.
+        # A first page (a tab that stays until its GUI is whole), after which the two workers start
+        # (app.warming), and multiprocessing's tracker.
+        run_async(close_all([run_async(ready_client(f"ws://127.0.0.1:{port}"))]))
         assert until(lambda: len(_worker_pids(server.pid)) >= 3, timeout=60), "no worker processes"
         workers = _worker_pids(server.pid)
         time.sleep(2.0)  # pause: each has imported what it needs and is waiting for work
