@@ -21,6 +21,16 @@ def app():
     a.stop()
 
 
+@pytest.fixture(scope="session")
+def optimised():
+    """The lab's default optimised excitation over 10 s at 1 kHz (``optimise_trajectory``'s result),
+    computed once for the suite: the energy model's, the accuracy's and the trajectory's tests identify
+    on it (each took 15-45 s to compute it again)."""
+    from dynamics.identification import optimise_trajectory, sample_times
+
+    return optimise_trajectory(sample_times(10.0, 1000.0))
+
+
 @pytest.fixture(scope="module")
 def served():
     """The app in its default mode (one arm per tab) on a free port, one server per test module."""

@@ -12,8 +12,8 @@ from dynamics import symbols as s
 from dynamics.energy_form import energy, energy_regressor, friction_power_regressor, power_regressor
 from dynamics.energy_model import energy_regressor as h_numeric
 from dynamics.energy_model import friction_power_regressor as pi_numeric
-from dynamics.identification import FilterConfig, LabConfig, MeasurementConfig, optimise_trajectory, run
-from dynamics.identification.trajectory import FourierTrajectory, sample_times
+from dynamics.identification import FilterConfig, LabConfig, MeasurementConfig, run
+from dynamics.identification.trajectory import FourierTrajectory
 from dynamics.linear_form import K_symbols
 from dynamics.linear_models import MODELS
 
@@ -59,8 +59,8 @@ def test_friction_stores_no_energy_and_dissipates_its_power():
 
 
 @pytest.fixture(scope="module")
-def trajectory() -> FourierTrajectory:
-    return optimise_trajectory(sample_times(10.0, 1000.0)).trajectory
+def trajectory(optimised) -> FourierTrajectory:
+    return optimised.trajectory  # tests/conftest.py: computed once for the suite
 
 
 def test_energy_estimator_is_exact_on_exact_data(trajectory):

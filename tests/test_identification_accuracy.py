@@ -20,7 +20,6 @@ from dynamics.identification import (
     as_json,
     identify,
     measure,
-    optimise_trajectory,
     predicted_sigma_pct,
     run,
     sample_times,
@@ -33,8 +32,8 @@ FRICTION = ("Fs1", "Fv1", "Fs2", "Fv2")
 
 
 @pytest.fixture(scope="module")
-def trajectory():
-    return optimise_trajectory(sample_times(10.0, 1000.0)).trajectory
+def trajectory(optimised):
+    return optimised.trajectory  # tests/conftest.py: computed once for the suite
 
 
 @pytest.fixture(scope="module")

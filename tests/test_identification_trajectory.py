@@ -127,7 +127,7 @@ def test_optimiser_beats_the_median_random_trajectory():
     assert cond < min(random_conds)
 
 
-def test_precision_design_lowers_the_worst_predicted_sigma_against_its_bound():
+def test_precision_design_lowers_the_worst_predicted_sigma_against_its_bound(optimised):
     """The default criterion 'precision': the worst predicted σ% / bound (0.5 % inertial, 1.5 % friction)
     of the optimised trajectory is below that of every one of 20 random feasible trajectories, and it is
     designed for the nominal robot, not the hidden true one."""
@@ -143,7 +143,7 @@ def test_precision_design_lowers_the_worst_predicted_sigma_against_its_bound():
     rng = np.random.default_rng(2024)
     random_worst = [worst(random_trajectory(rng, T)) for _ in range(20)]
     assert OptimiserConfig().criterion == "precision"
-    best = worst(optimise_trajectory(T).trajectory)
+    best = worst(optimised.trajectory)  # optimise_trajectory(T), T as here (tests/conftest.py)
     assert best < min(random_worst), (best, min(random_worst))
     assert nominal_prior(true_params(3)) == Params()
 
