@@ -105,25 +105,31 @@ def four_solids():
     return _two_link_arm(rotor2_on_link1=True)
 
 
-def test_appendix_four_solids_match_lagranges_method(four_solids):
+@pytest.fixture(scope="module")
+def four_torque(four_solids) -> sp.Matrix:
+    """The four solids' Γ by LagrangesMethod (sympy, seconds): computed once for the tests that read it."""
+    return _torque(*four_solids)
+
+
+def test_appendix_four_solids_match_lagranges_method(four_solids, four_torque):
     lm, q, qd, extra = four_solids
     H_independent = lm.mass_matrix.applyfunc(lambda e: _plain(e, q, qd).xreplace(extra))
     assert (H_independent - appendix()["H_prime"]).applyfunc(sp.simplify) == sp.zeros(2, 2)
-    Gamma_independent = _torque(*four_solids)
+    Gamma_independent = four_torque
     residual = (Gamma_independent - appendix()["Gamma_prime_rigid"]).applyfunc(sp.simplify)
     assert residual == sp.zeros(2, 1)
 
 
-def test_rotor_2_weighs_on_joint_1_in_the_vertical_plane(four_solids):
+def test_rotor_2_weighs_on_joint_1_in_the_vertical_plane(four_torque):
     """Its weight at r1 on link 1 gives g mr2 r1 cos θ1 at joint 1, nothing at joint 2."""
-    Gamma = _torque(*four_solids)
+    Gamma = four_torque
     without = Gamma.subs(s.mr2, 0)
     weight = (Gamma - without).subs({**{v: 0 for v in (*s.qd, *s.qdd)}}).applyfunc(sp.simplify)
     assert weight == sp.Matrix([s.g * s.mr2 * s.r1 * sp.cos(s.q1), 0])
 
 
 @pytest.mark.parametrize("plane", ["vertical", "horizontal"])
-def test_the_notes_idm_with_the_four_reinterpreted_parameters_is_the_four_solids_idm(four_solids, plane):
+def test_the_notes_idm_with_the_four_reinterpreted_parameters_is_the_four_solids_idm(four_torque, plane):
     """Eq. (24) with zz1', mx1', zz2', Ia2' in place of zz1, mx1, zz2, Ia2 is exactly the IDM of the four
     solids (the independent LagrangesMethod model, plus the same friction), in both planes; with only
     the three parameters the note's eq. (45) reinterprets, the vertical plane is off by g mr2 r1 cos θ1."""
@@ -132,7 +138,7 @@ def test_the_notes_idm_with_the_four_reinterpreted_parameters_is_the_four_solids
     assert set(regroup) == set(s.primed)
     to_primed = {u: p for p, u in s.unprimed.items()}
     note = derive()["Gamma"].subs(to_primed)
-    four = _torque(*four_solids) + derive()["friction"]
+    four = four_torque + derive()["friction"]
     assert (note.subs(regroup) - four).subs(g).applyfunc(sp.simplify) == sp.zeros(2, 1)
     three = {**regroup, s.mx1p: s.mx1}
     off = (note.subs(three) - four).subs(g).applyfunc(sp.simplify)
