@@ -7,7 +7,8 @@ the clock runs from the process's start to the moment the page works, i.e. its t
 real key press on the first slider has changed the torque's number and the moving node (the app's link
 1, the bare page's first box) has turned. Printed: each round, then per page the median and the spread
 (min-max), and the ratio app / bare of the medians (issue 27 asks for at most 3). The figures go to
-``tests/benchmarks/results.json`` (``tests.benchmarks.results``).
+``tests/benchmarks/results.json`` (``tests.benchmarks.results``), as ``startup``, or ``startup-cold`` with
+``--cold``: the app started with an empty cache folder each time, as a fresh clone's first start.
 
 The bare process imports ``app.bench.bare`` (viser and the app's player constants: ~0.07 s more than
 viser alone), so its baseline is if anything a little slower than a page of viser only.
@@ -18,11 +19,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import signal
 import socket
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -69,15 +72,18 @@ def listening(port: int, process: subprocess.Popen[bytes], timeout: float = 120.
     raise TimeoutError(f"nothing listened on {port} within {timeout} s")
 
 
-def one_start(browser, name: str) -> dict[str, float]:
+def one_start(browser, name: str, cold: bool = False) -> dict[str, float]:
     """One fresh process of ``name``: s to listening, to the torques shown, to the scene holding the moving
     node, to the page working."""
     port = free_port()
     context = browser.new_context(viewport={"width": 1400, "height": 900})
     page = context.new_page()
+    env = dict(os.environ)
+    if cold:  # a fresh clone's first start: an empty cache folder (dynamics.cache), nothing derived yet
+        env["IDM2R_CACHE"] = tempfile.mkdtemp(prefix="idm2r-cold-")
     start = time.perf_counter()
     process = subprocess.Popen(
-        command(name, port), cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE
+        command(name, port), cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
     )
     try:
         listening(port, process)
@@ -101,6 +107,8 @@ def one_start(browser, name: str) -> dict[str, float]:
         except subprocess.TimeoutExpired:
             process.kill()
             process.wait()
+        if cold:
+            shutil.rmtree(env["IDM2R_CACHE"], ignore_errors=True)
     return {"listening": listened, "shown": shown, "scene": scene, "working": worked}
 
 
@@ -114,6 +122,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--rounds", type=int, default=5, help="fresh starts of each page (default 5)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON as well")
+    parser.add_argument(
+        "--cold",
+        action="store_true",
+        help="start the app with an empty cache each time (a fresh clone's first start)",
+    )
     parser.add_argument("--no-record", action="store_true", help="do not write tests/benchmarks/results.json")
     args = parser.parse_args(argv)
     if not 1 <= args.rounds <= 50:
@@ -125,7 +138,7 @@ def main(argv: list[str] | None = None) -> int:
         try:
             for r in range(args.rounds):
                 for name in ("bare", "app") if r % 2 == 0 else ("app", "bare"):  # alternate: load hits both
-                    run = one_start(browser, name)
+                    run = one_start(browser, name, cold=args.cold)
                     runs[name].append(run)
                     print(f"round {r + 1} {name:>4}: " + "  ".join(f"{k} {v:5.2f} s" for k, v in run.items()))
         finally:
@@ -148,7 +161,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"  {key:>9}: {row}  ratio {figures['ratio'][key]:.2f}x")
     print(f"issue 27: the page working within 3x the bare page's time; load average {os.getloadavg()[0]:.1f}")
     if not args.no_record:
-        record("startup", figures, "python -m tests.benchmarks.startup " + " ".join(argv or sys.argv[1:]))
+        record(
+            "startup-cold" if args.cold else "startup",
+            figures,
+            "python -m tests.benchmarks.startup " + " ".join(argv or sys.argv[1:]),
+        )
     if args.json:
         print(json.dumps(figures, indent=2))
     return 0
