@@ -80,7 +80,7 @@ def test_a_whole_round_over_websockets(served):
         for s in students:
             assert "Open the vote" not in [e.props.get("label") for e in s.elements.values()]
             await s.send(open_, True)
-        await asyncio.sleep(0.5)
+        await asyncio.sleep(0.5)  # pause: time for a wrongly accepted click to take effect
         assert served.votes.rounds.current is None
         # Student 2 explores on its own: it votes all the same.
         await students[2].send(students[2].find("GuiButtonMessage", "Explore on my own"), True)
@@ -95,7 +95,7 @@ def test_a_whole_round_over_websockets(served):
             assert html.escape(posed.prompt) in box_text(s) and "data-my-vote=''" in box_text(s)
         for s in students:  # nor can a student close the round
             await s.send(close, True)
-        await asyncio.sleep(0.3)
+        await asyncio.sleep(0.3)  # pause: time for a wrongly accepted click to take effect
         assert served.votes.rounds.phase is Phase.VOTING
         votes = [element(s, "GuiButtonGroupMessage", "Your vote") for s in students]
         # Student 0 votes wrong and changes its mind: counted once, its last choice.
@@ -213,7 +213,7 @@ def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
         assert f"http://127.0.0.1:{port}/" in qr and "<svg" in qr  # the address the teacher's page came from
         for s in students:  # a student cannot open the test
             await s.send(lead.find("GuiButtonMessage", "Open the test"), True)
-        await asyncio.sleep(0.3)
+        await asyncio.sleep(0.3)  # pause: time for a wrongly accepted click to take effect
         assert served.votes.inventory.phase is None
         phase = lead.find("GuiDropdownMessage", "Test")
         (mine,) = [t for t in served.votes.tabs(teacher=True) if t.ui["phase"]._impl.uuid == phase]
@@ -242,7 +242,7 @@ def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
         assert inventory.score(rows, items)["gain"] == 1.0
         forget = lead.find("GuiButtonMessage", "Forget every answer (a new class)")
         await students[0].send(forget, True)  # not a student's to press
-        await asyncio.sleep(0.3)
+        await asyncio.sleep(0.3)  # pause: time for a wrongly accepted click to take effect
         assert len(served.votes.inventory.rows()) == 4 * len(items)
         await lead.send(forget, True)
         await eventually(lambda: served.votes.inventory.rows() == [])
