@@ -5,7 +5,7 @@ encodes its window itself (msgpack, then zstd): a hall of a hundred followers co
 of each change. The windows are mostly the same messages (the clients' producers wake on the same
 push), so here the producers of a registered server share their encodings: a window made of the very
 same message objects as one encoded a moment ago is sent as those bytes. The wire format is viser's own
-(``viser.infra._infra._message_producer``, which is why viser is pinned); servers not registered keep
+(``viser.infra._infra._message_producer``); servers not registered keep
 viser's producer.
 
 The page that leads (the lecture's teacher) is sent each window first, so that its own round trip
@@ -27,7 +27,8 @@ from typing import Any
 import msgspec.msgpack
 import viser
 import zstandard
-from viser.infra import _infra
+
+from .serving import viser_private as vp
 
 CACHED_WINDOWS = 32  # the last windows encoded; a client more than that behind encodes its own
 # Turns of the event loop a follower's producer waits before sending a window: the producers woken by
@@ -82,12 +83,11 @@ class WindowCache:
             len(compressed).to_bytes(8, "little"),
             compressed,
         ]
-        _infra._append_aligned_buffers(parts, binary_buffers, 16 + len(compressed))
+        vp.append_aligned_buffers(parts, binary_buffers, 16 + len(compressed))
         return b"".join(parts)
 
 
 CACHE_ATTRIBUTE = "_idm2r_window_cache"  # on the broadcast buffer (a dataclass, not hashable)
-_viser_producer = _infra._message_producer
 
 
 FAN_OUT_ID = -2  # the fan-out's cursor in the buffer (client ids are 0 and up)
@@ -211,7 +211,7 @@ class FanOut:
 async def _producer(websocket: Any, buffer: Any, client_id: int, backlog_done_message: Any = None) -> None:
     cache = getattr(buffer, CACHE_ATTRIBUTE, None)
     if cache is None:
-        await _viser_producer(websocket, buffer, client_id, backlog_done_message)
+        await vp.VISER_MESSAGE_PRODUCER(websocket, buffer, client_id, backlog_done_message)
         return
     leads = cache.leads(client_id)
     fan_out = cache.fan_out
@@ -253,8 +253,8 @@ def share_encodings(server: viser.ViserServer, leads: Callable[[int], bool] | No
     """Encode each broadcast window of ``server`` once for all its clients (call before they connect);
     ``leads(client_id)``: whether that client's windows go out first (asked as it connects, in the
     event loop: it must not wait for a lock; None keeps the one given before)."""
-    _infra._message_producer = _producer  # type: ignore[assignment]
-    buffer = server._websock_server._broadcast_buffer
+    vp.replace_message_producer(_producer)
+    buffer = vp.broadcast_buffer(server)
     cache = getattr(buffer, CACHE_ATTRIBUTE, None)
     if cache is None:
         cache = WindowCache()

@@ -33,6 +33,8 @@ from typing import Any
 
 import viser
 
+from .serving import viser_private as vp
+
 log = logging.getLogger(__name__)
 IDLE_SECONDS = 5.0  # a burst (a hall connecting, a class moving sliders) reuses threads; a lull frees them
 MAX_WORKERS = 32  # viser's own bound
@@ -48,10 +50,11 @@ def task_key(fn: Callable[..., Any], args: tuple[Any, ...]) -> tuple[int, Hashab
     for a callback no client can multiply (a client's connect or disconnect, the server's own)."""
     for arg in args:
         if isinstance(arg, viser.GuiEvent) and isinstance(arg.client_id, int):
-            target = getattr(getattr(arg.target, "_impl", None), "uuid", id(arg.target))
+            state = vp.handle_state(arg.target)
+            target = id(arg.target) if state is None else state.uuid
             return arg.client_id, (fn, target)
         if isinstance(arg, viser.CameraHandle):
-            return arg._state.client.client_id, (fn, "camera")
+            return arg.client.client_id, (fn, "camera")
     return None
 
 
@@ -226,12 +229,10 @@ def install(server: viser.ViserServer, pool: IdleExitPool | None = None) -> Idle
     after making the server. A client that connected before (viser answers as soon as it is made) and
     took viser's own pool is served by ``pool`` too: that pool's ``submit`` is ``pool``'s."""
     pool = pool or IdleExitPool()
-    old = server._thread_executor
+    old = vp.callback_executor(server)
     if not isinstance(old, ThreadPoolExecutor):
         raise TypeError(f"viser's callback pool is a {type(old).__name__}: is viser 1.1.1 installed?")
-    server._thread_executor = pool  # type: ignore[assignment]
-    for api in (server.gui, server.scene):
-        api._thread_executor = pool  # type: ignore[assignment]
+    vp.replace_callback_executor(server, pool)
     # viser serves pages from inside ViserServer(): a tab that connected before this line has APIs that
     # hold the old pool (its callbacks failed: "cannot schedule new futures after shutdown", its sliders
     # dead). Whatever holds the old pool submits to this one; it has started no thread of its own.

@@ -20,7 +20,8 @@ from __future__ import annotations
 import secrets
 
 import viser
-from viser import _messages
+
+from .serving import viser_private as vp
 
 SIDE = 8  # pixels of the capture: the smallest a JPEG encodes at once
 MAX_ANSWER_BYTES = 16_384  # what the gate lets a capture's answer carry (an 8x8 JPEG is < 1 KB)
@@ -29,8 +30,9 @@ MAX_ANSWER_BYTES = 16_384  # what the gate lets a capture's answer carry (an 8x8
 def send_then_hold_the_rest(client: viser.ClientHandle) -> None:
     """Send what ``client`` has been queued so far; hold what follows until its page has painted it."""
     client.flush()
-    client._websock_connection.queue_message(  # not get_render: it would wait for the answer
-        _messages.GetRenderRequestMessage(
+    vp.queue_to(  # not get_render: it would wait for the answer
+        client,
+        vp.GetRenderRequestMessage(
             "image/jpeg",
             height=SIDE,
             width=SIDE,
@@ -39,6 +41,6 @@ def send_then_hold_the_rest(client: viser.ClientHandle) -> None:
             position=(0.0, 0.0, 1.0),
             fov=1.0,
             render_uuid=f"first-paint-{secrets.token_hex(8)}",  # each request its own (viser's key)
-        )
+        ),
     )
     client.flush()

@@ -45,11 +45,11 @@ import numpy as np
 import viser
 import websockets.asyncio.server as ws_server
 import zstandard
-from viser.infra import _infra
 from websockets.datastructures import Headers
 from websockets.http11 import Request, Response
 
 from .lecture import TEACH_PATH
+from .serving import viser_private as vp
 
 CLIENT_INDEX = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
 # viser 1.1.1's loader (index.html): the client's CSS and JS, zstd-compressed, in a base-88 attribute.
@@ -191,7 +191,7 @@ def install() -> None:
     serve = ws_server.serve
 
     def serve_app(handler: Any, *args: Any, process_request: Any = None, **kwargs: Any) -> Any:
-        if getattr(process_request, "__module__", None) == _infra.__name__:  # viser's files
+        if vp.is_viser_http_handler(process_request):  # viser's files
             process_request, kwargs["process_response"] = serving_page(process_request), with_headers
         return serve(handler, *args, process_request=process_request, **kwargs)
 

@@ -48,9 +48,9 @@ from urllib.parse import urlsplit
 
 import msgspec.msgpack
 import viser
-from viser import _messages
 
 from .first_paint import MAX_ANSWER_BYTES
+from .serving import viser_private as vp
 from .transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
 from .uploads import limit_of
 
@@ -119,7 +119,7 @@ def update_refusal(handle: Any, updates: Any, limits: Limits = Limits()) -> str 
         return f"only a value may be sent, not {shown}"
     if not isinstance(handle, EDITABLE):
         return f"{type(handle).__name__} is not edited from the page"
-    impl = handle._impl
+    impl = vp.handle_state(handle)
     if getattr(impl.props, "disabled", False):  # the props: the handle's own lookup is much slower
         return "disabled"
     if hidden(handle):
@@ -134,9 +134,9 @@ def hidden(handle: Any, depth: int = 64) -> bool:
     """Whether ``handle`` or a folder, tab group or panel it sits in is hidden (``visible`` false): the
     page shows no such control, so nobody clicks it (a script may). Tabs are followed to their group."""
     for _ in range(depth):
-        impl = getattr(handle, "_impl", None)
+        impl = vp.handle_state(handle)
         if impl is None:  # a tab (viser's GuiTabHandle has no props): its group decides
-            handle = getattr(handle, "_parent", None)
+            handle = vp.tab_group_of(handle)
             if handle is None:
                 return False
             continue
@@ -146,7 +146,7 @@ def hidden(handle: Any, depth: int = 64) -> bool:
         if parent == "root":
             return False
         try:
-            handle = impl.gui_api._resolve_container_handle(parent)
+            handle = vp.container(impl.gui_api, parent)
         except KeyError:  # its container is gone (being removed)
             return False
     return False
@@ -154,7 +154,7 @@ def hidden(handle: Any, depth: int = 64) -> bool:
 
 def value_refusal(handle: Any, current: Any, new: Any, limits: Limits) -> str | None:
     """Why ``new`` cannot replace ``current`` as the value of ``handle`` (None: it can)."""
-    props = handle._impl.props
+    props = vp.handle_state(handle).props
     options = getattr(props, "options", None)
     if isinstance(current, bool):
         return None if isinstance(new, bool) else "expected true or false"
@@ -281,7 +281,7 @@ class Gate:
         transfers = self.transfers
 
         def queue_message(message: Any) -> None:
-            if isinstance(message, _messages.FileTransferPartAck):
+            if isinstance(message, vp.FileTransferPartAck):
                 transfers.route(message)
             else:
                 queue(message)
@@ -291,7 +291,7 @@ class Gate:
     async def on_connect(self, conn: Any) -> None:
         """Runs for each new websocket before viser reads its first message."""
         client_id = conn.client_id
-        connection = self.server._websock_server._live_connections.get(client_id)
+        connection = vp.live_websocket(self.server, client_id)
         if connection is None or connection.request is None:
             return
         headers = connection.request.headers
@@ -346,39 +346,41 @@ class Gate:
             if set(mapping) != {"type", "uuid", "updates"} or not isinstance(mapping["uuid"], str):
                 return kind, "malformed (fields)"
             handle = self._handle(client_id, mapping["uuid"])
-            if handle is None or handle._impl.removed:  # e.g. typed as its lesson closed: viser drops it
+            if (
+                handle is None or vp.handle_state(handle).removed
+            ):  # e.g. typed as its lesson closed: viser drops it
                 return kind, None
             if not self._may_change(client_id, handle):
                 return kind, "only the teacher changes the lecture"
             return kind, update_refusal(handle, mapping["updates"], self.limits)
         try:
-            message = _messages.Message.deserialize(raw)
+            message = vp.decode(raw)
         except Exception as exc:  # missing or unknown fields, wrong shapes: viser's own decoder says no
             return kind, f"malformed ({type(exc).__name__})"
-        if isinstance(message, _messages.ViewerCameraMessage):
+        if isinstance(message, vp.ViewerCameraMessage):
             m = message
             numbers = [m.wxyz, m.position, m.fov, m.near, m.far, m.look_at, m.up_direction]
             numbers += [m.image_height, m.image_width]
             return kind, None if _finite_numbers(numbers) else "camera numbers must be finite"
-        if isinstance(message, _messages.FileTransferStartUpload):
+        if isinstance(message, vp.FileTransferStartUpload):
             return kind, self._upload_refusal(client_id, message)
-        if isinstance(message, _messages.FileTransferPart):
+        if isinstance(message, vp.FileTransferPart):
             ok = isinstance(message.content, bytes) and len(message.content) <= UPLOAD_CHUNK
             ok = ok and isinstance(message.part_index, int) and isinstance(message.transfer_uuid, str)
             if not ok:
                 return kind, "an upload's part is at most the page's part size"
             return kind, self.transfers.part(client_id, message)
-        if isinstance(message, _messages.LocalStorageGetItemResponseMessage):
+        if isinstance(message, vp.LocalStorageGetItemResponseMessage):
             texts = (message.value, message.error, message.request_uuid)
             ok = all(isinstance(x, str | None) for x in texts)
             return kind, None if ok else "localStorage answers are text"
-        if isinstance(message, _messages.GetRenderResponseMessage):
+        if isinstance(message, vp.GetRenderResponseMessage):
             ok = isinstance(message.payload, bytes) and len(message.payload) <= MAX_ANSWER_BYTES
             ok = ok and isinstance(message.render_uuid, str) and len(message.render_uuid) <= 100
             return kind, None if ok else f"a capture's answer is at most {MAX_ANSWER_BYTES} bytes"
         return kind, "not a message this app accepts"
 
-    def _upload_refusal(self, client_id: int, m: _messages.FileTransferStartUpload) -> str | None:
+    def _upload_refusal(self, client_id: int, m: vp.FileTransferStartUpload) -> str | None:
         api, handle = self._api_handle(client_id, m.source_component_uuid)
         if not isinstance(handle, viser.GuiUploadButtonHandle) or handle.disabled:
             return "not an upload button of this page"
@@ -403,13 +405,13 @@ class Gate:
         """In lecture mode, a handle of the shared GUI is changed by the teacher only."""
         if self.may_change_server_gui is None:
             return True
-        if self.server.gui._gui_input_handle_from_uuid.get(handle._impl.uuid) is not handle:
+        if vp.input_handle(self.server.gui, vp.handle_state(handle).uuid) is not handle:
             return True  # the client's own element
         return self.may_change_server_gui(client_id)
 
     def _apis(self, client_id: int) -> list[viser.GuiApi]:
         apis = [self.server.gui]
-        client = self.server._connected_clients.get(client_id)
+        client = vp.connected_client(self.server, client_id)
         if client is not None:
             apis.append(client.gui)
         return apis
@@ -422,7 +424,7 @@ class Gate:
         if not isinstance(uuid, str):
             return None, None
         for api in self._apis(client_id):
-            handle = api._gui_input_handle_from_uuid.get(uuid)
+            handle = vp.input_handle(api, uuid)
             if handle is not None:
                 return api, handle
         return None, None
@@ -450,11 +452,9 @@ class Gate:
 def install(server: viser.ViserServer, limits: Limits = Limits(), check_origin: bool = True) -> Gate:
     """Check every message of every client of ``server`` from now on (call before clients connect)."""
     gate = Gate(server, limits, check_origin)
-    ws = server._websock_server
+    ws = vp.websocket_server(server)
     ws.on_client_connect(gate.on_connect)  # after viser's own: they run before any message is read
     ws.on_client_disconnect(gate.on_disconnect)
     ws.queue_message = gate.route(ws.queue_message)  # type: ignore[method-assign]  # the hall's GUI's
-    for share in (_messages.ShareUrlRequest, _messages.ShareUrlDisconnect):
-        if share in ws._incoming_handlers:  # refused above already; and nothing left to answer it
-            ws.unregister_handler(share)
+    vp.drop_share_url(server)  # refused above already; and nothing left to answer it
     return gate

@@ -30,13 +30,13 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Generic, Protocol, TypeVar
 
 import viser
-from viser import _messages
 
 import lessons
 
 from .broadcast import share_encodings
 from .presence import ClientGone
 from .safe_text import Notice, text_html
+from .serving import viser_private as vp
 
 if TYPE_CHECKING:
     from .ingress import Gate
@@ -162,7 +162,7 @@ class Relay:
     (and one tick more, for the window to be written)."""
 
     def __init__(self, server: viser.ViserServer) -> None:
-        self._buffer = server._websock_server._broadcast_buffer
+        self._buffer = vp.broadcast_buffer(server)
         self._cond = threading.Condition()
         self._pending: dict[int, list[tuple[int, float | None, list[Any], Any]]] = {}
         self._closed = False
@@ -214,7 +214,7 @@ class Relay:
                         del self._pending[cid]
             for client, messages in ready:
                 for message in messages:
-                    client._websock_connection.queue_message(message)
+                    vp.queue_to(client, message)
             time.sleep(RELAY_TICK)
 
 
@@ -222,13 +222,13 @@ def _input_uuids(gui: viser.GuiApi) -> list[str]:
     """The uuids of a GUI's elements that a person could change (those with a ``disabled`` prop)."""
     return [
         uuid
-        for uuid, handle in list(gui._gui_input_handle_from_uuid.items())
-        if hasattr(handle._impl.props, "disabled") and not handle._impl.removed
+        for uuid, handle in vp.input_handles(gui).items()
+        if hasattr(vp.handle_state(handle).props, "disabled") and not vp.handle_state(handle).removed
     ]
 
 
 def _disable(uuids: list[str]) -> list[Any]:
-    return [_messages.GuiUpdateMessage(uuid, {"disabled": True}) for uuid in uuids]
+    return [vp.GuiUpdateMessage(uuid, {"disabled": True}) for uuid in uuids]
 
 
 class Lecture(Generic[View]):
@@ -354,7 +354,7 @@ class Lecture(Generic[View]):
             ui["counts"] = gui.add_html("")
             ui["bring"] = gui.add_button("Bring everyone back", icon=viser.Icon.USERS_GROUP)
             ui["exercises"] = gui.add_html("")
-            labels = tuple(self.view.tabs._tab_labels)
+            labels = vp.tab_labels(self.view.tabs)
             ui["tab"] = gui.add_dropdown("Show the hall this tab", labels, initial_value=labels[0])
 
         def bring(_: viser.GuiEvent) -> None:
@@ -441,12 +441,11 @@ class Lecture(Generic[View]):
     def _explore(self, client_id: int, member: Member) -> bool:
         client = member.client
         gui = client.gui
-        before = set(gui._container_handle_from_uuid["root"]._children) | set(gui._panel_handle_from_uuid)
+        before = set(vp.top_level(gui))
         view = None
         try:
             view = self._build(client, self.view)
-            after = list(gui._container_handle_from_uuid["root"]._children.items())
-            after += list(gui._panel_handle_from_uuid.items())
+            after = list(vp.top_level(gui).items())
             roots = [handle for uuid, handle in after if uuid not in before]
             pick = self.view.lessons.gui_pick.value
             if view.lessons.gui_pick.value != pick:
@@ -521,7 +520,7 @@ class Lecture(Generic[View]):
         def enable() -> None:
             with self._lock:
                 here = self._members.get(member.client.client_id) is member
-            if here and not button._impl.removed:
+            if here and not vp.handle_state(button).removed:
                 button.disabled = False
 
         timer = threading.Timer(EXPLORE_AGAIN, enable)
@@ -543,17 +542,14 @@ class Lecture(Generic[View]):
         loses the open tab falls back to the first one left. So the group is sent with only the wanted
         tab, and then whole again: the wanted tab stays open. The handle's own props never change."""
         tabs = self.view.tabs
-        labels = tuple(tabs._tab_labels)
+        labels = vp.tab_labels(tabs)
         if label not in labels:
             return
-        i = labels.index(label)
-        ws = self.app.server._websock_server
-        uuid = tabs._impl.uuid
-        keys = ("_tab_labels", "_tab_icons_html", "_tab_container_ids")
+        ws = vp.websocket_server(self.app.server)
         with self._tab_lock:  # one choice at a time
-            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: (getattr(tabs, k)[i],) for k in keys}))
+            ws.queue_message(vp.tab_group_update(tabs, only=labels.index(label)))
             time.sleep(TAB_FALLBACK)
-            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(tabs, k)) for k in keys}))
+            ws.queue_message(vp.tab_group_update(tabs))
 
     def bring_everyone_back(self) -> int:
         """Every explorer back to following (one whose view is still being built too); how many came back."""
@@ -563,9 +559,8 @@ class Lecture(Generic[View]):
 
     def _show_lecture(self, member: Member, shown: bool) -> None:
         """Show or hide the lecture's own panels for this client only, and its banner's buttons."""
-        conn = member.client._websock_connection
         for handle in self.lecture_roots():
-            conn.queue_message(_messages.GuiUpdateMessage(handle._impl.uuid, {"visible": shown}))
+            vp.queue_to(member.client, vp.GuiUpdateMessage(vp.handle_state(handle).uuid, {"visible": shown}))
         ui = member.ui
         if "banner" in ui:
             ui["banner"].content = _banner_html(shown)
@@ -579,7 +574,7 @@ class Lecture(Generic[View]):
     # -- the broadcast's controls stay disabled for followers -------------------------------------------
 
     def _hook_broadcast(self) -> None:
-        ws = self.app.server._websock_server
+        ws = vp.websocket_server(self.app.server)
         queue = ws.queue_message
 
         def queue_and_disable(message: Any) -> None:
@@ -596,7 +591,7 @@ class Lecture(Generic[View]):
     @staticmethod
     def _enabled_input(message: Any) -> str | None:
         """The uuid of a lecture input this broadcast message creates or enables, if it does."""
-        if isinstance(message, _messages.GuiUpdateMessage):
+        if isinstance(message, vp.GuiUpdateMessage):
             return message.uuid if message.updates.get("disabled") is False else None
         uuid = getattr(message, "uuid", None)
         props = getattr(message, "props", None)

@@ -20,6 +20,8 @@ from collections.abc import Callable
 import viser
 from websockets.protocol import State
 
+from .serving import viser_private as vp
+
 log = logging.getLogger(__name__)
 BUILDS_PER_ADDRESS = 2  # views built at once for one address (a student opens one tab, a lab room one each)
 
@@ -30,9 +32,9 @@ class ClientGone(Exception):
 
 def connected(server: viser.ViserServer, client: viser.ClientHandle) -> bool:
     """Whether ``client``'s websocket is still open (False as soon as the server has read its close)."""
-    if client._websock_connection.get_message_buffer().done:
+    if vp.client_gone(client):
         return False
-    connection = server._websock_server._live_connections.get(client.client_id)
+    connection = vp.live_websocket(server, client.client_id)
     return connection is not None and connection.state is State.OPEN
 
 

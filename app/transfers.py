@@ -34,8 +34,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import viser
-from viser import _messages
 
+from .serving import viser_private as vp
 from .uploads import notice_for
 
 UPLOAD_IDLE_S = 30.0  # s without a part after which an upload is dropped (a page sends a part in ms)
@@ -101,7 +101,7 @@ class Transfers:
         self,
         client_id: int,
         address: str,
-        m: _messages.FileTransferStartUpload,
+        m: vp.FileTransferStartUpload,
         api: viser.GuiApi,
         max_bytes: int,
     ) -> str | None:
@@ -155,7 +155,7 @@ class Transfers:
         self._end_on_page(client_id, m.source_component_uuid, m.transfer_uuid, size)
         return why
 
-    def part(self, client_id: int, m: _messages.FileTransferPart) -> str | None:
+    def part(self, client_id: int, m: vp.FileTransferPart) -> str | None:
         """Why this part must not reach viser (None: it may, and it is counted)."""
         with self._lock:
             t = self._open.get(m.transfer_uuid)
@@ -182,7 +182,7 @@ class Transfers:
 
     # -- what the server sends ----------------------------------------------------------------------
 
-    def route(self, message: _messages.FileTransferPartAck) -> None:
+    def route(self, message: vp.FileTransferPartAck) -> None:
         """An acknowledgement to the transfer's sender only; the last one first hides viser's toast."""
         with self._lock:
             t = self._open.get(message.transfer_uuid)
@@ -192,7 +192,7 @@ class Transfers:
         if t is None:
             return  # of a transfer dropped or never let in: nobody is told its id
         if last:
-            self.send(t.client_id, _messages.RemoveNotificationMessage(toast_id(message.transfer_uuid)))
+            self.send(t.client_id, vp.RemoveNotificationMessage(toast_id(message.transfer_uuid)))
         self.send(t.client_id, message)
 
     # -- stalls ------------------------------------------------------------------------------------
@@ -215,7 +215,7 @@ class Transfers:
                 return
             del self._open[transfer_uuid]
             self.stalled += 1
-        t.api._current_file_upload_states.pop(transfer_uuid, None)  # viser's parts: freed
+        vp.upload_states(t.api).pop(transfer_uuid, None)  # viser's parts: freed
         self._tell(
             t.api, t.button,
             f"⚠️ {t.filename[:80]} stopped arriving ({len(t.received)} of {t.part_count} parts in "
@@ -232,5 +232,5 @@ class Transfers:
 
     def _end_on_page(self, client_id: int, button: str, transfer_uuid: str, size: int) -> None:
         """The page's upload finished as far as its button knows (usable again), its toast hidden."""
-        self.send(client_id, _messages.RemoveNotificationMessage(toast_id(transfer_uuid)))
-        self.send(client_id, _messages.FileTransferPartAck(button, transfer_uuid, size, size))
+        self.send(client_id, vp.RemoveNotificationMessage(toast_id(transfer_uuid)))
+        self.send(client_id, vp.FileTransferPartAck(button, transfer_uuid, size, size))

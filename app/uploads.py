@@ -17,7 +17,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import viser
-from viser import _messages
+
+from .serving import viser_private as vp
 
 BUTTONS = "_idm2r_upload_buttons"  # on a GuiApi: button uuid -> its Limit
 
@@ -51,9 +52,9 @@ def limit_upload(
 
     Returns the guard's release: call it when the button's view closes while its client stays (the
     guard's handlers hold the view until then)."""
-    uuid = button._impl.uuid
-    states = gui._current_file_upload_states
-    interface = gui._websock_interface
+    uuid = vp.handle_state(button).uuid
+    states = vp.upload_states(gui)
+    interface = vp.gui_interface(gui)
     buttons: dict[str, Limit] = gui.__dict__.setdefault(BUTTONS, {})
     buttons[uuid] = Limit(max_bytes, notice)
 
@@ -63,12 +64,12 @@ def limit_upload(
             "Nothing was loaded."
         )
 
-    def on_start(_client: object, message: _messages.FileTransferStartUpload) -> None:
+    def on_start(_client: object, message: vp.FileTransferStartUpload) -> None:
         if message.source_component_uuid == uuid and message.size_bytes > max_bytes:
             states.pop(message.transfer_uuid, None)
             refused(message.filename, int(message.size_bytes))
 
-    def on_part(_client: object, message: _messages.FileTransferPart) -> None:
+    def on_part(_client: object, message: vp.FileTransferPart) -> None:
         state = states.get(message.transfer_uuid)
         # A client that declared less than it sends: dropped as soon as the bytes pass the limit.
         if (
@@ -79,15 +80,15 @@ def limit_upload(
             states.pop(message.transfer_uuid, None)
             refused(state["filename"], int(state["transferred_bytes"]))
 
-    interface.register_handler(_messages.FileTransferStartUpload, on_start)
-    interface.register_handler(_messages.FileTransferPart, on_part)
+    interface.register_handler(vp.FileTransferStartUpload, on_start)
+    interface.register_handler(vp.FileTransferPart, on_part)
 
     def release() -> None:
         buttons.pop(uuid, None)
-        handlers = interface._incoming_handlers
-        if on_start in handlers.get(_messages.FileTransferStartUpload, []):
-            interface.unregister_handler(_messages.FileTransferStartUpload, on_start)
-        if on_part in handlers.get(_messages.FileTransferPart, []):
-            interface.unregister_handler(_messages.FileTransferPart, on_part)
+        handlers = vp.handlers(interface)
+        if on_start in handlers.get(vp.FileTransferStartUpload, []):
+            interface.unregister_handler(vp.FileTransferStartUpload, on_start)
+        if on_part in handlers.get(vp.FileTransferPart, []):
+            interface.unregister_handler(vp.FileTransferPart, on_part)
 
     return release

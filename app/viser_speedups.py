@@ -16,10 +16,11 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-from viser import _assignable_props_api as props_api
+
+from .serving import viser_private as vp
 
 F16, F32, F64, U8 = (npt.NDArray[t] for t in (np.float16, np.float32, np.float64, np.uint8))
-ORIGINAL = props_api.AssignablePropsBase._cast_value_recursive
+ORIGINAL = vp.VISER_CAST_VALUE
 
 
 def cast_value_recursive(self: Any, hint: Any, value: Any, prop_name: str) -> Any:
@@ -31,7 +32,7 @@ def cast_value_recursive(self: Any, hint: Any, value: Any, prop_name: str) -> An
     elif hint == F64:
         return np.asarray(value).astype(np.float64)
     elif hint == U8 and "color" in prop_name:
-        return props_api.colors_to_uint8(value)
+        return vp.colors_to_uint8(value)
     if isinstance(value, np.ndarray):
         return value
     if (
@@ -49,4 +50,4 @@ def cast_value_recursive(self: Any, hint: Any, value: Any, prop_name: str) -> An
 
 def install() -> None:
     """Use :func:`cast_value_recursive` for every handle of the process (idempotent)."""
-    props_api.AssignablePropsBase._cast_value_recursive = cast_value_recursive  # type: ignore[method-assign]
+    vp.replace_cast_value(cast_value_recursive)
