@@ -9,7 +9,7 @@ import sys
 import threading
 import warnings
 
-from .jobs import default_workers  # light: worker processes import this module again
+from .serving.jobs import default_workers  # light: worker processes import this module again
 
 CLOSED_CONNECTION = r"Queued a \w+ on a closed connection"  # viser's words
 
@@ -88,7 +88,10 @@ def addresses(host: str, port: int, token: str) -> tuple[str, str]:
     shown = lan_address() if host in ("0.0.0.0", "::") else host
     shown = f"[{shown}]" if ":" in shown else shown
     base = f"http://{shown}:{port}"
-    return f"{base}/", f"{base}/teach/{token}"  # the page there connects to its own path (app.http_headers)
+    return (
+        f"{base}/",
+        f"{base}/teach/{token}",
+    )  # the page there connects to its own path (app.serving.http_headers)
 
 
 def main(argv: list[str] | None = None) -> int:

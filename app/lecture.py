@@ -3,7 +3,7 @@
 The lecture is one ``ArmView`` on ``server.gui`` / ``server.scene``: viser sends each of its changes to
 every client, one render whatever the hall's size. The teacher is the client whose websocket path carries
 the secret token (``/teach/<token>``: the page served there connects to its own path,
-``app.http_headers``); any other client follows.
+``app.serving.http_headers``); any other client follows.
 A follower's controls are disabled for that client only (``GuiUpdateMessage`` with ``disabled`` sent to
 it alone, after the broadcast that created them has reached it), and the gate refuses whatever a
 non-teacher sends to a lecture handle: the page's look is a courtesy, the gate is the guard.
@@ -33,18 +33,18 @@ import viser
 
 import lessons
 
-from .broadcast import share_encodings
-from .presence import ClientGone
 from .safe_text import Notice, text_html
 from .serving import viser_private as vp
+from .serving.broadcast import share_encodings
+from .serving.http_headers import TEACH_PATH
+from .serving.presence import ClientGone
 
 if TYPE_CHECKING:
-    from .ingress import Gate
     from .panels.lessons import LessonPanel
+    from .serving.ingress import Gate
     from .session import Session
 
 log = logging.getLogger(__name__)
-TEACH_PATH = "/teach/"
 MIN_TOKEN = 16  # characters: secrets.token_urlsafe(24) gives 32
 NOT_STARTED = "The lecture has not started (the teacher is not connected)."
 PAUSED = "The lecture is paused (the teacher is not connected)."

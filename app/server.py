@@ -5,8 +5,9 @@ its own ``Session``: a student's sliders move only their arm; leaving frees both
 built once on ``server.gui`` / ``server.scene``, which viser mirrors to every client: the lecture screen
 and every student's device show and control the same arm.
 
-Every message of every client is checked before viser acts on it (``app.ingress``); heavy work runs in
-the job runner's worker processes, queued and limited per client (``app.jobs``). viser runs the connect
+Every message of every client is checked before viser acts on it (``app.serving.ingress``); heavy work
+runs in the job runner's worker processes, queued and limited per client (``app.serving.jobs``). viser
+runs the connect
 and disconnect callbacks of a client in its thread pool, so a tab that closes while its view is being
 built sees its disconnect handled first: ``Views`` keeps the order straight, and that view is closed
 as soon as it is built.
@@ -26,10 +27,7 @@ import viser
 
 import lessons
 
-from . import callback_pool, http_headers, ingress, mathfont, memory, viser_speedups
-from .busy import Busy
-from .first_paint import send_then_hold_the_rest
-from .jobs import JobRunner, Owner
+from . import mathfont
 from .lecture import Lecture, token_refusal
 from .panels.control import ControlPanel
 from .panels.control import warm as warm_control
@@ -44,8 +42,12 @@ from .panels.presets import PresetPanel
 from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
 from .panels.scene import ArmScene
 from .panels.torques import TorquePanel
-from .presence import Builds, ClientGone, connected
 from .readout import PARTS, Readout, read
+from .serving import callback_pool, http_headers, ingress, memory, viser_speedups
+from .serving.busy import Busy
+from .serving.first_paint import send_then_hold_the_rest
+from .serving.jobs import JobRunner, Owner
+from .serving.presence import Builds, ClientGone, connected
 from .session import Session
 from .state import ArmState
 from .theme import PRESENTATION_CSS
@@ -60,7 +62,7 @@ SIDE_TAB_EVERY = 0.25
 # costs the server 2.5-4.5 ms, so a tab playing at 4 passes a second would take ~15 ms of a core each
 # second for tabs that are most often hidden (the page's own cost of them was not measurable).
 SIDE_TAB_PLAYING_EVERY = 1.0
-# ... and as slowly while the server is busy (``app.busy``: above 60% of a core), whoever plays.
+# ... and as slowly while the server is busy (``app.serving.busy``: above 60% of a core), whoever plays.
 SIDE_TAB_BUSY_EVERY = 1.0
 # The equations' values follow a player at 10 frames a second (the torque table and the arm at the
 # player's rate): nobody reads numbers that change 40 times a second, and their three HTML cells cost a
@@ -119,7 +121,7 @@ class ArmView:
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session)
         # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
-        # painted them, app.first_paint): a browser without a GPU takes most of a second to mount the
+        # painted them, app.serving.first_paint): a browser without a GPU takes most of a second to mount the
         # 3D scene and the labs, and the page is usable meanwhile.
         self._stage(still)
         first = read(session.state)

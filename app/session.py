@@ -79,7 +79,7 @@ class Session:
         render's messages back until its end: one wake-up of viser's event loop per render instead of
         one per message (dozens), and the page gets every number of one state in one window.
         ``slowest()``: the interval (s) the renderers subscribed with ``sheds`` follow at least, now
-        (1 s while the server is busy: ``app.busy``; 0 otherwise)."""
+        (1 s while the server is busy: ``app.serving.busy``; 0 otherwise)."""
         self._cond = threading.Condition()
         self._state = state or ArmState()
         self._version = 1

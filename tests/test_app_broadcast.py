@@ -10,8 +10,8 @@ import zstandard
 from viser import _messages
 from viser.infra._async_message_buffer import AsyncMessageBuffer
 
-from app import broadcast
 from app.bench.viser_client import decode_window
+from app.serving import broadcast
 from tests.aio import run_async
 
 

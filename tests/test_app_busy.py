@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from app.busy import Busy
+from app.serving.busy import Busy
 from tests.waiting import until
 
 

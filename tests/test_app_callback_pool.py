@@ -12,7 +12,7 @@ from concurrent.futures import wait
 import pytest
 import viser
 
-from app.callback_pool import IdleExitPool
+from app.serving.callback_pool import IdleExitPool
 from tests.waiting import until
 
 
@@ -221,7 +221,7 @@ def test_a_tab_that_took_viser_s_own_pool_before_the_install_is_served_by_the_ne
     moment keeps viser's own pool in its APIs (its callbacks then failed, "cannot schedule new futures
     after shutdown", and its sliders were dead). What it submits runs in the installed pool."""
     from app.bench.chromium import free_port
-    from app.callback_pool import install
+    from app.serving.callback_pool import install
 
     server = viser.ViserServer(port=free_port(), verbose=False)
     try:

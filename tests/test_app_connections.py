@@ -11,9 +11,9 @@ import time
 import pytest
 import viser
 
-from app import callback_pool
 from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views
+from app.serving import callback_pool
 from app.session import Session
 from tests.aio import run_async
 from tests.waiting import until

@@ -1,5 +1,5 @@
 """The numbers and sliders reach a new tab before a capture request that holds the rest back in the page
-until it has painted them (app.first_paint); the page's answer is let in, a crafted big one is not."""
+until it has painted them (app.serving.first_paint); the page's answer is let in, a crafted big one is not."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from app.bench.load import HEAVY_BUTTONS, TORQUE_TABLE
 from app.bench.viser_client import ViserClient
-from app.first_paint import MAX_ANSWER_BYTES
+from app.serving.first_paint import MAX_ANSWER_BYTES
 from tests.aio import run_async
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")

@@ -19,10 +19,10 @@ import websockets.asyncio.server as ws_server
 import zstandard
 from websockets.sync.client import connect
 
-from app import http_headers
 from app.bench.chromium import free_port
 from app.bench.load import ready_client
 from app.server import start
+from app.serving import http_headers
 from tests.aio import run_async
 from tests.waiting import until
 

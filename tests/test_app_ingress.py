@@ -223,7 +223,7 @@ def gui(served):
     ],
 )
 def test_each_kind_of_input_is_checked_against_its_own_props(gui, make, good, bad):
-    from app.ingress import update_refusal
+    from app.serving.ingress import update_refusal
 
     handle = make(gui)
     try:
@@ -241,7 +241,7 @@ def test_each_kind_of_input_is_checked_against_its_own_props(gui, make, good, ba
 def test_a_hidden_control_is_refused_like_a_disabled_one_itself_or_in_a_hidden_folder_or_tab_group(gui):
     """A page shows no hidden control, so nobody clicks it; a script may ("Back to the lecture" while
     following): refused, whether the control, its folder, or the tab group of its tab is hidden."""
-    from app.ingress import update_refusal
+    from app.serving.ingress import update_refusal
 
     folder = gui.add_folder("outer")
     with folder:
@@ -266,7 +266,7 @@ def test_a_hidden_control_is_refused_like_a_disabled_one_itself_or_in_a_hidden_f
 
 
 def test_an_upload_as_the_page_sends_it_arrives_and_crafted_ones_do_not(served):
-    from app.ingress import UPLOAD_CHUNK
+    from app.serving.ingress import UPLOAD_CHUNK
 
     async def start(client, uuid: str, transfer: str, size: int, parts: int) -> None:
         await client.send_raw({
@@ -314,7 +314,7 @@ def test_the_tabs_of_one_ipv6_network_count_as_one_address():
     phone would be 200 addresses, each with its own connections and its own share of the uploads."""
     import ipaddress
 
-    from app.ingress import network_of
+    from app.serving.ingress import network_of
 
     one = [f"2001:db8:1:2:{i:x}::{i + 1:x}" for i in range(200)]
     assert {network_of(a) for a in one} == {network_of("2001:db8:1:2::1")}

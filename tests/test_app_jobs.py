@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from app.jobs import JobRefused, JobRunner
+from app.serving.jobs import JobRefused, JobRunner
 from tests.waiting import until
 
 

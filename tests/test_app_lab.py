@@ -11,9 +11,9 @@ import time
 import numpy as np
 import pytest
 
-from app.jobs import JobRunner
 from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
 from app.panels.lab_work import lab_job
+from app.serving.jobs import JobRunner
 from dynamics.identification import run
 
 

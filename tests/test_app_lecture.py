@@ -17,9 +17,9 @@ from app.bench import viser_client
 from app.bench.chromium import free_port
 from app.bench.load import THETA1, TORQUE_TABLE, ready_client
 from app.bench.viser_client import ViserClient
-from app.broadcast import share_encodings
 from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
 from app.server import ArmView, start
+from app.serving.broadcast import share_encodings
 from app.session import Session
 from tests.aio import run_async
 from tests.waiting import eventually

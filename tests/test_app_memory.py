@@ -8,8 +8,8 @@ import time
 
 import pytest
 
-from app import memory
 from app.bench.viser_client import ViserClient
+from app.serving import memory
 from tests.aio import run_async
 
 

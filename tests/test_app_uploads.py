@@ -15,9 +15,9 @@ from app.bench.chromium import free_port
 from app.bench.load import ready_client
 from app.bench.uploads import send_part, start_upload
 from app.bench.viser_client import ViserClient
-from app.ingress import UPLOAD_CHUNK, Limits
 from app.server import start
-from app.transfers import toast_id
+from app.serving.ingress import UPLOAD_CHUNK, Limits
+from app.serving.transfers import toast_id
 from dynamics.identification import csv_text, make_trajectory, measure, sample_times
 from dynamics.identification.pipeline import LabConfig
 from tests.aio import run_async
@@ -337,7 +337,7 @@ def test_the_readme_states_the_servers_own_upload_settings():
     """The README's 30 s and 100 MB are the constants the server uses, not figures typed apart."""
     from pathlib import Path
 
-    from app.transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S
+    from app.serving.transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S
 
     readme = " ".join((Path(__file__).resolve().parents[1] / "README.md").read_text().split())
     assert f"stops arriving for {UPLOAD_IDLE_S:g} s is dropped" in readme

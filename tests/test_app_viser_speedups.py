@@ -12,7 +12,7 @@ import pytest
 from viser import _assignable_props_api as props_api
 from viser import _messages
 
-from app import viser_speedups
+from app.serving import viser_speedups
 
 VALUES = [
     None, True, 3, 2.5, "text <b>", (1.0, 2.0, 3.0), (1, 2), ((1.0, 2.0), (3.0, 4.0)),

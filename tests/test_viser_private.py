@@ -25,9 +25,9 @@ import viser
 from viser import _assignable_props_api
 from viser.infra import WebsockClientConnection, WebsockServer, _infra
 
-from app import broadcast, viser_speedups
 from app.bench.chromium import free_port
 from app.bench.viser_client import ViserClient
+from app.serving import broadcast, viser_speedups
 from app.serving import viser_private as vp
 from tests.aio import run_async
 from tests.waiting import eventually, until

@@ -65,7 +65,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .. import callback_pool, memory
+from ..serving import callback_pool, memory
 from .chromium import free_port
 from .viser_client import GuiElement, ViserClient
 

@@ -5,7 +5,7 @@ readout, the panels' renders and viser's messages, so the figure that says how m
 laptop serves is the server's time per change. Here the shared view of ``python -m app --shared`` (no
 client connected, so viser's sending is left out) renders a run of θ1 changes, each panel alone and
 then the passes as the session runs them (the primary pass at every change; the side tabs, Newton–Euler
-and Properties, at most 4 times a second). Then what ``app.viser_speedups`` saves: the property
+and Properties, at most 4 times a second). Then what ``app.serving.viser_speedups`` saves: the property
 assignments each pass makes, and one cast timed with viser's code and with ours (small and exact,
 where two passes timed on a shared machine differ by more than it).
 
@@ -26,9 +26,9 @@ from typing import Any
 
 from viser import _assignable_props_api as props_api
 
-from .. import viser_speedups
 from ..readout import Readout
 from ..server import start
+from ..serving import viser_speedups
 from ..session import checked_read
 from ..state import ArmState
 from .chromium import free_port
@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"  the primary pass {median(passes['primary']):.3f}, the side tabs' {median(passes['side']):.3f}"
         )
-        print("viser's property cast, with its code and with ours (app.viser_speedups):")
+        print("viser's property cast, with its code and with ours (app.serving.viser_speedups):")
         counted = states[:COUNTED]
         for name, renders in (("primary", primary), ("side tabs", side)):
             hints = Counter(casts_per_pass(renders, counted))

@@ -3,7 +3,7 @@
 - ``stalled``: ``--shared``; ``--clients`` clients each start a 5 MB upload to the lab's button, send 9
   of its 10 parts and stall. Printed: how many starts the server kept, the bytes of parts viser holds
   and the server's RSS while they stall, then again ``--wait`` s later (the server drops a stalled
-  upload after ``app.transfers.UPLOAD_IDLE_S``), and after the clients have left; and meanwhile what
+  upload after ``app.serving.transfers.UPLOAD_IDLE_S``), and after the clients have left; and meanwhile what
   that one address holds of the server's uploads, and whether a 5 MB upload from another address
   (127.0.0.2) is taken.
 - ``hijack``: ``--lecture``; the teacher uploads a recording in two parts; a follower that has the
@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from app.ingress import UPLOAD_CHUNK
+from app.serving.ingress import UPLOAD_CHUNK
 
 from .chromium import free_port
 from .viser_client import ViserClient

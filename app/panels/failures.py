@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..jobs import JobRefused
+from ..serving.jobs import JobRefused
 
 log = logging.getLogger(__name__)
 # The packages whose messages are written for students (app/, dynamics/, lessons/ of this project).

@@ -2,7 +2,7 @@
 
 Every step is ``dynamics.identification``'s; this panel gathers the knobs into a ``LabConfig`` and
 hands the work (seconds of CPU: the optimiser, the pipeline, a Monte Carlo) to the server's job runner
-(``app.jobs``), which runs it in a worker process (``lab_work``), queues it behind other students' and
+(``app.serving.jobs``), which runs it in a worker process (``lab_work``), queues it behind other students' and
 reports progress. The panel shows the place in line, the progress bar and the results: the trajectory and
 its condition number, true vs estimated q̇/q̈, the table of estimates, the base parameters, the
 validation and the downloads. A bad knob is explained and nothing runs; a failed job says why and leaves
@@ -42,8 +42,8 @@ from dynamics.identification.truth import TrueModel
 from dynamics.identification.validation import Validation
 
 from ..inputs import parse_number
-from ..jobs import Job, JobRefused, Owner
 from ..safe_text import Notice, text_html
+from ..serving.jobs import Job, JobRefused, Owner
 from ..theme import (
     ESTIMATE_COLOR,
     JOINT_COLORS,

@@ -1,4 +1,5 @@
-"""The lab's heavy work, as jobs for ``app.jobs``: the functions a worker process runs, and what they return.
+"""The lab's heavy work, as jobs for ``app.serving.jobs``: the functions a worker process runs, and
+what they return.
 
 Kept apart from the panels so that a worker imports only ``dynamics`` (not viser, not the other panels):
 a panel submits :func:`lab_job` or :func:`recording_job` with plain, picklable arguments; the worker
@@ -39,7 +40,7 @@ from dynamics.identification.recording import (
 from dynamics.identification.trajectory import binding_limits
 from dynamics.identification.validation import Validation
 
-from ..jobs import Progress
+from ..serving.jobs import Progress
 
 PLOT_POINTS = 400
 LabJob = Literal["design", "run", "monte_carlo", "compare"]

@@ -114,7 +114,8 @@ class LessonPanel:
         """Load this browser's saved progress: untrusted (any type, any size, any depth), so checked;
         what cannot be read is left out and the student is told."""
         try:
-            # No deadline: the page answers once it has mounted the rest of the view (app.first_paint),
+            # No deadline: the page answers once it has mounted the rest of the view
+            # (app.serving.first_paint),
             # which a tab opened in the background does only when first shown; a page that leaves
             # raises at once. Giving up would later save fresh progress over the stored one.
             text = self._storage.get_item(STORAGE_KEY, timeout=None) if self._storage else None

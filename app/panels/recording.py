@@ -25,8 +25,8 @@ from dynamics.identification.validation import Validation
 
 from ..inputs import parse_number
 from ..safe_text import Notice, text_html
+from ..serving.uploads import limit_upload
 from ..theme import MEASURED_COLOR, PREDICTED_COLOR, WARNING_COLOR
-from ..uploads import limit_upload
 from .lab_work import RecordingOutcome, recording_job
 
 UPLOAD_BYTES = 5_000_000  # what one upload may be: minutes of data at 1 kHz

@@ -1,9 +1,10 @@
 """The one door to viser's private internals: every private name of viser the app uses, by name.
 
 viser 1.1.1 offers no hook for what a classroom server must do: check every incoming message before
-viser acts on it (``app.ingress``), refuse an upload before its bytes are kept (``app.uploads``), encode
-a broadcast once for a hundred pages (``app.broadcast``), send one page a message of its own
-(``app.first_paint``, the lecture). So the app reaches into viser, here and nowhere else
+viser acts on it (``app.serving.ingress``), refuse an upload before its bytes are kept
+(``app.serving.uploads``), encode
+a broadcast once for a hundred pages (``app.serving.broadcast``), send one page a message of its own
+(``app.serving.first_paint``, the lecture). So the app reaches into viser, here and nowhere else
 (``tests/test_viser_private.py`` scans the rest of ``app`` for a private name of viser, and checks every
 name and signature used here against the installed viser). These are the private names of one viser
 release: on any other, importing this module raises :class:`ViserVersionError`, and the server, whose
@@ -11,7 +12,8 @@ message gate stands on them, does not start (a gate that silently fails open is 
 
 The small upstream changes that would let each use go (see the report of issue 27):
 - an incoming-message filter hook on ``WebsockServer`` (a callable given each raw message and its client,
-  returning whether to pass it on): ``live_websocket``, ``decode``, the wrapped ``recv`` of ``app.ingress``;
+  returning whether to pass it on): ``live_websocket``, ``decode``, the wrapped ``recv`` of
+  ``app.serving.ingress``;
 - ``disabled``/``visible`` per client (``ClientHandle.gui.set_prop(handle, ...)``): ``queue_to`` and
   ``gui_update`` in the lecture, ``handle_state``'s props read by the gate;
 - ``max_bytes=`` on ``add_upload_button`` (checked on the declared size and the parts received):

@@ -47,7 +47,7 @@ def ensure_chromium() -> str:
     return found
 
 
-# Every Content-Security-Policy violation of any page of any test (app.http_headers): the page's own
+# Every Content-Security-Policy violation of any page of any test (app.serving.http_headers): the page's own
 # event (its frames included) and Chromium's log, which alone reports those of the page's workers.
 VIOLATIONS: list[str] = []
 REPORT_VIOLATIONS = """document.addEventListener('securitypolicyviolation', (e) => window.__policyViolated(

@@ -1,5 +1,6 @@
 """A link to the classroom's server that names another server's websocket runs nothing of that server in
-the classroom's origin (issue 28, item 5; app.http_headers), and the page still works under its policy.
+the classroom's origin (issue 28, item 5; app.serving.http_headers), and the page still works under its
+policy.
 
 The other server is a plain viser server in a process of its own (none of this app in it) whose page
 holds an ``<iframe srcdoc>`` with a script that writes a marker into ``localStorage`` and into the top
@@ -18,7 +19,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import http_headers
+from app.serving import http_headers
 from app.theme import torque
 from dynamics import Params, idm
 from tests.waiting import until

@@ -48,9 +48,9 @@ import zstandard
 from websockets.datastructures import Headers
 from websockets.http11 import Request, Response
 
-from .lecture import TEACH_PATH
-from .serving import viser_private as vp
+from . import viser_private as vp
 
+TEACH_PATH = "/teach/"  # the lecture's pages: /teach/<token> (app.lecture); their own websocket path
 CLIENT_INDEX = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
 # viser 1.1.1's loader (index.html): the client's CSS and JS, zstd-compressed, in a base-88 attribute.
 PACKED = re.compile(r'<script data-p="([^"]*)" data-ss="(\d+)" data-cs="(\d+)">(.*?)</script>', re.S)

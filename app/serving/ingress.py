@@ -14,14 +14,14 @@ message passes here first, whichever panel it is for:
   one), a choice among ``options``, text of at most ``Limits.max_text`` characters, a button's
   ``True``. viser itself would set any attribute named in the message;
 - numbers in a camera message are finite; a localStorage answer is text; a capture's answer (the page
-  answers ``app.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
+  answers ``app.serving.first_paint``'s; nothing awaits it and viser drops it) is at most a few kilobytes;
 - an upload is for an upload button the page shows (not disabled), of a declared size within
   ``Limits.max_upload_bytes`` in parts of the page's size, one at a time per client, at most
   ``Limits.upload_address_bytes`` open from one address (a button's own, smaller limit is
-  ``app.uploads``'; these and the server's budget are ``app.transfers``');
+  ``app.serving.uploads``'; these and the server's budget are ``app.serving.transfers``');
 - one address (an IPv6 address's whole /64: :func:`network_of`) has at most
   ``Limits.max_connections_per_address`` tabs open (a script opening
-  thousands is closed with 1013); its views are built a few at a time (``app.presence``);
+  thousands is closed with 1013); its views are built a few at a time (``app.serving.presence``);
 - each client has a rate (token buckets, one for inputs, one for the camera): beyond it, its messages
   wait, so one client flooding the server slows only itself; messages beyond ``max_message_bytes`` close
   its connection (websockets' own limit, lowered from viser's 50 MB);
@@ -49,8 +49,8 @@ from urllib.parse import urlsplit
 import msgspec.msgpack
 import viser
 
+from . import viser_private as vp
 from .first_paint import MAX_ANSWER_BYTES
-from .serving import viser_private as vp
 from .transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
 from .uploads import limit_of
 
@@ -60,7 +60,7 @@ log = logging.getLogger(__name__)
 CAMERA = "ViewerCameraMessage"
 GUI_UPDATE = "GuiUpdateMessage"
 STORAGE_ANSWER = "LocalStorageGetItemResponseMessage"
-RENDER_ANSWER = "GetRenderResponseMessage"  # the page's answer to app.first_paint's capture
+RENDER_ANSWER = "GetRenderResponseMessage"  # the page's answer to app.serving.first_paint's capture
 UPLOAD_START, UPLOAD_PART = "FileTransferStartUpload", "FileTransferPart"
 ALLOWED = frozenset({CAMERA, GUI_UPDATE, STORAGE_ANSWER, RENDER_ANSWER, UPLOAD_START, UPLOAD_PART})
 UPLOAD_CHUNK = 512 * 1024  # what the page sends an upload in (viser 1.1.1's client)

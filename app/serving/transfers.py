@@ -4,7 +4,7 @@ viser 1.1.1 keeps an upload's parts in memory until the last one arrives, takes 
 id it knows whoever sends it, and acknowledges each part on the GUI the button belongs to: for a button
 of the server-wide GUI (``--shared``, ``--lecture``) that is every client, each told the transfer's id.
 A follower could then send parts for the teacher's id before the teacher did, and the lab would read the
-follower's bytes. So ``app.ingress`` asks this record about every upload message before viser sees it:
+follower's bytes. So ``app.serving.ingress`` asks this record about every upload message before viser sees it:
 
 - a start is recorded with its sender, button, declared size and part count (a second start with an id
   already under way is refused: viser would hand the transfer to the new sender);
@@ -35,7 +35,7 @@ from typing import Any
 
 import viser
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 from .uploads import notice_for
 
 UPLOAD_IDLE_S = 30.0  # s without a part after which an upload is dropped (a page sends a part in ms)

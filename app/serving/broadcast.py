@@ -28,7 +28,7 @@ import msgspec.msgpack
 import viser
 import zstandard
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 
 CACHED_WINDOWS = 32  # the last windows encoded; a client more than that behind encodes its own
 # Turns of the event loop a follower's producer waits before sending a window: the producers woken by

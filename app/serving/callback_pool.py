@@ -33,7 +33,7 @@ from typing import Any
 
 import viser
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 
 log = logging.getLogger(__name__)
 IDLE_SECONDS = 5.0  # a burst (a hall connecting, a class moving sliders) reuses threads; a lull frees them

@@ -11,7 +11,7 @@ does one frame after applying what came before the request (viser 1.1.1,
 the two batches makes the page paint the first before it mounts the rest: the server waits for
 nothing, and no delay is tuned to a machine (a fast page captures a frame sooner). The page answers
 with a few hundred bytes of JPEG that nobody awaits; the gate lets that answer in
-(``app.ingress``) and viser, with no handler for it, drops it. A page opened in a background tab
+(``app.serving.ingress``) and viser, with no handler for it, drops it. A page opened in a background tab
 captures when it is first shown, and mounts the rest then.
 """
 
@@ -21,7 +21,7 @@ import secrets
 
 import viser
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 
 SIDE = 8  # pixels of the capture: the smallest a JPEG encodes at once
 MAX_ANSWER_BYTES = 16_384  # what the gate lets a capture's answer carry (an 8x8 JPEG is < 1 KB)

@@ -3,7 +3,8 @@
 viser 1.1.1 buffers every part of an upload in memory and only then calls the button's callback, so a
 check in the callback comes after the memory is spent. :func:`limit_upload` records the button's limit
 and its notice (what the button's section shows beside it) on the GUI that holds it: the server's
-message check (``app.ingress``, with ``app.transfers``) refuses a start beyond the limit and says so
+message check (``app.serving.ingress``, with ``app.serving.transfers``) refuses a start beyond the
+limit and says so
 there, before a byte is kept. Its own guard, on viser's handlers, drops a transfer for the button as
 soon as its declared size, or the bytes received so far, pass the limit (viser then ignores the rest of
 its parts and the callback never runs): the same limit where no check is installed. It reaches into
@@ -18,7 +19,7 @@ from dataclasses import dataclass
 
 import viser
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 
 BUTTONS = "_idm2r_upload_buttons"  # on a GuiApi: button uuid -> its Limit
 

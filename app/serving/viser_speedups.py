@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 
 F16, F32, F64, U8 = (npt.NDArray[t] for t in (np.float16, np.float32, np.float64, np.uint8))
 ORIGINAL = vp.VISER_CAST_VALUE

@@ -20,7 +20,7 @@ from collections.abc import Callable
 import viser
 from websockets.protocol import State
 
-from .serving import viser_private as vp
+from . import viser_private as vp
 
 log = logging.getLogger(__name__)
 BUILDS_PER_ADDRESS = 2  # views built at once for one address (a student opens one tab, a lab room one each)
