@@ -5,7 +5,7 @@ while on 8192 samples every temporary stays in the CPU cache, where an operation
 much. Why threads: numpy releases the GIL inside its loops, so chunks run on every core at once -- with
 larger chunks, because each of the kernel's numpy calls hands the GIL over, and small chunks made two
 threads slower than one. Small inputs (one state from a slider) skip both. ``DYNAMICS_THREADS=1`` turns
-the threads off. ``python -m dynamics.bench.kernels`` prints what each choice is worth on a machine.
+the threads off. ``python -m tests.benchmarks.kernels`` prints what each choice is worth on a machine.
 """
 
 from __future__ import annotations

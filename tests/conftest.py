@@ -8,9 +8,9 @@ import zlib
 import numpy as np
 import pytest
 
-from app.bench.chromium import free_port
 from app.server import ArmView, start
 from app.state import ArmState
+from tests.support.chromium import free_port
 
 
 @pytest.fixture(scope="session")

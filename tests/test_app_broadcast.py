@@ -10,9 +10,9 @@ import zstandard
 from viser import _messages
 from viser.infra._async_message_buffer import AsyncMessageBuffer
 
-from app.bench.viser_client import decode_window
 from app.serving import broadcast
-from tests.aio import run_async
+from tests.support.aio import run_async
+from tests.support.viser_client import decode_window
 
 
 class RecordingSocket:

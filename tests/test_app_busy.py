@@ -9,7 +9,7 @@ import time
 import pytest
 
 from app.serving.busy import Busy
-from tests.waiting import until
+from tests.support.waiting import until
 
 
 def test_busy_above_calm_below_and_unchanged_in_between():

@@ -13,7 +13,7 @@ import pytest
 import viser
 
 from app.serving.callback_pool import IdleExitPool
-from tests.waiting import until
+from tests.support.waiting import until
 
 
 def pool_threads(name: str) -> int:
@@ -220,8 +220,8 @@ def test_a_tab_that_took_viser_s_own_pool_before_the_install_is_served_by_the_ne
     """viser answers pages from inside ViserServer(), before install() runs: a tab connecting in that
     moment keeps viser's own pool in its APIs (its callbacks then failed, "cannot schedule new futures
     after shutdown", and its sliders were dead). What it submits runs in the installed pool."""
-    from app.bench.chromium import free_port
     from app.serving.callback_pool import install
+    from tests.support.chromium import free_port
 
     server = viser.ViserServer(port=free_port(), verbose=False)
     try:

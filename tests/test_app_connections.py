@@ -11,12 +11,12 @@ import time
 import pytest
 import viser
 
-from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views
 from app.serving import callback_pool
 from app.session import Session
-from tests.aio import run_async
-from tests.waiting import until
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import until
 
 OURS = ("session-render", "motion-player", "lessons-restore")
 

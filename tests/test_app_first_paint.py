@@ -7,10 +7,10 @@ import asyncio
 
 import pytest
 
-from app.bench.load import HEAVY_BUTTONS, TORQUE_TABLE
-from app.bench.viser_client import ViserClient
 from app.serving.first_paint import MAX_ANSWER_BYTES
-from tests.aio import run_async
+from tests.benchmarks.load import HEAVY_BUTTONS, TORQUE_TABLE
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 

@@ -19,12 +19,12 @@ import websockets.asyncio.server as ws_server
 import zstandard
 from websockets.sync.client import connect
 
-from app.bench.chromium import free_port
-from app.bench.load import ready_client
 from app.server import start
 from app.serving import http_headers
-from tests.aio import run_async
-from tests.waiting import until
+from tests.benchmarks.load import ready_client
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.waiting import until
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 TOKEN = "headers-test-token-Kq93zW"

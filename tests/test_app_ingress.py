@@ -11,9 +11,9 @@ import time
 import pytest
 import viser
 
-from app.bench.load import TORQUE_TABLE, ready_client
-from app.bench.viser_client import ViserClient
-from tests.aio import run_async
+from tests.benchmarks.load import TORQUE_TABLE, ready_client
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
 
 # Clients here leave abruptly (a closed flooder, a refused origin): viser warns when something is still
 # queued for them, and says it drops it.

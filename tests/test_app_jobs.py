@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from app.serving.jobs import JobRefused, JobRunner
-from tests.waiting import until
+from tests.support.waiting import until
 
 
 def slow_square(x: float, seconds: float, progress) -> float:
@@ -172,7 +172,7 @@ def test_no_job_worker_outlives_the_server(stop):
     import sys
     import urllib.request
 
-    from app.bench.chromium import free_port
+    from tests.support.chromium import free_port
 
     port = free_port()
     server = subprocess.Popen(
@@ -312,8 +312,8 @@ def test_a_student_can_withdraw_a_queued_job_and_the_others_move_up():
 def test_a_student_in_line_sees_their_place_and_can_leave_the_queue(served):
     """Over a real websocket: with every worker busy, the lab says the place in line and shows "Leave
     the queue"; pressing it takes the job out (it never starts) and says so."""
-    from app.bench.load import HEAVY_BUTTONS, ready_client
-    from tests.aio import run_async
+    from tests.benchmarks.load import HEAVY_BUTTONS, ready_client
+    from tests.support.aio import run_async
 
     busy = [Recorder() for _ in range(served.jobs.workers)]
 

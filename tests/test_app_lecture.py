@@ -13,16 +13,16 @@ import pytest
 
 import lessons
 from app import lecture as lecture_mod
-from app.bench import viser_client
-from app.bench.chromium import free_port
-from app.bench.load import THETA1, TORQUE_TABLE, ready_client
-from app.bench.viser_client import ViserClient
 from app.lecture import NOT_STARTED, PAUSED, Tally, teacher_path, token_refusal
 from app.server import ArmView, start
 from app.serving.broadcast import share_encodings
 from app.session import Session
-from tests.aio import run_async
-from tests.waiting import eventually
+from tests.benchmarks.load import THETA1, TORQUE_TABLE, ready_client
+from tests.support import viser_client
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 TOKEN = "lecture-test-token-Zq81xA"

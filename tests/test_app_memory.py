@@ -8,9 +8,9 @@ import time
 
 import pytest
 
-from app.bench.viser_client import ViserClient
 from app.serving import memory
-from tests.aio import run_async
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
 
 
 class Calls:

@@ -10,7 +10,7 @@ import time
 import pytest
 
 from app.player import Player
-from tests.waiting import until
+from tests.support.waiting import until
 
 
 class Frames:

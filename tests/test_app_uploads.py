@@ -11,17 +11,17 @@ import time
 import numpy as np
 import pytest
 
-from app.bench.chromium import free_port
-from app.bench.load import ready_client
-from app.bench.uploads import send_part, start_upload
-from app.bench.viser_client import ViserClient
 from app.server import start
 from app.serving.ingress import UPLOAD_CHUNK, Limits
 from app.serving.transfers import toast_id
 from dynamics.identification import csv_text, make_trajectory, measure, sample_times
 from dynamics.identification.pipeline import LabConfig
-from tests.aio import run_async
-from tests.waiting import eventually
+from tests.benchmarks.load import ready_client
+from tests.benchmarks.uploads import send_part, start_upload
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 TOKEN = "uploads-test-token-Hq2Zk7"

@@ -9,11 +9,11 @@ import asyncio
 import json
 import time
 
-from app.bench import bare
-from app.bench.chromium import free_port
-from app.bench.frames import frame_waits, main_thread_events
-from app.bench.viser_client import ViserClient
-from tests.aio import run_async
+from tests.benchmarks import bare
+from tests.benchmarks.frames import frame_waits, main_thread_events
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
 
 
 def test_the_bare_page_plays_and_pauses():
@@ -105,7 +105,7 @@ def test_frame_waits_reads_the_renderers_main_thread_only(tmp_path):
 
 
 def test_the_render_benchmark_times_every_panel_and_counts_the_casts(capsys):
-    from app.bench import render
+    from tests.benchmarks import render
 
     assert render.main(["--rounds", "1", "--states", "3"]) == 0
     out = capsys.readouterr().out

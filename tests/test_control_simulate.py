@@ -10,12 +10,12 @@ import numpy as np
 import pytest
 
 from dynamics import Params, idm, inertia_matrix, parameter_vector
-from dynamics.bench.closed_loop import baseline_track
 from dynamics.control import ClosedLoop, Controller, Gains, Hardware, LinearArm, Sinusoid, simulate
 from dynamics.control.arms import param_tuple, torque
 from dynamics.four_solids import FourSolidArm, Rotor2
 from dynamics.identification import random_trajectory, sample_times, track, true_params
 from dynamics.simulation import SimulationError
+from tests.benchmarks.closed_loop import baseline_track
 
 SLOW = Sinusoid((0.3, 0.6), (0.6, 0.5), (0.3, 0.4))
 P = true_params(1)

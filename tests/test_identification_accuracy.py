@@ -1,7 +1,7 @@
 """The accuracy figures of the identification lab, measured on the default pipeline (optimised trajectory,
 standard noise, WLS, a perturbed true robot per seed) and on exact data.
 
-The full statistics (200 seeds) are printed by ``python -m dynamics.bench.accuracy``; these
+The full statistics (200 seeds) are printed by ``python -m tests.benchmarks.accuracy``; these
 tests use 20 seeds (about 1 s), and the lab's bounds the same 200 seeds as that command (estimates
 only, about 3 s).
 """
@@ -44,7 +44,7 @@ def results(trajectory):
 
 @pytest.fixture(scope="module")
 def errors_200(trajectory):
-    """|error| % of every parameter for the 200 seeds of ``python -m dynamics.bench.accuracy``:
+    """|error| % of every parameter for the 200 seeds of ``python -m tests.benchmarks.accuracy``:
     the same data and estimates as ``run(LabConfig(seed=s))``, without the validation and the reports."""
     out = []
     for seed in range(200):
@@ -100,7 +100,7 @@ def test_noise_free_estimated_derivatives_cost_almost_nothing(trajectory):
 
 
 def test_sigma_is_honest_over_repeated_seeds(results):
-    """At least 9 errors in 10 within 3σ (`python -m dynamics.bench.accuracy` prints the share over 200
+    """At least 9 errors in 10 within 3σ (`python -m tests.benchmarks.accuracy` prints the share over 200
     seeds); and not over-cautious either: the RMS of error/σ is near 1."""
     z = np.array([(r.estimate.K - r.true_K) / r.estimate.sigma for r in results])
     assert (np.abs(z) <= 3).mean() >= 0.9
@@ -121,7 +121,7 @@ def _within_bounds(names, errors):
 
 def test_most_seeds_meet_the_issue_bounds(errors_200):
     """The 'precision' trajectory: most of the 200 seeds within both bounds, inertial and friction (the
-    shares: `python -m dynamics.bench.accuracy`)."""
+    shares: `python -m tests.benchmarks.accuracy`)."""
     inertial, friction = _within_bounds(*errors_200)
     assert (inertial & friction).mean() >= 0.9
     assert inertial.mean() >= 0.95 and friction.mean() >= 0.93

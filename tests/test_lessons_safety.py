@@ -3,8 +3,8 @@
 A lecture server is shared by a class. The checker reads the text with a whitelisted grammar and never
 compiles, evaluates or imports anything from it: an audit hook watches for compile/exec, processes,
 file access and imports during the checks. How long the checks take is a figure, not a test:
-``python -m lessons.bench`` prints it for the same corpus. What is tested is that the checker's budget
-charges a text only its own work: right answers checked first in a fresh process, with CPU-bound
+``python -m tests.benchmarks.lessons`` prints it for the same corpus. What is tested is that the checker's
+budget charges a text only its own work: right answers checked first in a fresh process, with CPU-bound
 processes beside it, are accepted.
 """
 
@@ -21,9 +21,9 @@ from pathlib import Path
 import pytest
 
 import lessons
-from lessons.bench import CANARY, EXERCISE, HEAVY, HOSTILE
 from lessons.checker import BUDGET
 from lessons.content import exercises
+from tests.benchmarks.lessons import CANARY, EXERCISE, HEAVY, HOSTILE
 
 
 @pytest.fixture(scope="module")

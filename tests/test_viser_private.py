@@ -25,17 +25,15 @@ import viser
 from viser import _assignable_props_api
 from viser.infra import WebsockClientConnection, WebsockServer, _infra
 
-from app.bench.chromium import free_port
-from app.bench.viser_client import ViserClient
 from app.serving import broadcast, viser_speedups
 from app.serving import viser_private as vp
-from tests.aio import run_async
-from tests.waiting import eventually, until
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually, until
 
 ROOT = Path(__file__).resolve().parents[1]
 DOOR = ROOT / "app" / "serving" / "viser_private.py"
-# Not yet out of app: the benchmarks move to tests/benchmarks (issue 27); they measure viser's internals.
-NOT_SCANNED = ("app/bench/",)
 
 
 def parameters(f) -> list[tuple[str, object]]:
@@ -199,12 +197,13 @@ def test_a_real_client_is_found_through_the_door(hall):
         assert websocket.request.path == "/" and websocket.remote_address[0] == "127.0.0.1"
         assert isinstance(vp.client_connection(handle), WebsockClientConnection)  # _websock_connection
         assert vp.client_gone(handle) is False
+        uuid = vp.handle_state(hall[2]).uuid  # the slider
+        await client.wait_for(lambda: uuid in client.elements, 10)  # the page has been sent the GUI
         seen = len(client.elements)
-        vp.queue_to(handle, vp.GuiUpdateMessage(vp.handle_state(hall[2]).uuid, {"visible": False}))
-        await client.wait_for(
-            lambda: client.elements[vp.handle_state(hall[2]).uuid].props.get("visible") is False, 10
-        )
+        vp.queue_to(handle, vp.GuiUpdateMessage(uuid, {"visible": False}))
+        await client.wait_for(lambda: client.elements[uuid].props.get("visible") is False, 10)
         assert len(client.elements) == seen
+        assert hall[2].visible is True  # sent to this page only: the handle is unchanged
         await client.close()
         await eventually(lambda: vp.client_gone(handle), timeout=10)
         await asyncio.sleep(0)
@@ -233,11 +232,7 @@ def viser_private_names() -> set[str]:
 
 
 def app_modules() -> list[Path]:
-    return [
-        p
-        for p in sorted((ROOT / "app").rglob("*.py"))
-        if p != DOOR and not str(p.relative_to(ROOT)).startswith(NOT_SCANNED)
-    ]
+    return [p for p in sorted((ROOT / "app").rglob("*.py")) if p != DOOR]
 
 
 def test_no_other_module_of_app_touches_a_private_name_of_viser():

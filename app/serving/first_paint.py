@@ -2,7 +2,8 @@
 
 A browser without a GPU paints nothing while it mounts: the view's first batch (the torques, the
 equations, the sliders) is followed within ~0.1 s by the rest (the 3D scene, the labs' tabs), and the
-page used to paint the torques only once all of it was mounted (measured with ``python -m app.bench``:
+page used to paint the torques only once all of it was mounted (measured with
+``python -m tests.benchmarks.page``:
 navigation to the torques painted 1.3-1.5x a bare viser page; without the rest 0.97x).
 
 viser's page holds every message behind a render request until it has captured that frame, which it

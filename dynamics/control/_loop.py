@@ -3,7 +3,7 @@ at a time, in machine code (numba).
 
 Why compiled: a closed loop is sequential -- each torque depends on the state the previous one produced
 -- so numpy cannot vectorise it over time, and a Python loop pays ~50 µs a step in interpreter overhead
-(``python -m dynamics.bench.closed_loop`` prints the figures). The physics is not written here: the
+(``python -m tests.benchmarks.closed_loop`` prints the figures). The physics is not written here: the
 arm's direct model is the generated ``_kernels.ddm`` and the controller's model the generated
 ``_kernels.regressor_standard``, both compiled as they are, so the loop computes exactly the numbers of
 ``dynamics.numeric`` and ``dynamics.regressor``. Compiled functions are cached on disk (``cache=True``):

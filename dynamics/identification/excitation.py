@@ -26,7 +26,7 @@ from .base_set import identifiable
 
 # Above this normalised condition number the estimate is called poorly conditioned: random feasible
 # Fourier trajectories of this arm stay well below it, optimised ones lower still, and the poor ones lose
-# the rank or go far above (python -m dynamics.bench.accuracy prints the figures).
+# the rank or go far above (python -m tests.benchmarks.accuracy prints the figures).
 POOR_COND = 30.0
 
 

@@ -28,7 +28,7 @@ Criteria:
     slowly is the least certain part of the data (the estimated q̇ errs there, and a real arm's
     friction is not Coulomb's at such speeds), and without it the search made slow crossings, where a
     single sample of the wrong sign cost o1 a visible error on exact data.
-  WLS on the pipeline's data measures σ close to the prediction (python -m dynamics.bench.accuracy).
+  WLS on the pipeline's data measures σ close to the prediction (python -m tests.benchmarks.accuracy).
 - 'cond': the condition number of W with unit-norm columns (Gautier & Khalil 1992), the figure the lab
   shows; minimising it makes the columns as independent as the limits allow. The search minimises the
   smooth bound ‖Wn‖_F ‖Wn⁺‖_F = (b · trace((WnᵀWn)⁻¹))^½ and reports the true condition number.

@@ -16,7 +16,7 @@ and e - 1 per power x^e; a negation is free (it folds into the next addition). s
 apart: Newton–Euler needs those of each θ_j (2n), the closed form those of every sum of angles it
 holds. For n = 2 both programs are checked to give the project's Γ (tests/test_newton_euler.py).
 
-``python -m dynamics.bench.routes`` prints the table.
+``python -m tests.benchmarks.routes`` prints the table.
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ from typing import Any
 
 import pytest
 
-from app.bench.chromium import CHROMIUM_ARGS, free_port
+from tests.support.chromium import CHROMIUM_ARGS, free_port
 
 ARTIFACTS = Path(__file__).resolve().parents[1] / "artifacts"
 HIDE_NOTIFICATIONS = ".mantine-Notifications-root{display:none!important}"  # "Software WebGL" notice

@@ -22,7 +22,7 @@ from PIL import Image
 from app.serving import http_headers
 from app.theme import torque
 from dynamics import Params, idm
-from tests.waiting import until
+from tests.support.waiting import until
 
 from .conftest import HIDE_NOTIFICATIONS, free_port
 

@@ -31,8 +31,8 @@ class Sources:
         return ControlRuns()
 
     def seed_runs(self, criterion: str = "precision", harmonics: int = 8):
-        """``python -m dynamics.bench.accuracy --criterion C --harmonics H``'s 200 runs, once each."""
-        from dynamics.bench.accuracy import seed_runs
+        """``python -m tests.benchmarks.accuracy --criterion C --harmonics H``'s 200 runs, once each."""
+        from tests.benchmarks.accuracy import seed_runs
 
         cache = self.__dict__.setdefault("_seed_runs", {})
         if (criterion, harmonics) not in cache:

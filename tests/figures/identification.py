@@ -350,7 +350,7 @@ def _acc(x: float) -> str:
 
 def _shares(results) -> tuple[float, float, float]:
     """The shares of seeds with every inertial parameter within 0.5 %, every Fs_j, Fv_j within 1.5 %, both."""
-    from dynamics.bench.accuracy import FRICTION
+    from tests.benchmarks.accuracy import FRICTION
 
     names = results[0].names
     err = np.array([np.abs(r.error_pct) for r in results])
@@ -392,9 +392,9 @@ def other_criteria(sources) -> str:
 
 
 def accuracy_table(sources) -> str:
-    """``python -m dynamics.bench.accuracy``'s 200 seeds: the table and the three bullets that read it."""
-    from dynamics.bench.accuracy import FRICTION
+    """``python -m tests.benchmarks.accuracy``'s 200 seeds: the table and the three bullets that read it."""
     from dynamics.identification import predicted_sigma_pct, sample_times
+    from tests.benchmarks.accuracy import FRICTION
 
     trajectory, results = sources.seed_runs()
     names = results[0].names
@@ -447,7 +447,7 @@ def _err(result, name: str) -> float:
 
 def accuracy_lessons() -> str:
     """The bullets of what the lab teaches by failing: exact data, excitation, the four pre-processing
-    failures and the single sine (``dynamics.bench.accuracy``'s second part, seed 0)."""
+    failures and the single sine (``tests.benchmarks.accuracy``'s second part, seed 0)."""
     import math
 
     from dynamics.identification import (
@@ -527,9 +527,9 @@ def _g3t(x: float) -> str:
 
 
 def energy_block() -> str:
-    """``python -m dynamics.bench.energy``'s 50 seeds: the table, the medians and what they teach."""
-    from dynamics.bench.accuracy import FRICTION
-    from dynamics.bench.energy import scenario_runs
+    """``python -m tests.benchmarks.energy``'s 50 seeds: the table, the medians and what they teach."""
+    from tests.benchmarks.accuracy import FRICTION
+    from tests.benchmarks.energy import scenario_runs
 
     scenarios = scenario_runs(50)
     titles = list(scenarios)

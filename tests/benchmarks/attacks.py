@@ -1,4 +1,4 @@
-"""What one client can do to everyone else, measured: ``python -m app.bench.attacks --scenario S``.
+"""What one client can do to everyone else, measured: ``python -m tests.benchmarks.attacks --scenario S``.
 
 Each scenario measures the victim alone, then under the attack, in the same server; with
 ``--baseline DIR`` it runs first against the checkout in DIR (e.g. ``git archive`` of the commit
@@ -17,9 +17,9 @@ machine. Latencies on a shared machine are noisy: the load average is printed be
   of ``--repetitions``; then the teacher presses "Run the identification": how long until the lab says
   it started (or what place in line it says, up to ``--seconds``).
 
-    python -m app.bench.attacks --scenario toggle --baseline /tmp/before
-    python -m app.bench.attacks --scenario storm --cycles 300 --baseline /tmp/before
-    python -m app.bench.attacks --scenario jobs --explorers 6 --repetitions 2000 --baseline /tmp/before
+    python -m tests.benchmarks.attacks --scenario toggle --baseline /tmp/before
+    python -m tests.benchmarks.attacks --scenario storm --cycles 300 --baseline /tmp/before
+    python -m tests.benchmarks.attacks --scenario jobs --explorers 6 --repetitions 2000 --baseline /tmp/before
 """
 
 from __future__ import annotations
@@ -35,7 +35,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from .load import (
+from tests.benchmarks import results as recorded
+from tests.benchmarks.load import (
     HEAVY_BUTTONS,
     LECTURE_TOKEN,
     REPO,
@@ -51,7 +52,7 @@ from .load import (
     summary,
     teacher_moves,
 )
-from .viser_client import ViserClient
+from tests.support.viser_client import ViserClient
 
 EXPLORE, BACK = "Explore on my own", "Back to the lecture"
 MONTE_CARLO = "Run the Monte Carlo"
@@ -234,7 +235,7 @@ def run(a: argparse.Namespace, app_dir: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m app.bench.attacks", description=(__doc__ or "").split("\n")[0]
+        prog="python -m tests.benchmarks.attacks", description=(__doc__ or "").split("\n")[0]
     )
     ap.add_argument("--scenario", choices=("toggle", "storm", "jobs"), required=True)
     ap.add_argument("--baseline", type=Path, help="another checkout, measured first in the same run")
@@ -254,4 +255,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("attacks", main))

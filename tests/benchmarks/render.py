@@ -1,4 +1,4 @@
-"""What each panel's render costs the server per state change, printed: ``python -m app.bench.render``.
+"""What each panel's render costs the server per state change, printed: ``python -m tests.benchmarks.render``.
 
 A hall's server is bound by its one interpreter (the GIL): every student's slider move costs it the
 readout, the panels' renders and viser's messages, so the figure that says how many students one
@@ -9,7 +9,7 @@ and Properties, at most 4 times a second). Then what ``app.serving.viser_speedup
 assignments each pass makes, and one cast timed with viser's code and with ours (small and exact,
 where two passes timed on a shared machine differ by more than it).
 
-    python -m app.bench.render --rounds 5 --states 200
+    python -m tests.benchmarks.render --rounds 5 --states 200
 """
 
 from __future__ import annotations
@@ -26,12 +26,13 @@ from typing import Any
 
 from viser import _assignable_props_api as props_api
 
-from ..readout import Readout
-from ..server import start
-from ..serving import viser_speedups
-from ..session import checked_read
-from ..state import ArmState
-from .chromium import free_port
+from app.readout import Readout
+from app.server import start
+from app.serving import viser_speedups
+from app.session import checked_read
+from app.state import ArmState
+from tests.benchmarks import results as recorded
+from tests.support.chromium import free_port
 
 Render = Callable[[Readout], None]
 COUNTED = 20  # changes over which the property assignments are counted
@@ -81,7 +82,7 @@ def cast_seconds(cast: Callable[..., Any], hint: Any, n: int = 2000) -> float:
 
 def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").split("\n\n")[0]
-    ap = argparse.ArgumentParser(prog="python -m app.bench.render", description=title)
+    ap = argparse.ArgumentParser(prog="python -m tests.benchmarks.render", description=title)
     ap.add_argument("--rounds", type=int, default=5, help="rounds of the measurement (5)")
     ap.add_argument("--states", type=int, default=200, help="θ1 changes per measurement (200)")
     a = ap.parse_args(argv)
@@ -139,4 +140,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("render", main))

@@ -1,4 +1,4 @@
-"""What each element of a playing frame costs the page's main thread: ``python -m app.bench.elements``.
+"""What each element of a playing frame costs the page's main thread: ``python -m tests.benchmarks.elements``.
 
 Serves the app, opens it in headless Chromium on the Motion tab, and updates one kind of element at a
 time from the server, at the rate the motion player updates it (the torque table, the equations'
@@ -20,11 +20,12 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..panels.motion import with_cursor
-from ..readout import read
-from ..state import ArmState
-from .chromium import CHROMIUM_ARGS, browser_tools, free_port
-from .page import _open, _task_seconds
+from app.panels.motion import with_cursor
+from app.readout import read
+from app.state import ArmState
+from tests.benchmarks import results as recorded
+from tests.benchmarks.page import _open, _task_seconds
+from tests.support.chromium import CHROMIUM_ARGS, browser_tools, free_port
 
 
 def _state(start: ArmState, k: int) -> ArmState:
@@ -40,7 +41,7 @@ def _state(start: ArmState, k: int) -> ArmState:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m app.bench.elements", description=(__doc__ or "").split("\n\n")[0]
+        prog="python -m tests.benchmarks.elements", description=(__doc__ or "").split("\n\n")[0]
     )
     ap.add_argument("--seconds", type=float, default=4.0, help="length of each measurement, s (4)")
     ap.add_argument("--rounds", type=int, default=2, help="rounds over every element (2)")
@@ -51,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--rounds must be between 1 and 20")
     chromium, sync_playwright = browser_tools(ap)
 
-    from ..server import start
+    from app.server import start
 
     app = start(port=free_port())
     try:
@@ -112,4 +113,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("elements", main))

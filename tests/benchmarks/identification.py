@@ -1,4 +1,4 @@
-"""Speed of the identification pipeline, printed: ``python -m dynamics.bench.identification``.
+"""Speed of the identification pipeline, printed: ``python -m tests.benchmarks.identification``.
 
 The lab's targets: the whole pipeline on 10 s at 1 kHz (generate, quantise, filter, differentiate, build
 W for 2 × 10^4 rows, base parameters, OLS and WLS, validation) under 0.5 s, and the trajectory
@@ -6,8 +6,8 @@ optimiser under 5 s. Each step is timed on its own, as a GUI would call it, then
 the best and the median of the repeats are printed (the first call, which imports scipy, is not
 counted). Figures, not assertions: the machine decides them.
 
-    python -m dynamics.bench.identification             # 7 pipeline repeats, 3 optimiser runs
-    python -m dynamics.bench.identification --repeats 20 --optimiser-runs 1
+    python -m tests.benchmarks.identification             # 7 pipeline repeats, 3 optimiser runs
+    python -m tests.benchmarks.identification --repeats 20 --optimiser-runs 1
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ..choices import one_of
-from ..identification import (
+from dynamics.choices import one_of
+from dynamics.identification import (
     CRITERIA,
     FilterConfig,
     JointLimits,
@@ -41,6 +41,7 @@ from ..identification import (
     validate,
     wls,
 )
+from tests.benchmarks import results as recorded
 
 
 def _time(f: Callable[[], object], repeats: int) -> tuple[float, float]:
@@ -92,8 +93,8 @@ def pipeline(repeats: int) -> None:
 def monte_carlo_run(runs: int) -> None:
     """100 repetitions of the default lab (its optimised trajectory, designed once beforehand), beside
     one identification of the same data in the same run: the ratio says what the repetition costs."""
-    from ..identification import identify, make_trajectory
-    from ..identification.monte_carlo import monte_carlo
+    from dynamics.identification import identify, make_trajectory
+    from dynamics.identification.monte_carlo import monte_carlo
 
     config = LabConfig()
     t = sample_times(10.0, 1000.0)
@@ -137,7 +138,7 @@ def optimiser(runs: int) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dynamics.bench.identification", description=__doc__)
+    ap = argparse.ArgumentParser(prog="python -m tests.benchmarks.identification", description=__doc__)
     ap.add_argument("--repeats", type=int, default=7, help="repeats of each pipeline step (default 7)")
     ap.add_argument("--optimiser-runs", type=int, default=3, help="runs of the optimiser (default 3)")
     a = ap.parse_args(argv)
@@ -150,4 +151,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("identification", main))

@@ -1,4 +1,4 @@
-"""The two routes to Γ compared, printed: ``python -m dynamics.bench.routes [--joints N] [--samples M]``.
+"""The two routes to Γ compared, printed: ``python -m tests.benchmarks.routes [--joints N] [--samples M]``.
 
 1. Agreement: the largest relative difference ‖Γ_NE - Γ_Lagrange‖ / ‖Γ_Lagrange‖ between
    ``newton_euler.rnea`` and ``idm`` on M random states, with and without gravity and friction.
@@ -11,14 +11,16 @@
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 import numpy as np
 
-from .. import Params, idm
-from ..newton_euler import rnea
-from ..newton_euler.cost import lagrange_cost, newton_euler_cost
-from .kernels import best_ns_per_sample
+from dynamics import Params, idm
+from dynamics.newton_euler import rnea
+from dynamics.newton_euler.cost import lagrange_cost, newton_euler_cost
+from tests.benchmarks import results as recorded
+from tests.benchmarks.kernels import best_ns_per_sample
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -69,4 +71,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    sys.exit(recorded.run("routes", main))

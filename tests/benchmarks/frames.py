@@ -1,9 +1,11 @@
-"""What each part of the 3D scene costs a browser without a GPU, per frame: ``python -m app.bench.frames``.
+"""What each part of the 3D scene costs a browser without a GPU, per frame:
+``python -m tests.benchmarks.frames``.
 
 In headless Chromium with software WebGL (SwiftShader), the page's main thread waits at every frame in
 ``GLES2::ReadPixels`` until the frame is drawn: that wait is the scene's drawing cost, and it is what a
 slider step or a motion frame pays when the canvas is shown. This program serves the app and the bare
-viser page of ``app.bench.bare``, records a Chromium trace over ``--steps`` real key presses on the first
+viser page of ``tests.benchmarks.bare``, records a Chromium trace over ``--steps`` real key presses on
+the first
 slider of each, and prints the median wait per frame and the keydown → torque text latency; then, for
 the app, the same with one more group of scene nodes hidden at a time (the floor grid, the labels, the
 frames R0-R2, the dial tracks, the markers, the gravity arrow), so that each group's share shows as a
@@ -23,11 +25,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from ..panels.motion import DURATION
-from ..panels.scene import DIALS, marker_node
-from ..readout import PARTS
-from .chromium import CHROMIUM_ARGS, browser_tools, free_port
-from .page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press
+from app.panels.motion import DURATION
+from app.panels.scene import DIALS, marker_node
+from app.readout import PARTS
+from tests.benchmarks import results as recorded
+from tests.benchmarks.page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press
+from tests.support.chromium import CHROMIUM_ARGS, browser_tools, free_port
 
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("floor grid", ("/floor",)),
@@ -100,7 +103,7 @@ def measure(browser, page, steps: int, label: str, out: Path) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
-        prog="python -m app.bench.frames", description=(__doc__ or "").split("\n\n")[0]
+        prog="python -m tests.benchmarks.frames", description=(__doc__ or "").split("\n\n")[0]
     )
     ap.add_argument("--steps", type=int, default=12, help="key presses per measurement (12)")
     ap.add_argument("--playback", type=float, default=3.0, help="seconds of playback traced (3)")
@@ -111,8 +114,8 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--playback must be between 0.5 and 60 seconds")
     chromium, sync_playwright = browser_tools(ap)
 
-    from ..server import start
-    from .bare import serve
+    from app.server import start
+    from tests.benchmarks.bare import serve
 
     app, bare = start(port=free_port()), serve(free_port())
     try:
@@ -151,4 +154,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("frames", main))

@@ -1,4 +1,4 @@
-"""Measure the identification lab's accuracy figures and print them: ``python -m dynamics.bench.accuracy``.
+"""Measure the identification lab's accuracy figures and print them: ``python -m tests.benchmarks.accuracy``.
 
 Over many seeds (each a new hidden robot and new noise) on the default pipeline: the error of each base
 parameter, its reported σ%, how often the error lies within 3σ (is σ% honest?), the validation RMS
@@ -6,9 +6,9 @@ against the noise floor, and the share of seeds meeting the lab's bounds (inerti
 1.5 %). Then the figures of the lessons: exact data, the optimiser against random trajectories, the
 poor trajectories, the four pre-processing failures and the constrained fit.
 
-    python -m dynamics.bench.accuracy               # 200 seeds, about 12 s
-    python -m dynamics.bench.accuracy --seeds 50 --criterion logdet
-    python -m dynamics.bench.accuracy --criterion cond --harmonics 5
+    python -m tests.benchmarks.accuracy               # 200 seeds, about 12 s
+    python -m tests.benchmarks.accuracy --seeds 50 --criterion logdet
+    python -m tests.benchmarks.accuracy --criterion cond --harmonics 5
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..choices import one_of
-from ..identification import (
+from dynamics.choices import one_of
+from dynamics.identification import (
     CRITERIA,
     POOR_KINDS,
     FilterConfig,
@@ -38,6 +38,7 @@ from ..identification import (
     run,
     sample_times,
 )
+from tests.benchmarks import results as recorded
 
 INERTIAL = ("Ja", "zz2", "mx2", "MXa", "Ia2")
 FRICTION = ("Fs1", "Fv1", "Fs2", "Fv2")
@@ -149,7 +150,7 @@ def lessons(trajectory, t) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dynamics.bench.accuracy", description=__doc__)
+    ap = argparse.ArgumentParser(prog="python -m tests.benchmarks.accuracy", description=__doc__)
     ap.add_argument("--seeds", type=int, default=200, help="number of seeds (default 200)")
     ap.add_argument(
         "--criterion",
@@ -173,4 +174,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("accuracy", main))

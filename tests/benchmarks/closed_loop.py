@@ -1,4 +1,4 @@
-"""Speed of the closed-loop simulation, printed: ``python -m dynamics.bench.closed_loop``.
+"""Speed of the closed-loop simulation, printed: ``python -m tests.benchmarks.closed_loop``.
 
 Side by side in one run, on the identification lab's closed-loop settings (10 s sampled at 1 kHz, the
 PD + feedforward law updated 4 times per sample, one RK4 step per update: 40 000 steps):
@@ -13,8 +13,8 @@ in a fresh process with an empty cache (compiling) and with the cache (loading),
 ``dynamics`` (which must not import numba). Figures, not assertions: the machine decides them; best and
 median of the repeats, after a warm-up.
 
-    python -m dynamics.bench.closed_loop
-    python -m dynamics.bench.closed_loop --repeats 3 --no-fresh
+    python -m tests.benchmarks.closed_loop
+    python -m tests.benchmarks.closed_loop --repeats 3 --no-fresh
 """
 
 from __future__ import annotations
@@ -30,14 +30,15 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from .. import _kernels as k
-from ..arrays import Array
-from ..four_solids import FourSolidArm, Rotor2, four_solids_ddm
-from ..identification.closed_loop import PDGains, _centred_mean
-from ..identification.trajectory import FourierTrajectory
-from ..numeric import ddm as ddm_numeric
-from ..numeric import effective, idm
-from ..params import Params
+from dynamics import _kernels as k
+from dynamics.arrays import Array
+from dynamics.four_solids import FourSolidArm, Rotor2, four_solids_ddm
+from dynamics.identification.closed_loop import PDGains, _centred_mean
+from dynamics.identification.trajectory import FourierTrajectory
+from dynamics.numeric import ddm as ddm_numeric
+from dynamics.numeric import effective, idm
+from dynamics.params import Params
+from tests.benchmarks import results as recorded
 
 
 class BaselineIntegrator:
@@ -144,7 +145,7 @@ def _fresh(code: str, env: dict[str, str]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dynamics.bench.closed_loop", description=__doc__)
+    ap = argparse.ArgumentParser(prog="python -m tests.benchmarks.closed_loop", description=__doc__)
     ap.add_argument("--repeats", type=int, default=5, help="repeats of each measurement (default 5)")
     ap.add_argument("--batch", type=int, default=100, help="runs in the batch (default 100)")
     ap.add_argument("--no-fresh", action="store_true", help="skip the fresh-process measurements")
@@ -152,8 +153,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if a.repeats < 1 or a.batch < 1:
         ap.error("--repeats and --batch must be at least 1")
 
-    from ..control import ClosedLoop, Controller, LinearArm
-    from ..identification import random_trajectory, sample_times, track, true_params
+    from dynamics.control import ClosedLoop, Controller, LinearArm
+    from dynamics.identification import random_trajectory, sample_times, track, true_params
 
     t = sample_times(10.0, 1000.0)
     reference = random_trajectory(np.random.default_rng(0), t)
@@ -173,7 +174,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         f" largest difference in q, q̇, q̈, Γ: {difference:.1e}"
     )
 
-    from ..lab.control import true_model
+    from dynamics.lab.control import true_model
 
     controller, belief = Controller("computed_torque"), true_model(p)
     runs: list = []
@@ -206,4 +207,4 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("closed_loop", main))

@@ -1,4 +1,4 @@
-"""The energy model against the IDM route on the same data, printed: ``python -m dynamics.bench.energy``.
+"""The energy model against the IDM route on the same data, printed: ``python -m tests.benchmarks.energy``.
 
 For each seed (a new hidden robot and new noise, the default optimised trajectory), the lab is run twice
 on the same measurements -- the IDM route (WLS on Γ = W K, the default) and the energy model
@@ -8,18 +8,19 @@ bounds (inertial 0.5 %, Fs_j and Fv_j 1.5 %) and the RMS of error/σ (1 when σ%
 same with noisy positions: the 'high' noise (1e-2° on q, 0.2 / 0.1 N·m) under a cutoff of 100 Hz,
 where q̈ carries the position noise; and 0.1° of position noise under the default filter.
 
-    python -m dynamics.bench.energy              # 50 seeds, about 20 s
-    python -m dynamics.bench.energy --seeds 200 --interval 0.05
+    python -m tests.benchmarks.energy              # 50 seeds, about 20 s
+    python -m tests.benchmarks.energy --seeds 200 --interval 0.05
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 import numpy as np
 
-from ..identification import (
+from dynamics.identification import (
     FilterConfig,
     LabConfig,
     LabResult,
@@ -28,8 +29,9 @@ from ..identification import (
     run,
     sample_times,
 )
-from ..identification.energy import INTERVAL
-from .accuracy import FRICTION, INERTIAL
+from dynamics.identification.energy import INTERVAL
+from tests.benchmarks import results as recorded
+from tests.benchmarks.accuracy import FRICTION, INERTIAL
 
 SCENARIOS = {
     "default data (standard noise, default filter)": {},
@@ -99,4 +101,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    sys.exit(recorded.run("energy", main))

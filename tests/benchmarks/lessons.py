@@ -1,4 +1,5 @@
-"""How long the checker takes on what students (and others) type, printed: ``python -m lessons.bench``.
+"""How long the checker takes on what students (and others) type, printed:
+``python -m tests.benchmarks.lessons``.
 
 The safety of the checker is structural -- a whitelisted grammar, bounds on length, depth, nodes and
 exponents, nothing compiled or imported (the tests prove that) -- so its speed is a figure to watch, not a
@@ -17,8 +18,9 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .checker import BUDGET, check
-from .course import catalog, solution, warm
+from lessons.checker import BUDGET, check
+from lessons.course import catalog, solution, warm
+from tests.benchmarks import results as recorded
 
 EXERCISE = "potential.zG2"  # accepts theta1, theta2, l1, c2
 
@@ -145,4 +147,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("lessons", main))

@@ -1,7 +1,7 @@
 """Speed of the app's page in a real browser, against a bare viser page measured in the same run.
 
-``python -m app.bench [--changes N] [--loads N] [--rounds N]`` serves the app and the bare page of
-``app.bench.bare`` (two sliders, one HTML cell, three boxes that turn with the slider) on loopback and
+``python -m tests.benchmarks.page [--changes N] [--loads N] [--rounds N]`` serves the app and the bare page of
+``tests.benchmarks.bare`` (two sliders, one HTML cell, three boxes that turn with the slider) on loopback and
 drives both in Debian's Chromium (Playwright, the ``test`` extra). Printed, for each page and as the
 ratio app / bare:
 
@@ -37,9 +37,10 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from ..panels.motion import DURATION
-from .chromium import CHROMIUM_ARGS, browser_tools, free_port
-from .load import close_all, connect_all
+from app.panels.motion import DURATION
+from tests.benchmarks import results as recorded
+from tests.benchmarks.load import close_all, connect_all
+from tests.support.chromium import CHROMIUM_ARGS, browser_tools, free_port
 
 CELL = '[data-quantity="Gamma1"]'
 HIDE_CANVAS = "canvas{display:none!important}"
@@ -268,8 +269,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--playback must be a positive number of seconds")
     chromium, sync_playwright = browser_tools(parser)
 
-    from ..server import start
-    from .bare import serve
+    from app.server import start
+    from tests.benchmarks.bare import serve
 
     app = start(port=free_port())
     bare = serve(free_port())
@@ -323,7 +324,7 @@ def main(argv: list[str] | None = None) -> int:
         if key.startswith("clock"):
             bound = "1.00: real time"
         print(_row(f"playback: {key} per second", med(values), med(b.playback[key]), "/s", bound))
-    print(f"  (with {args.tabs} other tabs open on the app: lightweight websocket clients, app.bench.load)")
+    print(f"  (with {args.tabs} other tabs open on the app: light websocket clients, tests.benchmarks.load)")
     print(_row("server recompute + push per update, median", med(server_ms), None, "ms", "<= 3 ms"))
     print(_row("server recompute + push per update, p95", percentile(server_ms, 0.95), None, "ms", ""))
     # The Newton–Euler and Properties tabs follow at 4 Hz at most, after the update, in a window of their own.
@@ -335,4 +336,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("page", main))

@@ -1,4 +1,4 @@
-"""Hostile uploads against one server in this process, printed: ``python -m app.bench.uploads``.
+"""Hostile uploads against one server in this process, printed: ``python -m tests.benchmarks.uploads``.
 
 - ``stalled``: ``--shared``; ``--clients`` clients each start a 5 MB upload to the lab's button, send 9
   of its 10 parts and stall. Printed: how many starts the server kept, the bytes of parts viser holds
@@ -13,8 +13,8 @@
 Only what every version of the server has is used (``app.server.start``, viser's own upload state), so
 that the same command measures a tree before and after a change.
 
-    python -m app.bench.uploads --scenario stalled --clients 40 --wait 35
-    python -m app.bench.uploads --scenario hijack
+    python -m tests.benchmarks.uploads --scenario stalled --clients 40 --wait 35
+    python -m tests.benchmarks.uploads --scenario hijack
 """
 
 from __future__ import annotations
@@ -22,15 +22,16 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
+import sys
 import time
 from typing import Any
 
 import numpy as np
 
 from app.serving.ingress import UPLOAD_CHUNK
-
-from .chromium import free_port
-from .viser_client import ViserClient
+from tests.benchmarks import results as recorded
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
 
 CHUNK = UPLOAD_CHUNK  # the page's part size
 SIZE = 5_000_000  # a 5 MB recording: 10 parts
@@ -61,7 +62,7 @@ async def until(predicate: Any, timeout: float) -> bool:
 
 async def client_with_button(url: str, local_address: str | None = None) -> tuple[ViserClient, str]:
     """A client whose whole page has arrived (the lab's callbacks attached), and the lab's upload button."""
-    from .load import ready_client
+    from tests.benchmarks.load import ready_client
 
     client = await ready_client(url, local_address=local_address)
     return client, client.find("GuiUploadButtonMessage", BUTTON)
@@ -171,7 +172,7 @@ async def hijack() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").splitlines()[0]
-    ap = argparse.ArgumentParser(prog="python -m app.bench.uploads", description=title)
+    ap = argparse.ArgumentParser(prog="python -m tests.benchmarks.uploads", description=title)
     ap.add_argument("--scenario", choices=("stalled", "hijack"), default="stalled")
     ap.add_argument("--clients", type=int, default=40)
     ap.add_argument("--wait", type=float, default=35.0, help="s to wait for the stalled uploads to go")
@@ -184,4 +185,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    sys.exit(recorded.run("uploads", main))

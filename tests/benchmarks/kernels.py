@@ -1,4 +1,4 @@
-"""Speed of the numeric model, printed: ``python -m dynamics.bench.kernels [--samples N] [--repeat R]``.
+"""Speed of the numeric model, printed: ``python -m tests.benchmarks.kernels [--samples N] [--repeat R]``.
 
 Figures are ns per sample (best of R runs) on N random states, next to two baselines over the same
 formulas: a plain per-sample Python loop (math module) and a plain vectorised numpy version of eq. (24)
@@ -18,7 +18,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .. import Params, breakdown, idm, regressor
+from dynamics import Params, breakdown, idm, regressor
+from tests.benchmarks import results as recorded
 
 
 def numpy_baseline(q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, p: Params) -> np.ndarray:
@@ -127,4 +128,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("kernels", main))

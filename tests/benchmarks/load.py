@@ -1,6 +1,6 @@
-"""A hall of simulated students against one server, printed: ``python -m app.bench.load``.
+"""A hall of simulated students against one server, printed: ``python -m tests.benchmarks.load``.
 
-Each student is a lightweight websocket client (``app.bench.viser_client``), not a browser. The server
+Each student is a lightweight websocket client (``tests.support.viser_client``), not a browser. The server
 runs in a process of its own (``python -m app``), so the clients' own decoding does not share its
 interpreter. Figures:
 
@@ -31,20 +31,20 @@ interpreter. Figures:
   the press (the bare baseline of the same run) and while heavy jobs are in flight, with their ratio,
   and each heavy job's time to its final message.
 
-    python -m app.bench.load --clients 10 50 100
-    python -m app.bench.load --scenario heavy --clients 20 --heavy-clients 10 --seconds 30
-    python -m app.bench.load --scenario heavy --server-arg=--job-threads   # heavy work in the server
-    python -m app.bench.load --scenario connect --cycles 300      # quick connect-and-close cycles
-    python -m app.bench.load --scenario lecture --clients 100 --explorers 30   # a hall in lecture mode
-    python -m app.bench.load --scenario tabs --clients 50 --rate 10  # one tab moving, 50 others open
-    python -m app.bench.load --scenario memory --clients 100 --halls 4   # what halls leave alive
+    python -m tests.benchmarks.load --clients 10 50 100
+    python -m tests.benchmarks.load --scenario heavy --clients 20 --heavy-clients 10 --seconds 30
+    python -m tests.benchmarks.load --scenario heavy --server-arg=--job-threads   # heavy work in the server
+    python -m tests.benchmarks.load --scenario connect --cycles 300      # quick connect-and-close cycles
+    python -m tests.benchmarks.load --scenario lecture --clients 100 --explorers 30   # a hall in lecture mode
+    python -m tests.benchmarks.load --scenario tabs --clients 50 --rate 10  # one tab moving, 50 others open
+    python -m tests.benchmarks.load --scenario memory --clients 100 --halls 4   # what halls leave alive
 
 ``--app-dir`` serves another checkout (its ``python -m app``), e.g. to measure before and after a change.
 Loops are bounded: every scenario stops by itself. Latencies move with whatever else runs on the machine
 (its load average is printed before each figure); the server's CPU time per update does much less so.
 
 The pieces are meant to be reused by other scenarios: :func:`serve`, :func:`connect_all`,
-:func:`slider_round_trips`, :func:`press_heavy` and ``app.bench.viser_client.ViserClient``.
+:func:`slider_round_trips`, :func:`press_heavy` and ``tests.support.viser_client.ViserClient``.
 """
 
 from __future__ import annotations
@@ -65,9 +65,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..serving import callback_pool, memory
-from .chromium import free_port
-from .viser_client import GuiElement, ViserClient
+from app.serving import callback_pool, memory
+from tests.benchmarks import results as recorded
+from tests.support.chromium import free_port
+from tests.support.viser_client import GuiElement, ViserClient
 
 REPO = Path(__file__).resolve().parents[2]
 TORQUE_TABLE = 'data-quantity="Gamma1"'
@@ -679,8 +680,8 @@ def memory_halls(n: int, explorers: int, halls: int) -> None:
     import gc
     import warnings
 
-    from ..__main__ import CLOSED_CONNECTION
-    from ..server import start
+    from app.__main__ import CLOSED_CONNECTION
+    from app.server import start
 
     warnings.filterwarnings("ignore", CLOSED_CONNECTION, UserWarning)  # as python -m app does
 
@@ -729,7 +730,7 @@ def _own_view(client: ViserClient, known: set[str]) -> bool:
 
 def main(argv: list[str] | None = None) -> int:
     title = (__doc__ or "").split("\n\n")[0]
-    ap = argparse.ArgumentParser(prog="python -m app.bench.load", description=title)
+    ap = argparse.ArgumentParser(prog="python -m tests.benchmarks.load", description=title)
     ap.add_argument(
         "--scenario", choices=("sliders", "heavy", "connect", "tabs", "lecture", "memory"), default="sliders"
     )
@@ -788,4 +789,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("load", main))
