@@ -40,7 +40,7 @@ from .serving.http_headers import TEACH_PATH
 from .serving.presence import ClientGone
 
 if TYPE_CHECKING:
-    from .panels.lessons import LessonPanel
+    from .panels.lecture.lessons import LessonPanel
     from .serving.ingress import Gate
     from .session import Session
 

@@ -29,19 +29,19 @@ import lessons
 
 from . import mathfont
 from .lecture import Lecture, token_refusal
-from .panels.control import ControlPanel
-from .panels.control import warm as warm_control
-from .panels.controls import JointControls
-from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
-from .panels.identification import IdentificationPanel
-from .panels.lessons import LessonPanel
-from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
-from .panels.newton_euler import NewtonEulerPanel, step_mathml
-from .panels.parameters import ParameterControls
-from .panels.presets import PresetPanel
-from .panels.properties import PropertiesPanel, balance_mathml, formula_mathml
-from .panels.scene import ArmScene
-from .panels.torques import TorquePanel
+from .panels.arm.joints import JointControls
+from .panels.arm.motion import BROADCAST_FPS, FPS, MotionPanel
+from .panels.arm.parameters import ParameterControls
+from .panels.arm.scene import ArmScene
+from .panels.control.lab import ControlPanel
+from .panels.control.lab import warm as warm_control
+from .panels.identification.lab import IdentificationPanel
+from .panels.lecture.lessons import LessonPanel
+from .panels.lecture.presets import PresetPanel
+from .panels.readouts.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.readouts.newton_euler import NewtonEulerPanel, step_mathml
+from .panels.readouts.properties import PropertiesPanel, balance_mathml, formula_mathml
+from .panels.readouts.torques import TorquePanel
 from .readout import PARTS, Readout, read
 from .serving import callback_pool, http_headers, ingress, memory, viser_speedups
 from .serving.busy import Busy

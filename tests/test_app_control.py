@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import lessons
-from app.panels.control import MODEL_LABELS, REFERENCE_LABELS, ControlPanel, _choice
-from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
+from app.panels.control.lab import MODEL_LABELS, REFERENCE_LABELS, ControlPanel, _choice
+from app.panels.identification.lab import TRAJECTORY_LABELS, IdentificationPanel
 from dynamics.control import CONTROLLERS
 from dynamics.lab.control import run_lab
 
@@ -173,7 +173,7 @@ def test_a_value_the_page_does_not_offer_is_refused():
 
 
 def test_an_estimate_from_the_appendixs_arm_carries_that_arm_over(control, view):
-    from app.panels.identification import TRUE_MODEL_LABELS
+    from app.panels.identification.lab import TRUE_MODEL_LABELS
     from dynamics.four_solids import FourSolidArm
 
     lab = view.identification

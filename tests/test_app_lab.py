@@ -11,8 +11,8 @@ import time
 import numpy as np
 import pytest
 
-from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
-from app.panels.lab_work import lab_job
+from app.panels.identification.lab import TRAJECTORY_LABELS, IdentificationPanel
+from app.panels.identification.lab_work import lab_job
 from app.serving.jobs import JobRunner
 from dynamics.identification import run
 
@@ -203,7 +203,7 @@ def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkey
 
     runner = JobRunner(workers=1, processes=False)  # in this process, so that the patch reaches the job
     monkeypatch.setattr(lab, "jobs", runner.owner("test"))
-    monkeypatch.setattr("app.panels.lab_work.run", fails)
+    monkeypatch.setattr("app.panels.identification.lab_work.run", fails)
     try:
         lab._start(design_only=False)
         finish(lab)
@@ -288,7 +288,7 @@ def test_iv_on_open_loop_data_is_explained(lab):
 
 
 def test_the_data_can_come_from_the_four_solids_and_the_page_says_so(lab):
-    from app.panels.identification import TRUE_MODEL_LABELS
+    from app.panels.identification.lab import TRUE_MODEL_LABELS
 
     lab.gui_true_model.value = TRUE_MODEL_LABELS["appendix"]
     try:

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 import lessons
-from app.panels import equations, torques
-from app.panels.controls import FOLLOW_EVERY
-from app.panels.motion import RELEASE, SINUSOID, with_cursor
+from app.panels.arm.joints import FOLLOW_EVERY
+from app.panels.arm.motion import RELEASE, SINUSOID, with_cursor
+from app.panels.readouts import equations, torques
 from app.readout import read
 from app.server import EQUATIONS_PLAYING_EVERY, SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
 from dynamics import Params
@@ -188,7 +188,7 @@ class FakeStorage:
     ],
 )
 def test_saved_progress_is_restored_and_junk_ignored(view, stored):
-    from app.panels.lessons import LessonPanel
+    from app.panels.lecture.lessons import LessonPanel
 
     storage = FakeStorage(stored)
     panel = LessonPanel(view.lessons.gui, view.apply, storage)
@@ -210,7 +210,7 @@ class LateStorage(FakeStorage):
 
 
 def test_progress_is_restored_from_a_page_that_answers_late(view):
-    from app.panels.lessons import LessonPanel
+    from app.panels.lecture.lessons import LessonPanel
 
     panel = LessonPanel(view.lessons.gui, view.apply, LateStorage('{"solved": {"potential.zG2": 1}}'))
     panel._restore()
@@ -229,7 +229,7 @@ def test_progress_is_restored_from_a_page_that_answers_late(view):
     ],
 )
 def test_unreadable_saved_progress_is_left_out_and_the_student_told(view, stored, said):
-    from app.panels.lessons import LessonPanel
+    from app.panels.lecture.lessons import LessonPanel
 
     panel = LessonPanel(view.lessons.gui, view.apply, FakeStorage(stored))
     panel._restore()  # raises nothing, whatever the browser sent

@@ -15,7 +15,7 @@ import pytest
 from viser import _messages
 from viser._gui_handles import UploadedFile
 
-from app.panels.recording import UPLOAD_BYTES
+from app.panels.identification.recording import UPLOAD_BYTES
 from dynamics.identification import csv_text, make_trajectory, measure, sample_times
 from dynamics.identification.double_pendulum import CONSTANTS, RECORDINGS
 from dynamics.identification.pipeline import LabConfig

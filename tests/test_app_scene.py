@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app.panels.scene import ARC_SEGMENTS, DIAL_SWEEP, arc_band, dial_radii, grid_lines, marker_node
+from app.panels.arm.scene import ARC_SEGMENTS, DIAL_SWEEP, arc_band, dial_radii, grid_lines, marker_node
 from app.readout import PARTS, read
 
 
@@ -83,7 +83,7 @@ def test_a_render_turns_only_the_nodes_that_moved(view, monkeypatch):
     """θ1 moves link 1 and, of the markers, only gravity's and the total's (the inertial part H(θ2) q̈,
     the Coriolis part and friction do not depend on θ1): five rotations of the twelve turning nodes.
     viser would skip the others too, but only after ~80 µs each of casts and comparisons."""
-    from app.panels import scene as scene_module
+    from app.panels.arm import scene as scene_module
 
     assert view.session.wait_rendered()  # the defaults: at rest, every torque within full scale
     turned = []
@@ -124,7 +124,7 @@ def test_the_g_labels_sit_beside_their_spheres_at_every_pose_under_a_still_paren
     """viser's labels read their parent's world matrix a drawn frame late: under a turning link a label
     lags its sphere (150-200 px in a replay). So each label's parent never moves, and the server puts the
     label beside its sphere, along the link's y axis, at every render."""
-    from app.panels.scene import LABEL_OFFSET
+    from app.panels.arm.scene import LABEL_OFFSET
     from app.state import ArmState
 
     nodes = view.scene.scene._handle_from_node_name

@@ -8,9 +8,9 @@ import time
 
 import numpy as np
 
-from app.panels.motion import SINUSOID
-from app.panels.newton_euler import step_mathml
-from app.panels.properties import formula_mathml
+from app.panels.arm.motion import SINUSOID
+from app.panels.readouts.newton_euler import step_mathml
+from app.panels.readouts.properties import formula_mathml
 from app.state import ArmState
 from app.theme import torque
 from dynamics import Params, breakdown, idm, power_balance, skew_test

@@ -91,7 +91,7 @@ def test_a_misplaced_exercise_placeholder_is_a_content_error(body, says):
 
 def test_the_page_asks_lesson_2s_exercise_before_the_equation_that_answers_it(view):
     """The lessons panel lays the handles out in the blocks' order: zG2's box comes before its equation."""
-    from app.panels.lessons import block_html
+    from app.panels.lecture.lessons import block_html
 
     panel = view.lessons
     panel.show(1)

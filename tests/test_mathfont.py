@@ -13,7 +13,7 @@ import pytest
 from fontTools.ttLib import TTFont
 
 from app import mathfont
-from app.panels.equations import gamma_mathml, inertia_mathml, note_comparison_html, part_mathml
+from app.panels.readouts.equations import gamma_mathml, inertia_mathml, note_comparison_html, part_mathml
 from app.readout import PARTS
 
 

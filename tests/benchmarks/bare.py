@@ -19,7 +19,7 @@ import viser
 
 # The app's player's rates (its frames a second, the time slider's updates) and the motion's length, by
 # which the benchmark finds the time slider.
-from app.panels.motion import CLOCK_EVERY, DURATION, FPS
+from app.panels.arm.motion import CLOCK_EVERY, DURATION, FPS
 
 
 def serve(port: int) -> viser.ViserServer:

@@ -20,7 +20,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from app.panels.motion import with_cursor
+from app.panels.arm.motion import with_cursor
 from app.readout import read
 from app.state import ArmState
 from tests.benchmarks import results as recorded

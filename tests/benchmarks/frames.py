@@ -25,8 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from app.panels.motion import DURATION
-from app.panels.scene import DIALS, marker_node
+from app.panels.arm.motion import DURATION
+from app.panels.arm.scene import DIALS, marker_node
 from app.readout import PARTS
 from tests.benchmarks import results as recorded
 from tests.benchmarks.page import _COUNT_UPDATES, _FIND_TIME_SLIDER, MOVING, _open, _press

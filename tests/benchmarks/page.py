@@ -37,7 +37,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from app.panels.motion import DURATION
+from app.panels.arm.motion import DURATION
 from tests.benchmarks import results as recorded
 from tests.benchmarks.load import close_all, connect_all
 from tests.support.chromium import CHROMIUM_ARGS, browser_tools, free_port

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.panels.recording import UPLOAD_BYTES
+from app.panels.identification.recording import UPLOAD_BYTES
 from dynamics.identification.double_pendulum import CONSTANTS, RECORDINGS
 from dynamics.identification.recording import RecordingConfig, identify_recording, read_recording
 

@@ -10,7 +10,7 @@ import time
 
 import numpy as np
 
-from app.panels.scene import DIAL_SWEEP, FULL_SCALE, marker_node
+from app.panels.arm.scene import DIAL_SWEEP, FULL_SCALE, marker_node
 from app.readout import PARTS
 from app.theme import torque
 from dynamics import Params, idm

@@ -9,8 +9,8 @@ from typing import Any
 
 import pytest
 
-from app.panels.equations import inertia_mathml, shown_parts
-from app.panels.properties import CORIOLIS_POWERS, formula_mathml
+from app.panels.readouts.equations import inertia_mathml, shown_parts
+from app.panels.readouts.properties import CORIOLIS_POWERS, formula_mathml
 from dynamics.newton_euler import STEPS
 
 from .conftest import ARTIFACTS, HIDE_NOTIFICATIONS

@@ -1,6 +1,6 @@
 """A translucent ghost of the arm in the 3D scene: where the reference wants the arm to be.
 
-Its own tree, ``/ghost/link1/link2``, mirrors the arm's (``app.panels.scene``) so a pose is two rotations;
+Its own tree, ``/ghost/link1/link2``, mirrors the arm's (``app.panels.arm.scene``) so a pose is two rotations;
 it is drawn in the vertical plane, where the control lab's arm moves, and hidden until a run is shown.
 """
 
@@ -10,7 +10,7 @@ import viser
 
 from dynamics import Params
 
-from .scene import THICKNESS, VERTICAL_WXYZ, WIDTH, wxyz_about_z
+from ..arm.scene import THICKNESS, VERTICAL_WXYZ, WIDTH, wxyz_about_z
 
 GHOST_COLOR = (90, 150, 255)
 GHOST_OPACITY = 0.35

@@ -21,9 +21,11 @@ import numpy as np
 import viser
 import viser.uplot
 
+import lessons
 from dynamics import Params
 from dynamics.control import CONTROLLERS, Controller, Gains, Hardware, LinearArm, Run, Sinusoid
 from dynamics.four_solids import FourSolidArm
+from dynamics.identification import LabResult
 from dynamics.lab.control import (
     BASE_NAMES,
     LabSettings,
@@ -36,17 +38,17 @@ from dynamics.lab.control import (
 )
 from dynamics.simulation import SimulationError
 
-from ..inputs import parse_number
-from ..player import Player
-from ..readout import PARTS
-from ..safe_text import Notice, text_html
-from ..session import Session
-from ..state import ArmState
-from ..theme import PART_COLORS, TOTAL_COLOR
-from .controls import FOLLOW_EVERY
-from .failures import failure_message
+from ...inputs import parse_number
+from ...player import Player
+from ...readout import PARTS
+from ...safe_text import Notice, text_html
+from ...session import Session
+from ...state import ArmState
+from ...theme import PART_COLORS, TOTAL_COLOR
+from ..arm.joints import FOLLOW_EVERY
+from ..arm.motion import with_cursor
+from ..failures import failure_message
 from .ghost import Ghost
-from .motion import with_cursor
 
 log = logging.getLogger(__name__)
 
@@ -337,7 +339,7 @@ class ControlPanel:
 
     # -- the estimate and the lessons ------------------------------------------------------------------
 
-    def use_estimate(self, result: object) -> str:
+    def use_estimate(self, result: LabResult) -> str:
         """Take the identification lab's estimate (a ``LabResult``) as the identified model; the message
         to show where the button was pressed."""
         try:
@@ -347,7 +349,7 @@ class ControlPanel:
             words = failure_message(exc)
             self.estimate_notice.text = f"⚠️ {words}"
             return f"⚠️ Not carried over: {words}"
-        config = result.config  # type: ignore[attr-defined]
+        config = result.config
         robot = (
             "defaults"
             if config.true_robot == "defaults"
@@ -365,21 +367,21 @@ class ControlPanel:
         )
         return "Carried over: open the Control tab and press Run."
 
-    def apply_setup(self, setup: object) -> None:
+    def apply_setup(self, setup: lessons.ControlSetup) -> None:
         """Set the knobs as a lesson's ``lessons.ControlSetup`` says, and run."""
-        s = setup  # attribute access only: the lessons package checked it
-        self.gui_controller.value = CONTROLLERS[s.controller]  # type: ignore[attr-defined]
-        self.gui_model.value = MODEL_LABELS[s.model]  # type: ignore[attr-defined]
-        self.gui_reference.value = REFERENCE_LABELS[s.reference]  # type: ignore[attr-defined]
-        self.gui_parameter.value = PERTURB_LABELS[s.parameter]  # type: ignore[attr-defined]
-        self.gui_percent.value = f"{s.percent:g}"  # type: ignore[attr-defined]
+        s = setup  # checked by the lessons package as it read the lesson
+        self.gui_controller.value = CONTROLLERS[s.controller]
+        self.gui_model.value = MODEL_LABELS[s.model]
+        self.gui_reference.value = REFERENCE_LABELS[s.reference]
+        self.gui_parameter.value = PERTURB_LABELS[s.parameter]
+        self.gui_percent.value = f"{s.percent:g}"
         self.gui_own_gains.value = False
-        self.gui_omega.value = f"{s.omega:g}"  # type: ignore[attr-defined]
-        self.gui_zeta.value = f"{s.zeta:g}"  # type: ignore[attr-defined]
-        self.gui_friction.value = s.friction_compensation  # type: ignore[attr-defined]
-        self.gui_zoh.value = s.zoh_feedforward  # type: ignore[attr-defined]
-        self.gui_delay.value = s.delay  # type: ignore[attr-defined]
-        sat = s.saturation  # type: ignore[attr-defined]
+        self.gui_omega.value = f"{s.omega:g}"
+        self.gui_zeta.value = f"{s.zeta:g}"
+        self.gui_friction.value = s.friction_compensation
+        self.gui_zoh.value = s.zoh_feedforward
+        self.gui_delay.value = s.delay
+        sat = s.saturation
         self.gui_saturation.value = "none" if sat is None else f"{sat[0]:g}, {sat[1]:g}"
         self._show_gain_boxes()
         self.start()

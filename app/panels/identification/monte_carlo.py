@@ -18,9 +18,9 @@ import viser.uplot
 
 from dynamics.identification.monte_carlo import MAX_REPETITIONS, MonteCarlo
 
-from ..inputs import parse_number
-from ..safe_text import text_html
-from ..theme import ESTIMATE_COLOR, TRUE_COLOR, WARNING_COLOR
+from ...inputs import parse_number
+from ...safe_text import text_html
+from ...theme import ESTIMATE_COLOR, TRUE_COLOR, WARNING_COLOR
 
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
 

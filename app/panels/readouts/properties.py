@@ -26,8 +26,8 @@ from dynamics.properties import coriolis_matrix_alt, coriolis_powers, power_bala
 from dynamics.properties_form import LATEX, properties
 from lessons.wrap import matrix_rows, wrapped
 
-from ..readout import Readout
-from ..theme import TOTAL_COLOR, torque
+from ...readout import Readout
+from ...theme import TOTAL_COLOR, torque
 
 HISTORY = 300  # renders kept for the chart
 CHART_PERIOD = 0.25  # s between chart updates

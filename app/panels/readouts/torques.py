@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import viser
 
-from ..readout import PARTS, Readout
-from ..safe_text import Notice
-from ..state import ArmState
-from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+from ...readout import PARTS, Readout
+from ...safe_text import Notice
+from ...state import ArmState
+from ...theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
 
 BAR_PX = 70  # half-width of a bar for |Γ| = scale
 

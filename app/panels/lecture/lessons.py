@@ -20,11 +20,11 @@ import lessons
 from dynamics import GLOSSARY
 from dynamics.printing import mathml
 
-from ..readout import Readout
-from ..safe_text import Notice, text_html
-from ..state import ArmState
-from ..theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
-from .controls import JOINT_SLIDERS
+from ...readout import Readout
+from ...safe_text import Notice, text_html
+from ...state import ArmState
+from ...theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+from ..arm.joints import JOINT_SLIDERS
 
 log = logging.getLogger(__name__)
 STORAGE_KEY = "idm2r-lessons-progress"

@@ -26,8 +26,8 @@ import viser
 
 from dynamics import Params
 
-from ..readout import PARTS, Readout
-from ..theme import PART_COLORS, TOTAL_COLOR, rgb
+from ...readout import PARTS, Readout
+from ...theme import PART_COLORS, TOTAL_COLOR, rgb
 
 LINK_COLOR = (160, 170, 185)
 JOINT_COLOR = (70, 75, 90)

@@ -14,8 +14,8 @@ from dataclasses import replace
 import numpy as np
 import viser
 
-from ..session import Session
-from ..state import ArmState
+from ...session import Session
+from ...state import ArmState
 
 # name -> (label, unit on screen, min, max, step); to_si and to_screen convert
 JOINT_SLIDERS: dict[str, tuple[str, str, float, float, float]] = {

@@ -21,8 +21,8 @@ from dynamics.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.printing import mathml, note_latex
 from lessons.wrap import lines, wrapped
 
-from ..readout import PARTS, Readout
-from ..theme import PART_COLORS, torque
+from ...readout import PARTS, Readout
+from ...theme import PART_COLORS, torque
 
 _H = sp.Matrix([[sp.Symbol("H11"), sp.Symbol("H12")], [sp.Symbol("H12"), sp.Symbol("H22")]])
 EQ_NUMBER = {

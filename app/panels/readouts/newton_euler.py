@@ -21,8 +21,8 @@ from dynamics.printing import mathml, note_latex
 from dynamics.symbols import Sym
 from lessons.wrap import wrapped
 
-from ..readout import Readout
-from ..theme import torque
+from ...readout import Readout
+from ...theme import torque
 
 PHASES = {
     "forward": "Forward, base to tip: how each link moves",

@@ -13,9 +13,9 @@ import viser
 
 from dynamics import GLOSSARY, PARAM_GROUPS, Params, problems
 
-from ..inputs import parse_number
-from ..safe_text import Notice
-from ..session import Session
+from ...inputs import parse_number
+from ...safe_text import Notice
+from ...session import Session
 
 
 def fmt(value: float) -> str:

@@ -13,8 +13,8 @@ import viser
 
 from dynamics.identification.closed_loop_methods import Comparison
 
-from ..safe_text import text_html
-from ..theme import WARNING_COLOR
+from ...safe_text import text_html
+from ...theme import WARNING_COLOR
 
 
 def comparison_html(c: Comparison) -> str:

@@ -13,7 +13,7 @@ import viser
 
 import lessons
 
-from ..state import ArmState
+from ...state import ArmState
 
 
 class PresetPanel:

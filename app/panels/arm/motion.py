@@ -23,14 +23,14 @@ from dynamics import breakdown
 from dynamics.control.release import release
 from dynamics.simulation import Motion, sinusoid
 
-from ..player import Player
-from ..readout import PARTS
-from ..safe_text import Notice
-from ..session import Session
-from ..state import ArmState
-from ..theme import PART_COLORS, TOTAL_COLOR
-from .controls import FOLLOW_EVERY
-from .failures import failure_message
+from ...player import Player
+from ...readout import PARTS
+from ...safe_text import Notice
+from ...session import Session
+from ...state import ArmState
+from ...theme import PART_COLORS, TOTAL_COLOR
+from ..failures import failure_message
+from .joints import FOLLOW_EVERY
 
 DURATION = 10.0  # s, the length of every motion
 PLOT_SAMPLES = 250

@@ -41,10 +41,10 @@ from dynamics.identification.essential import Essential, essential_of
 from dynamics.identification.truth import TrueModel
 from dynamics.identification.validation import Validation
 
-from ..inputs import parse_number
-from ..safe_text import Notice, text_html
-from ..serving.jobs import Job, JobRefused, Owner
-from ..theme import (
+from ...inputs import parse_number
+from ...safe_text import Notice, text_html
+from ...serving.jobs import Job, JobRefused, Owner
+from ...theme import (
     ESTIMATE_COLOR,
     JOINT_COLORS,
     MEASURED_COLOR,
@@ -52,8 +52,8 @@ from ..theme import (
     TRUE_COLOR,
     WARNING_COLOR,
 )
+from ..failures import failure_message
 from .closed_loop import ClosedLoopSection
-from .failures import failure_message
 from .lab_work import FourierTrajectory, LabJob, LabOutcome, design_key, lab_job, thin
 from .monte_carlo import MonteCarloSection
 from .recording import RecordingSection, Settings
@@ -359,7 +359,7 @@ class IdentificationPanel:
     def recording_settings(self) -> Settings:
         """Model, estimator and filters for a recording (the closed-loop estimators need the lab's loop)."""
         estimator = self.gui_estimator.value
-        if estimator not in ("ols", "wls"):
+        if estimator != "ols" and estimator != "wls":
             raise ValueError(
                 f"estimator {estimator} needs the lab's own controller and reference: choose ols or wls "
                 "for a recording"

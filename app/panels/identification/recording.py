@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Literal
 
 import numpy as np
 import viser
@@ -19,15 +19,16 @@ import viser.uplot
 
 from dynamics import Params
 from dynamics.choices import one_of
+from dynamics.identification import FilterConfig
 from dynamics.identification.double_pendulum import CONSTANTS
 from dynamics.identification.recording import Recording, RecordingConfig, RecordingResult
 from dynamics.identification.validation import Validation
 
-from ..inputs import parse_number
-from ..safe_text import Notice, text_html
-from ..serving.uploads import limit_upload
-from ..theme import MEASURED_COLOR, PREDICTED_COLOR, WARNING_COLOR
-from .lab_work import RecordingOutcome, recording_job
+from ...inputs import parse_number
+from ...safe_text import Notice, text_html
+from ...serving.uploads import limit_upload
+from ...theme import MEASURED_COLOR, PREDICTED_COLOR, WARNING_COLOR
+from .lab_work import RecordingOutcome, RecordingSource, recording_job
 
 UPLOAD_BYTES = 5_000_000  # what one upload may be: minutes of data at 1 kHz
 EXAMPLES = {
@@ -42,8 +43,8 @@ class Settings:
     """What the lab's knobs say for a recording: model, estimator, filters."""
 
     model: str
-    estimator: str
-    filters: object
+    estimator: Literal["ols", "wls"]
+    filters: FilterConfig
 
 
 def recording_html(r: RecordingResult, cross: tuple[str, Validation] | None = None) -> str:
@@ -144,8 +145,8 @@ class RecordingSection:
             n1=parse_number("n1", self.gui_n1.value, "", 1e-3, 1e5),
             n2=parse_number("n2", self.gui_n2.value, "", 1e-3, 1e5),
             model=s.model,
-            filters=s.filters,  # type: ignore[arg-type]
-            estimator=s.estimator,  # type: ignore[arg-type]
+            filters=s.filters,
+            estimator=s.estimator,
         )
 
     def _message(self, text: str) -> None:
@@ -194,9 +195,9 @@ class RecordingSection:
             return
         self._submit(("loaded", self.recording))
 
-    def _submit(self, source: tuple[str, Any]) -> None:
+    def _submit(self, source: RecordingSource) -> None:
         upload = source[0] == "upload"
-        name = source[1][1] if upload else ""
+        name = source[1][1] if source[0] == "upload" else ""
         try:
             config = self.config()
         except ValueError as exc:

@@ -40,7 +40,7 @@ from dynamics.identification.recording import (
 from dynamics.identification.trajectory import binding_limits
 from dynamics.identification.validation import Validation
 
-from ..serving.jobs import Progress
+from ...serving.jobs import Progress
 
 PLOT_POINTS = 400
 LabJob = Literal["design", "run", "monte_carlo", "compare"]
@@ -141,21 +141,25 @@ class RecordingOutcome:
     cross: tuple[str, Validation] | None  # an example's estimate predicting the other example
 
 
-def recording_job(
-    source: tuple[str, object], config: RecordingConfig, progress: Progress
-) -> RecordingOutcome:
-    """Read a recording and identify it: ``source`` is ("example", key), ("upload", (bytes, name))
-    or ("loaded", Recording)."""
-    kind, what = source
+# Where a recording comes from: one of the examples (its key), a file uploaded (its bytes and name), or
+# one read before (its Recording).
+RecordingSource = (
+    tuple[Literal["example"], str]
+    | tuple[Literal["upload"], tuple[bytes, str]]
+    | tuple[Literal["loaded"], Recording]
+)
+
+
+def recording_job(source: RecordingSource, config: RecordingConfig, progress: Progress) -> RecordingOutcome:
+    """Read a recording and identify it (``source``: see :data:`RecordingSource`)."""
     progress("Reading the recording", 0.0)
-    if kind == "example":
-        rec = read_recording(RECORDINGS[str(what)])
-    elif kind == "upload":
-        content, name = what  # type: ignore[misc]
+    if source[0] == "example":
+        rec = read_recording(RECORDINGS[source[1]])
+    elif source[0] == "upload":
+        content, name = source[1]
         rec = parse_recording(content, name)  # a RecordingError (a ValueError) says what is wrong
     else:
-        assert isinstance(what, Recording)
-        rec = what
+        rec = source[1]
     progress("Identifying", 0.5)
     result = identify_recording(rec, config)
     names = {p.name: key for key, p in RECORDINGS.items()}

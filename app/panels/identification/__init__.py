@@ -1,0 +1,1 @@
+"""The Identification lab tab: trajectory design, estimation, Monte Carlo, closed loop, recordings."""
