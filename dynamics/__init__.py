@@ -20,17 +20,18 @@ The same torques by a second route, the recursive Newton–Euler algorithm:
 >>> bool(np.allclose(rnea(q, qd, qdd, p), Gamma, rtol=1e-13))
 True
 
-The symbolic derivations (sympy) are loaded only when asked for: ``dynamics.derivation.derive()``,
-``dynamics.newton_euler.derive()``; importing this package does not import sympy, nor anything of the GUI.
+The symbolic derivations (sympy) are loaded only when asked for: ``dynamics.model.derivation.derive()``,
+``dynamics.model.newton_euler.derive()``; importing this package does not import sympy, nor anything of the
+GUI.
 """
 
-from .arrays import Array
-from .base_params import BaseParameters, base_parameters, minimum_samples
-from .energy_model import energy_regressor, friction_power_regressor
-from .glossary import GLOSSARY, PARTS, Entry
-from .linear_models import MODELS, Model, parameter_names
-from .newton_euler import recursion, rnea
-from .numeric import (
+from .model.arrays import Array
+from .model.base_params import BaseParameters, base_parameters, minimum_samples
+from .model.energy_model import energy_regressor, friction_power_regressor
+from .model.glossary import GLOSSARY, PARTS, Entry
+from .model.linear_models import MODELS, Model, parameter_names
+from .model.newton_euler import recursion, rnea
+from .model.numeric import (
     breakdown,
     coriolis_matrix,
     ddm,
@@ -39,9 +40,9 @@ from .numeric import (
     kinetic_energy,
     potential_energy,
 )
-from .params import CHI_NAMES, FRICTION_NAMES, PARAM_GROUPS, STANDARD_NAMES, Params, problems
-from .properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
-from .regressor import parameter_vector, regressor, stack
+from .model.params import CHI_NAMES, FRICTION_NAMES, PARAM_GROUPS, STANDARD_NAMES, Params, problems
+from .model.properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
+from .model.regressor import parameter_vector, regressor, stack
 
 __all__ = [
     "CHI_NAMES",

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .arrays import Array
+from .model.arrays import Array
 
 MAX_SPEED = 1e3  # rad/s: beyond this the motion is not a motion of an arm any more
 

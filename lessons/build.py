@@ -12,9 +12,9 @@ from fractions import Fraction
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
-from dynamics import symbols as s
-from dynamics.printing import note_terms
-from dynamics.symbols import Sym
+from dynamics.model import symbols as s
+from dynamics.model.printing import note_terms
+from dynamics.model.symbols import Sym
 
 from .names import SYMBOL_NAMES, typed_of, unicode_of
 from .parse import Node
@@ -98,7 +98,7 @@ class _PrettyPrinter(_PlainPrinter):
 def pretty(expr: Sym) -> str:
     """As :func:`plain`, in the note's symbols, for messages: ``l1 mx2 sin(θ2) θ̇2²``.
 
-    >>> from dynamics.derivation import derive
+    >>> from dynamics.model.derivation import derive
     >>> pretty(derive()["coriolis"][1])
     'l1 mx2 sin(θ2) θ̇1²'
     """
@@ -108,7 +108,7 @@ def pretty(expr: Sym) -> str:
 def plain(expr: Sym, printer: StrPrinter | None = None, times: str = "*") -> str:
     """An expression in the syntax of the answer box, expanded and in the note's order of terms.
 
-    >>> from dynamics.derivation import derive
+    >>> from dynamics.model.derivation import derive
     >>> plain(derive()["zG2"])
     'l1*sin(theta1) + c2*sin(theta1 + theta2)'
     >>> plain(derive()["H"][0, 1])

@@ -62,8 +62,8 @@ from typing import Any, Literal
 import numpy as np
 
 from dynamics import PARTS
-from dynamics.arrays import Array
-from dynamics.params import Params
+from dynamics.model.arrays import Array
+from dynamics.model.params import Params
 
 from .names import STATE_NAMES, SYMBOL_NAMES, Name, describe, expand_accept
 
@@ -107,7 +107,7 @@ class Block:
 
 def _mathml(latex: str) -> str:
     # Here, not at the top: the printer needs sympy, and loading content must not (see the docstring).
-    from dynamics.printing import mathml
+    from dynamics.model.printing import mathml
 
     return mathml(latex) if latex else ""
 

@@ -38,9 +38,9 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from dynamics import symbols as s
-from dynamics.printing import latex, note_latex
-from dynamics.symbols import Sym
+from dynamics.model import symbols as s
+from dynamics.model.printing import latex, note_latex
+from dynamics.model.symbols import Sym
 
 from . import sampling
 from .build import plain, pretty, readable, to_sympy

@@ -18,10 +18,10 @@ from functools import cache
 
 import sympy as sp
 
-from dynamics import symbols as s
-from dynamics.derivation import derive
-from dynamics.glossary import GLOSSARY
-from dynamics.symbols import Sym
+from dynamics.model import symbols as s
+from dynamics.model.derivation import derive
+from dynamics.model.glossary import GLOSSARY
+from dynamics.model.symbols import Sym
 
 from .build import pretty
 from .names import unicode_of

@@ -20,8 +20,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from dynamics.glossary import GLOSSARY
-from dynamics.params import CHI_NAMES, FRICTION_NAMES
+from dynamics.model.glossary import GLOSSARY
+from dynamics.model.params import CHI_NAMES, FRICTION_NAMES
 
 # The glossary's kinds whose names a student may type besides the joint variables.
 _TYPED_KINDS = ("constant", "parameter", "regrouped", "appendix", "newton_euler", "control")

@@ -3,7 +3,7 @@
 A reference is ``kind:target[index]``; indices are 1-based, as in the note (H12 is ``derive:H[1,2]``).
 
 ==================================  ====================================================================
-``derive:KEY``, ``derive:H[1,2]``   a step of ``dynamics.derivation.derive()`` (an entry of a matrix)
+``derive:KEY``, ``derive:H[1,2]``   a step of ``dynamics.model.derivation.derive()`` (an entry of a matrix)
 ``appendix:KEY[...]``               a step of ``appendix()`` (§4); for ``regroup[3]``, the right-hand side
 ``regressor:MODEL[row,PARAM]``      the entry of W of that model in row ``row``, column of ``PARAM``
 ``linear:MODEL[row]``               row ``row`` of W K (the torque written with the model's parameters)
@@ -14,8 +14,8 @@ A reference is ``kind:target[index]``; indices are 1-based, as in the note (H12 
 ``samples:MODEL``                   the fewest random states whose stacked W reaches that rank
 ``params:MODEL``                    K of that model as a column (for display)
 ``vector:chi``                      χ of eq. (3) (for display)
-``newton:KEY[...]``                 a step of ``dynamics.newton_euler.derive()`` (``newton:moment2[3]``)
-``property:KEY[...]``               a step of ``dynamics.properties_form.properties()`` (``N[1,2]``)
+``newton:KEY[...]``                 a step of ``dynamics.model.newton_euler.derive()`` (``newton:moment2[3]``)
+``property:KEY[...]``               a step of ``dynamics.model.properties_form.properties()`` (``N[1,2]``)
 ``energy:MODEL[PARAM]``             the entry of h (E + U = h K) of that model under ``PARAM``
 ``power:MODEL[PARAM]``              the entry of the power model's row ḣ + π (q̇ᵀΓ = (ḣ + π) K)
 ``control:KEY[...]``                a step of ``dynamics.control.derivation.closed_loop()`` (the control
@@ -34,12 +34,12 @@ from functools import cache
 import sympy as sp
 
 from dynamics import Params, base_parameters, minimum_samples, parameter_names
-from dynamics import symbols as s
 from dynamics.control.derivation import closed_loop
-from dynamics.derivation import appendix, derive
-from dynamics.linear_form import REGROUPED, K_symbols, regressor
-from dynamics.linear_models import MODELS
-from dynamics.symbols import Sym
+from dynamics.model import symbols as s
+from dynamics.model.derivation import appendix, derive
+from dynamics.model.linear_form import REGROUPED, K_symbols, regressor
+from dynamics.model.linear_models import MODELS
+from dynamics.model.symbols import Sym
 
 from .build import symbol, symbol_table, to_sympy
 from .parse import LIMITS, Limits, parse
@@ -174,17 +174,17 @@ def _model_ref(kind: str, model: str, index: tuple[str, ...], ref: str) -> Sym:
 def route_steps(kind: str):
     """The Newton–Euler derivation ('newton') or the properties of the model ('property')."""
     if kind == "newton":
-        from dynamics.newton_euler import derive
+        from dynamics.model.newton_euler import derive
 
         return derive()
-    from dynamics.properties_form import properties
+    from dynamics.model.properties_form import properties
 
     return properties()
 
 
 def _energy_ref(kind: str, model: str, index: tuple[str, ...], ref: str) -> sp.Basic:
-    from dynamics.energy_form import energy_regressor, power_regressor
-    from dynamics.linear_models import MODELS, parameter_names
+    from dynamics.model.energy_form import energy_regressor, power_regressor
+    from dynamics.model.linear_models import MODELS, parameter_names
 
     if model not in MODELS:
         raise ReferenceError_(f"{ref}: no model {model!r}; models: {', '.join(MODELS)}")
@@ -225,7 +225,7 @@ def references_in(answer: str) -> list[str]:
 def regroup(expr: Sym, names: tuple[str, ...]) -> Sym:
     """``expr`` written with the regrouped parameters ``names`` (Ja, MXa) in place of those they absorb.
 
-    The note's choice (``dynamics.linear_form``): Ja takes the place of zz1, MXa that of mx1.
+    The note's choice (``dynamics.model.linear_form``): Ja takes the place of zz1, MXa that of mx1.
     """
     absorbed = {"Ja": s.zz1, "MXa": s.mx1}
     for name in names:

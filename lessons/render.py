@@ -6,7 +6,8 @@ A line of the Markdown body that holds only a placeholder becomes a block of its
 ``{{eq: derive:zG2}}``                         the step, with its default left-hand side and equation number
 ``{{eq: derive:H[1,2] | H_{12}(\theta_2)}}``   an entry, with the left-hand side given (LaTeX)
 ``{{model: horizontal}}``                      Γ = W K of that model, as a table of W's columns
-``{{note: (36)}}``                             the remarks of ``dynamics.note_forms`` on printed equation
+``{{note: (36)}}``                             the remarks of ``dynamics.model.note_forms`` on printed
+equation
 ``{{slip: §3.2}}``                             a slip of the note's prose (``note_forms.TEXT_SLIPS``)
 ``{{glossary: q1 qd1 zz1 ...}}``               a table of symbols: what to type, meaning, unit, default
 ``{{base: standard}}``                         the rank test on that model: rank and base parameters
@@ -31,13 +32,13 @@ from dataclasses import fields
 import sympy as sp
 
 from dynamics import Params, base_parameters
-from dynamics.derivation import appendix, derive
-from dynamics.glossary import GLOSSARY
-from dynamics.linear_form import regressor
-from dynamics.linear_models import MODELS, parameter_names
-from dynamics.note_forms import TEXT_SLIPS, by_equation
-from dynamics.printing import latex, note_latex
-from dynamics.symbols import Sym
+from dynamics.model.derivation import appendix, derive
+from dynamics.model.glossary import GLOSSARY
+from dynamics.model.linear_form import regressor
+from dynamics.model.linear_models import MODELS, parameter_names
+from dynamics.model.note_forms import TEXT_SLIPS, by_equation
+from dynamics.model.printing import latex, note_latex
+from dynamics.model.symbols import Sym
 
 from .content import Block, ContentError, LessonSource
 from .names import typed_of, unicode_of
@@ -111,12 +112,12 @@ def matrix_latex(m: Sym) -> str:
 def _default_lhs(kind: str, target: str) -> str | None:
     """The left-hand side a step is shown with when the lesson gives none."""
     if kind == "newton":
-        from dynamics.newton_euler.steps import BY_KEY
+        from dynamics.model.newton_euler.steps import BY_KEY
 
         extra = {"Gamma_n": r"\Gamma", "R10": r"{}^{1}A_{0}", "R21": r"{}^{2}A_{1}", "P2": r"{}^{1}P_{2}"}
         return BY_KEY[target].latex if target in BY_KEY else extra.get(target)
     if kind == "property":
-        from dynamics.properties_form import LATEX
+        from dynamics.model.properties_form import LATEX
 
         return LATEX.get(target)
     return LHS.get(target)
@@ -180,9 +181,9 @@ def model_block(model: str, where: str) -> Block:
 
 def energy_block(model: str, where: str) -> Block:
     """E + U = h K and q̇ᵀF = π K as a table: one row per parameter of K, its entry of h and of π."""
-    from dynamics.energy_form import energy_regressor, friction_power_regressor
-    from dynamics.glossary import GLOSSARY
-    from dynamics.linear_models import MODELS, parameter_names
+    from dynamics.model.energy_form import energy_regressor, friction_power_regressor
+    from dynamics.model.glossary import GLOSSARY
+    from dynamics.model.linear_models import MODELS, parameter_names
 
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
@@ -198,8 +199,9 @@ def energy_block(model: str, where: str) -> Block:
 
 
 def cost_block(arg: str, where: str) -> Block:
-    """Operations per Γ of both routes for planar arms of 1 to N joints (``dynamics.newton_euler.cost``)."""
-    from dynamics.newton_euler.cost import lagrange_cost, newton_euler_cost
+    """Operations per Γ of both routes for planar arms of 1 to N joints"
+    " (``dynamics.model.newton_euler.cost``)."""
+    from dynamics.model.newton_euler.cost import lagrange_cost, newton_euler_cost
 
     if not arg.isdigit() or not 1 <= int(arg) <= 5:
         raise ContentError(f"{where}: cost takes a number of joints from 1 to 5, got {arg!r}")
@@ -217,7 +219,8 @@ def note_blocks(eq: str, where: str) -> list[Block]:
     entries = by_equation().get(eq)
     if not entries:
         raise ContentError(
-            f"{where}: dynamics.note_forms has no printed equation {eq}; known: {', '.join(by_equation())}"
+            f"{where}: dynamics.model.note_forms has no printed equation {eq}; "
+            f"known: {', '.join(by_equation())}"
         )
     out: list[Block] = []
     for e in entries:

@@ -24,7 +24,7 @@ from functools import cache
 import numpy as np
 import sympy as sp
 
-from dynamics.symbols import Sym
+from dynamics.model.symbols import Sym
 
 from .names import PARAM_NAMES, STATE_NAMES
 from .refs import relations

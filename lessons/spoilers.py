@@ -62,11 +62,11 @@ def shown(kind: str, arg: str) -> list[Any]:
         except ReferenceError_:
             return []  # render() reports it
     if kind == "model":
-        from dynamics.linear_form import regressor
+        from dynamics.model.linear_form import regressor
 
         return _entries(regressor(arg))
     if kind == "energy":
-        from dynamics.energy_form import energy_regressor, friction_power_regressor
+        from dynamics.model.energy_form import energy_regressor, friction_power_regressor
 
         return [*_entries(energy_regressor(arg)), *_entries(friction_power_regressor(arg))]
     return []

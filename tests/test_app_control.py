@@ -174,7 +174,7 @@ def test_a_value_the_page_does_not_offer_is_refused():
 
 def test_an_estimate_from_the_appendixs_arm_carries_that_arm_over(control, view):
     from app.panels.identification.lab import TRUE_MODEL_LABELS
-    from dynamics.four_solids import FourSolidArm
+    from dynamics.model.four_solids import FourSolidArm
 
     lab = view.identification
     lab.gui_kind.value = TRAJECTORY_LABELS["random"]

@@ -224,7 +224,7 @@ def test_a_worker_process_error_is_shown_only_when_this_projects_code_wrote_it()
     from multiprocessing import get_context
 
     from app.panels.failures import failure_message
-    from dynamics.choices import one_of
+    from dynamics.model.choices import one_of
 
     with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
         ours = pool.submit(one_of, "trajectory", "spiral", ("random", "optimised")).exception(60)

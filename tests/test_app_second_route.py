@@ -14,7 +14,7 @@ from app.panels.readouts.properties import formula_mathml
 from app.state import ArmState
 from app.theme import torque
 from dynamics import Params, breakdown, idm, power_balance, skew_test
-from dynamics.newton_euler import STEPS, recursion, rnea
+from dynamics.model.newton_euler import STEPS, recursion, rnea
 
 STATE = ArmState(q=(0.4, -1.1), qd=(1.3, -0.7), qdd=(2.0, 3.0))
 

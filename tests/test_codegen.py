@@ -5,11 +5,11 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from dynamics import codegen
+from dynamics.model import codegen
 
 
 def test_committed_kernels_are_up_to_date():
-    assert codegen.TARGET.read_text() == codegen.generate(), "run: python -m dynamics.codegen"
+    assert codegen.TARGET.read_text() == codegen.generate(), "run: python -m dynamics.model.codegen"
 
 
 def test_import_dynamics_pulls_in_neither_sympy_nor_viser():

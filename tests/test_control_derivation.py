@@ -7,10 +7,10 @@ import pytest
 import sympy as sp
 
 from dynamics import Params, parameter_names, parameter_vector
-from dynamics import symbols as s
 from dynamics.control import Gains, LinearArm
 from dynamics.control.arms import param_tuple
 from dynamics.control.derivation import closed_loop
+from dynamics.model import symbols as s
 
 D = closed_loop()
 
@@ -52,7 +52,7 @@ def test_the_compiled_regressor_product_is_the_derived_computed_torque():
 
 
 def test_a_gravity_compensated_pd_is_left_with_everything_but_gravity():
-    from dynamics.derivation import derive
+    from dynamics.model.derivation import derive
 
     d = derive()
     for j in (0, 1):

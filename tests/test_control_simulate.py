@@ -12,8 +12,8 @@ import pytest
 from dynamics import Params, idm, inertia_matrix, parameter_vector
 from dynamics.control import ClosedLoop, Controller, Gains, Hardware, LinearArm, Sinusoid, simulate
 from dynamics.control.arms import param_tuple, torque
-from dynamics.four_solids import FourSolidArm, Rotor2
 from dynamics.identification import random_trajectory, sample_times, track, true_params
+from dynamics.model.four_solids import FourSolidArm, Rotor2
 from dynamics.simulation import SimulationError
 from tests.benchmarks.closed_loop import baseline_track
 

@@ -11,8 +11,8 @@ import pytest
 import sympy as sp
 from sympy.physics import mechanics as me
 
-from dynamics import symbols as s
-from dynamics.derivation import appendix, ddt, derive
+from dynamics.model import symbols as s
+from dynamics.model.derivation import appendix, ddt, derive
 
 
 def _plain(expr: sp.Expr, q: list, u: list) -> sp.Expr:

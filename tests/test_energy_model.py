@@ -8,14 +8,14 @@ import pytest
 import sympy as sp
 
 from dynamics import Params, kinetic_energy, parameter_vector, potential_energy, regressor
-from dynamics import symbols as s
-from dynamics.energy_form import energy, energy_regressor, friction_power_regressor, power_regressor
-from dynamics.energy_model import energy_regressor as h_numeric
-from dynamics.energy_model import friction_power_regressor as pi_numeric
 from dynamics.identification import FilterConfig, LabConfig, MeasurementConfig, optimise_trajectory, run
 from dynamics.identification.trajectory import FourierTrajectory, sample_times
-from dynamics.linear_form import K_symbols
-from dynamics.linear_models import MODELS
+from dynamics.model import symbols as s
+from dynamics.model.energy_form import energy, energy_regressor, friction_power_regressor, power_regressor
+from dynamics.model.energy_model import energy_regressor as h_numeric
+from dynamics.model.energy_model import friction_power_regressor as pi_numeric
+from dynamics.model.linear_form import K_symbols
+from dynamics.model.linear_models import MODELS
 
 RNG = np.random.default_rng(5)
 
@@ -24,7 +24,7 @@ RNG = np.random.default_rng(5)
 def test_h_times_K_is_the_energy_of_the_derivation(model):
     h = energy_regressor(model)
     EU = energy(MODELS[model].gravity)
-    from dynamics.linear_form import REGROUPED
+    from dynamics.model.linear_form import REGROUPED
 
     assert sp.expand((h * sp.Matrix(K_symbols(model)))[0].subs(REGROUPED) - EU) == 0
 

@@ -14,12 +14,12 @@ import pytest
 import sympy as sp
 
 from dynamics import Params, idm, parameter_names, regressor
-from dynamics import symbols as s
-from dynamics.derivation import appendix
-from dynamics.four_solids import Rotor2, four_solids_ddm, four_solids_idm, note_parameter_vector, primed
 from dynamics.identification import LabConfig, MeasurementConfig, run
 from dynamics.identification.base_set import true_base_vector
-from dynamics.linear_form import K_in_standard
+from dynamics.model import symbols as s
+from dynamics.model.derivation import appendix
+from dynamics.model.four_solids import Rotor2, four_solids_ddm, four_solids_idm, note_parameter_vector, primed
+from dynamics.model.linear_form import K_in_standard
 
 
 def _states(n: int, seed: int):

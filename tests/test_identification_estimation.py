@@ -8,7 +8,6 @@ import pytest
 from scipy import integrate
 
 from dynamics import Params, idm, parameter_vector
-from dynamics.base_params import random_states
 from dynamics.identification import (
     LabConfig,
     ols,
@@ -18,6 +17,7 @@ from dynamics.identification import (
     system_from_states,
     wls,
 )
+from dynamics.model.base_params import random_states
 
 T = sample_times(10.0, 1000.0)
 

@@ -10,7 +10,7 @@ from dynamics.identification.closed_loop import track
 from dynamics.identification.measurement import MeasurementConfig, measure, quantisation_step
 from dynamics.identification.trajectory import random_trajectory, sample_times
 from dynamics.identification.truth import perturbed_params, true_params
-from dynamics.params import STANDARD_NAMES, problems
+from dynamics.model.params import STANDARD_NAMES, problems
 
 T = sample_times(10.0, 1000.0)
 TRAJ = random_trajectory(np.random.default_rng(7), T)

@@ -81,9 +81,9 @@ OLD_IMPORTS = [
     ),
     (
         "dynamics",
-        "dynamics/numeric.py",
-        "from .simulation import Motion",
-        "dynamics.numeric -> dynamics.simulation",
+        "dynamics/model/numeric.py",
+        "from ..simulation import Motion",
+        "dynamics.model.numeric -> dynamics.simulation",
     ),
     (
         "lecture",
@@ -98,8 +98,13 @@ OLD_IMPORTS = [
         "from ..identification import consistency",
         "No cycles are allowed in dynamics.",
     ),
-    ("headless", "dynamics/numeric.py", "import viser", "dynamics.numeric -> viser"),
-    ("headless", "dynamics/params.py", "from app import safe_text", "dynamics.params -> app.safe_text"),
+    ("headless", "dynamics/model/numeric.py", "import viser", "dynamics.model.numeric -> viser"),
+    (
+        "headless",
+        "dynamics/model/params.py",
+        "from app import safe_text",
+        "dynamics.model.params -> app.safe_text",
+    ),
     ("packages", "lessons/course.py", "from app import safe_text", "lessons.course -> app.safe_text"),
 ]
 

@@ -12,7 +12,7 @@ import pytest
 
 import lessons
 from dynamics import Params
-from dynamics.note_forms import PRINTED, TEXT_SLIPS
+from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
 from lessons.content import WATCH, ContentError, parse_lesson
 
 COURSE = lessons.catalog()
@@ -88,8 +88,8 @@ def test_every_slip_of_the_note_is_remarked_in_a_lesson():
 
 
 def test_equations_come_from_the_derivation_not_from_the_text():
-    from dynamics.derivation import derive
-    from dynamics.printing import note_latex
+    from dynamics.model.derivation import derive
+    from dynamics.model.printing import note_latex
 
     potential = lessons.lesson("potential")
     maths = [b.latex for b in potential.blocks if b.kind == "math"]
@@ -193,7 +193,7 @@ def test_figures_are_cited_by_the_notes_numbers_and_figure_2_7_is_said_to_be_fig
     figures that exist, and say once, where lesson 8 cites Figure 3, what 'figure 2.7' is."""
     import re
 
-    from dynamics.glossary import GLOSSARY
+    from dynamics.model.glossary import GLOSSARY
 
     cited = [
         (lesson.id, n)

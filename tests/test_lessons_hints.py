@@ -20,13 +20,13 @@ import pytest
 import sympy as sp
 
 import lessons
-from dynamics import symbols as s
 from dynamics.control.derivation import closed_loop
-from dynamics.derivation import appendix, ddt, derive, rot_z
-from dynamics.linear_form import regressor
-from dynamics.newton_euler import derive as newton_euler
-from dynamics.note_forms import PRINTED, TEXT_SLIPS
-from dynamics.properties_form import properties
+from dynamics.model import symbols as s
+from dynamics.model.derivation import appendix, ddt, derive, rot_z
+from dynamics.model.linear_form import regressor
+from dynamics.model.newton_euler import derive as newton_euler
+from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
+from dynamics.model.properties_form import properties
 from lessons.build import to_sympy
 from lessons.content import mistake_hints
 from lessons.judge import answer_key

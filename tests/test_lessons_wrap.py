@@ -3,8 +3,8 @@ parenthesis, each line within the width (the page's own test is tests/browser/te
 
 from __future__ import annotations
 
-from dynamics.derivation import derive
-from dynamics.printing import note_latex
+from dynamics.model.derivation import derive
+from dynamics.model.printing import note_latex
 from lessons.wrap import WIDTH, lines, terms, visible_width, wrapped
 
 

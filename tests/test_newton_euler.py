@@ -11,10 +11,10 @@ import pytest
 import sympy as sp
 
 from dynamics import Params, breakdown, idm, inertia_matrix
-from dynamics import symbols as s
-from dynamics.derivation import derive as lagrange
-from dynamics.newton_euler import STEPS, derive, recursion, rnea
-from dynamics.newton_euler.cost import (
+from dynamics.model import symbols as s
+from dynamics.model.derivation import derive as lagrange
+from dynamics.model.newton_euler import STEPS, derive, recursion, rnea
+from dynamics.model.newton_euler.cost import (
     inline,
     lagrange_closed_form,
     lagrange_cost,
@@ -144,7 +144,7 @@ def test_the_torque_parts_by_newton_euler():
 
 
 def test_importing_the_route_does_not_import_sympy():
-    code = "import sys, dynamics.newton_euler; print('sympy' in sys.modules)"
+    code = "import sys, dynamics.model.newton_euler; print('sympy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
 

@@ -10,10 +10,10 @@ import re
 import pytest
 import sympy as sp
 
-from dynamics import symbols as s
-from dynamics.glossary import GLOSSARY
-from dynamics.note_forms import PRINTED, by_equation
-from dynamics.printing import latex
+from dynamics.model import symbols as s
+from dynamics.model.glossary import GLOSSARY
+from dynamics.model.note_forms import PRINTED, by_equation
+from dynamics.model.printing import latex
 
 
 @pytest.mark.parametrize("entry", PRINTED, ids=lambda e: f"{e.eq} {e.quantity}")

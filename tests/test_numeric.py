@@ -16,8 +16,8 @@ from dynamics import (
     kinetic_energy,
     potential_energy,
 )
-from dynamics import symbols as s
-from dynamics.derivation import derive
+from dynamics.model import symbols as s
+from dynamics.model.derivation import derive
 
 N = 200
 

@@ -94,6 +94,6 @@ def test_numpy_scalars_are_taken_as_floats():
 
 def test_every_symbol_of_the_derivation_is_a_glossary_entry_and_back():
     """The glossary is the list of names: each entry that is not a derived quantity has its sympy symbol."""
-    from dynamics import symbols as s
+    from dynamics.model import symbols as s
 
     assert set(s.by_name) == {n for n, e in GLOSSARY.items() if e.kind != "derived"}

@@ -7,7 +7,13 @@ import pytest
 
 from dynamics import Params, breakdown, coriolis_matrix, inertia_matrix, kinetic_energy, potential_energy
 from dynamics.control.release import release
-from dynamics.properties import coriolis_matrix_alt, coriolis_powers, inertia_rate, power_balance, skew_test
+from dynamics.model.properties import (
+    coriolis_matrix_alt,
+    coriolis_powers,
+    inertia_rate,
+    power_balance,
+    skew_test,
+)
 from dynamics.simulation import sinusoid
 
 RNG = np.random.default_rng(3)

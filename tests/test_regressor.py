@@ -7,9 +7,9 @@ import pytest
 import sympy as sp
 
 from dynamics import MODELS, Params, base_parameters, idm, parameter_names, parameter_vector, regressor, stack
-from dynamics import symbols as s
-from dynamics.base_params import numerical_rank, random_states, stacked_regressor
-from dynamics.linear_form import regressor as symbolic_regressor
+from dynamics.model import symbols as s
+from dynamics.model.base_params import numerical_rank, random_states, stacked_regressor
+from dynamics.model.linear_form import regressor as symbolic_regressor
 
 
 @pytest.mark.parametrize("model", list(MODELS))
@@ -67,7 +67,7 @@ def test_generated_regroupings_are_what_the_numbers_find():
     """The coefficients that codegen writes from linear_form.REGROUPED (and the glossary shows) are the
     ones the QR of random regressors recovers, for constants other than the defaults."""
     from dynamics import GLOSSARY
-    from dynamics._kernels import REGROUPED_TEXT, regrouping_coefficients
+    from dynamics.model._kernels import REGROUPED_TEXT, regrouping_coefficients
 
     p = Params(l1=0.37, n1=13.0, n2=7.0)
     b = base_parameters(p, "standard", order="note")
@@ -141,7 +141,7 @@ def test_base_parameters_are_named_after_the_notes_regroupings():
 
 def test_note_order_agrees_with_the_rank_on_a_motion_that_loses_it(rng):
     """Joint 2 still: its columns vanish or merge. The note-order choice keeps exactly rank columns."""
-    from dynamics.base_params import base_parameters_of
+    from dynamics.model.base_params import base_parameters_of
 
     p = Params()
     q, qd, qdd = random_states(200, rng)
@@ -196,7 +196,7 @@ def test_labels_come_from_the_structure_not_from_coinciding_numbers(order, rng):
 
 def test_a_motion_that_excites_less_than_the_structure_gets_no_labels(rng):
     """Joint 2 still: its dependencies are the motion's, not the model's; no constant is named for them."""
-    from dynamics.base_params import base_parameters_of
+    from dynamics.model.base_params import base_parameters_of
 
     p = Params()
     q, qd, qdd = random_states(200, rng)

@@ -6,7 +6,8 @@ Why compiled: a closed loop is sequential -- each torque depends on the state th
 (``python -m tests.benchmarks.closed_loop`` prints the figures). The physics is not written here: the
 arm's direct model is the generated ``_kernels.ddm`` and the controller's model the generated
 ``_kernels.regressor_standard``, both compiled as they are, so the loop computes exactly the numbers of
-``dynamics.numeric`` and ``dynamics.regressor``. Compiled functions are cached on disk (``cache=True``):
+``dynamics.model.numeric`` and ``dynamics.model.regressor``. Compiled functions are cached on disk
+(``cache=True``):
 the first run on a machine compiles (seconds), later processes load the machine code.
 
 numba checks a cached function against its own source file only, not against the functions it calls:
@@ -25,8 +26,8 @@ import numba
 import numpy as np
 from numba import literal_unroll
 
-from .. import _kernels as k
-from ..params import STANDARD_NAMES
+from ..model import _kernels as k
+from ..model.params import STANDARD_NAMES
 
 # Control laws: what the controller adds to feedforward + PD, or computed torque.
 LAW_PD = 0  # Γ = ff + Kp e + Kv ė (ff: zero, or the IDM along the reference, precomputed)

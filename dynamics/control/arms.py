@@ -9,7 +9,7 @@ parameters that cannot be identified never matter.
 A ``LinearArm`` holds named parameters (any of the standard names, Ja and MXa) and the known constants
 l1, g, n1, n2. Each name has a slot in the standard vector of eq. (37): Ja in zz1's (Ja = zz1 + n1² Ia1
 + l1² m2 with Ia1 = m2 = 0), MXa in mx1's; names it lacks are zero. Because the derived Γ depends on the
-standard parameters only through the base combinations (``dynamics.linear_form`` proves it column by
+standard parameters only through the base combinations (``dynamics.model.linear_form`` proves it column by
 column), the generated kernels evaluated on that standard vector give the arm's exact torques,
 accelerations and energies: this is how the compiled loop integrates an arm given by K̂.
 """
@@ -22,16 +22,16 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from .. import _kernels as k
-from .._engine import evaluate
-from ..arrays import Array
-from ..consistency import check_consistency
-from ..four_solids import FourSolidArm, note_parameter_vector
-from ..glossary import PARTS
-from ..linear_models import FRICTION_NAMES, parameter_names
-from ..numeric import _state, effective
-from ..params import STANDARD_NAMES, Params
-from ..regressor import parameter_vector, regressor
+from ..model import _kernels as k
+from ..model._engine import evaluate
+from ..model.arrays import Array
+from ..model.consistency import check_consistency
+from ..model.four_solids import FourSolidArm, note_parameter_vector
+from ..model.glossary import PARTS
+from ..model.linear_models import FRICTION_NAMES, parameter_names
+from ..model.numeric import _state, effective
+from ..model.params import STANDARD_NAMES, Params
+from ..model.regressor import parameter_vector, regressor
 
 # The parameters as the generated kernels read them (``p.zz1``...): a namedtuple of floats with the
 # fields of ``Params``, and rotor 2's mr2 and r1 for the four solids of the appendix (zero otherwise).
@@ -133,7 +133,8 @@ ArmLike = Params | LinearArm | FourSolidArm
 
 
 def four_solids(arm: ArmLike) -> bool:
-    """Whether ``arm`` moves by the appendix's four-solid model (``dynamics.four_solids``), not the note's."""
+    """Whether ``arm`` moves by the appendix's four-solid model (``dynamics.model.four_solids``), not"
+    " the note's."""
     return isinstance(arm, FourSolidArm)
 
 

@@ -1,7 +1,7 @@
 """Computed torque, derived with sympy: why the exact model leaves each joint's error obeying
 ë + Kv ė + Kp e = 0, and the gains Kp = ω², Kv = 2ζω.
 
-Each step is kept by name (``closed_loop()["error"]``), as ``dynamics.derivation`` keeps its own, so the
+Each step is kept by name (``closed_loop()["error"]``), as ``dynamics.model.derivation`` keeps its own, so the
 lessons show the very expressions the control lab computes with:
 
 1. ``v``: the acceleration the controller asks for, v = q̈_r + Kv ė + Kp e (e = q_r - q);
@@ -24,9 +24,9 @@ from functools import cache
 
 import sympy as sp
 
-from .. import symbols as s
-from ..derivation import Derivation, Step, derive
-from ..linear_form import REGROUPED, K_symbols, regressor
+from ..model import symbols as s
+from ..model.derivation import Derivation, Step, derive
+from ..model.linear_form import REGROUPED, K_symbols, regressor
 
 MODEL = "vertical_friction"  # the lab's arm: vertical plane, friction
 laplace = sp.Symbol("s")

@@ -13,7 +13,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
-from ..arrays import Array
+from ..model.arrays import Array
 from ..simulation import sinusoid
 
 

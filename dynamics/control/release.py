@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ..arrays import Array
-from ..numeric import kinetic_energy, potential_energy
-from ..params import Params
+from ..model.arrays import Array
+from ..model.numeric import kinetic_energy, potential_energy
+from ..model.params import Params
 from ..simulation import Motion, SimulationError
 from .arms import arm_ddm, param_tuple
 from .simulate import integrate

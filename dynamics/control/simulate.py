@@ -27,8 +27,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..arrays import Array
-from ..params import Params
+from ..model.arrays import Array
+from ..model.params import Params
 from ..simulation import MAX_SPEED, SimulationError
 from .arms import (
     ArmLike,
@@ -123,7 +123,7 @@ class Run:
     hardware: Hardware
     label: str
     arm: ParamTuple = field(repr=False)
-    four_solids: bool = False  # the arm is the appendix's four solids (dynamics.four_solids)
+    four_solids: bool = False  # the arm is the appendix's four solids (dynamics.model.four_solids)
     note_arm: ParamTuple | None = field(default=None, repr=False)  # its note form, for the parts
 
     @cached_property
@@ -336,7 +336,7 @@ class ClosedLoop:
         if isinstance(self.tuning, LinearArm):
             H = self.tuning.inertia_matrix(self.q_mean)
         else:
-            from ..numeric import inertia_matrix
+            from ..model.numeric import inertia_matrix
 
             H = inertia_matrix(self.q_mean, self.tuning)
         return self.controller.tuned((float(H[0, 0]), float(H[1, 1])))

@@ -3,17 +3,17 @@
 Gautier & Khalil, "Direct calculation of minimum set of inertial parameters of serial robots", IEEE
 Trans. Robotics and Automation 6(3), 1990; numerically by QR of the stacked regressor (Gautier, "Numerical
 calculation of the base inertial parameters of robots", J. Robotic Systems 8(4), 1991). The rank test and
-the QR are ``dynamics.base_params``; this module applies them to the identification data and gives the
+the QR are ``dynamics.model.base_params``; this module applies them to the identification data and gives the
 base parameters of the standard model the note's names: with the columns in the note's order, the kept
 zz1 stands for zz1 + n1² Ia1 + l1² m2 = Ja and the kept mx1 for mx1 + l1 m2 = MXa, eqs. (28), (34).
 """
 
 from __future__ import annotations
 
-from ..arrays import Array
-from ..base_params import BaseParameters, base_parameters, base_parameters_of
-from ..linear_models import parameter_names
-from ..params import Params
+from ..model.arrays import Array
+from ..model.base_params import BaseParameters, base_parameters, base_parameters_of
+from ..model.linear_models import parameter_names
+from ..model.params import Params
 
 
 def base_labels(b: BaseParameters, p: Params) -> tuple[str, ...]:
@@ -54,7 +54,7 @@ def true_base_vector(p: Params, model: str) -> Array:
     >>> true_base_vector(Params(), "standard")[:2].round(6).tolist()  # Ja and MXa
     [0.04225, 0.165]
     """
-    from ..regressor import parameter_vector
+    from ..model.regressor import parameter_vector
 
     return structural_base(p, model).base_vector(parameter_vector(p, model))
 

@@ -24,8 +24,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..linear_models import MODELS
-from ..params import Params
+from ..model.linear_models import MODELS
+from ..model.params import Params
 from .energy import INTERVAL
 from .essential import essential_of
 from .measurement import NOISE_LEVELS, MeasurementConfig

@@ -26,10 +26,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..four_solids import FourSolidArm, Rotor2, four_solids_ddm
-from ..numeric import ddm as ddm_numeric
-from ..params import Params
+from ..model.arrays import Array
+from ..model.four_solids import FourSolidArm, Rotor2, four_solids_ddm
+from ..model.numeric import ddm as ddm_numeric
+from ..model.params import Params
 from .trajectory import FourierTrajectory
 
 
@@ -65,7 +65,7 @@ def track(
     """Simulate the arm ``p`` tracking ``reference`` on the grid ``t``: q, q̇, q̈, Γ, each (N, 2).
 
     ``nominal`` is what the controller believes the arm to be (the defaults when None); with ``rotor``
-    the true arm is the four solids of the appendix (``dynamics.four_solids``), not the note's.
+    the true arm is the four solids of the appendix (``dynamics.model.four_solids``), not the note's.
     """
     from ..control import ClosedLoop, Controller, Gains, Hardware  # the compiled loop, loaded on first use
 

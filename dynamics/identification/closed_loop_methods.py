@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from ..arrays import Array
-from ..params import Params
+from ..model.arrays import Array
+from ..model.params import Params
 from .didim import didim
 from .estimation import Estimate
 from .hausman import DWH, dwh_test

@@ -4,7 +4,7 @@ Least squares knows nothing of physics: on data that excite a parameter poorly i
 rotor inertia or an inertia matrix that is not positive definite -- a fit that reproduces its own data
 and predicts nonsense elsewhere. The test itself (H(q) positive definite for every q, rotor inertias and
 friction not negative, each link's inertia about its centre of mass not negative) is
-``dynamics.consistency``'s, beside the base parameters it judges; this module re-exports it.
+``dynamics.model.consistency``'s, beside the base parameters it judges; this module re-exports it.
 
 The constrained fit minimises the same weighted residual under those constraints with SLSQP (scipy),
 in variables scaled by the column norms of W so that all are of order one. The set is convex (a
@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..arrays import Array
-from ..consistency import Consistency, check_consistency
+from ..model.arrays import Array
+from ..model.consistency import Consistency, check_consistency
 from .estimation import Estimate, _residual_rms, _solve, joint_weights
 from .excitation import normalised, normalised_cond
 from .preprocessing import System

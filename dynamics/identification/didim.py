@@ -25,7 +25,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ..arrays import Array
+from ..model.arrays import Array
 from .estimation import Estimate, _residual_rms, _solve, joint_weights
 from .excitation import normalised_cond
 from .instrumental import Iterated, simulated_system

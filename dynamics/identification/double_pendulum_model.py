@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..arrays import Array
-from ..consistency import Consistency, check_consistency
-from ..params import STANDARD_NAMES
+from ..model.arrays import Array
+from ..model.consistency import Consistency, check_consistency
+from ..model.params import STANDARD_NAMES
 from .double_pendulum import CONSTANTS
 from .estimation import estimate
 from .preprocessing import build_system, lowpass, trim_slice

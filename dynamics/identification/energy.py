@@ -1,7 +1,7 @@
 """The energy model as an estimator: identification from q and q̇ alone, no q̈ (Gautier's power model).
 
 The torques' power goes into the energies or into friction: q̇ᵀΓ = d(E + U)/dt + q̇ᵀF, and E + U = h K,
-q̇ᵀF = π K (``dynamics.energy_form``). Integrated over an interval [tₐ, t_b],
+q̇ᵀF = π K (``dynamics.model.energy_form``). Integrated over an interval [tₐ, t_b],
 
     ∫ q̇ᵀΓ dt = [h(t_b) - h(tₐ)] K + (∫ π dt) K,
 
@@ -26,9 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..energy_model import energy_regressor, friction_power_regressor
-from ..params import Params
+from ..model.arrays import Array
+from ..model.energy_model import energy_regressor, friction_power_regressor
+from ..model.params import Params
 from .estimation import Estimate, _solve
 from .excitation import normalised_cond
 from .preprocessing import System

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from ..arrays import Array
+from ..model.arrays import Array
 from .estimation import Estimate, _residual_rms, _solve, joint_weights
 from .excitation import normalised_cond
 from .preprocessing import System

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..linalg import tall_r
+from ..model.arrays import Array
+from ..model.linalg import tall_r
 from .excitation import normalised, normalised_cond
 from .preprocessing import System
 
@@ -85,7 +85,7 @@ def ols(system: System) -> Estimate:
     Exact data give the exact parameters:
 
     >>> from dynamics import Params, parameter_vector
-    >>> from dynamics.base_params import random_states
+    >>> from dynamics.model.base_params import random_states
     >>> from dynamics.identification.preprocessing import system_from_states
     >>> from dynamics import idm
     >>> q, qd, qdd = random_states(200, np.random.default_rng(0))

@@ -18,10 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..linalg import svd_of_tall
-from ..params import Params
-from ..regressor import regressor, stack
+from ..model.arrays import Array
+from ..model.linalg import svd_of_tall
+from ..model.params import Params
+from ..model.regressor import regressor, stack
 from .base_set import identifiable
 
 # Above this normalised condition number the estimate is called poorly conditioned: random feasible

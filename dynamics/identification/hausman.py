@@ -33,8 +33,8 @@ from typing import Any
 
 import numpy as np
 
-from ..arrays import Array
-from ..linalg import tall_r
+from ..model.arrays import Array
+from ..model.linalg import tall_r
 from .estimation import Estimate, joint_weights
 from .preprocessing import System
 

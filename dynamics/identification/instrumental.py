@@ -29,9 +29,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..params import Params
-from ..regressor import regressor, stack
+from ..model.arrays import Array
+from ..model.params import Params
+from ..model.regressor import regressor, stack
 from .estimation import Estimate, _residual_rms, joint_weights
 from .excitation import normalised, normalised_cond
 from .loop_model import SimulatedLoop

@@ -23,9 +23,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..linear_models import model_spec
-from ..params import Params
+from ..model.arrays import Array
+from ..model.linear_models import model_spec
+from ..model.params import Params
 from .closed_loop import PDGains, track
 from .trajectory import FourierTrajectory
 

@@ -19,10 +19,10 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ..arrays import Array
-from ..four_solids import Rotor2
-from ..linear_models import model_spec
-from ..params import Params
+from ..model.arrays import Array
+from ..model.four_solids import Rotor2
+from ..model.linear_models import model_spec
+from ..model.params import Params
 from .closed_loop import PDGains, track
 from .trajectory import FourierTrajectory, sample_times
 from .truth import TrueModel, check_true_model, true_torque

@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..arrays import Array
+from ..model.arrays import Array
 from .estimation import joint_weights
 from .measurement import Measurements, sense
 from .pipeline import LabConfig, identify, make_trajectory

@@ -54,9 +54,9 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from ..arrays import Array
-from ..params import Params
-from ..regressor import regressor, stack
+from ..model.arrays import Array
+from ..model.params import Params
+from ..model.regressor import regressor, stack
 from .base_set import identifiable, true_base_vector
 from .excitation import normalised
 from .torque_limits import Binding, NominalTorque, approximate_factor, check_feasible, nominal_prior

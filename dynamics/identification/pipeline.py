@@ -19,13 +19,13 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from ..arrays import Array
-from ..base_params import BaseParameters
-from ..consistency import Consistency, check_consistency
-from ..four_solids import Rotor2
-from ..linear_models import MODELS, model_spec
-from ..params import Params
-from ..regressor import regressor, stack
+from ..model.arrays import Array
+from ..model.base_params import BaseParameters
+from ..model.consistency import Consistency, check_consistency
+from ..model.four_solids import Rotor2
+from ..model.linear_models import MODELS, model_spec
+from ..model.params import Params
+from ..model.regressor import regressor, stack
 from .base_set import base_of_data, identifiable
 from .consistency import constrained_fit
 from .energy import INTERVAL, energy_estimate, energy_system
@@ -185,7 +185,7 @@ def base_parameters_of_motion(
     On the motion as designed (the reference), not on the estimated states: noise in q̇ and q̈ would
     make a column that the motion cannot excite look independent (a still joint's columns become
     noise), hiding the very rank loss this step is there to show. 200 instants show the base set as
-    well as 10^4. The note-order QR of ``dynamics.base_params`` can refuse a motion whose columns are
+    well as 10^4. The note-order QR of ``dynamics.model.base_params`` can refuse a motion whose columns are
     dependent only to rounding (its column test and the SVD rank use different tolerances): then
     ``None`` is returned for it.
     """

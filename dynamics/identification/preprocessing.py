@@ -30,9 +30,9 @@ from typing import Literal
 
 import numpy as np
 
-from ..arrays import Array
-from ..params import Params
-from ..regressor import regressor, stack
+from ..model.arrays import Array
+from ..model.params import Params
+from ..model.regressor import regressor, stack
 from .base_set import identifiable
 
 Parallel = Literal["both", "torque", "none"]

@@ -31,9 +31,9 @@ from typing import Any, Literal
 
 import numpy as np
 
-from ..arrays import Array
-from ..consistency import Consistency, check_consistency
-from ..params import Params
+from ..model.arrays import Array
+from ..model.consistency import Consistency, check_consistency
+from ..model.params import Params
 from .estimation import Estimate, estimate, ols
 from .excitation import POOR_COND, Excitation, excitation_of
 from .preprocessing import FilterConfig, System, build_system, estimate_derivatives, trim_slice
@@ -229,7 +229,7 @@ class RecordingConfig:
     holdout: float = 0.3  # the final share kept for validation
 
     def __post_init__(self) -> None:
-        from ..linear_models import model_spec
+        from ..model.linear_models import model_spec
 
         model_spec(self.model)
         for name in ("l1", "n1", "n2"):

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ..glossary import GLOSSARY
+from ..model.glossary import GLOSSARY
 from .measurement import Measurements, quantisation_step
 from .pipeline import LabConfig, LabResult
 from .trajectory import binding_limits, sample_times

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..arrays import Array
+from ..model.arrays import Array
 from .preprocessing import System
 
 

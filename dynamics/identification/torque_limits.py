@@ -21,10 +21,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..arrays import Array
-from ..linear_models import model_spec
-from ..numeric import idm
-from ..params import Params
+from ..model.arrays import Array
+from ..model.linear_models import model_spec
+from ..model.numeric import idm
+from ..model.params import Params
 
 # Below this factor the motion would be too small to identify anything: the limit is refused.
 MIN_FACTOR = 1e-3

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ..arrays import Array
+from ..model.arrays import Array
 from .torque_limits import Binding, NominalTorque, check_feasible, common_factor
 
 

@@ -9,7 +9,7 @@ they are the geometry and gearing a lab knows from the data sheets (§3.1 of the
 
 Which physics generates the data (``TRUE_MODELS``): "note", the note's model, where rotor 2 turns at
 n2 θ̇2 and its mass is counted in link 1; or "appendix", the four solids of §4, rotor 2 a solid of its own
-(``dynamics.four_solids``). Identified with the note's regressor, the data of the four solids give the
+(``dynamics.model.four_solids``). Identified with the note's regressor, the data of the four solids give the
 note's base parameters built from zz1', mx1', zz2', Ia2' (``recoverable``): what the appendix says an
 identification finds.
 """
@@ -21,10 +21,10 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from ..arrays import Array
-from ..four_solids import Rotor2, four_solids_idm, note_parameter_vector
-from ..numeric import idm
-from ..params import STANDARD_NAMES, Params, problems
+from ..model.arrays import Array
+from ..model.four_solids import Rotor2, four_solids_idm, note_parameter_vector
+from ..model.numeric import idm
+from ..model.params import STANDARD_NAMES, Params, problems
 from .base_set import structural_base, true_base_vector
 
 TrueModel = Literal["note", "appendix"]

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..params import Params
-from ..regressor import regressor
+from ..model.arrays import Array
+from ..model.params import Params
+from ..model.regressor import regressor
 from .measurement import Measurements
 from .preprocessing import FilterConfig, estimate_derivatives, trim_slice
 

@@ -21,11 +21,11 @@ from ..control.arms import LinearArm, note_form
 from ..control.controllers import Controller
 from ..control.reference import Reference, Sinusoid
 from ..control.simulate import ClosedLoop, Hardware, Run
-from ..four_solids import FourSolidArm
 from ..identification.pipeline import LabConfig, LabResult, make_trajectory, run
 from ..identification.trajectory import sample_times
-from ..linear_models import parameter_names
-from ..params import Params
+from ..model.four_solids import FourSolidArm
+from ..model.linear_models import parameter_names
+from ..model.params import Params
 
 MODELS: dict[str, str] = {
     "true": "the true model",

@@ -20,7 +20,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from dynamics.choices import one_of
 from dynamics.identification import (
     CRITERIA,
     POOR_KINDS,
@@ -38,6 +37,7 @@ from dynamics.identification import (
     run,
     sample_times,
 )
+from dynamics.model.choices import one_of
 from tests.benchmarks import results as recorded
 
 INERTIAL = ("Ja", "zz2", "mx2", "MXa", "Ia2")

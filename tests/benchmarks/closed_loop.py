@@ -30,14 +30,14 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from dynamics import _kernels as k
-from dynamics.arrays import Array
-from dynamics.four_solids import FourSolidArm, Rotor2, four_solids_ddm
 from dynamics.identification.closed_loop import PDGains, _centred_mean
 from dynamics.identification.trajectory import FourierTrajectory
-from dynamics.numeric import ddm as ddm_numeric
-from dynamics.numeric import effective, idm
-from dynamics.params import Params
+from dynamics.model import _kernels as k
+from dynamics.model.arrays import Array
+from dynamics.model.four_solids import FourSolidArm, Rotor2, four_solids_ddm
+from dynamics.model.numeric import ddm as ddm_numeric
+from dynamics.model.numeric import effective, idm
+from dynamics.model.params import Params
 from tests.benchmarks import results as recorded
 
 
@@ -51,7 +51,7 @@ class BaselineIntegrator:
         at_rest = {
             (m1, m2): pe.replace(o1=pe.o1 * m1, o2=pe.o2 * m2) for m1 in (0.0, 1.0) for m2 in (0.0, 1.0)
         }
-        # The note's arm, or with ``rotor`` the four solids of the appendix (dynamics.four_solids).
+        # The note's arm, or with ``rotor`` the four solids of the appendix (dynamics.model.four_solids).
         self._kernel = k.ddm if rotor is None else k.four_solids_ddm
         self._p = at_rest if rotor is None else {key: FourSolidArm(v, rotor) for key, v in at_rest.items()}
 

@@ -20,7 +20,6 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from dynamics.choices import one_of
 from dynamics.identification import (
     CRITERIA,
     FilterConfig,
@@ -41,6 +40,7 @@ from dynamics.identification import (
     validate,
     wls,
 )
+from dynamics.model.choices import one_of
 from tests.benchmarks import results as recorded
 
 

@@ -17,8 +17,8 @@ import time
 import numpy as np
 
 from dynamics import Params, idm
-from dynamics.newton_euler import rnea
-from dynamics.newton_euler.cost import lagrange_cost, newton_euler_cost
+from dynamics.model.newton_euler import rnea
+from dynamics.model.newton_euler.cost import lagrange_cost, newton_euler_cost
 from tests.benchmarks import results as recorded
 from tests.benchmarks.kernels import best_ns_per_sample
 

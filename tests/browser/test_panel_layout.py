@@ -11,7 +11,7 @@ import pytest
 
 from app.panels.readouts.equations import inertia_mathml, shown_parts
 from app.panels.readouts.properties import CORIOLIS_POWERS, formula_mathml
-from dynamics.newton_euler import STEPS
+from dynamics.model.newton_euler import STEPS
 
 from .conftest import ARTIFACTS, HIDE_NOTIFICATIONS
 from .layout import equations_cut, sideways_scrolls

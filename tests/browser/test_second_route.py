@@ -12,7 +12,7 @@ import numpy as np
 
 from app.theme import torque
 from dynamics import Params, idm, power_balance, skew_test
-from dynamics.newton_euler import recursion, rnea
+from dynamics.model.newton_euler import recursion, rnea
 
 from .test_page import move_slider, wait_for_text
 

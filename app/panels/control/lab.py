@@ -24,7 +24,6 @@ import viser.uplot
 import lessons
 from dynamics import Params
 from dynamics.control import CONTROLLERS, Controller, Gains, Hardware, LinearArm, Run, Sinusoid
-from dynamics.four_solids import FourSolidArm
 from dynamics.identification import LabResult
 from dynamics.lab.control import (
     BASE_NAMES,
@@ -36,6 +35,7 @@ from dynamics.lab.control import (
     lab_reference,
     run_lab,
 )
+from dynamics.model.four_solids import FourSolidArm
 from dynamics.simulation import SimulationError
 
 from ...inputs import parse_number

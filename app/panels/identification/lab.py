@@ -21,7 +21,6 @@ import viser
 import viser.uplot
 
 from dynamics import MODELS, STANDARD_NAMES
-from dynamics.choices import one_of
 from dynamics.identification import (
     CRITERIA,
     ESTIMATORS,
@@ -40,6 +39,7 @@ from dynamics.identification.energy import INTERVAL
 from dynamics.identification.essential import Essential, essential_of
 from dynamics.identification.truth import TrueModel
 from dynamics.identification.validation import Validation
+from dynamics.model.choices import one_of
 
 from ...inputs import parse_number
 from ...safe_text import Notice, text_html

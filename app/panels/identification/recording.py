@@ -18,11 +18,11 @@ import viser
 import viser.uplot
 
 from dynamics import Params
-from dynamics.choices import one_of
 from dynamics.identification import FilterConfig
 from dynamics.identification.double_pendulum import CONSTANTS
 from dynamics.identification.recording import Recording, RecordingConfig, RecordingResult
 from dynamics.identification.validation import Validation
+from dynamics.model.choices import one_of
 
 from ...inputs import parse_number
 from ...safe_text import Notice, text_html

@@ -18,7 +18,7 @@ import viser
 
 import lessons
 from dynamics import GLOSSARY
-from dynamics.printing import mathml
+from dynamics.model.printing import mathml
 
 from ...readout import Readout
 from ...safe_text import Notice, text_html

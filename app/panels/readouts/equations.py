@@ -1,6 +1,7 @@
 """The equations beside the numbers: Γ1 and Γ2 as in eq. (24), each part in its bar's colour, and H(q).
 
-Every formula is printed from ``dynamics.derivation`` by ``dynamics.printing`` (never a retyped string)
+Every formula is printed from ``dynamics.model.derivation`` by ``dynamics.model.printing`` (never a retyped
+string)
 and rendered as MathML, which browsers draw natively. The formulas and their values are separate page
 elements: the formulas are sent once (again only when a switch changes which parts are shown), and a
 render sends only a small table of numbers, laid over the formulas' last column (rows of one fixed
@@ -15,10 +16,10 @@ from functools import cache
 import sympy as sp
 import viser
 
-from dynamics import symbols as s
-from dynamics.derivation import derive
-from dynamics.note_forms import PRINTED, TEXT_SLIPS
-from dynamics.printing import mathml, note_latex
+from dynamics.model import symbols as s
+from dynamics.model.derivation import derive
+from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
+from dynamics.model.printing import mathml, note_latex
 from lessons.wrap import lines, wrapped
 
 from ...readout import PARTS, Readout

@@ -1,9 +1,10 @@
 """The Newton–Euler view: the recursion as a table, each quantity with its formula and its value now,
 and Γ by both routes side by side with their difference.
 
-The formulas are ``dynamics.newton_euler.derive()``'s, printed by ``dynamics.printing`` and converted to
+The formulas are ``dynamics.model.newton_euler.derive()``'s, printed by ``dynamics.model.printing`` and
+converted to
 MathML once (cached, shared by every tab); a render sends only the small value cells. The numbers are
-``dynamics.newton_euler.recursion`` at the sliders' state, and the Lagrange torques ``dynamics.idm``.
+``dynamics.model.newton_euler.recursion`` at the sliders' state, and the Lagrange torques ``dynamics.idm``.
 """
 
 from __future__ import annotations
@@ -16,9 +17,9 @@ import numpy as np
 import viser
 
 from dynamics import idm
-from dynamics.newton_euler import STEPS, derive, recursion
-from dynamics.printing import mathml, note_latex
-from dynamics.symbols import Sym
+from dynamics.model.newton_euler import STEPS, derive, recursion
+from dynamics.model.printing import mathml, note_latex
+from dynamics.model.symbols import Sym
 from lessons.wrap import wrapped
 
 from ...readout import Readout

@@ -2,7 +2,8 @@
 second C with the same C q̇), the power of C q̇ (½ q̇ᵀḢ q̇, not zero) beside that of (C − ½Ḣ)q̇ (zero),
 and the power balance q̇ᵀΓ = dE/dt + dU/dt + q̇ᵀF, live during a motion.
 
-Formulas from ``dynamics.properties_form`` as MathML, built once; numbers from ``dynamics.properties``
+Formulas from ``dynamics.model.properties_form`` as MathML, built once; numbers from
+``dynamics.model.properties``
 at the session's state. The balance is also drawn over the last seconds of the session's renders, so a
 motion played in the Motion tab shows both sides following each other (the chart is resent at most a few
 times per second: each update carries the whole window).
@@ -21,9 +22,9 @@ import viser
 import viser.uplot
 
 from dynamics import coriolis_matrix, skew_test
-from dynamics.printing import mathml, note_latex
-from dynamics.properties import coriolis_matrix_alt, coriolis_powers, power_balance
-from dynamics.properties_form import LATEX, properties
+from dynamics.model.printing import mathml, note_latex
+from dynamics.model.properties import coriolis_matrix_alt, coriolis_powers, power_balance
+from dynamics.model.properties_form import LATEX, properties
 from lessons.wrap import matrix_rows, wrapped
 
 from ...readout import Readout

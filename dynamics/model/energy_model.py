@@ -1,6 +1,6 @@
 """The energy model in numbers: h(q, q̇) with E + U = h K, and π(q̇) with the friction power q̇ᵀF = π K.
 
-Evaluated by kernels generated from ``dynamics.energy_form`` (the gradient of the derived E + U with
+Evaluated by kernels generated from ``dynamics.model.energy_form`` (the gradient of the derived E + U with
 respect to K), so ``energy_regressor(q, qd, p, model) @ parameter_vector(p, model)`` is E + U to rounding.
 Used by the identification lab's energy estimator (``dynamics.identification.energy``), which needs q
 and q̇ but no q̈.

@@ -7,7 +7,7 @@ after common-subexpression elimination (``sympy.cse``):
 - **Lagrange, closed form**: H(q) as the Hessian of E in q̇ (E written with the cosines of the relative
   angles, as the note's H holds cos θ2), C from its Christoffel symbols, G = ∂U/∂q, then
   Γ = H q̈ + C q̇ + G + F expanded, as the note writes eq. (24).
-- **Newton–Euler, recursive**: the recursion of ``dynamics.newton_euler.recursion`` as a straight-line
+- **Newton–Euler, recursive**: the recursion of ``dynamics.model.newton_euler.recursion`` as a straight-line
   program, each non-zero component of each vector a new variable (zeros and ones vanish as sympy
   builds it: the "customised" Newton–Euler of Khalil and Kleinfinger).
 

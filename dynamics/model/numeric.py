@@ -2,7 +2,7 @@
 
 Every function takes ``q``, ``qd``, ``qdd`` of shape (..., 2) (broadcast together; one state or a
 million) and returns arrays of the same leading shape, in SI units. The numbers come from the kernels
-generated from the symbolic derivation (``dynamics.codegen``): there is no second copy of the physics.
+generated from the symbolic derivation (``dynamics.model.codegen``): there is no second copy of the physics.
 
 ``gravity=False`` is the arm in a horizontal plane (g = 0); ``friction=False`` drops eq. (24)'s
 friction, leaving eq. (23).

@@ -1,6 +1,6 @@
 """The base parameters' coefficients exactly, as monomials of the known constants l1, n1, n2, g.
 
-The rank test of ``dynamics.base_params`` finds, in numbers, how the dependent columns of W are
+The rank test of ``dynamics.model.base_params`` finds, in numbers, how the dependent columns of W are
 combinations of the independent ones, W_dep = W_ind β. What each β stands for (n1², l1², l1²/n1²) is
 structure, not a value: with l1 = 1 m, l1² and l1 are the same number, and with n1 = n2 so are n1² and
 n2². So it is read off the structure of W that the code generator emits (``_kernels.W_STRUCTURE``: each

@@ -1,6 +1,6 @@
 """The four linear-in-parameters forms Γ = W K of §3, their parameter vectors K and the regroupings.
 
-Pure data, no sympy: ``dynamics.linear_form`` derives W from these specifications, and the numeric
+Pure data, no sympy: ``dynamics.model.linear_form`` derives W from these specifications, and the numeric
 regressors are generated from that derivation.
 """
 

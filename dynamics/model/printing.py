@@ -98,7 +98,7 @@ def note_terms(expr: Sym) -> list[tuple[bool, Sym, list[Sym]]]:
 def note_latex(expr: Sym) -> str:
     """LaTeX of an expression, expanded, terms ordered and written as the course note does.
 
-    >>> from dynamics.derivation import derive
+    >>> from dynamics.model.derivation import derive
     >>> print(note_latex(derive()["H"][0, 1]))  # eq. (17): H12 = zz2 + l1 mx2 cos(θ2)
     \\mathit{zz}_{2} + l_{1} \\mathit{mx}_{2} \\cos{\\left(\\theta_{2} \\right)}
     """

@@ -1,11 +1,12 @@
 """The recursive Newton–Euler algorithm of the 2R arm in sympy, step by step.
 
-The same recursion as ``dynamics.newton_euler.recursion`` (whose docstring states it), each quantity kept
+The same recursion as ``dynamics.model.newton_euler.recursion`` (whose docstring states it), each quantity
+kept
 by name with its formula (``derive()["moment2"]``), so that the app and the lessons show the expressions
 the numbers come from. Each vector's components are simplified as they are computed (sin θ1 cos θ2 +
 cos θ1 sin θ2 -> sin(θ1 + θ2)): what a student writing the recursion by hand would keep.
 
-``derive()["Gamma"]`` equals the Lagrange route's ``dynamics.derivation.derive()["Gamma"]`` term by term
+``derive()["Gamma"]`` equals the Lagrange route's ``dynamics.model.derivation.derive()["Gamma"]`` term by term
 (tests/test_newton_euler.py).
 """
 

@@ -1,7 +1,7 @@
 """The properties of the model a student checks, in numbers: Ḣ - 2C skew-symmetric, a C for which it
 is not, the power of C q̇ (½ q̇ᵀḢ q̇, not zero), and the power balance q̇ᵀΓ = dE/dt + dU/dt + q̇ᵀF.
 
-The matrices come from kernels generated from ``dynamics.properties_form`` (Ḣ differentiated from H,
+The matrices come from kernels generated from ``dynamics.model.properties_form`` (Ḣ differentiated from H,
 the second C read off the Lagrange equation term by term); ``coriolis_matrix`` is the breakdown's own C.
 All functions take (..., 2) joint arrays and return arrays of the same leading shape, in SI units.
 """
@@ -44,7 +44,7 @@ def skew_test(q: npt.ArrayLike, qd: npt.ArrayLike, p: Params, choice: str = "chr
 
 
 def coriolis_powers(q: npt.ArrayLike, qd: npt.ArrayLike, p: Params) -> dict[str, Array]:
-    """The powers of ``dynamics.properties_form``'s steps P_C, P_Hdot and P_C_rest at the state(s),
+    """The powers of ``dynamics.model.properties_form``'s steps P_C, P_Hdot and P_C_rest at the state(s),
     each of shape (...), W.
 
     'coriolis' = q̇ᵀC q̇, what the motors give the Coriolis and centrifugal torques (not zero);

@@ -1,6 +1,6 @@
 """Numeric regressors W and parameter vectors K of §3, with Γ = W K, and the stacking of eq. (29).
 
-W is evaluated by the kernels generated from ``dynamics.linear_form`` (the Jacobian of the derived Γ
+W is evaluated by the kernels generated from ``dynamics.model.linear_form`` (the Jacobian of the derived Γ
 with respect to K), so ``regressor(...) @ parameter_vector(p, model)`` equals ``idm(...)`` to rounding.
 """
 

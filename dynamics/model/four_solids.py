@@ -1,10 +1,10 @@
 """The arm of the appendix (§4): four solids, rotor 2 a solid of its own on link 1.
 
-The note's model (``dynamics.numeric``) lets rotor 2 turn at n2 θ̇2 and counts its mass in link 1. Here
+The note's model (``dynamics.model.numeric``) lets rotor 2 turn at n2 θ̇2 and counts its mass in link 1. Here
 rotor 2 is a solid of mass mr2 whose centre sits on link 1 at r1 from O1 (r1 = l1: the rotor is in motor
 2, at O2); it turns at θ̇1 + n2 θ̇2, and weighs. ``Params`` then hold the links without it (zz1, mx1, m1
 of link 1 with motor 2's stator only). Its IDM and DDM are generated from its own Lagrangian
-(``dynamics.derivation.appendix``), not from the note's.
+(``dynamics.model.derivation.appendix``), not from the note's.
 
 What makes it worth a model: the note's IDM (24) gives exactly these torques with four reinterpreted
 parameters, zz1', mx1', zz2', Ia2' (``primed``), so an identification with the note's regressor on data
@@ -83,7 +83,7 @@ class FourSolidArm:
 
 def _arm(p: Params, rotor: Rotor2, gravity: bool = True, friction: bool = True) -> FourSolidArm:
     if not isinstance(rotor, Rotor2):
-        raise TypeError(f"rotor must be a dynamics.four_solids.Rotor2, got {type(rotor).__name__}")
+        raise TypeError(f"rotor must be a dynamics.model.four_solids.Rotor2, got {type(rotor).__name__}")
     return FourSolidArm(effective(p, gravity, friction), rotor)
 
 

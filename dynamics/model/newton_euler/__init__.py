@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 
 def derive() -> Derivation:
-    """The recursion in sympy, step by step (see ``dynamics.newton_euler.symbolic``; cached)."""
+    """The recursion in sympy, step by step (see ``dynamics.model.newton_euler.symbolic``; cached)."""
     from .symbolic import derive as _derive
 
     return _derive()

@@ -58,7 +58,7 @@ class BaseParameters:
         return self.combination @ np.asarray(K, dtype=np.float64)
 
     def exact(self, p: Params) -> tuple[tuple[Monomial | None, ...], ...] | None:
-        """The combinations as exact monomials of l1, n1, n2, g (``dynamics.base_structure``), when
+        """The combinations as exact monomials of l1, n1, n2, g (``dynamics.model.base_structure``), when
         they are those of the model's structure for this base set and agree with the numbers found
         for ``p``; None otherwise (a motion that excites less than the structure, an unnamed model)."""
         if self.model not in MODELS or self.names != MODELS[self.model].names:
@@ -146,7 +146,7 @@ def stacked_regressor(q: Array, qd: Array, qdd: Array, p: Params, model: str) ->
 def numerical_rank(W: Array) -> tuple[int, Array, float]:
     """Rank of W with numpy's relative tolerance; also its singular values and that tolerance.
 
-    The singular values are those of the R of W = QR (``dynamics.linalg.tall_r``): the same numbers,
+    The singular values are those of the R of W = QR (``dynamics.model.linalg.tall_r``): the same numbers,
     without an SVD of the whole tall matrix.
     """
     sv = np.asarray(np.linalg.svd(tall_r(W), compute_uv=False) if W.size else np.zeros(0), dtype=np.float64)

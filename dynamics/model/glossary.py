@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from ._kernels import REGROUPED_TEXT  # generated from dynamics.linear_form.REGROUPED
+from ._kernels import REGROUPED_TEXT  # generated from dynamics.model.linear_form.REGROUPED
 
 # state: the joint variables; constant: known, not identified; parameter: of the robot, to identify;
 # regrouped: combinations of parameters (§3, and the appendix's reinterpreted ones); appendix: of the
@@ -217,7 +217,7 @@ _ENTRIES = (
     _e("H11", r"H_{11}", "inertia matrix entry (1,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
     _e("H12", r"H_{12}", "inertia matrix entry (1,2) = (2,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
     _e("H22", r"H_{22}", "inertia matrix entry (2,2), constant", "kg·m²", "eq. (17)", "derived"),
-    # The Newton–Euler route (dynamics.newton_euler): the joint moments' components along the axes.
+    # The Newton–Euler route (dynamics.model.newton_euler): the joint moments' components along the axes.
     _e(
         "n1z",
         r"n_{1z}",
