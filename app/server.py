@@ -5,8 +5,9 @@ its own ``Session``: a student's sliders move only their arm; leaving frees both
 built once on ``server.gui`` / ``server.scene``, which viser mirrors to every client: the lecture screen
 and every student's device show and control the same arm.
 
-Every message of every client is checked before viser acts on it (``app.ingress``); heavy work runs in
-the job runner's worker processes, queued and limited per client (``app.jobs``). viser runs the connect
+Every message of every client is checked before viser acts on it (``app.serving.ingress``); heavy work
+runs in the job runner's worker processes, queued and limited per client (``app.serving.jobs``). viser
+runs the connect
 and disconnect callbacks of a client in its thread pool, so a tab that closes while its view is being
 built sees its disconnect handled first: ``Views`` keeps the order straight, and that view is closed
 as soon as it is built.
@@ -26,30 +27,31 @@ import viser
 
 import lessons
 
-from . import callback_pool, http_headers, ingress, mathfont, memory, viser_speedups
-from .busy import Busy
-from .first_paint import send_then_hold_the_rest
-from .jobs import JobRunner, Owner
+from . import mathfont
 from .lecture import Lecture, token_refusal
-from .panels.control import ControlPanel
-from .panels.control import warm as warm_control
-from .panels.controls import JointControls
-from .panels.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
-from .panels.export import ExportFolder
-from .panels.homework import HomeworkPanel
-from .panels.identification import IdentificationPanel
-from .panels.inventory import InventoryPanel
-from .panels.lessons import LessonPanel
-from .panels.motion import BROADCAST_FPS, FPS, MotionPanel
-from .panels.newton_euler import NewtonEulerPanel, step_mathml
-from .panels.parameters import ParameterControls
+from .panels.arm.export import ExportFolder
+from .panels.arm.joints import JointControls
+from .panels.arm.motion import BROADCAST_FPS, FPS, MotionPanel
+from .panels.arm.parameters import ParameterControls
+from .panels.arm.scene import ArmScene
+from .panels.control.lab import ControlPanel
+from .panels.control.lab import warm as warm_control
+from .panels.course.homework import HomeworkPanel
+from .panels.course.inventory import InventoryPanel
+from .panels.course.lessons import LessonPanel
+from .panels.course.presets import PresetPanel
+from .panels.identification.lab import IdentificationPanel
 from .panels.presentation import Presentation
-from .panels.presets import PresetPanel
-from .panels.properties import PropertiesPanel, balance_mathml, coriolis_power_mathml, formula_mathml
-from .panels.scene import ArmScene
-from .panels.torques import TorquePanel
-from .presence import Builds, ClientGone, connected
+from .panels.readouts.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
+from .panels.readouts.newton_euler import NewtonEulerPanel, step_mathml
+from .panels.readouts.properties import PropertiesPanel, balance_mathml, coriolis_power_mathml, formula_mathml
+from .panels.readouts.torques import TorquePanel
 from .readout import PARTS, Readout, read
+from .serving import callback_pool, http_headers, ingress, memory, viser_speedups
+from .serving.busy import Busy
+from .serving.first_paint import send_then_hold_the_rest
+from .serving.jobs import JobRunner, Owner
+from .serving.presence import Builds, ClientGone, connected
 from .session import Session
 from .state import ArmState
 from .votes import Votes
@@ -66,7 +68,7 @@ SIDE_TAB_EVERY = 0.25
 # costs the server 2.5-4.5 ms, so a tab playing at 4 passes a second would take ~15 ms of a core each
 # second for tabs that are most often hidden (the page's own cost of them was not measurable).
 SIDE_TAB_PLAYING_EVERY = 1.0
-# ... and as slowly while the server is busy (``app.busy``: above 60% of a core), whoever plays.
+# ... and as slowly while the server is busy (``app.serving.busy``: above 60% of a core), whoever plays.
 SIDE_TAB_BUSY_EVERY = 1.0
 # The equations' values follow a player at 10 frames a second (the torque table and the arm at the
 # player's rate): nobody reads numbers that change 40 times a second, and their three HTML cells cost a
@@ -132,7 +134,7 @@ class ArmView:
             self.parameters = ParameterControls(gui, session)
             self.export = ExportFolder(gui, session, self.parameters.show, lambda: self.identification.result)
         # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
-        # painted them, app.first_paint): a browser without a GPU takes most of a second to mount the
+        # painted them, app.serving.first_paint): a browser without a GPU takes most of a second to mount the
         # 3D scene and the labs, and the page is usable meanwhile.
         self._stage(still)
         first = read(session.state)
@@ -374,8 +376,8 @@ def frame_camera(camera: viser.CameraHandle, vertical: bool = True) -> None:
 
 def warm_up() -> None:
     """Load what the first page shows and depends only on the code (the equations' MathML, the rendered
-    course): read from ``dynamics.cache`` in milliseconds, derived with sympy (seconds) only when the code
-    changed. The rest warms after the first page (``app.warming``)."""
+    course): read from ``dynamics.model.cache`` in milliseconds, derived with sympy (seconds) only when
+    the code changed. The rest warms after the first page (``app.warming``)."""
     for part in PARTS:
         for joint in (0, 1):
             part_mathml(part, joint)
@@ -428,7 +430,7 @@ def start(
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
     app = App(server, shared, jobs, gate, callbacks, warming)
-    app.busy.start()
+    app.serving.busy.start()
     warming.start()
     server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
 

@@ -6,7 +6,7 @@ Run before listening, this work delayed the first page by as much (issue 27); ru
 being built, it shared its cores and the GIL. So it waits until the first view has been built and sent
 (``served``), or ``FALLBACK`` s after the server listens if nobody comes, then runs in one daemon thread.
 What depends only on the code (the derivations, the course, the MathML) is not here: it is read from
-``dynamics.cache`` before the server listens, in milliseconds.
+``dynamics.model.cache`` before the server listens, in milliseconds.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from dynamics.cache import stored
+from dynamics.model.cache import stored
 
 from .checker import check
 from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints

@@ -10,10 +10,10 @@ import zstandard
 from viser import _messages
 from viser.infra._async_message_buffer import AsyncMessageBuffer
 
-from app import broadcast
-from app.bench.viser_client import decode_window
-from tests.aio import run_async
-from tests.waiting import eventually
+from app.serving import broadcast
+from tests.support.aio import run_async
+from tests.support.viser_client import decode_window
+from tests.support.waiting import eventually
 
 
 class RecordingSocket:

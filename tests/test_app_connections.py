@@ -11,12 +11,12 @@ import time
 import pytest
 import viser
 
-from app import callback_pool
-from app.bench.viser_client import ViserClient
 from app.server import ArmView, Views
+from app.serving import callback_pool
 from app.session import Session
-from tests.aio import run_async
-from tests.waiting import eventually, until
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually, until
 
 OURS = ("session-render", "motion-player", "lessons-restore")
 

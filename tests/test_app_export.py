@@ -13,15 +13,15 @@ import numpy as np
 import pytest
 from viser._gui_handles import UploadedFile
 
-from app.bench.load import ready_client
-from app.bench.uploads import send_part, start_upload
-from app.panels.export import FORMATS, SOURCES, estimate_exportable
+from app.panels.arm.export import FORMATS, SOURCES, estimate_exportable
 from dynamics import Params, idm, parameter_names, parameter_vector
 from dynamics.export import from_urdf
 from dynamics.export.formats import files
 from dynamics.export.model import Exportable
-from tests.aio import run_async
-from tests.waiting import eventually
+from tests.benchmarks.load import ready_client
+from tests.benchmarks.uploads import send_part, start_upload
+from tests.support.aio import run_async
+from tests.support.waiting import eventually
 
 DOUBLE_PENDULUM = (Path(__file__).parent / "data" / "double_pendulum.urdf").read_bytes()
 LABEL = {fmt: label for label, fmt in FORMATS.items()}

@@ -8,13 +8,13 @@ import json
 
 import pytest
 
-from app.bench.chromium import free_port
-from app.bench.load import ready_client
-from app.bench.viser_client import ViserClient
 from app.server import start
 from lessons.homework import keys, load, make_code, variant
-from tests.aio import run_async
-from tests.waiting import eventually
+from tests.benchmarks.load import ready_client
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 SECRET = b"the app test's secret"
@@ -163,7 +163,7 @@ class FakeStorage:
 
 
 def test_the_homework_kept_in_the_browser_comes_back_and_junk_is_left_out(view, code):
-    from app.panels.homework import HomeworkPanel
+    from app.panels.course.homework import HomeworkPanel
 
     record = {
         "code": code,

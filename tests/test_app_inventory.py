@@ -11,12 +11,12 @@ import re
 
 import pytest
 
-from app.bench.viser_client import ViserClient
-from app.panels.inventory import InventoryPanel, answers_from
+from app.panels.course.inventory import InventoryPanel, answers_from
 from lessons import inventory
-from tests.aio import run_async
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually
 from tests.test_app_ingress import connect
-from tests.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 ITEMS = inventory.items()

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from app.bench.load import close_all, ready_client
-from app.jobs import JobRefused, JobRunner
-from tests.aio import run_async
-from tests.waiting import until
+from app.serving.jobs import JobRefused, JobRunner
+from tests.benchmarks.load import close_all, ready_client
+from tests.support.aio import run_async
+from tests.support.waiting import until
 
 
 def slow_square(x: float, seconds: float, progress) -> float:
@@ -174,7 +174,7 @@ def test_no_job_worker_outlives_the_server(stop):
     import sys
     import urllib.request
 
-    from app.bench.chromium import free_port
+    from tests.support.chromium import free_port
 
     port = free_port()
     server = subprocess.Popen(
@@ -315,8 +315,8 @@ def test_a_student_can_withdraw_a_queued_job_and_the_others_move_up():
 def test_a_student_in_line_sees_their_place_and_can_leave_the_queue(served):
     """Over a real websocket: with every worker busy, the lab says the place in line and shows "Leave
     the queue"; pressing it takes the job out (it never starts) and says so."""
-    from app.bench.load import HEAVY_BUTTONS, ready_client
-    from tests.aio import run_async
+    from tests.benchmarks.load import HEAVY_BUTTONS, ready_client
+    from tests.support.aio import run_async
 
     busy = [Recorder() for _ in range(served.jobs.workers)]
 

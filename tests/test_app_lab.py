@@ -11,11 +11,11 @@ import time
 import numpy as np
 import pytest
 
-from app.jobs import JobRunner
-from app.panels.identification import TRAJECTORY_LABELS, IdentificationPanel
-from app.panels.lab_work import lab_job
+from app.panels.identification.lab import TRAJECTORY_LABELS, IdentificationPanel
+from app.panels.identification.lab_work import lab_job
+from app.serving.jobs import JobRunner
 from dynamics.identification import run
-from tests.waiting import until
+from tests.support.waiting import until
 
 
 def finish(lab: IdentificationPanel, timeout: float = 60.0) -> None:
@@ -203,7 +203,7 @@ def test_any_failure_of_a_run_ends_with_a_message_and_a_usable_panel(lab, monkey
 
     runner = JobRunner(workers=1, processes=False)  # in this process, so that the patch reaches the job
     monkeypatch.setattr(lab, "jobs", runner.owner("test"))
-    monkeypatch.setattr("app.panels.lab_work.run", fails)
+    monkeypatch.setattr("app.panels.identification.lab_work.run", fails)
     try:
         lab._start(design_only=False)
         finish(lab)
@@ -224,7 +224,7 @@ def test_a_worker_process_error_is_shown_only_when_this_projects_code_wrote_it()
     from multiprocessing import get_context
 
     from app.panels.failures import failure_message
-    from dynamics.choices import one_of
+    from dynamics.model.choices import one_of
 
     with ProcessPoolExecutor(1, mp_context=get_context("spawn")) as pool:
         ours = pool.submit(one_of, "trajectory", "spiral", ("random", "optimised")).exception(60)
@@ -286,7 +286,7 @@ def test_iv_on_open_loop_data_is_explained(lab):
 
 
 def test_the_data_can_come_from_the_four_solids_and_the_page_says_so(lab):
-    from app.panels.identification import TRUE_MODEL_LABELS
+    from app.panels.identification.lab import TRUE_MODEL_LABELS
 
     lab.gui_true_model.value = TRUE_MODEL_LABELS["appendix"]
     try:

@@ -8,10 +8,10 @@ import time
 
 import pytest
 
-from app import memory
-from app.bench.viser_client import ViserClient
-from tests.aio import run_async
-from tests.waiting import until
+from app.serving import memory
+from tests.support.aio import run_async
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import until
 
 
 class Calls:

@@ -14,12 +14,12 @@ import pytest
 from viser import _messages
 from viser._gui_handles import UploadedFile
 
-from app.panels.recording import UPLOAD_BYTES
+from app.panels.identification.recording import UPLOAD_BYTES
 from dynamics.identification import csv_text, make_trajectory, measure, sample_times
 from dynamics.identification.double_pendulum import CONSTANTS, RECORDINGS
 from dynamics.identification.pipeline import LabConfig
 from dynamics.identification.recording import RecordingConfig, identify_recording, read_recording
-from tests.waiting import until
+from tests.support.waiting import until
 
 
 def finish(lab, timeout: float = 60.0) -> None:

@@ -7,14 +7,14 @@ import re
 
 import numpy as np
 
-from app.panels.motion import SINUSOID
-from app.panels.newton_euler import step_mathml
-from app.panels.properties import formula_mathml
+from app.panels.arm.motion import SINUSOID
+from app.panels.readouts.newton_euler import step_mathml
+from app.panels.readouts.properties import formula_mathml
 from app.state import ArmState
 from app.theme import torque
 from dynamics import Params, breakdown, idm, power_balance, skew_test
-from dynamics.newton_euler import STEPS, recursion, rnea
-from tests.waiting import until
+from dynamics.model.newton_euler import STEPS, recursion, rnea
+from tests.support.waiting import until
 
 STATE = ArmState(q=(0.4, -1.1), qd=(1.3, -0.7), qdd=(2.0, 3.0))
 

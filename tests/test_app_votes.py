@@ -13,16 +13,16 @@ import re
 
 import pytest
 
-from app.bench.chromium import free_port
-from app.bench.load import ready_client
-from app.bench.viser_client import ViserClient
 from app.server import start
 from app.votes.hall import ASK_SHOWN
 from app.votes.inventory_run import InventoryRun
 from app.votes.rounds import LETTERS, Phase
 from lessons import inventory
-from tests.aio import run_async
-from tests.waiting import eventually
+from tests.benchmarks.load import ready_client
+from tests.support.aio import run_async
+from tests.support.chromium import free_port
+from tests.support.viser_client import ViserClient
+from tests.support.waiting import eventually
 
 pytestmark = pytest.mark.filterwarnings("ignore:Queued a .* on a closed connection:UserWarning")
 TOKEN = "votes-test-token-Qm41zT8"

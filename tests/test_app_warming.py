@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import threading
 
-from app.bench.chromium import free_port
 from app.warming import Warming
-from tests.waiting import until
+from tests.support.chromium import free_port
+from tests.support.waiting import until
 
 
 def test_the_tasks_wait_until_the_first_page_is_served_then_run_in_order():

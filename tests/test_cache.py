@@ -1,5 +1,5 @@
-"""The code-keyed cache (``dynamics.cache``): what it holds is what the live derivation gives, and an entry
-of other code, a corrupt one or a missing one is computed again.
+"""The code-keyed cache (``dynamics.model.cache``): what it holds is what the live derivation gives, and
+an entry of other code, a corrupt one or a missing one is computed again.
 
 The first test derives every stored artefact afresh (sympy: the derivations, the course, the MathML;
 ~15-25 s on this machine) and compares it with what the cache folder holds, so a cache can never go stale
@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from dynamics import cache
-from dynamics.derivation import Derivation
+from dynamics.model import cache
+from dynamics.model.derivation import Derivation
 
 
 def same(a: object, b: object) -> bool:
@@ -28,9 +28,9 @@ def same(a: object, b: object) -> bool:
 # Every module that stores an artefact (imported here: an artefact whose module nothing imported yet would
 # be missed; the list is checked against the source below).
 STORING = (
-    "dynamics.derivation", "dynamics.newton_euler.symbolic", "dynamics.newton_euler.cost",
-    "dynamics.properties_form", "lessons.course", "app.panels.equations", "app.panels.newton_euler",
-    "app.panels.properties",
+    "dynamics.model.derivation", "dynamics.model.newton_euler.symbolic", "dynamics.model.newton_euler.cost",
+    "dynamics.model.properties_form", "lessons.course", "app.panels.readouts.equations",
+    "app.panels.readouts.newton_euler", "app.panels.readouts.properties",
 )  # fmt: skip
 
 
@@ -72,8 +72,9 @@ def test_every_stored_artefact_equals_the_live_derivation():
             on_disk = pickle.load(file)[-1]
         assert same(on_disk, value), f"{name}{args}: the cache differs from the derivation"
     assert {name for name, _ in live} >= {
-        "dynamics.derivation", "dynamics.appendix", "dynamics.newton_euler", "dynamics.lagrange_cost",
-        "dynamics.properties", "lessons.catalog", "app.step_mathml", "app.part_mathml",
+        "dynamics.model.derivation", "dynamics.appendix", "dynamics.model.newton_euler",
+        "dynamics.lagrange_cost", "dynamics.model.properties", "lessons.catalog", "app.step_mathml",
+        "app.part_mathml",
     }  # fmt: skip
 
 

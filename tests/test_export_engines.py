@@ -94,7 +94,7 @@ def test_double_pendulum_read_from_its_urdf_has_pinocchios_torques(cases):
 def test_mujocos_armature_misses_exactly_the_appendixs_coupling_of_rotor_2(cases):
     """The lesson's measure (tests.figures.export.armature_gap) against the hand derivation of
     ½ Ia2 (θ̇1 + n2 θ̇2)²: what an armature misses is Ia2 (θ̈1 + n2 θ̈2) on joint 1, n2 Ia2 θ̈1 on joint 2."""
-    from dynamics.four_solids import Rotor2
+    from dynamics.model.four_solids import Rotor2
     from tests.figures import export
 
     p, rotor = Params(n2=5.0, Ia2=1e-4), Rotor2()

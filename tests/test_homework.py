@@ -13,9 +13,9 @@ import pytest
 import sympy as sp
 
 from dynamics import parameter_names, parameter_vector
-from dynamics import symbols as s
-from dynamics.consistency import check_consistency
-from dynamics.derivation import derive
+from dynamics.model import symbols as s
+from dynamics.model.consistency import check_consistency
+from dynamics.model.derivation import derive
 from lessons.homework import HomeworkError, keys, load, mark, parse_set, variant
 from lessons.homework.__main__ import main
 from lessons.homework.validate import validate

@@ -19,7 +19,7 @@ import pytest
 import sympy as sp
 
 import lessons
-from dynamics import symbols as s
+from dynamics.model import symbols as s
 from lessons.homework import keys, load, mark, variant
 from lessons.homework.marking import mark_formula
 from lessons.judge import answer_key

@@ -208,7 +208,7 @@ def _right_text(item_id: str) -> str:
 def test_the_items_right_answers_hold_in_the_model():
     """What the right choices claim, checked against dynamics (one derivation, many views)."""
     import dynamics
-    from dynamics.base_params import base_parameters_of, random_states, stacked_regressor
+    from dynamics.model.base_params import base_parameters_of, random_states, stacked_regressor
 
     p, rng = dynamics.Params(), np.random.default_rng(5)
     q, qd, qdd = random_states(40, rng)

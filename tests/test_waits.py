@@ -1,5 +1,5 @@
-"""The tests' own discipline: they wait on conditions (``tests/waiting.py``), never on a bare pause, and
-draw random numbers from generators of their own, never from one shared by a module.
+"""The tests' own discipline: they wait on conditions (``tests/support/waiting.py``), never on a bare
+pause, and draw random numbers from generators of their own, never from one shared by a module.
 
 A pause that is the thing tested (an idle window, a stream of changes at a given pace, time for a wrong
 message to arrive) says so on its line with ``pause:`` and why.
@@ -11,7 +11,10 @@ import re
 from pathlib import Path
 
 TESTS = Path(__file__).resolve().parent
-OWN = {TESTS / "waiting.py", Path(__file__).resolve()}  # the pollers themselves; this file's own patterns
+OWN = {
+    TESTS / "support" / "waiting.py",
+    Path(__file__).resolve(),
+}  # the pollers themselves; this file's own patterns
 SLEEP = re.compile(r"\bsleep\(")
 # A generator made at a module's top level (a sample of fixed states drawn there is no generator).
 SHARED_RNG = re.compile(r"^\w+ *= *[\w.]*\b(default_rng|Random|RandomState)\([^()]*\) *(#.*)?$")
@@ -28,7 +31,8 @@ def test_every_pause_in_the_tests_says_why_it_is_not_a_wait():
         for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
         if SLEEP.search(line) and "pause:" not in line
     ]
-    assert not bare, "wait on the condition (tests/waiting.py) or say '# pause: why':\n" + "\n".join(bare)
+    why = "wait on the condition (tests/support/waiting.py) or say '# pause: why':\n"
+    assert not bare, why + "\n".join(bare)
 
 
 def test_no_module_shares_a_random_generator_between_its_tests():

@@ -17,7 +17,7 @@ import viser
 
 import lessons
 
-from ..panels.lessons import STORAGE_KEY, add_exercise, progress_from_text
+from ..panels.course.lessons import STORAGE_KEY, add_exercise, progress_from_text
 
 log = logging.getLogger(__name__)
 

@@ -8,6 +8,7 @@ from collections.abc import Callable
 import viser
 
 from ..panels.presentation import Presentation
+from ..serving import viser_private as vp
 
 FOLLOWING = (
     '<div data-lecture="following" style="background:#e7f5ff;border-left:4px solid #1c7ed6;'
@@ -57,7 +58,7 @@ class Banner:
         button.disabled = True
 
         def enable() -> None:
-            if here() and not button._impl.removed:
+            if here() and not vp.handle_state(button).removed:
                 button.disabled = False
 
         timer = threading.Timer(seconds, enable)

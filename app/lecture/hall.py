@@ -10,13 +10,13 @@ from collections.abc import Callable
 from typing import Any, Generic
 
 import viser
-from viser import _messages
 
 import lessons
 
-from ..broadcast import share_encodings
-from ..presence import ClientGone
 from ..safe_text import Notice
+from ..serving import viser_private as vp
+from ..serving.broadcast import share_encodings
+from ..serving.presence import ClientGone
 from .answers import Answers
 from .banner import Banner
 from .members import Member, Members
@@ -186,12 +186,11 @@ class Lecture(Generic[View]):
     def _explore(self, member: Member) -> bool:
         client = member.client
         gui = client.gui
-        before = set(gui._container_handle_from_uuid["root"]._children) | set(gui._panel_handle_from_uuid)
+        before = set(vp.top_level(gui))
         view = None
         try:
             view = self._build(client, self.view)
-            after = list(gui._container_handle_from_uuid["root"]._children.items())
-            after += list(gui._panel_handle_from_uuid.items())
+            after = list(vp.top_level(gui).items())
             roots = [handle for uuid, handle in after if uuid not in before]
             pick = self.view.lessons.gui_pick.value
             if view.lessons.gui_pick.value != pick:
@@ -263,9 +262,8 @@ class Lecture(Generic[View]):
 
     def _show_lecture(self, member: Member, shown: bool) -> None:
         """Show or hide the lecture's own panels for this client only, and its banner's buttons."""
-        conn = member.client._websock_connection
         for handle in self.lecture_roots():
-            conn.queue_message(_messages.GuiUpdateMessage(handle._impl.uuid, {"visible": shown}))
+            vp.queue_to(member.client, vp.GuiUpdateMessage(vp.handle_state(handle).uuid, {"visible": shown}))
         if member.banner is not None:
             member.banner.show(shown)
         if member.answers is not None:  # an explorer answers in their own lesson panel
@@ -281,7 +279,7 @@ class Lecture(Generic[View]):
 
     def tab_labels(self) -> tuple[str, ...]:
         """Every tab the hall can be shown: the right panel's (Arm, Motion, Parameters), then the left's."""
-        return tuple(self.view.tabs._tab_labels) + tuple(self.view.readouts._tab_labels)
+        return vp.tab_labels(self.view.tabs) + vp.tab_labels(self.view.readouts)
 
     def show_tab(self, label: str) -> bool:
         """Open tab ``label`` on every page: one of the right panel's tab group, or of the left panel
@@ -291,19 +289,16 @@ class Lecture(Generic[View]):
         loses the open tab falls back to the first one left. So the group is sent with only the wanted
         tab, and then whole again: the wanted tab stays open. The handle's own props never change."""
         for tabs in (self.view.tabs, self.view.readouts):
-            labels = tuple(tabs._tab_labels)
+            labels = vp.tab_labels(tabs)
             if label in labels:
                 break
         else:
             return False
-        i = labels.index(label)
-        ws = self.app.server._websock_server
-        uuid = tabs._impl.uuid
-        keys = ("_tab_labels", "_tab_icons_html", "_tab_container_ids")
+        ws = vp.websocket_server(self.app.server)
         with self._tab_lock:  # one choice at a time
-            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: (getattr(tabs, k)[i],) for k in keys}))
+            ws.queue_message(vp.tab_group_update(tabs, only=labels.index(label)))
             time.sleep(TAB_FALLBACK)
-            ws.queue_message(_messages.GuiUpdateMessage(uuid, {k: tuple(getattr(tabs, k)) for k in keys}))
+            ws.queue_message(vp.tab_group_update(tabs))
         return True
 
     def close(self) -> None:

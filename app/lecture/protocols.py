@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING, Protocol, TypeVar
 import viser
 
 if TYPE_CHECKING:
-    from ..ingress import Gate
-    from ..panels.lessons import LessonPanel
+    from ..panels.course.lessons import LessonPanel
+    from ..serving.ingress import Gate
     from ..session import Session
 
 

@@ -13,7 +13,8 @@ from collections.abc import Callable
 from typing import Any
 
 import viser
-from viser import _messages
+
+from ..serving import viser_private as vp
 
 RELAY_TICK = 0.05  # s between the relay's looks at what each client has received
 
@@ -25,7 +26,7 @@ class Relay:
     message was queued (and one tick more, for the window to be written)."""
 
     def __init__(self, server: viser.ViserServer) -> None:
-        self._buffer = server._websock_server._broadcast_buffer
+        self._buffer = vp.broadcast_buffer(server)
         self._cond = threading.Condition()
         self._pending: dict[int, list[tuple[int, float | None, list[Any], Any]]] = {}
         self._closed = False
@@ -77,7 +78,7 @@ class Relay:
                         del self._pending[cid]
             for client, messages in ready:
                 for message in messages:
-                    client._websock_connection.queue_message(message)
+                    vp.queue_to(client, message)
             time.sleep(RELAY_TICK)
 
 
@@ -85,14 +86,14 @@ def input_uuids(gui: viser.GuiApi) -> list[str]:
     """The uuids of a GUI's elements that a person could change (those with a ``disabled`` prop)."""
     return [
         uuid
-        for uuid, handle in list(gui._gui_input_handle_from_uuid.items())
-        if hasattr(handle._impl.props, "disabled") and not handle._impl.removed
+        for uuid, handle in vp.input_handles(gui).items()
+        if hasattr(vp.handle_state(handle).props, "disabled") and not vp.handle_state(handle).removed
     ]
 
 
 def disable(uuids: list[str]) -> list[Any]:
     """The messages that disable these elements (on the page they are sent to)."""
-    return [_messages.GuiUpdateMessage(uuid, {"disabled": True}) for uuid in uuids]
+    return [vp.GuiUpdateMessage(uuid, {"disabled": True}) for uuid in uuids]
 
 
 def keep_disabled(
@@ -100,7 +101,7 @@ def keep_disabled(
 ) -> None:
     """From now on, every lecture input the broadcast creates or enables is disabled again for each of
     ``followers()`` (their page's look; the gate refuses what they send anyway)."""
-    ws = server._websock_server
+    ws = vp.websocket_server(server)
     queue = ws.queue_message
 
     def queue_and_disable(message: Any) -> None:
@@ -115,7 +116,7 @@ def keep_disabled(
 
 def enabled_input(message: Any) -> str | None:
     """The uuid of a lecture input this broadcast message creates or enables, if it does."""
-    if isinstance(message, _messages.GuiUpdateMessage):
+    if isinstance(message, vp.GuiUpdateMessage):
         return message.uuid if message.updates.get("disabled") is False else None
     uuid = getattr(message, "uuid", None)
     props = getattr(message, "props", None)

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import hmac
 
-TEACH_PATH = "/teach/"
+from ..serving.http_headers import TEACH_PATH
+
 MIN_TOKEN = 16  # characters: secrets.token_urlsafe(24) gives 32
 
 

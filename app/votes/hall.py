@@ -27,6 +27,7 @@ import viser.uplot
 from lessons import concepts, inventory
 
 from ..safe_text import Notice, text_html
+from ..serving import viser_private as vp
 from ..state import ArmState
 from . import views
 from .inventory_run import PHASES, InventoryRun
@@ -256,7 +257,7 @@ class Votes:
     def _qr(self, client: viser.ClientHandle) -> str:
         """The address the teacher's page came from, as the students' (the teacher opens the LAN address
         ``python -m app --lecture`` prints); a Host header that is not a plain host:port shows none."""
-        conn = self.server._websock_server._live_connections.get(client.client_id)
+        conn = vp.live_websocket(self.server, client.client_id)
         request = getattr(conn, "request", None)
         host = views.safe_host(request.headers.get("Host") if request is not None else None)
         if host is None:

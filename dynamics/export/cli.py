@@ -11,7 +11,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..params import Params
+from ..model.params import Params
 from .formats import FORMATS, write
 from .from_urdf import read
 from .model import Exportable, ExportError

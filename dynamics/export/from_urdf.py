@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
+from ..model.arrays import Array
 from .model import ExportError
 
 _ALIGNED = 1e-9  # relative: parallel axes, a horizontal axis, a centre of mass on the line

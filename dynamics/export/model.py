@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
-from ..consistency import check_consistency
-from ..linear_form import REGROUPED
-from ..linear_models import parameter_names
-from ..params import CONSTANT_NAMES, Params
-from ..regressor import parameter_vector
+from ..model.consistency import check_consistency
+from ..model.linear_form import REGROUPED
+from ..model.linear_models import parameter_names
+from ..model.params import CONSTANT_NAMES, Params
+from ..model.regressor import parameter_vector
 
 MODEL = "vertical_friction"  # the base parameters of eq. (35): what the IDM depends on
 BASE_NAMES: tuple[str, ...] = parameter_names(MODEL)

@@ -6,8 +6,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from ..glossary import GLOSSARY
-from ..symbols import Sym
+from ..model.glossary import GLOSSARY
+from ..model.symbols import Sym
 from .model import BASE_NAMES, Exportable
 from .symbolic import Function, common, constants_of
 

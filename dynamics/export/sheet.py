@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .. import symbols as s
-from .._kernels import REGROUPED_TEXT
-from ..glossary import GLOSSARY
-from ..params import STANDARD_NAMES
-from ..symbols import Sym
+from ..model import symbols as s
+from ..model._kernels import REGROUPED_TEXT
+from ..model.glossary import GLOSSARY
+from ..model.params import STANDARD_NAMES
+from ..model.symbols import Sym
 from .model import BASE_NAMES, Exportable
 from .symbolic import functions
 

@@ -10,10 +10,10 @@ from functools import cache
 
 import sympy as sp
 
-from .. import symbols as s
-from ..derivation import derive
-from ..linear_form import regressor, with_model_parameters
-from ..symbols import Sym
+from ..model import symbols as s
+from ..model.derivation import derive
+from ..model.linear_form import regressor, with_model_parameters
+from ..model.symbols import Sym
 from .model import MODEL
 
 
@@ -65,7 +65,7 @@ def constants_of(f: Function) -> list[str]:
     """The names of the constants and parameters ``f`` reads, in the order of the values' table."""
     state = {*s.q, *s.qd, *s.qdd}
     names = {x.name for x in f.expr.free_symbols - state}
-    from ..params import CONSTANT_NAMES
+    from ..model.params import CONSTANT_NAMES
     from .model import BASE_NAMES
 
     return [n for n in (*CONSTANT_NAMES, *BASE_NAMES) if n in names]

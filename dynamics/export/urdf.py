@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from xml.sax.saxutils import escape
 
-from ..params import Params
+from ..model.params import Params
 from .model import Exportable
 from .printing import number
 

@@ -18,15 +18,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..arrays import Array
-from ..linalg import svd_of_tall
-from ..params import Params
-from ..regressor import regressor, stack
+from ..model.arrays import Array
+from ..model.linalg import svd_of_tall
+from ..model.params import Params
+from ..model.regressor import regressor, stack
 from .base_set import identifiable
 
 # Above this normalised condition number the estimate is called poorly conditioned: random feasible
 # Fourier trajectories of this arm stay well below it, optimised ones lower still, and the poor ones lose
-# the rank or go far above (python -m dynamics.bench.accuracy prints the figures).
+# the rank or go far above (python -m tests.benchmarks.accuracy prints the figures).
 POOR_COND = 30.0
 
 

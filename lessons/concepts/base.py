@@ -12,7 +12,7 @@ import numpy as np
 
 import dynamics
 from dynamics import Params
-from dynamics.arrays import Array
+from dynamics.model.arrays import Array
 
 
 @dataclass(frozen=True)

@@ -9,9 +9,9 @@ from functools import lru_cache
 import numpy as np
 
 import dynamics
-from dynamics.base_params import base_parameters_of, random_states, stacked_regressor
 from dynamics.control import Gains
-from dynamics.numeric import effective
+from dynamics.model.base_params import base_parameters_of, random_states, stacked_regressor
+from dynamics.model.numeric import effective
 
 from .base import EXACT, SAME, ZERO_TORQUE, ConceptQuestion, HallState, Posed, change_word, posed, sign_word
 
@@ -201,7 +201,7 @@ def linear_k_doubles() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         q, qd, qdd = _arrays(state)
         p = effective(state.params, state.gravity, state.friction)
-        W = dynamics.regressor(q, qd, qdd, p, "standard")
+        W = dynamics.model.regressor(q, qd, qdd, p, "standard")
         K = dynamics.parameter_vector(p, "standard")
         before, after = float((W @ K)[0]), float((W @ (2 * K))[0])
         right = change_word(before, after, tuple(offered))
@@ -302,7 +302,7 @@ def at_rest_identifies() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         model = "vertical_friction" if state.gravity else "horizontal_friction"
         p = effective(state.params, state.gravity, True)
-        W = dynamics.regressor(np.array(state.q), np.zeros(2), np.zeros(2), p, model)
+        W = dynamics.model.regressor(np.array(state.q), np.zeros(2), np.zeros(2), p, model)
         names = dynamics.parameter_names(model)
         seen = [n for k, n in enumerate(names) if np.abs(W[:, k]).max() > ZERO_TORQUE]
         right = "only " + ", ".join(seen)

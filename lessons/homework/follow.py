@@ -1,6 +1,6 @@
 """Follow-through: the rules that make a later step's answer from a student's own earlier answers.
 
-Each rule is a step of the derivation (``dynamics.derivation``) applied to what the student wrote in
+Each rule is a step of the derivation (``dynamics.model.derivation``) applied to what the student wrote in
 place of the right earlier result: G1 = ∂U/∂θ1 of *their* U; H the Hessian in θ̇ of *their* E1 + E2;
 ∂L/∂θ̇2 = (H θ̇)2 with *their* H; d/dt of *their* ∂L/∂θ̇2 (``derivation.ddt``); Γ2 = *their* d/dt ∂L/∂θ̇2
 − *their* ∂L/∂θ2; a column of W, ∂Γ/∂(parameter), of *their* Γ in the horizontal plane; Ja regrouped
@@ -41,8 +41,8 @@ def apply(rule: str, earlier: Mapping[str, Any]) -> Any:
 def _functions() -> dict[str, Callable[[Mapping[str, Any]], Any]]:
     import sympy as sp
 
-    from dynamics import symbols as s
-    from dynamics.derivation import ddt, derive
+    from dynamics.model import symbols as s
+    from dynamics.model.derivation import ddt, derive
 
     d = derive()
     to_mx = {s.c1: s.mx1 / s.m1, s.c2: s.mx2 / s.m2}

@@ -5,7 +5,7 @@ sensible range (``RANGES``, a set's ``[draw]`` overrides it), and rounded to the
 numbers a student computes with are exactly those the right answer is computed from. The inertial
 parameters are drawn as a real link is made: a mass m, its centre at c·l from the joint and a radius of
 gyration k·l about it, so mx = m c l and zz = m (c² + k²) l² ≥ mx²/m: every variant passes the
-physical-consistency test (``dynamics.consistency``). The right numbers come from ``dynamics`` (``idm``,
+physical-consistency test (``dynamics.model.consistency``). The right numbers come from ``dynamics`` (``idm``,
 ``breakdown``, ``inertia_matrix``...), never from a formula typed here. A draw whose asked number is
 small beside what it usually is for that arm (a torque that nearly cancels, where a relative tolerance
 means nothing) is drawn again (the attempt counter), the same way for everyone who draws it.

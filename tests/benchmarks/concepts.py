@@ -22,6 +22,7 @@ import numpy as np
 
 from lessons import concepts, inventory
 from lessons.concepts import HallState
+from tests.benchmarks import results as recorded
 
 
 def _states(n: int, rng: np.random.Generator) -> list[HallState]:
@@ -124,4 +125,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("concepts", main))

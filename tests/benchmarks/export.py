@@ -24,6 +24,7 @@ import numpy as np
 
 from dynamics import Params, idm
 from dynamics.export import FORMATS, Exportable, write
+from tests.benchmarks import results as recorded
 
 _LOOP = """
 #include "idm2r.h"
@@ -105,4 +106,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(recorded.run("export", main))

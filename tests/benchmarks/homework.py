@@ -15,11 +15,13 @@ import argparse
 import json
 import random
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
 
 from lessons.homework import gradebook, keys, load, marking, variant
+from tests.benchmarks import results as recorded
 
 SECRET = b"benchmark secret"
 
@@ -118,4 +120,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(recorded.run("homework", main))

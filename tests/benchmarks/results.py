@@ -1,55 +1,95 @@
-"""The one file where the benchmarks' latest figures live: ``tests/benchmarks/results.json``.
+"""Where the benchmarks write their figures: one results file, one entry per benchmark.
 
-One entry per benchmark name: its figures, when and on what machine they were measured, and the command
-that measured them, so a reader (or the README) points here instead of quoting dated timings by hand.
-``record`` replaces the entry of its name and keeps the others; the file is rewritten atomically.
+``record(name, figures, command)`` puts the figures of the benchmark ``name`` into ``results.json``
+beside this module, with the date, the machine and the command that measured them, in place of that
+benchmark's previous entry (the others are kept). ``run(name, main)`` records what a benchmark's
+``main`` prints, line by line, as its figures: how every benchmark's ``python -m`` entry point ends.
+The file is the one place the measured figures live: the README points here, and quotes no timing.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
 import platform
+import sys
 import tempfile
+from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
-RESULTS = Path(__file__).resolve().parent / "results.json"
-
-
-def machine() -> str:
-    """What the figures were measured on: the processor, its cores, the OS and Python."""
-    cpu = platform.processor() or platform.machine()
-    system = f"{platform.system()} {platform.release()}"
-    return f"{cpu}, {os.cpu_count()} cores, {system}, Python {platform.python_version()}"
+# IDM2R_BENCHMARK_RESULTS: another file (a trial run that must not replace the checkout's figures).
+RESULTS = Path(
+    os.environ.get("IDM2R_BENCHMARK_RESULTS") or Path(__file__).resolve().with_name("results.json")
+)
 
 
-def load(path: Path = RESULTS) -> dict[str, Any]:
-    """Every recorded entry by benchmark name (empty when the file is missing)."""
+def machine() -> dict[str, Any]:
+    """What the figures were measured on (timings mean little without it)."""
     try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        return {}
+        load = os.getloadavg()[0]
+    except OSError:  # not on this platform
+        load = None
+    return {
+        "node": platform.node(),
+        "cpus": os.cpu_count(),
+        "processor": platform.processor() or platform.machine(),
+        "python": platform.python_version(),
+        "load_average_1min": load,
+    }
 
 
-def record(name: str, figures: dict[str, Any], command: str, path: Path = RESULTS) -> dict[str, Any]:
-    """Write ``figures`` (JSON-able) as the entry ``name`` of the results file; returns the entry."""
+def command_line(argv: list[str] | None = None) -> str:
+    """The command as it was typed: ``python -m tests.benchmarks.NAME`` and its flags."""
+    args = sys.argv[1:] if argv is None else argv
+    spec = getattr(sys.modules.get("__main__"), "__spec__", None)
+    program = f"python -m {spec.name}" if spec is not None else f"python {sys.argv[0]}"
+    return " ".join([program, *args])
+
+
+def record(name: str, figures: dict[str, Any], command: str) -> dict[str, Any]:
+    """Write ``figures`` (JSON-able) as benchmark ``name``'s entry of the results file (:data:`RESULTS`,
+    read at each call); returns the entry."""
+    path = RESULTS
     entry = {
         "figures": figures,
-        "date": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "date": datetime.now(UTC).isoformat(timespec="seconds"),
         "machine": machine(),
         "command": command,
     }
-    results = load(path)
+    results = json.loads(path.read_text()) if path.exists() else {}
     results[name] = entry
-    text = json.dumps(dict(sorted(results.items())), indent=2, ensure_ascii=False) + "\n"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".results-", suffix=".json")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            out.write(text)
-        os.replace(tmp, path)  # a reader sees the old file or the new one, never half of one
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    text = json.dumps(results, indent=2, sort_keys=True, ensure_ascii=False, default=float) + "\n"
+    with tempfile.NamedTemporaryFile("w", dir=path.parent, delete=False, suffix=".tmp") as f:
+        f.write(text)  # written whole, then renamed: a benchmark killed midway leaves the file as it was
+    Path(f.name).replace(path)
     return entry
+
+
+class _Tee(io.TextIOBase):
+    """Writes to the terminal as it comes, and keeps a copy."""
+
+    def __init__(self, out: TextIO) -> None:
+        self.out, self.copy = out, io.StringIO()
+
+    def write(self, text: str) -> int:
+        self.copy.write(text)
+        return self.out.write(text)
+
+    def flush(self) -> None:
+        self.out.flush()
+
+
+def run(name: str, main: Callable[[], int | None]) -> int:
+    """Run a benchmark's ``main`` as it prints, then record what it printed (its lines of figures) as
+    ``name``'s figures; a run that fails (non-zero) records nothing. The exit code is ``main``'s."""
+    tee = _Tee(sys.stdout)
+    with contextlib.redirect_stdout(tee):
+        code = main() or 0
+    if code == 0:
+        lines = [line for line in tee.copy.getvalue().splitlines() if line.strip()]
+        record(name, {"printed": lines}, command_line())
+    return code

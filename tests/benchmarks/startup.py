@@ -1,7 +1,7 @@
 """Start-up: from the command typed to a page that really works, the app against a bare viser page.
 
 ``python -m tests.benchmarks.startup [--rounds N] [--json]`` starts, each round and alternately, a fresh
-process of ``python -m app`` and one serving the bare viser page of ``app.bench.bare`` (two sliders, a
+process of ``python -m app`` and one serving the bare viser page of ``tests.benchmarks.bare`` (two sliders, a
 torque cell, three boxes), and drives each in headless Chromium (launched once, before the clock starts):
 the clock runs from the process's start to the moment the page works, i.e. its torque cell is shown, a
 real key press on the first slider has changed the torque's number and the moving node (the app's link
@@ -10,7 +10,7 @@ real key press on the first slider has changed the torque's number and the movin
 ``tests/benchmarks/results.json`` (``tests.benchmarks.results``), as ``startup``, or ``startup-cold`` with
 ``--cold``: the app started with an empty cache folder each time, as a fresh clone's first start.
 
-The bare process imports ``app.bench.bare`` (viser and the app's player constants: ~0.07 s more than
+The bare process imports ``tests.benchmarks.bare`` (viser and the app's player constants: ~0.07 s more than
 viser alone), so its baseline is if anything a little slower than a page of viser only.
 """
 
@@ -30,7 +30,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from app.bench.chromium import CHROMIUM_ARGS, browser_tools, free_port
+from tests.support.chromium import CHROMIUM_ARGS, browser_tools, free_port
 
 from .results import record
 
@@ -55,7 +55,9 @@ def command(name: str, port: int) -> list[str]:
     """The command a person types for that page (the bare page: a one-line script of the same kind)."""
     if name == "app":
         return [sys.executable, "-m", "app", "--port", str(port)]
-    serve = f"from app.bench.bare import serve; import threading; serve({port}); threading.Event().wait()"
+    serve = (
+        f"from tests.benchmarks.bare import serve; import threading; serve({port}); threading.Event().wait()"
+    )
     return [sys.executable, "-c", serve]
 
 
@@ -79,7 +81,7 @@ def one_start(browser, name: str, cold: bool = False) -> dict[str, float]:
     context = browser.new_context(viewport={"width": 1400, "height": 900})
     page = context.new_page()
     env = dict(os.environ)
-    if cold:  # a fresh clone's first start: an empty cache folder (dynamics.cache), nothing derived yet
+    if cold:  # a fresh clone's first start: an empty cache folder (dynamics.model.cache), nothing derived yet
         env["IDM2R_CACHE"] = tempfile.mkdtemp(prefix="idm2r-cold-")
     start = time.perf_counter()
     process = subprocess.Popen(

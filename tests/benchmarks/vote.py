@@ -1,9 +1,9 @@
 """A hall voting on one server, printed: ``python -m tests.benchmarks.vote --voters 100 [--json]``.
 
-``python -m app --lecture`` runs in a process of its own (``app.bench.load.serve``); the teacher who
+``python -m app --lecture`` runs in a process of its own (``tests.benchmarks.load.serve``); the teacher who
 moves θ1 is a process of its own too (``TeacherProcess``, as in a hall: the students' devices decode
 their copies, not the teacher's browser), a second teacher's page in this process watches the panel's
-live count, and ``--voters`` light clients (``app.bench.viser_client``) follow. Figures:
+live count, and ``--voters`` light clients (``tests.support.viser_client``) follow. Figures:
 
 - the vote's latency: from a follower's vote sent to the teacher's panel showing it. The panel shows a
   count; the k-th vote sent is taken as shown when the count first reaches k (a vote overtaken by a
@@ -26,9 +26,11 @@ import json
 import os
 import random
 import re
+import sys
 import time
 
-from app.bench.load import (
+from tests.benchmarks import results as recorded
+from tests.benchmarks.load import (
     LECTURE_TOKEN,
     ServerProcess,
     TeacherProcess,
@@ -41,7 +43,7 @@ from app.bench.load import (
     serve,
     teacher_moves,
 )
-from app.bench.viser_client import ViserClient
+from tests.support.viser_client import ViserClient
 
 COUNT = re.compile(r"data-vote-count='(\d+)'")
 PHASE = re.compile(r"data-vote-phase='(\w+)'")
@@ -207,4 +209,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    sys.exit(recorded.run("vote", main))

@@ -16,7 +16,7 @@ from typing import Any
 
 import pytest
 
-from app.bench.chromium import CHROMIUM_ARGS, free_port
+from tests.support.chromium import CHROMIUM_ARGS, free_port
 
 ARTIFACTS = Path(__file__).resolve().parents[1] / "artifacts"
 HIDE_NOTIFICATIONS = ".mantine-Notifications-root{display:none!important}"  # "Software WebGL" notice
@@ -47,7 +47,7 @@ def ensure_chromium() -> str:
     return found
 
 
-# Every Content-Security-Policy violation of any page of any test (app.http_headers): the page's own
+# Every Content-Security-Policy violation of any page of any test (app.serving.http_headers): the page's own
 # event (its frames included) and Chromium's log, which alone reports those of the page's workers.
 VIOLATIONS: list[str] = []
 REPORT_VIOLATIONS = """document.addEventListener('securitypolicyviolation', (e) => window.__policyViolated(

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tests.waiting import until
+from tests.support.waiting import until
 
 from .conftest import ARTIFACTS
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import io
 import zipfile
 
-from app.panels.export import archive
+from app.panels.arm.export import archive
 from dynamics import Params
 from dynamics.export import Exportable
 from dynamics.export.formats import files

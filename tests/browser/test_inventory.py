@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.panels.inventory import TITLE
+from app.panels.course.inventory import TITLE
 from lessons import inventory
 
 from .layout import sideways_scrolls

@@ -10,7 +10,7 @@ import pytest
 
 from app.theme import torque
 from dynamics import Params, idm
-from tests.waiting import until
+from tests.support.waiting import until
 
 from .conftest import ARTIFACTS, HIDE_NOTIFICATIONS, free_port
 

@@ -3,14 +3,14 @@
 MuJoCo's ``armature`` adds n²·Ia to the diagonal of H only: the note's rotor model. The appendix's rotor
 2 turns at θ̇1 + n2 θ̇2, which also puts Ia2 on H11 and n2·Ia2 on H12. Measured here with MuJoCo itself:
 ``mj_inverse`` on the exported MJCF of the arm (rotor 2's mass in link 1, where it sits) against the four
-solids' IDM (``dynamics.four_solids``), on the Motion tab's sinusoid from lesson 17's scene.
+solids' IDM (``dynamics.model.four_solids``), on the Motion tab's sinusoid from lesson 17's scene.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-# The Motion tab's defaults (app.panels.motion): amplitudes and frequencies; 10 s at 1 kHz.
+# The Motion tab's defaults (app.panels.arm.motion): amplitudes and frequencies; 10 s at 1 kHz.
 AMPLITUDE_DEG, FREQUENCY_HZ, DURATION, RATE = (40.0, 60.0), (0.3, 0.5), 10.0, 1000.0
 
 
@@ -21,7 +21,7 @@ def armature_gap(p, rotor=None):
 
     import lessons
     from dynamics.export import Exportable, formats
-    from dynamics.four_solids import Rotor2, four_solids_idm
+    from dynamics.model.four_solids import Rotor2, four_solids_idm
     from dynamics.simulation import sinusoid
 
     rotor = rotor or Rotor2()

@@ -1,0 +1,173 @@
+"""The equations beside the numbers: Γ1 and Γ2 as in eq. (24), each part in its bar's colour, and H(q).
+
+Every formula is printed from ``dynamics.model.derivation`` by ``dynamics.model.printing`` (never a retyped
+string)
+and rendered as MathML, which browsers draw natively. The formulas and their values are separate page
+elements: the formulas are sent once (again only when a switch changes which parts are shown), and a
+render sends only a small table of numbers, laid over the formulas' last column (rows of one fixed
+height in both), so that the browser never lays out the MathML again while the sliders move.
+"""
+
+from __future__ import annotations
+
+import html
+from functools import cache
+
+import sympy as sp
+import viser
+
+from dynamics.model import symbols as s
+from dynamics.model.cache import stored
+from dynamics.model.derivation import derive
+from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
+from dynamics.model.printing import mathml, note_latex
+from lessons.wrap import lines, wrapped
+
+from ...readout import PARTS, Readout
+from ...theme import PART_COLORS, torque
+
+APP = ("app", "lessons", "dynamics")  # the code its MathML is computed from (dynamics.model.cache)
+
+_H = sp.Matrix([[sp.Symbol("H11"), sp.Symbol("H12")], [sp.Symbol("H12"), sp.Symbol("H22")]])
+EQ_NUMBER = {
+    (True, True): "(24)",
+    (True, False): "(23)",
+    (False, True): "(30), no gravity",
+    (False, False): "(25)",
+}
+
+
+def part_latex(part: str, joint: int) -> str:
+    """LaTeX of one part of Γ_joint, as the derivation gives it (inertial written with H's entries)."""
+    d = derive()
+    expr = (_H * sp.Matrix(s.qdd))[joint] if part == "inertial" else d[part][joint]
+    return note_latex(expr)
+
+
+@stored("app.part_mathml", APP)
+def part_mathml(part: str, joint: int) -> tuple[str, str, int]:
+    """(sign, MathML, lines) of one part of Γ_joint, leading minus pulled out so rows read '+ …' or
+    '− …'. A part wider than the formulas' column holds with presentation mode's larger text (Γ1's
+    gravity) is broken between its terms into lines of one row each, continued lines starting with
+    their sign: a browser does not break MathML."""
+    tex = part_latex(part, joint)
+    sign, tex = ("−", tex[1:]) if tex.startswith("-") else ("+", tex)
+    rows = lines(tex)
+    if len(rows) > 1:
+        tex = r"\begin{array}{l} " + r" \\ ".join(rows) + r" \end{array}"
+    return sign, mathml(tex, display=False), len(rows)
+
+
+def row_height(n_lines: int) -> str:
+    """The style of a row of ``n_lines`` lines, the same in the formulas' table and the values' one."""
+    return "" if n_lines == 1 else f"height:calc({n_lines}*var(--idm-row))"
+
+
+@cache
+def gamma_mathml(joint: int) -> str:
+    return mathml(rf"\Gamma_{{{joint + 1}}} =", display=False)
+
+
+def shown_parts(gravity: bool, friction: bool) -> tuple[str, ...]:
+    """The parts of eq. (24) that the switches keep (eq. (23) without friction, (25) in the plane)."""
+    return tuple(p for p in PARTS if (gravity or p != "gravity") and (friction or p != "friction"))
+
+
+def formulas_html(joint: int, gravity: bool, friction: bool) -> str:
+    """Γ_joint, one row a part in its colour, and an empty last column where the values go."""
+    rows = []
+    for k, part in enumerate(shown_parts(gravity, friction)):
+        sign, formula, n_lines = part_mathml(part, joint)
+        lead = gamma_mathml(joint) if k == 0 else ""
+        op = "" if k == 0 and sign == "+" else sign
+        rows.append(
+            f'<tr style="color:{PART_COLORS[part]};{row_height(n_lines)}"><td style="color:#222">{lead}</td>'
+            f"<td>{op}</td>"
+            f'<td class="idm-eq">{formula}</td><td class="idm-slot"></td></tr>'
+        )
+    rows.append(
+        f'<tr><td></td><td>=</td><td style="font-size:0.85em">Γ{joint + 1}, N·m</td>'
+        '<td class="idm-slot"></td></tr>'
+    )
+    return f'<table class="idm-rows">{"".join(rows)}</table>'
+
+
+def values_html(r: Readout, joint: int) -> str:
+    """The values of ``formulas_html``'s rows, in a table laid over its last column."""
+    parts = shown_parts(r.state.gravity, r.state.friction)
+    heights = [part_mathml(part, joint)[2] for part in parts]
+    rows = ["<tr>" if n == 1 else f'<tr style="{row_height(n)}">' for n in heights]
+    cells = [
+        f'{row}<td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="color:{PART_COLORS[part]}">'
+        f"{torque(float(r.parts[part][joint]))}</td></tr>"
+        for part, row in zip(parts, rows, strict=True)
+    ]
+    cells.append(f'<tr><td class="idm-values"><b>{torque(float(r.total[joint]))}</b></td></tr>')
+    n = sum(heights) + 1  # the rows' height in lines: the overlay is pulled up by all of it
+    return f'<table class="idm-rows idm-overlay" style="--idm-n:{n}">{"".join(cells)}</table>'
+
+
+@stored("app.inertia_mathml", APP)
+def inertia_mathml() -> dict[str, str]:
+    """MathML of H11, H12, H22, eq. (17), in the note's term order."""
+    H = derive()["H"]
+    out = {}
+    for i, j in ((0, 0), (0, 1), (1, 1)):
+        lhs, rhs = f"H_{{{i + 1}{j + 1}}}", note_latex(H[i, j])
+        out[f"H{i + 1}{j + 1}"] = mathml(wrapped(lhs, [rhs]) or f"{lhs} = {rhs}")  # H11: broken in two
+    return out
+
+
+@stored("app.note_comparison_html", APP)
+def note_comparison_html() -> str:
+    """Where the course note as printed differs from the derivation (from ``dynamics.note``)."""
+    items = [
+        f"<li><b>eq. {e.eq}</b>, {mathml(e.quantity, display=False)}: {html.escape(e.remark)}</li>"
+        for e in PRINTED
+        if e.verdict == "slip"
+    ]
+    items += [f"<li><b>{html.escape(where)}</b>: {html.escape(text)}</li>" for where, text in TEXT_SLIPS]
+    n_extraction = sum(e.verdict == "extraction" for e in PRINTED)
+    return (
+        '<div style="font-size:0.85em"><p>Every equation was derived again with sympy. Where the printed '
+        f"note differs from the derivation:</p><ul>{''.join(items)}</ul><p>{n_extraction} more equations "
+        "differ in our copy only where its text extraction lost a superscript or a dot.</p></div>"
+    )
+
+
+class EquationPanel:
+    """The equations of one session and the values under them."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        self._switches: tuple[bool, bool] | None = None
+        with gui.add_folder("Equations"):
+            self.gui_title = gui.add_markdown("")
+            self.gui_formulas, self.gui_values = [], []
+            for _ in (0, 1):
+                self.gui_formulas.append(gui.add_html(""))
+                self.gui_values.append(gui.add_html(""))
+            gui.add_markdown("**Inertia matrix H(θ2)**, eq. (17), kg·m²:")
+            self.gui_H = {
+                name: gui.add_html(f'<div class="idm-eq">{m}</div>') for name, m in inertia_mathml().items()
+            }
+            self.gui_H_values = gui.add_html("")
+            with gui.add_folder("The course note vs the derivation", expand_by_default=False):
+                gui.add_html(note_comparison_html())
+
+    def render(self, r: Readout) -> None:
+        st = r.state
+        switches = (st.gravity, st.friction)
+        if switches != self._switches:
+            self.gui_title.content = (
+                f"**Joint torques**, eq. {EQ_NUMBER[switches]}, with their values now (N·m):"
+            )
+            for j in (0, 1):
+                self.gui_formulas[j].content = formulas_html(j, *switches)
+            self._switches = switches
+        for j in (0, 1):
+            self.gui_values[j].content = values_html(r, j)
+        H = r.H
+        self.gui_H_values.content = (
+            f'<div class="idm-values" data-quantity="H">H11 = {H[0, 0]:.5f}, H12 = {H[0, 1]:.5f}, '
+            f"H22 = {H[1, 1]:.5f}</div>"
+        )

@@ -1,0 +1,82 @@
+"""The live torque breakdown: for each joint the four parts and the total, as numbers and as bars.
+
+The colours are the scene's and the equations' (``app.theme``). Cells carry ``data-quantity`` so that
+tests (and curious students with the browser's inspector) can find each number.
+"""
+
+from __future__ import annotations
+
+import viser
+
+from ...readout import PARTS, Readout
+from ...safe_text import Notice
+from ...state import ArmState
+from ...theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+
+BAR_PX = 70  # half-width of a bar for |Γ| = scale
+
+
+def bar_span(value: float, scale: float) -> tuple[float, float]:
+    """(left, right) px of a bar's coloured part: from the centre, to the right for positive values."""
+    w = min(abs(value) / scale, 1.0) * BAR_PX
+    return (BAR_PX, BAR_PX + w) if value >= 0 else (BAR_PX - w, BAR_PX)
+
+
+def _bar(value: float, scale: float, color: str) -> str:
+    """A horizontal bar centred at zero: one element drawn by two gradients (the zero line over the bar).
+
+    One element rather than three: the table is re-sent at every frame of the motion player, and a
+    browser without a GPU parses and lays out each element anew (1.5 ms of its 6 ms per update here).
+    """
+    a, b = bar_span(value, scale)
+    zero = f"linear-gradient(90deg,transparent {BAR_PX}px,#999 {BAR_PX}px,#999 {BAR_PX + 1}px,transparent 0)"
+    fill = f"linear-gradient(90deg,#f1f1f1 {a:.1f}px,{color} {a:.1f}px,{color} {b:.1f}px,#f1f1f1 {b:.1f}px)"
+    return f'<div class="idm-bar" style="width:{2 * BAR_PX}px;height:10px;background:{zero},{fill}"></div>'
+
+
+def table_html(r: Readout) -> str:
+    """The breakdown table for one readout (pure function: the browser test compares its numbers)."""
+    scale = max(0.5, max(abs(float(v)) for values in (*r.parts.values(), r.total) for v in values))
+    rows = []
+    for name in PARTS:
+        values = [float(v) for v in r.parts[name]]
+        cells = "".join(
+            f'<td data-quantity="{name}{j + 1}" style="text-align:right">{torque(values[j])}</td>'
+            f"<td>{_bar(values[j], scale, PART_COLORS[name])}</td>"
+            for j in range(2)
+        )
+        label = f'<td style="color:{PART_COLORS[name]};white-space:nowrap">■ {PART_LABELS[name]}</td>'
+        rows.append(f"<tr>{label}{cells}</tr>")
+    total = "".join(
+        f'<td data-quantity="Gamma{j + 1}" style="text-align:right"><b>{torque(float(r.total[j]))}</b></td>'
+        f"<td>{_bar(float(r.total[j]), scale, TOTAL_COLOR)}</td>"
+        for j in range(2)
+    )
+    rows.append(f"<tr><td><b>Γ total</b></td>{total}</tr>")
+    return (
+        '<table style="border-collapse:collapse;font-size:0.85em;width:100%">'
+        '<tr><th style="text-align:left">N·m</th>'
+        '<th colspan="2">joint 1</th><th colspan="2">joint 2</th></tr>'
+        + "".join(rows)
+        + f'</table><div style="font-size:0.75em;color:#666">bars: full width = {scale:.2f} N·m</div>'
+    )
+
+
+class TorquePanel:
+    """Owns the breakdown's HTML element of one session, and the line that says when a state was refused."""
+
+    def __init__(self, gui: viser.GuiApi) -> None:
+        with gui.add_folder("Torque breakdown"):
+            self.notice = Notice(gui, style="font-size:0.85em;color:#c92a2a")
+            self.gui_table = gui.add_html("")
+        self._warned: ArmState | None = None
+
+    def warn(self, why: str, kept: ArmState) -> None:
+        """Say why the last change was not shown; the message stays while ``kept`` is on screen."""
+        self._warned = kept
+        self.notice.text = f"⚠️ {why}: the previous values are kept."
+
+    def render(self, r: Readout) -> None:
+        if self._warned is not None and r.state != self._warned:
+            self._warned, self.notice.text = None, ""
+        self.gui_table.content = table_html(r)
