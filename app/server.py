@@ -430,7 +430,7 @@ def start(
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
     app = App(server, shared, jobs, gate, callbacks, warming)
-    app.serving.busy.start()
+    app.busy.start()
     warming.start()
     server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
 

@@ -207,11 +207,14 @@ def tab_group_of(tab: Any) -> Any:
 TAB_GROUP_PROPS = ("_tab_labels", "_tab_icons_html", "_tab_container_ids")  # one entry per tab
 
 
-def tab_labels(tabs: viser.GuiTabGroupHandle) -> tuple[str, ...]:
+Tabbed = viser.GuiTabGroupHandle | viser.PanelHandle  # both hold their tabs the same way (a mixin of viser)
+
+
+def tab_labels(tabs: Tabbed) -> tuple[str, ...]:
     return tuple(tabs._tab_labels)
 
 
-def tab_group_update(tabs: viser.GuiTabGroupHandle, only: int | None = None) -> Any:
+def tab_group_update(tabs: Tabbed, only: int | None = None) -> Any:
     """The message that sends a page ``tabs`` with its tab ``only`` (all of them when None)."""
     props = {k: tuple(getattr(tabs, k)) for k in TAB_GROUP_PROPS}
     if only is not None:

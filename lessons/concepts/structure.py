@@ -201,7 +201,7 @@ def linear_k_doubles() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         q, qd, qdd = _arrays(state)
         p = effective(state.params, state.gravity, state.friction)
-        W = dynamics.model.regressor(q, qd, qdd, p, "standard")
+        W = dynamics.regressor(q, qd, qdd, p, "standard")
         K = dynamics.parameter_vector(p, "standard")
         before, after = float((W @ K)[0]), float((W @ (2 * K))[0])
         right = change_word(before, after, tuple(offered))
@@ -302,7 +302,7 @@ def at_rest_identifies() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         model = "vertical_friction" if state.gravity else "horizontal_friction"
         p = effective(state.params, state.gravity, True)
-        W = dynamics.model.regressor(np.array(state.q), np.zeros(2), np.zeros(2), p, model)
+        W = dynamics.regressor(np.array(state.q), np.zeros(2), np.zeros(2), p, model)
         names = dynamics.parameter_names(model)
         seen = [n for k, n in enumerate(names) if np.abs(W[:, k]).max() > ZERO_TORQUE]
         right = "only " + ", ".join(seen)
