@@ -36,11 +36,14 @@ def test_the_watch_turns_busy_on_the_process_cpu_time_and_stops_when_closed():
         t["now"] += 0.05
         return t["now"]
 
+    watches = lambda: {th for th in threading.enumerate() if th.name == "busy-watch"}  # noqa: E731
+    others = watches()  # other tests' servers, in this process, may still be closing theirs
     b = Busy(period=0.05, cpu=cpu, clock=wall)
     b.start()
+    assert len(watches() - others) == 1
     assert until(b)
     b.close()
-    assert not any(th.name == "busy-watch" and th.is_alive() for th in threading.enumerate())
+    assert not {th for th in watches() - others if th.is_alive()}
 
 
 def test_a_real_watch_sees_this_process_busy_then_calm():
