@@ -13,6 +13,7 @@ from lessons.homework import keys, load, make_code, variant
 from tests.benchmarks.load import ready_client
 from tests.support.aio import run_async
 from tests.support.chromium import free_port
+from tests.support.storage import FakeStorage
 from tests.support.viser_client import ViserClient
 from tests.support.waiting import eventually
 
@@ -147,19 +148,6 @@ def test_the_teachers_link_opens_the_students_variant(served, code, mine):
             await client.close()
 
     run_async(scenario())
-
-
-class FakeStorage:
-    """Stands in for a browser's localStorage: what a client sends is untrusted."""
-
-    def __init__(self, value):
-        self.value, self.saved = value, None
-
-    def get_item(self, key, timeout=None):
-        return self.value
-
-    def set_item(self, key, value):
-        self.saved = value
 
 
 def test_the_homework_kept_in_the_browser_comes_back_and_junk_is_left_out(view, code):

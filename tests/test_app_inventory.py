@@ -14,6 +14,7 @@ import pytest
 from app.panels.course.inventory import InventoryPanel, answers_from
 from lessons import inventory
 from tests.support.aio import run_async
+from tests.support.storage import FakeStorage
 from tests.support.viser_client import ViserClient
 from tests.support.waiting import eventually
 from tests.test_app_ingress import connect
@@ -160,19 +161,6 @@ def test_saved_answers_are_checked_when_read_back():
     dropped = []
     assert answers_from({"student": "<script>", "answers": []}, dropped)[0] is None
     assert dropped == ["the saved id is not one of ours"]
-
-
-class FakeStorage:
-    """Stands in for a browser's localStorage: what a client sends back is untrusted."""
-
-    def __init__(self, value):
-        self.value, self.saved = value, None
-
-    def get_item(self, key, timeout=None):
-        return self.value
-
-    def set_item(self, key, value):
-        self.saved = value
 
 
 def test_the_answers_saved_in_the_browser_come_back_and_a_test_begun_meanwhile_is_kept(served):

@@ -25,6 +25,7 @@ from tests.benchmarks.load import THETA1, TORQUE_TABLE, ready_client
 from tests.support import viser_client
 from tests.support.aio import run_async
 from tests.support.chromium import free_port
+from tests.support.hall import base, lecture
 from tests.support.viser_client import ViserClient
 from tests.support.waiting import eventually
 
@@ -35,13 +36,7 @@ OURS = ("session-render", "motion-player", "lessons-restore", "control-player")
 
 @pytest.fixture(scope="module")
 def served():
-    a = start(port=free_port(), lecture=True, token=TOKEN)
-    yield a
-    a.stop()
-
-
-def base(app) -> str:
-    return f"ws://127.0.0.1:{app.server.get_port()}"
+    yield from lecture(TOKEN)
 
 
 async def teacher(app) -> ViserClient:

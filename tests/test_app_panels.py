@@ -15,6 +15,7 @@ from app.readout import read
 from app.server import EQUATIONS_PLAYING_EVERY, SIDE_TAB_EVERY, SIDE_TAB_PLAYING_EVERY
 from dynamics import Params
 from dynamics.simulation import sinusoid
+from tests.support.storage import FakeStorage
 from tests.support.waiting import until
 
 
@@ -163,19 +164,6 @@ def test_a_lesson_sets_its_scene_and_checks_answers(view):
     panel._update_progress()
     assert "Solved **1 of 3** here" in panel.gui_progress.content
     assert "2. Heights of G1 and G2, and the potential energy U: **1/3**" in panel.gui_course.content
-
-
-class FakeStorage:
-    """Stands in for a browser's localStorage: what a client sends is untrusted."""
-
-    def __init__(self, value):
-        self.value, self.saved = value, None
-
-    def get_item(self, key, timeout=None):
-        return self.value
-
-    def set_item(self, key, value):
-        self.saved = value
 
 
 @pytest.mark.parametrize(

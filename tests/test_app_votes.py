@@ -13,14 +13,13 @@ import re
 
 import pytest
 
-from app.server import start
 from app.votes.hall import ASK_SHOWN
 from app.votes.inventory_run import InventoryRun
 from app.votes.rounds import LETTERS, Phase
 from lessons import inventory
 from tests.benchmarks.load import ready_client
 from tests.support.aio import run_async
-from tests.support.chromium import free_port
+from tests.support.hall import base, lecture
 from tests.support.viser_client import ViserClient
 from tests.support.waiting import eventually
 
@@ -30,13 +29,7 @@ TOKEN = "votes-test-token-Qm41zT8"
 
 @pytest.fixture(scope="module")
 def served():
-    a = start(port=free_port(), lecture=True, token=TOKEN)
-    yield a
-    a.stop()
-
-
-def base(app) -> str:
-    return f"ws://127.0.0.1:{app.server.get_port()}"
+    yield from lecture(TOKEN)
 
 
 def element(client: ViserClient, kind: str, label: str) -> str:
