@@ -425,11 +425,8 @@ def _exercise(table: dict, lesson: str, where: str) -> Exercise:
     )
 
 
-def parse_lesson(text: str, filename: str) -> LessonSource:
-    """One lesson file (front matter between ``+++`` lines, then Markdown)."""
-    m = _FILE.match(filename)
-    if not m:
-        raise ContentError(f"{filename}: lesson files are named NN-slug.md (two digits, a dash, a slug)")
+def front_matter(text: str, filename: str) -> tuple[dict, str]:
+    """A content file's TOML front matter (between ``+++`` lines, first in the file) and the text after it."""
     parts = re.split(r"^\+\+\+[ \t]*$", text, maxsplit=2, flags=re.M)
     if len(parts) != 3 or parts[0].strip():
         raise ContentError(f"{filename}: the file must start with TOML front matter between '+++' lines")
@@ -437,6 +434,15 @@ def parse_lesson(text: str, filename: str) -> LessonSource:
         meta = tomllib.loads(parts[1])
     except tomllib.TOMLDecodeError as err:
         raise ContentError(f"{filename}: front matter is not valid TOML: {err}") from None
+    return meta, parts[2]
+
+
+def parse_lesson(text: str, filename: str) -> LessonSource:
+    """One lesson file (front matter between ``+++`` lines, then Markdown)."""
+    m = _FILE.match(filename)
+    if not m:
+        raise ContentError(f"{filename}: lesson files are named NN-slug.md (two digits, a dash, a slug)")
+    meta, body = front_matter(text, filename)
     known = {"id", "title", "source", "scene", "exercise", "control"}
     unknown = set(meta) - known
     if unknown:
@@ -452,7 +458,7 @@ def parse_lesson(text: str, filename: str) -> LessonSource:
         number=int(m.group(1)),
         title=_need(meta, "title", str, filename),
         source=_need(meta, "source", str, filename, ""),
-        body=parts[2].strip("\n"),
+        body=body.strip("\n"),
         scene=scene_from_table(_need(meta, "scene", dict, filename, {}), f"{filename} [scene]"),
         exercises=exercises,
         file=filename,

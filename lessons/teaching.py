@@ -11,12 +11,11 @@ True
 from __future__ import annotations
 
 import re
-import tomllib
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 
-from .content import ContentError
+from .content import ContentError, front_matter
 
 _PLACEHOLDER = re.compile(r"\{\{\s*([a-z]+)\s*:\s*([^}]*?)\s*\}\}")
 
@@ -47,16 +46,10 @@ def _fill(match: re.Match[str], where: str) -> str:
 
 
 def parse_section(text: str, filename: str) -> TeacherSection:
-    parts = re.split(r"^\+\+\+[ \t]*$", text, maxsplit=2, flags=re.M)
-    if len(parts) != 3 or parts[0].strip():
-        raise ContentError(f"{filename}: the file must start with TOML front matter between '+++' lines")
-    try:
-        meta = tomllib.loads(parts[1])
-    except tomllib.TOMLDecodeError as err:
-        raise ContentError(f"{filename}: front matter is not valid TOML: {err}") from None
+    meta, body = front_matter(text, filename)
     if set(meta) != {"id", "title"} or not all(isinstance(meta[k], str) for k in meta):
         raise ContentError(f"{filename}: the front matter holds exactly id and title, as text")
-    body = _PLACEHOLDER.sub(lambda m: _fill(m, filename), parts[2].strip("\n"))
+    body = _PLACEHOLDER.sub(lambda m: _fill(m, filename), body.strip("\n"))
     if "{{" in body:
         raise ContentError(f"{filename}: a placeholder is not closed or not written {{{{kind: value}}}}")
     return TeacherSection(meta["id"], meta["title"], f"## {meta['title']}\n\n{body}", filename)
