@@ -11,6 +11,8 @@ from dataclasses import dataclass
 from dynamics.model.cache import stored
 
 from .checker import check
+from .editions import editions
+from .i18n import DEFAULT
 from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
 from .judge import answer_key, prepared, solution
 from .mistakes import GENERIC, rules
@@ -43,17 +45,18 @@ class Lesson:
 
 
 @stored("lessons.catalog", ("lessons", "dynamics"))
-def catalog() -> tuple[Lesson, ...]:
-    """The lessons in the course's order, equations rendered (about a second the first time; cached)."""
+def catalog(language: str = DEFAULT) -> tuple[Lesson, ...]:
+    """The lessons in the course's order, equations rendered (about a second the first time; cached),
+    in ``language`` (``lessons.editions``; pass it positionally: ``catalog("fr")``)."""
     return tuple(
         Lesson(src.id, src.number, src.title, src.source, render(src), src.scene, src.exercises, src.controls)
-        for src in lesson_sources()
+        for src in editions(language)
     )
 
 
-def lesson(lesson_id: str) -> Lesson:
-    """The lesson of that id."""
-    for item in catalog():
+def lesson(lesson_id: str, language: str = DEFAULT) -> Lesson:
+    """The lesson of that id (in ``language``)."""
+    for item in catalog(language):
         if item.id == lesson_id:
             return item
     raise KeyError(f"unknown lesson {lesson_id!r}; known: {', '.join(x.id for x in catalog())}")
