@@ -9,6 +9,8 @@ import sys
 import threading
 import warnings
 
+from lessons.i18n import DEFAULT, LANGUAGES  # light: no catalogue is read here
+
 from .serving.jobs import default_workers  # light: worker processes import this module again
 
 CLOSED_CONNECTION = r"Queued a \w+ on a closed connection"  # viser's words
@@ -52,6 +54,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         action="store_true",
         help="run heavy work in threads of the server instead (to measure what that costs the others)",
     )
+    parser.add_argument(
+        "--lang", choices=LANGUAGES, default=DEFAULT,
+        help="the language of a page whose browser asks for none of ours, and of the shared/lecture screen "
+        "(default en); each student's page follows its browser, ?lang=en|fr|de, or its selector",
+    )  # fmt: skip
     parser.add_argument("--verbose", action="store_true", help="log viser's connections")  # fmt: skip
     args = parser.parse_args(argv)
     if not 1 <= args.port <= 65535:
@@ -110,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
         app = start(
             args.host, args.port, shared=args.shared, verbose=args.verbose,
             workers=args.workers, job_processes=not args.job_threads,
-            lecture=args.lecture, token=args.token,
+            lecture=args.lecture, token=args.token, language=args.lang,
         )  # fmt: skip
     except OSError as exc:
         print(f"error: {exc}", file=sys.stderr)

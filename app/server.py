@@ -26,8 +26,10 @@ from dataclasses import dataclass, field
 import viser
 
 import lessons
+from lessons.i18n import DEFAULT, ENGLISH, LANGUAGES, PSEUDO, Translator
 
 from . import mathfont
+from .i18n import translator
 from .lecture import Lecture, token_refusal
 from .panels.arm.export import ExportFolder
 from .panels.arm.joints import JointControls
@@ -41,6 +43,7 @@ from .panels.course.inventory import InventoryPanel
 from .panels.course.lessons import LessonPanel
 from .panels.course.presets import PresetPanel
 from .panels.identification.lab import IdentificationPanel
+from .panels.language import LanguagePicker
 from .panels.presentation import Presentation
 from .panels.readouts.equations import EquationPanel, inertia_mathml, note_comparison_html, part_mathml
 from .panels.readouts.newton_euler import NewtonEulerPanel, step_mathml
@@ -98,6 +101,8 @@ class ArmView:
         download: Callable[[str, bytes], None] | None = None,
         link: str | None = None,
         presentation: bool = True,
+        tr: Translator = ENGLISH,
+        pick_language: Callable[[str], None] | None = None,
     ) -> None:
         """``still()``: whether the client is still there; asked between the heavy stages of the build,
         which stops (what was built closed, ClientGone raised) once it is not. ``download`` sends one
@@ -105,6 +110,7 @@ class ArmView:
         ``link`` (its websocket's path) when that is a homework link. ``presentation``: whether the view
         has its own presentation-mode checkbox (a lecture's views have none: each page's is the
         lecture's, ``app.lecture``)."""
+        self.tr = tr  # this page's language (lessons.i18n): every panel shows its texts through it
         self.session = session
         self.jobs = jobs  # heavy work of this view's panels goes through here
         self._cameras = cameras
@@ -113,26 +119,30 @@ class ArmView:
         # Left: what the torques are and where they come from. Right: what the student changes.
         readouts = gui.add_panel()
         with readouts.add_tab("Torques and equations", viser.Icon.MATH_FUNCTION):
-            self.torques = TorquePanel(gui)
-            self.equations = EquationPanel(gui)
+            self.torques = TorquePanel(gui, tr=tr)
+            self.equations = EquationPanel(gui, tr=tr)
         readouts.dock_left()
         readouts.set_width(540)
         gui.main_panel.dock_right()  # the scene gets the middle of the page, nothing floats over the arm
         self.readouts = readouts
+        # One student's own page chooses its language; a shared GUI shows the server's (app.i18n).
+        self.language = LanguagePicker(gui, pick_language, tr=tr) if pick_language is not None else None
         self.tabs = tabs = gui.add_tab_group()
         with tabs.add_tab("Arm", viser.Icon.ROBOT):
-            self.controls = JointControls(gui, session, on_user_input=self._user_input)
+            self.controls = JointControls(gui, session, on_user_input=self._user_input, tr=tr)
             self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
             self.gui_reset = gui.add_button("Reset to defaults", icon=viser.Icon.REFRESH)
             with gui.add_folder("Lecture presets"):
                 # In lecture mode each page has its own (app.lecture): the hall's view has none.
-                self.presentation = Presentation(gui) if presentation else None
-                self.presets = PresetPanel(gui, self.apply)
+                self.presentation = Presentation(gui, tr=tr) if presentation else None
+                self.presets = PresetPanel(gui, self.apply, tr=tr)
         with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
-            self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps)
+            self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps, tr=tr)
         with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
-            self.parameters = ParameterControls(gui, session)
-            self.export = ExportFolder(gui, session, self.parameters.show, lambda: self.identification.result)
+            self.parameters = ParameterControls(gui, session, tr=tr)
+            self.export = ExportFolder(
+                gui, session, self.parameters.show, lambda: self.identification.result, tr=tr
+            )
         # The controls and the numbers go out first (``send_first``: e.g. held apart until the page has
         # painted them, app.serving.first_paint): a browser without a GPU takes most of a second to mount the
         # 3D scene and the labs, and the page is usable meanwhile.
@@ -142,29 +152,29 @@ class ArmView:
         self.equations.render(first)
         send_first()
         self._stage(still)
-        self.scene = ArmScene(scene)
+        self.scene = ArmScene(scene, tr=tr)
         with readouts.add_tab("Newton–Euler", viser.Icon.ROUTE):  # beside "Torques and equations"
-            self.newton_euler = NewtonEulerPanel(gui, atomic)
+            self.newton_euler = NewtonEulerPanel(gui, atomic, tr=tr)
         with readouts.add_tab("Properties", viser.Icon.SCALE):
-            self.properties = PropertiesPanel(gui, atomic)
+            self.properties = PropertiesPanel(gui, atomic, tr=tr)
         self._stage(still)
         with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
             self.lessons = LessonPanel(
-                gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked
+                gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked, tr=tr
             )
-            self.inventory = InventoryPanel(gui, storage)  # the concept inventory, for self-study
+            self.inventory = InventoryPanel(gui, storage, tr=tr)  # the concept inventory, for self-study
         self.homework: HomeworkPanel | None = None
         if download is not None:  # one student's own view: a shared one would show everyone's answers
             with readouts.add_tab("Homework", viser.Icon.CERTIFICATE):
-                self.homework = HomeworkPanel(gui, storage, download, link)
+                self.homework = HomeworkPanel(gui, storage, download, link, tr=tr)
         self._stage(still)
         with readouts.add_tab("Identification lab", viser.Icon.FLASK):
             self.identification = IdentificationPanel(
-                gui, self.jobs, lambda result: self.control.use_estimate(result)
+                gui, self.jobs, lambda result: self.control.use_estimate(result), tr=tr
             )
         self._stage(still)
         with readouts.add_tab("Control", viser.Icon.STEERING_WHEEL):
-            self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show)
+            self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show, tr=tr)
         self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
@@ -331,6 +341,11 @@ class App:
     trim: memory.Trim = field(default_factory=memory.Trim)
     builds: Builds = field(default_factory=Builds)  # views built at once per address
     busy: Busy = field(default_factory=Busy)
+    language: str = DEFAULT  # of the shared GUI, and of a page whose browser asks for none of ours
+
+    def language_of(self, client_id: int) -> str:
+        """The language of that client's own page (app.i18n)."""
+        return self.gate.languages.get(client_id, self.language)
 
     def slowest(self) -> float:
         """The interval the side tabs of every view follow at least now (s)."""
@@ -401,6 +416,7 @@ def start(
     job_processes: bool = True,
     lecture: bool = False,
     token: str | None = None,
+    language: str = DEFAULT,
 ) -> App:
     """Start serving (returns at once; the server runs in background threads).
 
@@ -410,6 +426,8 @@ def start(
 
     ``lecture``: one arm for every tab, led by the tab whose address carries ``token`` (made here when
     None; ``app.lecture.token``); the others follow and may explore on their own (``app.lecture``)."""
+    if language not in (*LANGUAGES, PSEUDO):  # PSEUDO: the tests' (lessons.i18n)
+        raise ValueError(f"the language is one of {', '.join(LANGUAGES)} (got {language!r})")
     if token is not None and (why := token_refusal(token)) is not None:
         raise ValueError(f"the lecture token needs {why}")
     check_port_free(host, port)
@@ -429,7 +447,7 @@ def start(
         jobs.close()
         raise OSError(f"port {port} was taken while starting; choose another with --port")
     server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
-    app = App(server, shared, jobs, gate, callbacks, warming)
+    app = App(server, shared, jobs, gate, callbacks, warming, language=language)
     app.busy.start()
     warming.start()
     server.on_client_disconnect(lambda _: app.trim.left())  # a hall that leaves gives its memory back
@@ -439,7 +457,7 @@ def start(
         session = Session(flush=server.flush, atomic=server.atomic, slowest=app.slowest)
         view = ArmView(
             server.gui, server.scene, session, cameras, atomic=server.atomic, jobs=jobs.owner(SHARED),
-            motion_fps=BROADCAST_FPS, presentation=not lecture,
+            motion_fps=BROADCAST_FPS, presentation=not lecture, tr=translator(language),
         )  # fmt: skip
         app.views.add(-1, view)
 
@@ -467,6 +485,7 @@ def start(
                     still=lambda: lecture_first(lecture_view) and connected(server, client),
                     download=lambda name, data: client.send_file_download(name, data, save_immediately=True),
                     presentation=False,  # the page's own stays in the banner
+                    tr=translator(app.language_of(client.client_id)),
                 )
                 own.apply(state)  # its controls show the copy too
                 return own
@@ -481,7 +500,7 @@ def start(
     def connect(client: viser.ClientHandle) -> None:
         app.builds.run(gate.addresses.get(client.client_id, "?"), lambda: build(client))
 
-    def build(client: viser.ClientHandle) -> None:
+    def build(client: viser.ClientHandle, state: ArmState | None = None, lesson: int = 0) -> None:
         if not app.views.begin(client.client_id):
             return  # the tab closed before we started
         view = None
@@ -489,11 +508,12 @@ def start(
         try:
             if not still():
                 return  # closed before its turn (its disconnect callback is queued behind)
-            frame_camera(client.camera)
+            if state is None:
+                frame_camera(client.camera)
             view = ArmView(
                 client.gui,
                 client.scene,
-                Session(flush=client.flush, atomic=client.atomic, slowest=app.slowest),
+                Session(state, flush=client.flush, atomic=client.atomic, slowest=app.slowest),
                 lambda: [client.camera],
                 lambda: send_then_hold_the_rest(client),  # the numbers and sliders paint first
                 client.local_storage,  # each student's lesson progress stays in their own browser
@@ -501,8 +521,13 @@ def start(
                 jobs=jobs.owner(client.client_id),
                 still=still,
                 download=lambda name, data: client.send_file_download(name, data, save_immediately=True),
-                link=gate.paths.get(client.client_id),
+                link=gate.paths.get(client.client_id) if state is None else None,
+                tr=translator(app.language_of(client.client_id)),
+                pick_language=lambda chosen: relanguage(client, chosen),
             )
+            if state is not None:
+                view.apply(state)
+                view.lessons.open(lesson)
         except ClientGone:
             app.views.gone_while_built += 1
         finally:
@@ -510,6 +535,19 @@ def start(
             if stale is not None:  # the tab closed while its view was being built
                 stale.close()
             warming.served()  # the first page is out (or its tab gone): the warm-up may begin
+
+    def relanguage(client: viser.ClientHandle, chosen: str) -> None:
+        """The page in another language: its view built again with the same arm and the same lesson."""
+        view = app.views.leave(client.client_id)
+        if view is None or chosen not in LANGUAGES:
+            return
+        state, lesson = view.session.state, view.lessons.current
+        view.close()
+        view.session.join()  # no render may touch the elements removed below
+        gate.languages[client.client_id] = chosen
+        client.gui.reset()
+        client.scene.reset()
+        app.builds.run(gate.addresses.get(client.client_id, "?"), lambda: build(client, state, lesson))
 
     def disconnect(client: viser.ClientHandle) -> None:
         view = app.views.leave(client.client_id)

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 from dynamics.model.cache import stored
 
 from .checker import check
+from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
 from .editions import editions
 from .i18n import DEFAULT
-from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
 from .judge import answer_key, prepared, solution
 from .mistakes import GENERIC, rules
 from .render import render, to_markdown

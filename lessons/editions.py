@@ -34,8 +34,16 @@ from dataclasses import replace
 from functools import cache
 from importlib import resources
 
-from .content import ContentError, ControlSetup, Exercise, LessonSource, WrongAnswer, front_matter, lesson_sources
-from .i18n import DEFAULT, LANGUAGES
+from .content import (
+    ContentError,
+    ControlSetup,
+    Exercise,
+    LessonSource,
+    WrongAnswer,
+    front_matter,
+    lesson_sources,
+)
+from .i18n import CLOSE, DEFAULT, LANGUAGES, OPEN, PSEUDO
 
 log = logging.getLogger(__name__)
 DIRECTIVE = re.compile(r"\{\{.*?\}\}", re.S)
@@ -66,7 +74,9 @@ def _text(table: dict, key: str, where: str, required: bool = True) -> str | Non
 def _only(table: dict, keys: set[str], where: str) -> None:
     extra = set(table) - keys
     if extra:
-        raise ContentError(f"{where}: keys {sorted(extra)} are not texts of the English lesson; known: {sorted(keys)}")
+        raise ContentError(
+            f"{where}: keys {sorted(extra)} are not texts of the English lesson; known: {sorted(keys)}"
+        )
 
 
 def _exercise(ex: Exercise, table: object, where: str) -> Exercise:
@@ -77,8 +87,14 @@ def _exercise(ex: Exercise, table: object, where: str) -> Exercise:
     if not isinstance(hints, dict) or set(hints) != {k for k, _ in ex.hints}:
         raise ContentError(f"{where}.hints: give exactly the keys {sorted(k for k, _ in ex.hints)}")
     wrong = table.get("wrong", [])
-    if not isinstance(wrong, list) or len(wrong) != len(ex.wrong) or not all(isinstance(w, str) and w.strip() for w in wrong):
-        raise ContentError(f"{where}.wrong: give the {len(ex.wrong)} hint(s) of the English [[exercise.wrong]], in order")
+    if (
+        not isinstance(wrong, list)
+        or len(wrong) != len(ex.wrong)
+        or not all(isinstance(w, str) and w.strip() for w in wrong)
+    ):
+        raise ContentError(
+            f"{where}.wrong: give the {len(ex.wrong)} hint(s) of the English [[exercise.wrong]], in order"
+        )
     for key, value in hints.items():
         _text(hints, key, f"{where}.hints")
         del value
@@ -128,7 +144,8 @@ def parse_edition(english: LessonSource, text: str, filename: str) -> LessonSour
     caption = _text(scene, "caption", f"{filename} [scene]", required=bool(english.scene.caption))
     body = body.strip("\n")
     if directives(body) != directives(english.body):
-        raise ContentError(f"{filename}: its directives differ from the English lesson's: {_first_difference(directives(english.body), directives(body))}")
+        why = _first_difference(directives(english.body), directives(body))
+        raise ContentError(f"{filename}: its directives differ from the English lesson's: {why}")
     return replace(
         english,
         title=_text(meta, "title", filename) or english.title,
@@ -143,7 +160,7 @@ def parse_edition(english: LessonSource, text: str, filename: str) -> LessonSour
 
 
 def _first_difference(english: list[str], edition: list[str]) -> str:
-    for i, (a, b) in enumerate(zip(english, edition)):
+    for i, (a, b) in enumerate(zip(english, edition, strict=False)):
         if a != b:
             return f"directive {i + 1} is {b!r} where the English one is {a!r}"
     return f"{len(edition)} directives where the English lesson has {len(english)}"
@@ -155,19 +172,60 @@ def edition_text(language: str, filename: str) -> str | None:
     return entry.read_text(encoding="utf-8") if entry.is_file() else None
 
 
+def _pseudo(text: str) -> str:
+    return f"{OPEN}{text}{CLOSE}" if text.strip() else text
+
+
+_MARK = re.compile(r"^(\s*(?:#+|[-*+]|\d+\.|>)?\s*)(.*)$")
+
+
+def _pseudo_line(line: str) -> str:
+    if not line.strip() or line.lstrip().startswith("{{"):
+        return line
+    if line.lstrip().startswith("|"):  # a table row: each cell (a separator row has no words)
+        return "|".join(_pseudo(c) if re.search(r"[A-Za-z]", c) else c for c in line.split("|"))
+    lead, rest = _MARK.match(line).groups()  # type: ignore[union-attr]
+    return lead + _pseudo(rest)
+
+
+def _pseudo_exercise(ex: Exercise) -> Exercise:
+    hints = tuple((k, _pseudo(v)) for k, v in ex.hints)
+    wrong = tuple(replace(w, hint=_pseudo(w.hint)) for w in ex.wrong)
+    return replace(ex, prompt=_pseudo(ex.prompt), hint=_pseudo(ex.hint), hints=hints, wrong=wrong)
+
+
+def pseudo_edition(english: LessonSource) -> LessonSource:
+    """``english`` with every text as ⟦text⟧ (lessons.i18n.PSEUDO): a test that builds the page in the
+    pseudo-language sees the lessons' texts as translated, and the texts the code adds as not."""
+    return replace(
+        english,
+        title=_pseudo(english.title),
+        body="\n".join(_pseudo_line(line) for line in english.body.splitlines()),
+        scene=replace(english.scene, caption=_pseudo(english.scene.caption)),
+        exercises=tuple(_pseudo_exercise(ex) for ex in english.exercises),
+        controls=tuple(
+            replace(c, title=_pseudo(c.title), caption=_pseudo(c.caption)) for c in english.controls
+        ),
+    )
+
+
 @cache
 def editions(language: str) -> tuple[LessonSource, ...]:
     """Every lesson in ``language`` (a lesson without an edition stays English, and says so in the log)."""
+    if language == PSEUDO:
+        return tuple(pseudo_edition(src) for src in lesson_sources())
     if language == DEFAULT or language not in LANGUAGES:
         return lesson_sources()
-    out = []
+    out, missing = [], []
     for english in lesson_sources():
         text = edition_text(language, english.file)
         if text is None:
-            log.warning("no %s edition of %s: shown in English", language, english.file)
+            missing.append(english.file)
             out.append(english)
         else:
             out.append(parse_edition(english, text, f"{language}/{english.file}"))
+    if missing:
+        log.warning("no %s edition of %s: shown in English", language, ", ".join(missing))
     return tuple(out)
 
 

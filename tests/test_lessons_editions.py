@@ -42,7 +42,9 @@ def test_the_edition_has_the_english_lessons_equations_exercises_and_numbers(lan
         f"only in the edition: {dict(numbers(edition.body) - numbers(english.body))})"
     )
     for (where, ours), (_, theirs) in zip(_texts(english), _texts(edition), strict=True):
-        assert numbers(theirs) == numbers(ours), f"{language}/{english.file} {where}: numbers differ: {theirs!r}"
+        assert numbers(theirs) == numbers(ours), (
+            f"{language}/{english.file} {where}: numbers differ: {theirs!r}"
+        )
         if ours:
             assert theirs != ours or len(ours) < 25, f"{language}/{english.file} {where} is not translated"
     # what the checker judges is shared, not copied: the same answers, names and settings

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import viser
 
+from lessons.i18n import ENGLISH, Translator
+
 from ..theme import PRESENTATION_CSS
 
 LABEL = "Presentation mode (larger text)"
@@ -15,7 +17,8 @@ LABEL = "Presentation mode (larger text)"
 class Presentation:
     """The checkbox and the page's style element (empty while it is off)."""
 
-    def __init__(self, gui: viser.GuiApi, order: float | None = None) -> None:
+    def __init__(self, gui: viser.GuiApi, order: float | None = None, *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         self.gui_presentation = gui.add_checkbox(LABEL, initial_value=False, order=order)
         self.gui_style = gui.add_html("")
 

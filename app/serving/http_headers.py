@@ -49,8 +49,11 @@ import zstandard
 from websockets.datastructures import Headers
 from websockets.http11 import Request, Response
 
+from lessons.i18n import LANGUAGES, NAMES
+
 from . import viser_private as vp
 
+LANGUAGE_PATHS = {f"/{lang}": lang for lang in LANGUAGES}  # /fr/..., /de/...: the page in that language
 HOMEWORK_PATH = "/homework/"  # homework links: /homework/<code>/<student id> (app.panels.course.homework)
 TEACH_PATH = "/teach/"  # the lecture's pages: /teach/<token> (app.lecture); their own websocket path
 CLIENT_INDEX = Path(viser.__file__).resolve().parent / "client" / "build" / "index.html"
@@ -152,15 +155,60 @@ def _netloc(address: str) -> str | None:
         return None
 
 
+def split_language(path: str) -> tuple[str | None, str]:
+    """The language a page's path names (``/fr/...``) and the path without it.
+
+    >>> split_language("/fr/teach/abc")
+    ('fr', '/teach/abc')
+    >>> split_language("/de")
+    ('de', '/')
+    >>> split_language("/homework/x/y")
+    (None, '/homework/x/y')
+    """
+    head, _, rest = path.partition("?")[0].lstrip("/").partition("/")
+    if f"/{head}" in LANGUAGE_PATHS:
+        return LANGUAGE_PATHS[f"/{head}"], "/" + rest
+    return None, path
+
+
+def _language_redirect(path: str, query: str) -> Response:
+    """``?lang=fr`` on any page: the same page at ``/fr/...`` (viser's client drops the query string
+    from its websocket's address, so the language travels in the path), or a page that says which
+    languages there are."""
+    asked = [value for key, value in parse_qsl(query, keep_blank_values=True) if key == "lang"]
+    rest = [(k, v) for k, v in parse_qsl(query, keep_blank_values=True) if k != "lang"]
+    lang = asked[-1].strip().lower()
+    if lang not in LANGUAGES:
+        names = ", ".join(f"?lang={code} ({NAMES[code]})" for code in LANGUAGES)
+        body = (
+            f"This page is in English, French or German: {names}.\n"
+            f"Cette page existe en anglais, en français et en allemand : {names}.\n"
+            f"Diese Seite gibt es auf Englisch, Französisch und Deutsch: {names}.\n"
+        ).encode()
+        headers = Headers({"Content-Type": "text/plain; charset=utf-8"})
+        return Response(http.HTTPStatus.BAD_REQUEST, "Bad Request", headers, body)
+    _, bare = split_language(path)
+    location = f"/{lang}" + ("" if bare == "/" else "/" + bare.lstrip("/"))
+    location = quote(location, safe="/-._~!$&'()*+,;=:@%") + ("/" if bare == "/" else "")
+    if rest:
+        location += "?" + "&".join(f"{quote(k)}={quote(v)}" for k, v in rest)
+    return Response(http.HTTPStatus.SEE_OTHER, "See Other", Headers(Location=location), b"")
+
+
 def page_answer(request: Request) -> Request | Response:
     """What to serve for ``request``: a redirect, or the request viser's file handler should answer."""
     if request.headers.get("Upgrade", "").lower() == "websocket":
         return request
-    path = request.path.partition("?")[0]
+    path, _, query = request.path.partition("?")
     if foreign_websocket(request.path, request.headers.get("Host")):
         location = "/" + quote(path.lstrip("/"), safe="/-._~!$&'()*+,;=:@%")  # never //other.host
         return Response(http.HTTPStatus.SEE_OTHER, "See Other", Headers(Location=location), b"")
-    if path.startswith((TEACH_PATH, HOMEWORK_PATH)):
+    if any(key == "lang" for key, _ in parse_qsl(query, keep_blank_values=True)):
+        return _language_redirect(path, query)
+    _, bare = split_language(path)
+    if bare != path and bare in ("/", ""):
+        return dataclasses.replace(request, path="/")  # /fr/: the page; its websocket goes to /fr/
+    if bare.startswith((TEACH_PATH, HOMEWORK_PATH)):
         return dataclasses.replace(request, path="/")  # the page; its websocket goes to its own path
     return request
 

@@ -49,8 +49,11 @@ from urllib.parse import urlsplit
 import msgspec.msgpack
 import viser
 
+from lessons.i18n import negotiate
+
 from . import viser_private as vp
 from .first_paint import MAX_ANSWER_BYTES
+from .http_headers import split_language
 from .transfers import UPLOAD_ADDRESS_BYTES, UPLOAD_BUDGET_BYTES, UPLOAD_IDLE_S, Transfers
 from .uploads import limit_of
 
@@ -258,6 +261,9 @@ class Gate:
         self.server, self.limits, self.check_origin = server, limits, check_origin
         self.refused: Counter[str] = Counter()  # reason kind -> count
         self.paths: dict[int, str] = {}  # client -> its websocket's request path (the lecture's token)
+        # client -> the language its page asked for: its path's (/fr/...), else its browser's
+        # (Accept-Language)
+        self.languages: dict[int, str] = {}
         self.addresses: dict[int, str] = {}  # client -> the address it connected from (counted below)
         self.per_address: Counter[str] = Counter()  # open connections of each address
         # In lecture mode: whether a client may change the GUI every client shares (the teacher may),
@@ -295,7 +301,11 @@ class Gate:
         if connection is None or connection.request is None:
             return
         headers = connection.request.headers
-        self.paths[client_id] = str(connection.request.path)[:1000]
+        asked, path = split_language(str(connection.request.path)[:1000])
+        self.paths[client_id] = path
+        language = asked or negotiate(headers.get("Accept-Language"))
+        if language is not None:
+            self.languages[client_id] = language
         if self.check_origin and not same_origin(headers.get("Origin"), headers.get("Host")):
             self._refuse(client_id, "origin", f"page from {headers.get('Origin')!r} refused")
             await connection.close(1008, "this page's origin may not connect")
@@ -434,6 +444,7 @@ class Gate:
         self._send.pop(conn.client_id, None)
         self.transfers.leave(conn.client_id)
         self.paths.pop(conn.client_id, None)
+        self.languages.pop(conn.client_id, None)
         address = self.addresses.pop(conn.client_id, None)
         if address is not None:
             self.per_address[address] -= 1

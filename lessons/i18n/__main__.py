@@ -36,7 +36,18 @@ def main(argv: list[str] | None = None) -> int:
             done = []
             for lang in languages:
                 cat = read(d, lang)
-                n = 0 if cat is None else sum(1 for m in cat if m.id and m.string and not m.fuzzy and all(m.string if isinstance(m.string, (list, tuple)) else [m.string]))
+                n = (
+                    0
+                    if cat is None
+                    else sum(
+                        1
+                        for m in cat
+                        if m.id
+                        and m.string
+                        and not m.fuzzy
+                        and all(m.string if isinstance(m.string, (list, tuple)) else [m.string])
+                    )
+                )
                 done.append(f"{lang} {n}/{total}")
             print(f"{d.name:15} {'  '.join(done)}")
         return 0

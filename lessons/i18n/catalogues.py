@@ -78,15 +78,23 @@ DOMAINS: tuple[Domain, ...] = (
     Domain(
         "inventory",
         "lessons",
-        (Source("lessons/inventory/*.py"), Source("lessons/content/inventory.toml", TOML, "stem,choices,topic")),
+        (
+            Source("lessons/inventory/*.py"),
+            Source("lessons/content/inventory.toml", TOML, "stem,choices,topic"),
+        ),
     ),
     Domain(
         "homework",
         "lessons",
-        (Source("lessons/homework/*.py"), Source("lessons/homework/sets/*.toml", TOML, "title,prompt,hint,note")),
+        (
+            Source("lessons/homework/*.py"),
+            Source("lessons/homework/sets/*.toml", TOML, "title,prompt,hint,note"),
+        ),
     ),
     Domain(
-        "presets", "lessons", (Source("lessons/lecture_presets.py"), Source("lessons/content/presets.toml", TOML, "title,caption"))
+        "presets",
+        "lessons",
+        (Source("lessons/lecture_presets.py"), Source("lessons/content/presets.toml", TOML, "title,caption")),
     ),
 )
 
@@ -118,7 +126,12 @@ def template(d: Domain):
         for lineno, message, comments, context in extract_from_file(
             source.method, str(path), keywords=KEYWORDS, options=options, strip_comment_tags=True
         ):
-            catalog.add(message, locations=[(str(path.relative_to(ROOT)), lineno)], auto_comments=comments, context=context)
+            catalog.add(
+                message,
+                locations=[(str(path.relative_to(ROOT)), lineno)],
+                auto_comments=comments,
+                context=context,
+            )
     return catalog
 
 
@@ -152,7 +165,9 @@ def update(d: Domain, language: str) -> Path:
 def placeholders(text: str) -> list[str]:
     """The ``{fields}`` of a text, in order (``{{`` escapes are not fields)."""
     try:
-        return sorted(f"{name}:{spec}" for _, name, spec, _ in string.Formatter().parse(text) if name is not None)
+        return sorted(
+            f"{name}:{spec}" for _, name, spec, _ in string.Formatter().parse(text) if name is not None
+        )
     except ValueError:
         return ["<unbalanced braces>"]
 
@@ -175,8 +190,7 @@ def problems(d: Domain, language: str) -> list[str]:
     for message in tmpl:
         if not message.id:
             continue
-        key = message.id if not isinstance(message.id, (tuple, list)) else message.id
-        entry = catalog.get(key, context=message.context)
+        entry = catalog.get(message.id, context=message.context)
         ident = message.id[0] if isinstance(message.id, (tuple, list)) else message.id
         if entry is None:
             out.append(f"{where}: no entry for {ident!r} (python -m lessons.i18n update)")
@@ -188,9 +202,14 @@ def problems(d: Domain, language: str) -> list[str]:
         ids = list(message.id) if isinstance(message.id, (tuple, list)) else [message.id]
         for s in strings:
             if placeholders(s) != placeholders(ids[-1]) and placeholders(s) != placeholders(ids[0]):
-                out.append(f"{where}: {ident!r} has placeholders {placeholders(ids[0])}, its translation {s!r} has {placeholders(s)}")
+                out.append(
+                    f"{where}: {ident!r} has placeholders {placeholders(ids[0])}, "
+                    f"its translation {s!r} has {placeholders(s)}"
+                )
             if tags(s) != tags(ids[0]):
-                out.append(f"{where}: {ident!r} has the markup {tags(ids[0])}, its translation {s!r} has {tags(s)}")
+                out.append(
+                    f"{where}: {ident!r} has the markup {tags(ids[0])}, its translation {s!r} has {tags(s)}"
+                )
     known = {(m.id if not isinstance(m.id, list) else tuple(m.id), m.context) for m in tmpl if m.id}
     for message in catalog:
         if message.id and (message.id, message.context) not in known:

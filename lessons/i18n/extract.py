@@ -24,7 +24,9 @@ def _walk(node: Any, keys: set[str], where: str, inside: bool = False) -> Iterat
         label = node.get("id") or node.get("name")
         here = f"{where} {label}".strip() if isinstance(label, str) else where
         for key, value in node.items():
-            yield from _walk(value, keys, f"{here}: {key}" if inside or key in keys else here, inside or key in keys)
+            yield from _walk(
+                value, keys, f"{here}: {key}" if inside or key in keys else here, inside or key in keys
+            )
     elif isinstance(node, list):
         for item in node:
             yield from _walk(item, keys, where, inside)
@@ -48,7 +50,9 @@ def _extract(source: str, data: dict[str, Any], options: dict[str, Any]) -> Iter
         yield _line_of(source, text), "_", text, [where] if where else []
 
 
-def extract_toml(fileobj: IO[bytes], keywords: Any, comment_tags: Any, options: dict[str, Any]) -> Iterator[Extracted]:
+def extract_toml(
+    fileobj: IO[bytes], keywords: Any, comment_tags: Any, options: dict[str, Any]
+) -> Iterator[Extracted]:
     """babel method: the texts of a TOML file."""
     source = fileobj.read().decode("utf-8")
     yield from _extract(source, tomllib.loads(source), options)

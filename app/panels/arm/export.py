@@ -25,6 +25,7 @@ from dynamics.export.model import BASE_NAMES
 from dynamics.model import _kernels as kernels
 from dynamics.model.choices import one_of
 from dynamics.model.params import CONSTANT_NAMES, STANDARD_NAMES
+from lessons.i18n import ENGLISH, Translator
 
 from ...safe_text import Notice
 from ...serving.uploads import limit_upload
@@ -75,9 +76,12 @@ class ExportFolder:
         session: Session,
         show_params: Callable[[Params], None],
         lab_result: Callable[[], object | None],
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
         """``show_params(p)`` puts loaded parameters in the page's boxes; ``lab_result()`` is the
         identification lab's last result (None before a run)."""
+        self.tr = tr
         self.session, self._show_params, self._lab_result = session, show_params, lab_result
         with gui.add_folder("Export", expand_by_default=False):
             gui.add_markdown(

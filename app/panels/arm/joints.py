@@ -14,6 +14,8 @@ from dataclasses import replace
 import numpy as np
 import viser
 
+from lessons.i18n import ENGLISH, Translator
+
 from ...session import Session
 from ...state import ArmState
 
@@ -48,8 +50,14 @@ class JointControls:
     """Six sliders and the two switches of one session (the reset to the defaults is the view's)."""
 
     def __init__(
-        self, gui: viser.GuiApi, session: Session, on_user_input: Callable[[], None] = lambda: None
+        self,
+        gui: viser.GuiApi,
+        session: Session,
+        on_user_input: Callable[[], None] = lambda: None,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self.session = session
         self.sliders: dict[tuple[str, int], viser.GuiSliderHandle] = {}
         self._on_user_input = on_user_input

@@ -22,6 +22,7 @@ import viser.uplot
 from dynamics import breakdown
 from dynamics.control.release import release
 from dynamics.simulation import Motion, sinusoid
+from lessons.i18n import ENGLISH, Translator
 
 from ...player import Player
 from ...readout import PARTS
@@ -53,9 +54,12 @@ class MotionPanel:
         session: Session,
         on_frame: Callable[[ArmState], None] = lambda _: None,
         fps: float = FPS,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
         """``on_frame(state)`` is told each state the player puts in the session (the view shows it on
         the joint sliders): this panel owns the motion, not the other panels' controls."""
+        self.tr = tr
         self.session, self._on_frame = session, on_frame
         self._lock = threading.Lock()
         self._motion: Motion | None = None

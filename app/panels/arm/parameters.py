@@ -12,6 +12,7 @@ from dataclasses import replace
 import viser
 
 from dynamics import GLOSSARY, PARAM_GROUPS, Params, problems
+from lessons.i18n import ENGLISH, Translator
 
 from ...inputs import parse_number
 from ...safe_text import Notice
@@ -25,7 +26,8 @@ def fmt(value: float) -> str:
 class ParameterControls:
     """The number boxes of one session, one folder a group, and the message line for bad entries."""
 
-    def __init__(self, gui: viser.GuiApi, session: Session) -> None:
+    def __init__(self, gui: viser.GuiApi, session: Session, *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         self.session = session
         self.boxes: dict[str, viser.GuiTextHandle] = {}
         self._errors: dict[str, str] = {}

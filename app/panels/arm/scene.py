@@ -25,6 +25,7 @@ import numpy as np
 import viser
 
 from dynamics import Params
+from lessons.i18n import ENGLISH, Translator
 
 from ...readout import PARTS, Readout
 from ...theme import PART_COLORS, TOTAL_COLOR, rgb
@@ -124,7 +125,10 @@ def label_positions(q: tuple[float, float], p: Params, vertical: bool) -> list[t
 class ArmScene:
     """Owns the arm's scene nodes for one scene (a tab's, or the shared one)."""
 
-    def __init__(self, scene: viser.SceneApi, full_scale: float = FULL_SCALE) -> None:
+    def __init__(
+        self, scene: viser.SceneApi, full_scale: float = FULL_SCALE, *, tr: Translator = ENGLISH
+    ) -> None:
+        self.tr = tr
         self.scene = scene
         self.full_scale = full_scale  # N·m drawn as an arc of ARC_SWEEP
         self._geometry: tuple | None = None

@@ -37,6 +37,7 @@ from dynamics.lab.control import (
 )
 from dynamics.model.four_solids import FourSolidArm
 from dynamics.simulation import SimulationError
+from lessons.i18n import ENGLISH, Translator
 
 from ...inputs import parse_number
 from ...player import Player
@@ -156,7 +157,10 @@ class ControlPanel:
         session: Session,
         on_play: Callable[[], None] = lambda: None,
         show_state: Callable[[ArmState], None] = lambda _: None,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self.gui, self.session, self._on_play = gui, session, on_play
         self._show_state = show_state  # the joint sliders follow the played motion
         self._lock = threading.Lock()  # one run at a time per session

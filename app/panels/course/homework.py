@@ -30,6 +30,7 @@ from lessons.homework import HomeworkError, HomeworkSet, Variant, load, mark, re
 from lessons.homework.keys import check_student
 from lessons.homework.marking import MAX_ANSWER
 from lessons.homework.sets import builtin_names
+from lessons.i18n import ENGLISH, Translator
 from lessons.names import unicode_of
 
 from ...safe_text import Notice, text_html
@@ -75,7 +76,10 @@ class HomeworkPanel:
         storage: viser.LocalStorageHandle | None = None,
         download: Callable[[str, bytes], None] | None = None,
         link: str | None = None,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self.gui, self._storage, self._download = gui, storage, download
         self.set: HomeworkSet | None = None
         self.variant: Variant | None = None

@@ -20,6 +20,7 @@ from typing import Any
 import viser
 
 from lessons import inventory
+from lessons.i18n import ENGLISH, Translator
 from lessons.inventory import PHASES, Row
 
 from ...safe_text import Notice, text_html
@@ -107,7 +108,10 @@ def answers_from(data: Any, dropped: list[str]) -> tuple[str | None, dict[str, d
 class InventoryPanel:
     """The self-study inventory of one tab: start a test, answer item by item, see and download."""
 
-    def __init__(self, gui: viser.GuiApi, storage: viser.LocalStorageHandle | None = None) -> None:
+    def __init__(
+        self, gui: viser.GuiApi, storage: viser.LocalStorageHandle | None = None, *, tr: Translator = ENGLISH
+    ) -> None:
+        self.tr = tr
         self.gui, self._storage = gui, storage
         self.items = inventory.items()
         self.student = new_student()

@@ -19,6 +19,7 @@ import viser
 import lessons
 from dynamics import GLOSSARY
 from dynamics.model.printing import mathml
+from lessons.i18n import ENGLISH, Translator
 
 from ...readout import Readout
 from ...safe_text import Notice, text_html
@@ -143,12 +144,15 @@ class LessonPanel:
         storage: viser.LocalStorageHandle | None = None,
         setup_control: Callable[[lessons.ControlSetup], None] | None = None,
         on_checked: Callable[[lessons.Result], None] | None = None,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self.gui, self._apply, self._storage = gui, apply, storage
         self._on_checked = on_checked  # e.g. the lecture's anonymous counts
         self._setup_control = setup_control  # a lesson's set-up of the Control tab
         self.progress = lessons.Progress()
-        self.course = lessons.catalog()
+        self.course = lessons.catalog(tr.language)  # the lessons in the page's language
         self._handles: list = []
         self._lock = threading.Lock()  # two quick picks must not refill the folder at once
         self._watch: str | None = None
@@ -165,6 +169,15 @@ class LessonPanel:
         self.show(0)
         if storage is not None:  # the browser answers later: do not hold up the page for it
             threading.Thread(target=self._restore, name="lessons-restore", daemon=True).start()
+
+    @property
+    def current(self) -> int:
+        """The index of the lesson shown."""
+        return self._current
+
+    def open(self, index: int) -> None:
+        """Show the lesson of that index (as the student's pick would)."""
+        self.gui_pick.value = self.gui_pick.options[max(0, min(index, len(self.gui_pick.options) - 1))]
 
     def _restore(self) -> None:
         """Load this browser's saved progress: untrusted (any type, any size, any depth), so checked;

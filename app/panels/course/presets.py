@@ -12,6 +12,7 @@ from collections.abc import Callable
 import viser
 
 import lessons
+from lessons.i18n import ENGLISH, Translator
 
 from ...state import ArmState
 
@@ -19,7 +20,10 @@ from ...state import ArmState
 class PresetPanel:
     """The preset buttons of one session and the explanation of the last one pressed."""
 
-    def __init__(self, gui: viser.GuiApi, apply: Callable[[ArmState], None]) -> None:
+    def __init__(
+        self, gui: viser.GuiApi, apply: Callable[[ArmState], None], *, tr: Translator = ENGLISH
+    ) -> None:
+        self.tr = tr
         self.gui, self._apply = gui, apply
         self._lock = threading.Lock()  # two quick presses must not refill the explanation at once
         self._handles: list = []

@@ -40,6 +40,7 @@ from dynamics.identification.essential import Essential, essential_of
 from dynamics.identification.truth import TrueModel
 from dynamics.identification.validation import Validation
 from dynamics.model.choices import one_of
+from lessons.i18n import ENGLISH, Translator
 
 from ...inputs import parse_number
 from ...safe_text import Notice, text_html
@@ -147,8 +148,14 @@ class IdentificationPanel:
     """The lab's knobs, runner and results for one session (a tab, or everyone with --shared)."""
 
     def __init__(
-        self, gui: viser.GuiApi, jobs: Owner, use_estimate: Callable[[LabResult], str] | None = None
+        self,
+        gui: viser.GuiApi,
+        jobs: Owner,
+        use_estimate: Callable[[LabResult], str] | None = None,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self.gui, self.jobs = gui, jobs
         self._job: Job | None = None
         self._use_estimate = use_estimate  # hands the estimate to the control lab; returns a message

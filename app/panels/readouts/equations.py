@@ -21,6 +21,7 @@ from dynamics.model.cache import stored
 from dynamics.model.derivation import derive
 from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.model.printing import mathml, note_latex
+from lessons.i18n import ENGLISH, Translator
 from lessons.wrap import lines, wrapped
 
 from ...readout import PARTS, Readout
@@ -138,7 +139,8 @@ def note_comparison_html() -> str:
 class EquationPanel:
     """The equations of one session and the values under them."""
 
-    def __init__(self, gui: viser.GuiApi) -> None:
+    def __init__(self, gui: viser.GuiApi, *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         self._switches: tuple[bool, bool] | None = None
         with gui.add_folder("Equations"):
             self.gui_title = gui.add_markdown("")

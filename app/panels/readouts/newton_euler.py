@@ -20,6 +20,7 @@ from dynamics.model.cache import stored
 from dynamics.model.newton_euler import STEPS, derive, recursion
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.symbols import Sym
+from lessons.i18n import ENGLISH, Translator
 from lessons.wrap import wrapped
 
 from ...readout import Readout
@@ -86,8 +87,13 @@ class NewtonEulerPanel:
     """The recursion of one session: static formulas, live values."""
 
     def __init__(
-        self, gui: viser.GuiApi, atomic: Callable[[], AbstractContextManager[None]] = nullcontext
+        self,
+        gui: viser.GuiApi,
+        atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self._atomic = atomic  # one wake-up of the websocket for all of a render's updates
         gui.add_markdown(
             "The same torques by a second route: the **recursive Newton–Euler algorithm**, with the "

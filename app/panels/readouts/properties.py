@@ -26,6 +26,7 @@ from dynamics.model.cache import stored
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.properties import coriolis_matrix_alt, coriolis_powers, power_balance
 from dynamics.model.properties_form import LATEX, properties
+from lessons.i18n import ENGLISH, Translator
 from lessons.wrap import matrix_rows, wrapped
 
 from ...readout import Readout
@@ -151,8 +152,13 @@ class PropertiesPanel:
     """The properties of one session's model, at its state."""
 
     def __init__(
-        self, gui: viser.GuiApi, atomic: Callable[[], AbstractContextManager[None]] = nullcontext
+        self,
+        gui: viser.GuiApi,
+        atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
+        self.tr = tr
         self._atomic = atomic  # one wake-up of the websocket for all of a render's updates
         m = formula_mathml()
         with gui.add_folder("Ḣ − 2C is skew-symmetric"):

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import viser
 
+from lessons.i18n import ENGLISH, Translator
+
 from ...readout import PARTS, Readout
 from ...safe_text import Notice
 from ...state import ArmState
@@ -65,7 +67,8 @@ def table_html(r: Readout) -> str:
 class TorquePanel:
     """Owns the breakdown's HTML element of one session, and the line that says when a state was refused."""
 
-    def __init__(self, gui: viser.GuiApi) -> None:
+    def __init__(self, gui: viser.GuiApi, *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         with gui.add_folder("Torque breakdown"):
             self.notice = Notice(gui, style="font-size:0.85em;color:#c92a2a")
             self.gui_table = gui.add_html("")
