@@ -9,8 +9,6 @@ import sys
 import threading
 import warnings
 
-from lessons.i18n import DEFAULT, LANGUAGES  # light: no catalogue is read here
-
 from .serving.jobs import default_workers  # light: worker processes import this module again
 
 CLOSED_CONNECTION = r"Queued a \w+ on a closed connection"  # viser's words
@@ -54,6 +52,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         action="store_true",
         help="run heavy work in threads of the server instead (to measure what that costs the others)",
     )
+    from lessons.i18n import DEFAULT, LANGUAGES  # here: the job workers import this module again
+
     parser.add_argument(
         "--lang", choices=LANGUAGES, default=DEFAULT,
         help="the language of a page whose browser asks for none of ours, and of the shared/lecture screen "

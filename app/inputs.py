@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 import re
 
+from dynamics.model.text import Text
+
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 MAX_CHARS = 40
 
@@ -31,13 +33,25 @@ def parse_number(
     if t.count(",") == 1 and "." not in t:
         t = t.replace(",", ".")
     if not t:
-        raise ValueError(f"{label}: empty; type a number in {unit}")
+        raise ValueError(Text("{label}: empty; type a number in {unit}", label=label, unit=unit))
     if len(t) > MAX_CHARS or not _NUMBER.match(t):
         shown = t if len(t) <= MAX_CHARS else t[:MAX_CHARS] + "…"
-        raise ValueError(f"{label}: '{shown}' is not a number; type e.g. 0.26 or 1.2e-6 ({unit})")
+        raise ValueError(
+            Text(
+                "{label}: '{shown}' is not a number; type e.g. 0.26 or 1.2e-6 ({unit})",
+                label=label,
+                shown=shown,
+                unit=unit,
+            )
+        )
     value = float(t)
     if not math.isfinite(value):
-        raise ValueError(f"{label}: '{t}' is too large")
+        raise ValueError(Text("{label}: '{text}' is too large", label=label, text=t))
     if (low is not None and value < low) or (high is not None and value > high):
-        raise ValueError(f"{label} must be between {low:g} and {high:g} {unit}, got {value:g}")
+        raise ValueError(
+            Text(
+                "{label} must be between {low:g} and {high:g} {unit}, got {value:g}",
+                label=label, low=low, high=high, unit=unit, value=value,
+            )
+        )  # fmt: skip
     return value

@@ -118,7 +118,7 @@ class ArmView:
         gui.add_html(mathfont.css())
         # Left: what the torques are and where they come from. Right: what the student changes.
         readouts = gui.add_panel()
-        with readouts.add_tab("Torques and equations", viser.Icon.MATH_FUNCTION):
+        with readouts.add_tab(tr._("Torques and equations"), viser.Icon.MATH_FUNCTION):
             self.torques = TorquePanel(gui, tr=tr)
             self.equations = EquationPanel(gui, tr=tr)
         readouts.dock_left()
@@ -128,17 +128,17 @@ class ArmView:
         # One student's own page chooses its language; a shared GUI shows the server's (app.i18n).
         self.language = LanguagePicker(gui, pick_language, tr=tr) if pick_language is not None else None
         self.tabs = tabs = gui.add_tab_group()
-        with tabs.add_tab("Arm", viser.Icon.ROBOT):
+        with tabs.add_tab(tr._("Arm"), viser.Icon.ROBOT):
             self.controls = JointControls(gui, session, on_user_input=self._user_input, tr=tr)
-            self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
-            self.gui_reset = gui.add_button("Reset to defaults", icon=viser.Icon.REFRESH)
-            with gui.add_folder("Lecture presets"):
+            self.gui_frames = gui.add_checkbox(tr._("Show frames R0, R1, R2"), initial_value=True)
+            self.gui_reset = gui.add_button(tr._("Reset to defaults"), icon=viser.Icon.REFRESH)
+            with gui.add_folder(tr._("Lecture presets")):
                 # In lecture mode each page has its own (app.lecture): the hall's view has none.
                 self.presentation = Presentation(gui, tr=tr) if presentation else None
                 self.presets = PresetPanel(gui, self.apply, tr=tr)
-        with tabs.add_tab("Motion", viser.Icon.PLAYER_PLAY):
+        with tabs.add_tab(tr._("Motion"), viser.Icon.PLAYER_PLAY):
             self.motion = MotionPanel(gui, session, on_frame=self.controls.show, fps=motion_fps, tr=tr)
-        with tabs.add_tab("Parameters", viser.Icon.ADJUSTMENTS):
+        with tabs.add_tab(tr._("Parameters"), viser.Icon.ADJUSTMENTS):
             self.parameters = ParameterControls(gui, session, tr=tr)
             self.export = ExportFolder(
                 gui, session, self.parameters.show, lambda: self.identification.result, tr=tr
@@ -153,27 +153,27 @@ class ArmView:
         send_first()
         self._stage(still)
         self.scene = ArmScene(scene, tr=tr)
-        with readouts.add_tab("Newton–Euler", viser.Icon.ROUTE):  # beside "Torques and equations"
+        with readouts.add_tab(tr._("Newton–Euler"), viser.Icon.ROUTE):  # beside "Torques and equations"
             self.newton_euler = NewtonEulerPanel(gui, atomic, tr=tr)
-        with readouts.add_tab("Properties", viser.Icon.SCALE):
+        with readouts.add_tab(tr._("Properties"), viser.Icon.SCALE):
             self.properties = PropertiesPanel(gui, atomic, tr=tr)
         self._stage(still)
-        with readouts.add_tab("Lessons", viser.Icon.SCHOOL):
+        with readouts.add_tab(tr._("Lessons"), viser.Icon.SCHOOL):
             self.lessons = LessonPanel(
                 gui, self.apply, storage, lambda setup: self.control.apply_setup(setup), on_checked, tr=tr
             )
             self.inventory = InventoryPanel(gui, storage, tr=tr)  # the concept inventory, for self-study
         self.homework: HomeworkPanel | None = None
         if download is not None:  # one student's own view: a shared one would show everyone's answers
-            with readouts.add_tab("Homework", viser.Icon.CERTIFICATE):
+            with readouts.add_tab(tr._("Homework"), viser.Icon.CERTIFICATE):
                 self.homework = HomeworkPanel(gui, storage, download, link, tr=tr)
         self._stage(still)
-        with readouts.add_tab("Identification lab", viser.Icon.FLASK):
+        with readouts.add_tab(tr._("Identification lab"), viser.Icon.FLASK):
             self.identification = IdentificationPanel(
                 gui, self.jobs, lambda result: self.control.use_estimate(result), tr=tr
             )
         self._stage(still)
-        with readouts.add_tab("Control", viser.Icon.STEERING_WHEEL):
+        with readouts.add_tab(tr._("Control"), viser.Icon.STEERING_WHEEL):
             self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show, tr=tr)
         self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))

@@ -22,6 +22,8 @@ from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass, replace
 from typing import Any
 
+from dynamics.model.text import Text
+
 from .readout import Readout, read
 from .state import ArmState
 
@@ -39,9 +41,11 @@ def checked_read(state: ArmState) -> Readout:
     try:
         r = read(state)
     except Exception as exc:
-        raise NotShown(f"these values cannot be computed ({type(exc).__name__}: {exc})") from exc
+        raise NotShown(
+            Text("these values cannot be computed ({kind}: {why})", kind=type(exc).__name__, why=str(exc))
+        ) from exc
     if not r.finite():
-        raise NotShown("with these values the torques are too large to compute (they overflow)")
+        raise NotShown(Text("with these values the torques are too large to compute (they overflow)"))
     return r
 
 

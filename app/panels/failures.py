@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from dynamics.model.text import Text
+
 from ..serving.jobs import JobRefused
 
 log = logging.getLogger(__name__)
@@ -44,20 +46,21 @@ def ours(exc: BaseException) -> bool:
 def failure_message(exc: BaseException) -> str:
     """What went wrong, in words a student can act on (the details, when they are not, to the log)."""
     if isinstance(exc, MemoryError):
-        return "not enough memory for this run: choose a shorter duration or a lower sampling rate"
+        return Text("not enough memory for this run: choose a shorter duration or a lower sampling rate")
     if isinstance(exc, JobRefused) or (isinstance(exc, ValueError) and ours(exc)):
-        return str(exc)
+        said = exc.args[0] if exc.args else ""
+        return said if isinstance(said, Text) else str(exc)  # a Text: the page shows it in its language
     log.error("a lab job failed: %s: %s", type(exc).__name__, exc, exc_info=exc)
     if isinstance(exc, OverflowError | FloatingPointError | ZeroDivisionError):
-        return (
+        return Text(
             "the numbers of this computation grew beyond what the computer can hold (an overflow): a "
             "setting or the data is far outside what the lab is made for; change a knob and try again"
         )
     if isinstance(exc, np.linalg.LinAlgError):
-        return (
+        return Text(
             "the least-squares fit could not be solved with these data (the numbers are too large, too "
             "small or too alike); change a knob and try again"
         )
-    return (
+    return Text(
         "the computation failed unexpectedly (the server's log has the details); change a knob and try again"
     )

@@ -7,11 +7,11 @@ from __future__ import annotations
 
 import viser
 
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ..theme import PRESENTATION_CSS
 
-LABEL = "Presentation mode (larger text)"
+LABEL = N_("Presentation mode (larger text)")
 
 
 class Presentation:
@@ -19,7 +19,7 @@ class Presentation:
 
     def __init__(self, gui: viser.GuiApi, order: float | None = None, *, tr: Translator = ENGLISH) -> None:
         self.tr = tr
-        self.gui_presentation = gui.add_checkbox(LABEL, initial_value=False, order=order)
+        self.gui_presentation = gui.add_checkbox(tr._(LABEL), initial_value=False, order=order)
         self.gui_style = gui.add_html("")
 
         @self.gui_presentation.on_update

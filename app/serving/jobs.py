@@ -49,6 +49,8 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any
 
+from dynamics.model.text import Text
+
 log = logging.getLogger(__name__)
 Progress = Callable[[str, float], None]
 PROGRESS_EVERY = 0.1  # s: at most ten progress reports a second per job cross the process boundary
@@ -205,17 +207,24 @@ class JobRunner:
     def submit(self, owner: Hashable, fn: Callable[..., Any], *args: Any, **callbacks: Any) -> Job:
         with self._lock:
             if self._closed:
-                raise JobRefused("the server is stopping")
+                raise JobRefused(Text("the server is stopping"))
             mine = sum(j.owner == owner for j in (*self._queued, *self._running.values()))
             if mine >= self.per_owner:
                 raise JobRefused(
-                    "you already have a computation running or queued: wait for it to finish"
+                    Text("you already have a computation running or queued: wait for it to finish")
                     if self.per_owner == 1
-                    else f"you already have {mine} computations running or queued (at most {self.per_owner})"
-                )
+                    else Text(
+                        "you already have {mine} computations running or queued (at most {most})",
+                        mine=mine, most=self.per_owner,
+                    )
+                )  # fmt: skip
             if len(self._queued) >= self.max_queued:
                 waiting = len(self._queued)
-                raise JobRefused(f"the server is busy ({waiting} computations waiting): try again soon")
+                raise JobRefused(
+                    Text(
+                        "the server is busy ({waiting} computations waiting): try again soon", waiting=waiting
+                    )
+                )
             job = Job(next(self._ids), owner, fn, args, **callbacks)
             self._queued.append(job)
             self._schedule()
@@ -328,7 +337,7 @@ class JobRunner:
                     log.error("a worker process died (job %d): starting a new pool", job.id)
                     pool.shutdown(wait=False, cancel_futures=False)
                     self._executor = self._new_executor()
-            self._finish(job, error=RuntimeError("the computation's process stopped unexpectedly"))
+            self._finish(job, error=RuntimeError(Text("the computation's process stopped unexpectedly")))
         except BaseException as exc:  # MemoryError included: the panel explains it
             self._finish(job, error=exc)
         else:

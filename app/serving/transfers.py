@@ -35,6 +35,8 @@ from typing import Any
 
 import viser
 
+from dynamics.model.text import Text
+
 from . import viser_private as vp
 from .uploads import notice_for
 
@@ -129,29 +131,35 @@ class Transfers:
                 return None
         name = m.filename[:80]
         if own is not None:
-            words = (
-                f"⚠️ {name} was not taken: this tab is still sending {own.filename[:80]}, and a tab sends "
-                "one file at a time. Wait until it has arrived (or reload the page), then upload again."
-            )
+            words = Text(
+                "⚠️ {name} was not taken: this tab is still sending {other}, and a tab sends one file at "
+                "a time. Wait until it has arrived (or reload the page), then upload again. Nothing was "
+                "loaded.",
+                name=name, other=own.filename[:80],
+            )  # fmt: skip
             why = "one upload at a time per tab"
         elif size > max_bytes:
-            words = f"⚠️ {name} is {size / 1e6:.1f} MB; this button takes at most {max_bytes / 1e6:g} MB."
+            words = Text(
+                "⚠️ {name} is {size:.1f} MB; this button takes at most {most:g} MB. Nothing was loaded.",
+                name=name, size=size / 1e6, most=max_bytes / 1e6,
+            )  # fmt: skip
             why = "larger than its button takes"
         elif here + size > self.address_bytes:
-            words = (
-                f"⚠️ {name} was not taken: other tabs on your network (the same address) are sending files "
-                f"just now ({here / 1e6:.0f} MB of the {self.address_bytes / 1e6:g} MB one address may send "
-                "at once). Try again in a minute."
-            )
+            words = Text(
+                "⚠️ {name} was not taken: other tabs on your network (the same address) are sending files "
+                "just now ({held:.0f} MB of the {most:g} MB one address may send at once). Try again in a "
+                "minute. Nothing was loaded.",
+                name=name, held=here / 1e6, most=self.address_bytes / 1e6,
+            )  # fmt: skip
             why = "beyond its address's share of the budget for open uploads"
         else:
-            words = (
-                f"⚠️ {name} was not taken: the server is receiving other files just now "
-                f"({held / 1e6:.0f} MB of its {self.budget_bytes / 1e6:g} MB for uploads). "
-                "Try again in a minute."
-            )
+            words = Text(
+                "⚠️ {name} was not taken: the server is receiving other files just now ({held:.0f} MB of "
+                "its {most:g} MB for uploads). Try again in a minute. Nothing was loaded.",
+                name=name, held=held / 1e6, most=self.budget_bytes / 1e6,
+            )  # fmt: skip
             why = "beyond the server's budget for open uploads"
-        self._tell(api, m.source_component_uuid, words + " Nothing was loaded.")
+        self._tell(api, m.source_component_uuid, words)
         self._end_on_page(client_id, m.source_component_uuid, m.transfer_uuid, size)
         return why
 
@@ -218,8 +226,11 @@ class Transfers:
         vp.upload_states(t.api).pop(transfer_uuid, None)  # viser's parts: freed
         self._tell(
             t.api, t.button,
-            f"⚠️ {t.filename[:80]} stopped arriving ({len(t.received)} of {t.part_count} parts in "
-            f"{self.idle_s:g} s): the connection may have dropped. Nothing was loaded; upload it again.",
+            Text(
+                "⚠️ {name} stopped arriving ({got} of {parts} parts in {idle:g} s): the connection may have "
+                "dropped. Nothing was loaded; upload it again.",
+                name=t.filename[:80], got=len(t.received), parts=t.part_count, idle=self.idle_s,
+            ),
         )  # fmt: skip
         self._end_on_page(t.client_id, t.button, transfer_uuid, t.size)
 

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import viser
 
+from dynamics.model.text import Text
+
 from . import viser_private as vp
 
 BUTTONS = "_idm2r_upload_buttons"  # on a GuiApi: button uuid -> its Limit
@@ -61,9 +63,11 @@ def limit_upload(
 
     def refused(filename: str, size: int) -> None:
         notice(
-            f"⚠️ {filename[:80]} is {size / 1e6:.1f} MB; this button takes at most {max_bytes / 1e6:g} MB. "
-            "Nothing was loaded."
-        )
+            Text(
+                "⚠️ {name} is {size:.1f} MB; this button takes at most {most:g} MB. Nothing was loaded.",
+                name=filename[:80], size=size / 1e6, most=max_bytes / 1e6,
+            )
+        )  # fmt: skip
 
     def on_start(_client: object, message: vp.FileTransferStartUpload) -> None:
         if message.source_component_uuid == uuid and message.size_bytes > max_bytes:

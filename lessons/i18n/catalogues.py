@@ -19,7 +19,7 @@ from pathlib import Path
 from . import LANGUAGES
 
 ROOT = Path(__file__).resolve().parents[2]  # the repository (the packages' parent)
-KEYWORDS = {"_": None, "N_": None, "p_": ((1, "c"), 2), "n_": (1, 2)}
+KEYWORDS = {"_": None, "N_": None, "Text": None, "p_": ((1, "c"), 2), "n_": (1, 2)}
 PYTHON = "python"
 TOML = "lessons.i18n.extract:extract_toml"
 FRONT_MATTER = "lessons.i18n.extract:extract_front_matter"
@@ -195,11 +195,14 @@ def problems(d: Domain, language: str) -> list[str]:
         if entry is None:
             out.append(f"{where}: no entry for {ident!r} (python -m lessons.i18n update)")
             continue
-        strings = list(entry.string) if isinstance(entry.string, (tuple, list)) else [entry.string]
+        strings = [
+            str(x or "")
+            for x in (entry.string if isinstance(entry.string, (tuple, list)) else [entry.string])
+        ]
         if entry.fuzzy or not all(strings):
             out.append(f"{where}: {'fuzzy' if entry.fuzzy else 'no translation'} for {ident!r}")
             continue
-        ids = list(message.id) if isinstance(message.id, (tuple, list)) else [message.id]
+        ids = [str(x) for x in (message.id if isinstance(message.id, (tuple, list)) else [message.id])]
         for s in strings:
             if placeholders(s) != placeholders(ids[-1]) and placeholders(s) != placeholders(ids[0]):
                 out.append(
