@@ -12,8 +12,8 @@ from dynamics.model.cache import stored
 
 from .checker import check
 from .content import Block, ContentError, ControlSetup, Exercise, Scene, lesson_sources, mistake_hints
-from .editions import editions
-from .i18n import DEFAULT
+from .editions import edition_text, editions, numbers, parse_edition
+from .i18n import DEFAULT, LANGUAGES
 from .judge import answer_key, prepared, solution
 from .mistakes import GENERIC, rules
 from .render import render, to_markdown
@@ -92,6 +92,7 @@ def validate() -> list[str]:
     from .teaching import problems as teaching_problems  # the sections for the teacher, beside the lessons
 
     problems += teaching_problems()
+    problems += edition_problems()
     hints = mistake_hints()
     for name in rules():
         if name not in hints:
@@ -109,6 +110,28 @@ def validate() -> list[str]:
             problems += [spoiler.message(src.file) for spoiler in spoilers(src)]
         except Exception as err:  # an answer that does not resolve: reported with its exercise above
             problems.append(f"{src.file}: answers not compared with the equations: {err}")
+    return problems
+
+
+def edition_problems() -> list[str]:
+    """Each French or German lesson file that is missing or does not fit its English lesson
+    (``lessons.editions``: the same texts, directives and numbers); each renders."""
+    problems: list[str] = []
+    for language in LANGUAGES[1:]:
+        for english in lesson_sources():
+            where = f"{language}/{english.file}"
+            text = edition_text(language, english.file)
+            if text is None:
+                problems.append(f"{where}: missing (the lesson is shown in English on {language} pages)")
+                continue
+            try:
+                edition = parse_edition(english, text, where)
+                render(edition)
+            except ContentError as err:
+                problems.append(str(err))
+                continue
+            if numbers(edition.body) != numbers(english.body):
+                problems.append(f"{where}: its numbers differ from the English lesson's")
     return problems
 
 

@@ -76,6 +76,7 @@ class ViserClient:
     received: int = 0  # messages decoded
     closed_reason: str | None = None
     on_message: Callable[[dict[str, Any]], None] | None = None
+    headers: dict[str, str] | None = None  # more request headers (e.g. Accept-Language)
 
     def __post_init__(self) -> None:
         self._ws: Any = None
@@ -86,7 +87,7 @@ class ViserClient:
         self._backlog: deque[tuple[float, bytes]] = deque()
 
     async def connect(self, camera: bool = True, open_timeout: float = 30.0) -> None:
-        headers = {"Origin": self.origin} if self.origin else None
+        headers = {**({"Origin": self.origin} if self.origin else {}), **(self.headers or {})} or None
         # Passed on to loop.create_connection: the socket binds to that address before it connects.
         local: dict[str, Any] = {"local_addr": (self.local_address, 0)} if self.local_address else {}
         self._ws = await websockets.connect(
