@@ -77,6 +77,7 @@ def by(module: str, function: str, takes: str = "") -> Callable[[Sources], str]:
 README = "README.md"
 IDENTIFICATION = "dynamics/identification/README.md"
 ROTORS = "lessons/content/17-appendix-rotors.md"
+ROTORS_FR, ROTORS_DE = "lessons/content/fr/17-appendix-rotors.md", "lessons/content/de/17-appendix-rotors.md"
 
 FIGURES: tuple[Figure, ...] = (
     Figure("control-table", README, by("control", "control_table", "control"), slow=True),
@@ -103,4 +104,5 @@ FIGURES: tuple[Figure, ...] = (
     Figure("joint1-torque-03", IDENTIFICATION, by("identification", "joint1_torque_03")),
     Figure("dfki", IDENTIFICATION, by("identification", "dfki")),
     Figure("armature", ROTORS, by("export", "armature_block")),
+    Figure("armature", ROTORS_FR, by("export", "armature_block_fr")),
 )

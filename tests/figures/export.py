@@ -8,6 +8,8 @@ solids' IDM (``dynamics.model.four_solids``), on the Motion tab's sinusoid from 
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 
 # The Motion tab's defaults (app.panels.arm.motion): amplitudes and frequencies; 10 s at 1 kHz.
@@ -46,30 +48,91 @@ def armature_gap(p, rotor=None):
     return gap.max(axis=0), np.sqrt((gap**2).mean(axis=0)), np.sqrt((truth**2).mean(axis=0))
 
 
-def armature_block() -> str:
-    """Lesson 17: the torque MuJoCo's armature misses per joint, on the lesson's arm and the default one."""
+# The block's words per language (lessons/content/<lang>/17-appendix-rotors.md); the figures are the same
+# computation, formatted the same way, so every edition shows the English block's numbers.
+WORDS = {
+    "en": {
+        "intro": "Measured with MuJoCo on the Motion tab's sinusoid from this scene's posture (amplitudes "
+        "{a1}° and {a2}°, {f1} and {f2} Hz, {T} s), friction off, against the four solids:",
+        "scene": "this scene's motor 2 (n2 = {n2}, Ia2 = {Ia2} kg·m²)",
+        "default": "the default motor 2 (instead of {n2} and {Ia2} kg·m²)",
+        "line": "- {label}: joint 1 misses up to {top1} N·m (RMS {rms1}, {share1} % of its RMS torque), "
+        "joint 2 up to {top2} N·m (RMS {rms2}, {share2} %).",
+    },
+    "fr": {
+        "intro": "Mesuré avec MuJoCo sur la sinusoïde de l'onglet Mouvement à partir de la posture de cette "
+        "scène (amplitudes {a1}° et {a2}°, {f1} et {f2} Hz, {T} s), frottement désactivé, par rapport "
+        "aux quatre solides :",
+        "scene": "le moteur 2 de cette scène (n2 = {n2}, Ia2 = {Ia2} kg·m²)",
+        "default": "le moteur 2 par défaut (au lieu de {n2} et {Ia2} kg·m²)",
+        "line": "- {label} : il manque à l'articulation 1 jusqu'à {top1} N·m (RMS {rms1}, {share1} % de son "
+        "couple RMS), à l'articulation 2 jusqu'à {top2} N·m (RMS {rms2}, {share2} %).",
+    },
+    "de": {
+        "intro": "Gemessen mit MuJoCo an der Sinusbewegung des Tabs Bewegung, ausgehend von der Stellung "
+        "dieser Szene (Amplituden {a1}° und {a2}°, {f1} und {f2} Hz, {T} s), ohne Reibung, verglichen "
+        "mit den vier Körpern:",
+        "scene": "Motor 2 dieser Szene (n2 = {n2}, Ia2 = {Ia2} kg·m²)",
+        "default": "der Standardmotor 2 (statt {n2} und {Ia2} kg·m²)",
+        "line": "- {label}: Gelenk 1 fehlen bis zu {top1} N·m (RMS {rms1}, {share1} % seines RMS-Moments), "
+        "Gelenk 2 bis zu {top2} N·m (RMS {rms2}, {share2} %).",
+    },
+}
+
+
+@cache
+def _armature_rows() -> tuple[tuple[dict[str, str], tuple[float, ...]], ...]:
+    """The two arms of the block (lesson 17's scene, the default) with what the armature misses: computed
+    once per process for the three editions of the block."""
     import lessons
     from dynamics import Params
 
     scene = next(lesson for lesson in lessons.catalog() if lesson.id == "appendix-rotors").scene
+    rows = []
+    for p in (scene.parameters(), Params()):
+        top, rms, size = armature_gap(p)
+        share = 100 * rms / size
+        rows.append(({"n2": f"{p.n2:g}", "Ia2": f"{p.Ia2:g}"}, (*top, *rms, *share)))
+    return tuple(rows)
+
+
+def armature_block(language: str = "en") -> str:
+    """Lesson 17: the torque MuJoCo's armature misses per joint, on the lesson's arm and the default one,
+    in the words of that ``language``'s edition."""
+    words = WORDS[language]
     lines = [
-        f"Measured with MuJoCo on the Motion tab's sinusoid from this scene's posture (amplitudes "
-        f"{AMPLITUDE_DEG[0]:g}° and {AMPLITUDE_DEG[1]:g}°, {FREQUENCY_HZ[0]:g} and {FREQUENCY_HZ[1]:g} Hz, "
-        f"{DURATION:g} s), friction off, against the four solids:",
+        words["intro"].format(
+            a1=f"{AMPLITUDE_DEG[0]:g}",
+            a2=f"{AMPLITUDE_DEG[1]:g}",
+            f1=f"{FREQUENCY_HZ[0]:g}",
+            f2=f"{FREQUENCY_HZ[1]:g}",
+            T=f"{DURATION:g}",
+        ),
         "",
     ]
     # The lesson's checker reads "n2 = 5" as a claim about the scene's arm, "instead of a and b" as the
     # default arm's values: the two lines are written that way.
-    scene_p, default = scene.parameters(), Params()
-    labels = (
-        f"this scene's motor 2 (n2 = {scene_p.n2:g}, Ia2 = {scene_p.Ia2:g} kg·m²)",
-        f"the default motor 2 (instead of {default.n2:g} and {default.Ia2:g} kg·m²)",
-    )
-    for label, p in zip(labels, (scene_p, default), strict=True):
-        top, rms, size = armature_gap(p)
-        share = 100 * rms / size
+    for kind, (arm, figures) in zip(("scene", "default"), _armature_rows(), strict=True):
+        top1, top2, rms1, rms2, share1, share2 = figures
         lines.append(
-            f"- {label}: joint 1 misses up to {top[0]:.3g} N·m (RMS {rms[0]:.3g}, {share[0]:.2g} % of its "
-            f"RMS torque), joint 2 up to {top[1]:.3g} N·m (RMS {rms[1]:.3g}, {share[1]:.2g} %)."
+            words["line"].format(
+                label=words[kind].format(**arm),
+                top1=f"{top1:.3g}",
+                top2=f"{top2:.3g}",
+                rms1=f"{rms1:.3g}",
+                rms2=f"{rms2:.3g}",
+                share1=f"{share1:.2g}",
+                share2=f"{share2:.2g}",
+            )
         )
     return "\n".join(lines)
+
+
+def armature_block_fr() -> str:
+    """The block of lesson 17's French edition."""
+    return armature_block("fr")
+
+
+def armature_block_de() -> str:
+    """The block of lesson 17's German edition."""
+    return armature_block("de")
