@@ -105,4 +105,5 @@ FIGURES: tuple[Figure, ...] = (
     Figure("dfki", IDENTIFICATION, by("identification", "dfki")),
     Figure("armature", ROTORS, by("export", "armature_block")),
     Figure("armature", ROTORS_FR, by("export", "armature_block_fr")),
+    Figure("armature", ROTORS_DE, by("export", "armature_block_de")),
 )

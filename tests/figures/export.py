@@ -73,7 +73,7 @@ WORDS = {
         "dieser Szene (Amplituden {a1}° und {a2}°, {f1} und {f2} Hz, {T} s), ohne Reibung, verglichen "
         "mit den vier Körpern:",
         "scene": "Motor 2 dieser Szene (n2 = {n2}, Ia2 = {Ia2} kg·m²)",
-        "default": "der Standardmotor 2 (statt {n2} und {Ia2} kg·m²)",
+        "default": "Standardmotor 2 (statt {n2} und {Ia2} kg·m²)",
         "line": "- {label}: Gelenk 1 fehlen bis zu {top1} N·m (RMS {rms1}, {share1} % seines RMS-Moments), "
         "Gelenk 2 bis zu {top2} N·m (RMS {rms2}, {share2} %).",
     },
