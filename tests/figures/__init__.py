@@ -40,6 +40,13 @@ class Sources:
         return cache[criterion, harmonics]
 
     @cached_property
+    def armature(self):
+        """What MuJoCo's armature misses on lesson 17's two arms: one MuJoCo run for the three editions."""
+        from .export import armature_rows
+
+        return armature_rows()
+
+    @cached_property
     def closed_loop(self):
         from .identification import ClosedLoopRuns
 
@@ -103,7 +110,7 @@ FIGURES: tuple[Figure, ...] = (
     Figure("recordings-conclusions", IDENTIFICATION, by("identification", "recordings_conclusions")),
     Figure("joint1-torque-03", IDENTIFICATION, by("identification", "joint1_torque_03")),
     Figure("dfki", IDENTIFICATION, by("identification", "dfki")),
-    Figure("armature", ROTORS, by("export", "armature_block")),
-    Figure("armature", ROTORS_FR, by("export", "armature_block_fr")),
-    Figure("armature", ROTORS_DE, by("export", "armature_block_de")),
+    Figure("armature", ROTORS, by("export", "armature_block", "armature")),
+    Figure("armature", ROTORS_FR, by("export", "armature_block_fr", "armature")),
+    Figure("armature", ROTORS_DE, by("export", "armature_block_de", "armature")),
 )

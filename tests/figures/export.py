@@ -8,8 +8,6 @@ solids' IDM (``dynamics.model.four_solids``), on the Motion tab's sinusoid from 
 
 from __future__ import annotations
 
-from functools import cache
-
 import numpy as np
 
 # The Motion tab's defaults (app.panels.arm.motion): amplitudes and frequencies; 10 s at 1 kHz.
@@ -80,10 +78,13 @@ WORDS = {
 }
 
 
-@cache
-def _armature_rows() -> tuple[tuple[dict[str, str], tuple[float, ...]], ...]:
-    """The two arms of the block (lesson 17's scene, the default) with what the armature misses: computed
-    once per process for the three editions of the block."""
+# Each arm's n2 and Ia2 as shown, and its (max 1, max 2, RMS 1, RMS 2, share 1, share 2) of the gap.
+Rows = tuple[tuple[dict[str, str], tuple[float, ...]], ...]
+
+
+def armature_rows() -> Rows:
+    """The two arms of the block (lesson 17's scene, the default) with what the armature misses (max, RMS,
+    share of the RMS torque per joint): ``Sources.armature``, computed once for the three editions."""
     import lessons
     from dynamics import Params
 
@@ -96,9 +97,9 @@ def _armature_rows() -> tuple[tuple[dict[str, str], tuple[float, ...]], ...]:
     return tuple(rows)
 
 
-def armature_block(language: str = "en") -> str:
+def armature_block(rows: Rows | None = None, language: str = "en") -> str:
     """Lesson 17: the torque MuJoCo's armature misses per joint, on the lesson's arm and the default one,
-    in the words of that ``language``'s edition."""
+    in the words of that ``language``'s edition (``rows``: ``armature_rows()``, computed when not given)."""
     words = WORDS[language]
     lines = [
         words["intro"].format(
@@ -112,7 +113,7 @@ def armature_block(language: str = "en") -> str:
     ]
     # The lesson's checker reads "n2 = 5" as a claim about the scene's arm, "instead of a and b" as the
     # default arm's values: the two lines are written that way.
-    for kind, (arm, figures) in zip(("scene", "default"), _armature_rows(), strict=True):
+    for kind, (arm, figures) in zip(("scene", "default"), rows or armature_rows(), strict=True):
         top1, top2, rms1, rms2, share1, share2 = figures
         lines.append(
             words["line"].format(
@@ -128,11 +129,11 @@ def armature_block(language: str = "en") -> str:
     return "\n".join(lines)
 
 
-def armature_block_fr() -> str:
+def armature_block_fr(rows: Rows | None = None) -> str:
     """The block of lesson 17's French edition."""
-    return armature_block("fr")
+    return armature_block(rows, "fr")
 
 
-def armature_block_de() -> str:
+def armature_block_de(rows: Rows | None = None) -> str:
     """The block of lesson 17's German edition."""
-    return armature_block("de")
+    return armature_block(rows, "de")
