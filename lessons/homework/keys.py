@@ -17,6 +17,8 @@ import re
 from functools import lru_cache
 from pathlib import Path
 
+from dynamics.model.text import N_, Text
+
 KEY_BYTES = 16
 SET_NAME = re.compile(r"^[a-z0-9][a-z0-9_-]{0,39}$")
 # A student id as a school's LMS writes it (an ID number, a login, an e-mail address).
@@ -25,7 +27,15 @@ _SEP = "\x1f"  # between the fields of an HMAC's message: no id may hold it
 
 
 class HomeworkError(ValueError):
-    """Input a teacher or a student gave that cannot be used; the message says why, in words."""
+    """Input a teacher or a student gave that cannot be used; the message says why, in words.
+
+    A message a student reads on the page (a code or an id they typed) is a ``Text``, so that the page
+    shows it in its language (``message``); the teacher's command line reads it in English."""
+
+    @property
+    def message(self) -> str:
+        """The message as raised (a ``Text`` the page translates, or plain English)."""
+        return self.args[0] if self.args and isinstance(self.args[0], str) else str(self)
 
 
 def read_secret(path: str | Path) -> bytes:
@@ -49,7 +59,12 @@ def check_student(student: object) -> str:
     """A student id, stripped; HomeworkError when it is not one."""
     if not isinstance(student, str) or not STUDENT.match(student.strip()):
         raise HomeworkError(
-            "a student id is 1 to 64 letters, digits and . _ @ + - (starting with a letter or a digit)"
+            Text(
+                N_(
+                    "a student id is 1 to 64 letters, digits and . _ @ + - "
+                    "(starting with a letter or a digit)"
+                )
+            )
         )
     return student.strip()
 
@@ -67,20 +82,30 @@ def make_code(set_name: str, key: bytes) -> str:
 def read_code(code: object) -> tuple[str, bytes]:
     """(set name, set key) of a code; HomeworkError naming what is wrong (a typo, a cut code)."""
     if not isinstance(code, str) or len(code) > 80:
-        raise HomeworkError("a homework code is a short text such as torques.ABCD…, as your teacher gave it")
+        raise HomeworkError(
+            Text(N_("a homework code is a short text such as torques.ABCD…, as your teacher gave it"))
+        )
     name, dot, rest = code.strip().partition(".")
     rest = rest.upper().replace(" ", "")
     if not dot or not SET_NAME.match(name) or not re.fullmatch(r"[A-Z2-7]{28}", rest):
         raise HomeworkError(
-            "this is not a homework code: it is the set's name, a dot and 28 letters and digits "
-            "(copy it as your teacher gave it)"
+            Text(
+                N_(
+                    "this is not a homework code: it is the set's name, a dot and 28 letters and digits "
+                    "(copy it as your teacher gave it)"
+                )
+            )
         )
     try:
         key = base64.b32decode(rest[:26] + "======")
     except ValueError:
-        raise HomeworkError("this homework code does not decode: check it letter by letter") from None
+        raise HomeworkError(
+            Text(N_("this homework code does not decode: check it letter by letter"))
+        ) from None
     if len(key) != KEY_BYTES or not hmac.compare_digest(_checksum(name, key), rest[26:]):
-        raise HomeworkError("this homework code has a typo (its check letters do not match): check it")
+        raise HomeworkError(
+            Text(N_("this homework code has a typo (its check letters do not match): check it"))
+        )
     return name, key
 
 

@@ -12,6 +12,10 @@ place of the right ones. For a number, Γ = H q̈ + C q̇ + G + F (eq. (23), (24
 q̈_j per unit, their G_i by one. For a formula, the rule of ``lessons.homework.follow``. Right that way,
 the answer is "follow-through", its credit the set's ``follow_through``, and the message names the
 earlier answers it used.
+
+The messages are for the student: each is a ``dynamics.model.text.Text`` (English as a ``str``, its
+template translated by the page, ``Translator.text``), or a hint of ``content/mistakes.toml`` (a
+catalogue's text too). What is graded (status, credit, the numbers) never depends on a language.
 """
 
 from __future__ import annotations
@@ -22,6 +26,8 @@ from fractions import Fraction
 from functools import lru_cache
 from typing import Literal
 
+from dynamics.model.text import N_, Text
+
 from ..checker import check
 from ..content import exercise as lesson_exercise
 from ..content import mistake_hints
@@ -29,12 +35,12 @@ from ..parse import InputError, Node, parse
 from .sets import QUANTITY, HomeworkSet
 from .variants import Arm, Asked, Variant, numbers
 
-_FOLLOWED = "Follow-through: right with your own earlier answer"
+_FOLLOWED = N_("Follow-through: right with your own earlier answer ({names}) in place of the right one.")
 Status = Literal["right", "follow-through", "mistake", "wrong", "unread", "missing"]
 MAX_ANSWER = 500  # characters of one typed answer, as the checker's parser
 _FUNCS = {"sin": math.sin, "cos": math.cos, "tan": math.tan, "sqrt": math.sqrt, "abs": abs}
 _DEGREES = "calculator_degrees"
-_DEGREES_HINT = (
+_DEGREES_HINT = N_(
     "This is the number your calculator gives in degrees: the angles here are in radians "
     "(switch it to radians, or convert: 1 rad = 180/π degrees)."
 )
@@ -47,7 +53,7 @@ class Mark:
     exercise: str
     status: Status
     credit: float
-    message: str
+    message: str  # a Text (or a catalogue's text): the page shows it in its language
     mistake: str = ""
     used: tuple[str, ...] = ()  # follow-through: the earlier exercises whose answers were used
     value: float | None = None  # a number read
@@ -72,7 +78,7 @@ def number(text: object) -> float:
     node = parse(text, accept=())
     with_value = _evaluate(node)
     if not math.isfinite(with_value):
-        raise InputError("syntax", "this does not give a finite number.")
+        raise InputError("syntax", Text(N_("This does not give a finite number.")))
     return with_value
 
 
@@ -99,7 +105,9 @@ def _evaluate(n: Node) -> float:
             return float((x > 0) - (x < 0))
     except (ValueError, OverflowError, ZeroDivisionError):
         return math.nan
-    raise InputError("name", "type a number here (names such as theta1 belong in the formula exercises).")
+    raise InputError(
+        "name", Text(N_("Type a number here (names such as theta1 belong in the formula exercises)."))
+    )
 
 
 def _close(a: float, b: float, rtol: float) -> bool:
@@ -144,9 +152,10 @@ def mark_number(hs: HomeworkSet, variant: Variant, asked: Asked, text: str, earl
     try:
         x = number(text)
     except InputError as err:
-        return Mark(ex.id, "unread", 0.0, err.message[:1].upper() + err.message[1:])
+        return Mark(ex.id, "unread", 0.0, err.message)  # the parser's, or ours: a sentence each
     if _close(x, asked.answer, hs.tolerance):
-        return Mark(ex.id, "right", 1.0, f"Right (within a relative {hs.tolerance:g}).", value=x)
+        said = Text(N_("Right (within a relative {tolerance:g})."), tolerance=hs.tolerance)
+        return Mark(ex.id, "right", 1.0, said, value=x)
     assert asked.arm is not None
     # Follow-through: the earlier answers of the same arm that were numbers and not right, in place.
     moved, used = asked.answer, []
@@ -166,22 +175,19 @@ def mark_number(hs: HomeworkSet, variant: Variant, asked: Asked, text: str, earl
             ex.id,
             "follow-through",
             hs.follow_through,
-            f"{_FOLLOWED} ({names}) in place of the right one.",
+            Text(_FOLLOWED, names=names),
             used=tuple(used),
             value=x,
         )
     hints = mistake_hints()
     for name, wrong in _mistakes(hs, variant, asked):
         if _close(x, wrong, hs.tolerance):
-            hint = _DEGREES_HINT if name == _DEGREES else hints.get(name, "")
+            hint = Text(_DEGREES_HINT) if name == _DEGREES else hints.get(name, "")
             return Mark(ex.id, "mistake", 0.0, hint, mistake=name, value=x)
-    return Mark(
-        ex.id,
-        "wrong",
-        0.0,
-        f"Not yet: this is not within a relative {hs.tolerance:g} of the answer.",
-        value=x,
+    said = Text(
+        N_("Not yet: this is not within a relative {tolerance:g} of the answer."), tolerance=hs.tolerance
     )
+    return Mark(ex.id, "wrong", 0.0, said, value=x)
 
 
 def _sensitivity(later: str, later_joint: int, prior: str, prior_joint: int, arm: Arm) -> float:
@@ -219,7 +225,7 @@ def mark_formula(
                 ex.id,
                 "follow-through",
                 hs.follow_through,
-                f"{_FOLLOWED} ({names}) in place of the right one.",
+                Text(_FOLLOWED, names=names),
                 used=tuple(ft),
             )
     return Mark(ex.id, "mistake" if r.kind == "mistake" else "wrong", 0.0, r.message, mistake=r.mistake)
@@ -287,12 +293,11 @@ def mark(hs: HomeworkSet, variant: Variant, answers: dict[str, str]) -> Marks:
         ex = asked.exercise
         text = answers.get(ex.id)
         if not isinstance(text, str) or not text.strip():
-            out.marks[ex.id] = Mark(ex.id, "missing", 0.0, "No answer.")
+            out.marks[ex.id] = Mark(ex.id, "missing", 0.0, Text(N_("No answer.")))
             continue
         if len(text) > MAX_ANSWER:
-            out.marks[ex.id] = Mark(
-                ex.id, "unread", 0.0, f"This answer is too long (at most {MAX_ANSWER} characters)."
-            )
+            said = Text(N_("This answer is too long (at most {n} characters)."), n=MAX_ANSWER)
+            out.marks[ex.id] = Mark(ex.id, "unread", 0.0, said)
             continue
         if ex.numeric:
             out.marks[ex.id] = mark_number(hs, variant, asked, text, out.marks)
@@ -304,7 +309,7 @@ def mark(hs: HomeworkSet, variant: Variant, answers: dict[str, str]) -> Marks:
                 m = replace(
                     m,
                     used=used,
-                    message=f"{_FOLLOWED} ({names}) in place of the right one.",
+                    message=Text(_FOLLOWED, names=names),
                 )
             out.marks[ex.id] = m
             typed[asked.lesson] = text

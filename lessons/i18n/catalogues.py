@@ -80,21 +80,21 @@ DOMAINS: tuple[Domain, ...] = (
         "lessons",
         (
             Source("lessons/inventory/*.py"),
-            Source("lessons/content/inventory.toml", TOML, "stem,choices,topic"),
+            Source("lessons/content/inventory.toml", TOML, "topic,prompt,text"),
         ),
     ),
     Domain(
         "homework",
         "lessons",
         (
-            Source("lessons/homework/*.py"),
-            Source("lessons/homework/sets/*.toml", TOML, "title,prompt,hint,note"),
+            Source("lessons/homework/**/*.py"),
+            Source("lessons/homework/sets/*.toml", TOML, "title,prompt,hint"),
         ),
     ),
     Domain(
         "presets",
         "lessons",
-        (Source("lessons/lecture_presets.py"), Source("lessons/content/presets.toml", TOML, "title,caption")),
+        (Source("lessons/lecture_presets.py"), Source("lessons/content/presets.toml", TOML, "title,point")),
     ),
 )
 

@@ -17,7 +17,7 @@ True
 
 from __future__ import annotations
 
-from .items import VERSION, InventoryError, Item, by_id, items, letter
+from .items import VERSION, InventoryError, Item, by_id, in_language, items, letter
 from .scoring import PHASES, Row, RowError, by_topic, read_csv, read_csv_text, score, write_csv
 
 __all__ = [
@@ -29,6 +29,7 @@ __all__ = [
     "RowError",
     "by_id",
     "by_topic",
+    "in_language",
     "items",
     "letter",
     "read_csv",

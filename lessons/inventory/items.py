@@ -1,18 +1,23 @@
-"""The inventory's items, read from ``lessons/content/inventory.toml`` and checked at load."""
+"""The inventory's items, read from ``lessons/content/inventory.toml`` and checked at load.
+
+The file is English; a page shows an item in its language with :func:`in_language` (its topic, prompt
+and choices looked up in the ``inventory`` catalogue), the same item otherwise: its id, the order of its
+choices and its right answer, so that scores do not depend on the language a student took it in."""
 
 from __future__ import annotations
 
 import re
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 from importlib import resources
 from typing import Any
 
 from ..concepts import MISCONCEPTIONS, Choice
 from ..content import mistake_hints
+from ..i18n import N_, Translator
 
-VERSION = "v0, not yet validated"
+VERSION = N_("v0, not yet validated")
 
 _ID = re.compile(r"^[a-z0-9][a-z0-9-]*$")
 _LETTERS = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
@@ -111,6 +116,17 @@ def parse(text: str) -> tuple[Item, ...]:
 def items() -> tuple[Item, ...]:
     """Every item of the inventory, in the order the test gives them."""
     return parse((resources.files("lessons") / "content" / "inventory.toml").read_text(encoding="utf-8"))
+
+
+def in_language(item: Item, tr: Translator) -> Item:
+    """``item`` with its texts in ``tr``'s language: its id, choices' order, misconceptions and answer kept.
+
+    >>> from lessons.i18n import ENGLISH
+    >>> in_language(items()[0], ENGLISH) == items()[0]
+    True
+    """
+    choices = tuple(replace(c, text=tr._(c.text)) for c in item.choices)
+    return replace(item, topic=tr._(item.topic), prompt=tr._(item.prompt), choices=choices)
 
 
 def by_id() -> dict[str, Item]:

@@ -11,7 +11,9 @@ submission" sends the file ``{"set", "student", "answers"}`` that the teacher gr
 ``python -m lessons.homework grade``. The server keeps nothing: the grade is the teacher's.
 
 Every value a client sends is checked (the code, the id, each answer's length); what a student typed is
-shown back only as text (``app.safe_text``).
+shown back only as text (``app.safe_text``). The page's texts, the set's prompts and hints and the
+marking's messages are in the page's language (``tr``); the variant, what is graded and the file handed
+in are the same in every language.
 """
 
 from __future__ import annotations
@@ -26,21 +28,23 @@ from urllib.parse import unquote
 import viser
 
 from dynamics import GLOSSARY
+from lessons.editions import exercise_in
 from lessons.homework import HomeworkError, HomeworkSet, Variant, load, mark, read_code
 from lessons.homework.keys import check_student
 from lessons.homework.marking import MAX_ANSWER
 from lessons.homework.sets import builtin_names
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 from lessons.names import unicode_of
 
 from ...safe_text import Notice, text_html
 from ...serving.http_headers import HOMEWORK_PATH
+from .lessons import CHECK, HINT, names_help
 
 log = logging.getLogger(__name__)
 STORAGE_KEY = "idm2r-homework"
 MAX_STORED = 50_000  # characters: a record is a few KB
 _COLORS = {"right": "#2b8a3e", "follow-through": "#e67700", "mistake": "#c92a2a", "wrong": "#c92a2a"}
-STORES = (
+STORES = N_(
     "This tab keeps your code, your id and your answers in this browser only (its local storage); the "
     "server keeps nothing. Your grade is your teacher's: they grade the file you hand in, from your "
     "answers, against your own variant."
@@ -67,6 +71,11 @@ def _value(name: str, x: float) -> str:
     return f"{html.escape(unicode_of(name))} = {x:g} {html.escape(unit)}".rstrip()
 
 
+def sentence(text: str) -> str:
+    """A message as a sentence on the page: its first letter a capital (the parser's start in lower case)."""
+    return text[:1].upper() + text[1:]
+
+
 class HomeworkPanel:
     """The code and id form, the variant's exercises, checking, progress and the submission file."""
 
@@ -88,14 +97,20 @@ class HomeworkPanel:
         self._handles: list = []
         self._boxes: dict[str, viser.GuiInputHandle[str]] = {}
         self._lock = threading.Lock()
-        gui.add_markdown("Homework: type the code your teacher gave the class and your student id. " + STORES)
-        self.gui_code = gui.add_text(
-            "Code", initial_value="", hint="e.g. torques.ABCD… as your teacher wrote it"
+        gui.add_markdown(
+            tr._("Homework: type the code your teacher gave the class and your student id.")
+            + " "
+            + tr._(STORES)
         )
-        self.gui_student = gui.add_text("Student id", initial_value="", hint="your ID number, as in the LMS")
-        self.gui_open = gui.add_button("Open my homework", icon=viser.Icon.SCHOOL)
+        self.gui_code = gui.add_text(
+            tr._("Code"), initial_value="", hint=tr._("e.g. torques.ABCD… as your teacher wrote it")
+        )
+        self.gui_student = gui.add_text(
+            tr._("Student id"), initial_value="", hint=tr._("your ID number, as in the LMS")
+        )
+        self.gui_open = gui.add_button(tr._("Open my homework"), icon=viser.Icon.SCHOOL)
         self.notice = Notice(gui)
-        self.folder = gui.add_folder("My exercises", expand_by_default=True)
+        self.folder = gui.add_folder(tr._("My exercises"), expand_by_default=True)
         self.gui_open.on_click(lambda _: self._open_typed())
         self.restoring: threading.Thread | None = None  # reading what this browser kept
         parts = link_parts(link)
@@ -117,17 +132,21 @@ class HomeworkPanel:
         """Draw the student's variant and lay its exercises out; False (and a message) when the code or
         the id cannot be used. ``restore``: then read what this browser kept of it; ``save``: keep the
         (empty) answers of a homework opened afresh."""
+        tr = self.tr
         try:
             name, key = read_code(code)
             student_id = check_student(student)
             if name not in builtin_names():
-                raise HomeworkError(
-                    f"this app does not know the set {name!r} (it knows {', '.join(builtin_names())}): "
-                    "ask your teacher for the app that has it"
+                self.notice.text = tr._(
+                    "This app does not know the set {name} (it knows {known}): ask your teacher for the "
+                    "app that has it.",
+                    name=repr(name),
+                    known=", ".join(builtin_names()),
                 )
+                return False
             hs = load(name)
         except HomeworkError as err:
-            self.notice.text = f"{str(err)[:1].upper()}{str(err)[1:]}."
+            self.notice.text = sentence(tr.text(err.message)) + "."
             return False
         with self._lock:
             from lessons.homework import variant
@@ -136,7 +155,9 @@ class HomeworkPanel:
             self.variant = variant(hs, key, student_id)
             self.answers = {}
             self._layout()
-        self.notice.text = f"{hs.title}: the variant of {student_id}."
+        self.notice.text = tr._(
+            "{title}: the variant of {student}.", title=tr._(hs.title), student=student_id
+        )
         if restore and self._storage is not None:
             self._start_restore()
         elif save:
@@ -150,54 +171,64 @@ class HomeworkPanel:
         self._boxes.clear()
         hs, v = self.set, self.variant
         assert hs is not None and v is not None
-        gui, add = self.gui, self._handles.append
+        gui, add, tr = self.gui, self._handles.append, self.tr
         with self.folder:
-            numbers = any(a.exercise.numeric for a in v.asked)
-            tolerance = (
-                f" Numbers are accepted within a relative {hs.tolerance:g} ({hs.tolerance:.1%}); "
-                "angles in radians."
-                if numbers
-                else ""
+            said = []
+            if any(a.exercise.numeric for a in v.asked):
+                said.append(
+                    tr._(
+                        "Numbers are accepted within a relative {tolerance:g} ({share:.1%}); "
+                        "angles in radians.",
+                        tolerance=hs.tolerance,
+                        share=hs.tolerance,
+                    )
+                )
+            said.append(
+                tr._(
+                    "An answer right with your own earlier slip in it counts {credit:g} (follow-through).",
+                    credit=hs.follow_through,
+                )
             )
             add(gui.add_html(
-                f'<div style="font-size:0.9em"><b>{html.escape(hs.title)}</b>.{html.escape(tolerance)} '
-                f"An answer right with your own earlier slip in it counts {hs.follow_through:g} "
-                "(follow-through).</div>"
+                f'<div style="font-size:0.9em"><b>{html.escape(tr._(hs.title))}</b>. '
+                f"{html.escape(' '.join(said))}</div>"
             ))  # fmt: skip
             for asked in v.asked:
                 self._exercise(asked)
-            button = gui.add_button("Download my submission", icon=viser.Icon.DOWNLOAD)
+            button = gui.add_button(tr._("Download my submission"), icon=viser.Icon.DOWNLOAD)
             button.on_click(lambda _: self.download())
             add(button)
 
     def _exercise(self, asked) -> None:
-        gui, add = self.gui, self._handles.append
+        gui, add, tr = self.gui, self._handles.append, self.tr
         ex = asked.exercise
         values = ", ".join(_value(n, x) for n, x in asked.values)
+        prompt = tr._(ex.prompt).replace("{j}", str(asked.joint))  # as the variant asks it (variants.py)
         add(gui.add_html(
-            f'<div data-exercise="{html.escape(ex.id)}"><b>{html.escape(asked.prompt)}</b>'
+            f'<div data-exercise="{html.escape(ex.id)}"><b>{html.escape(prompt)}</b>'
             + (f'<div class="idm-values" style="font-size:0.9em">{values}</div>' if values else "")
             + "</div>"
         ))  # fmt: skip
         if ex.numeric:
-            label, hint = ex.id.partition(".")[2], "A number: 0.0123, 1.2e-3, 2*pi/3."
+            label, hint = ex.id.partition(".")[2], tr._("A number: 0.0123, 1.2e-3, 2*pi/3.")
         else:
-            import lessons
-
-            lesson_ex = lessons.exercise(asked.lesson)
-            label, hint = lesson_ex.quantity, lesson_ex.names_help
+            lesson_ex = exercise_in(asked.lesson, tr.language)
+            label, hint = lesson_ex.quantity, names_help(lesson_ex, tr)
         box = gui.add_text(f"{label} =", initial_value="", hint=hint)
-        buttons = gui.add_button_group(label, ("Check", "Hint"))
+        shown = {tr._(CHECK): CHECK, tr._(HINT): HINT}  # the label on the page -> what it does
+        buttons = gui.add_button_group(label, tuple(shown))
         out = gui.add_html("")
         for handle in (box, buttons, out):
             add(handle)
         self._boxes[ex.id] = box
 
         def on_click(_: viser.GuiEvent) -> None:
-            if buttons.value == "Hint":
-                out.content = f'<div style="color:#495057">Hint: {text_html(self.hint(ex.id))}</div>'
-                return
-            out.content = self.check_html(ex.id, box.value)
+            action = shown.get(buttons.value)  # a client may send any value: only the page's buttons act
+            if action == HINT:
+                hint = tr._("Hint: {hint}", hint=self.hint(ex.id))
+                out.content = f'<div style="color:#495057">{text_html(hint)}</div>'
+            elif action == CHECK:
+                out.content = self.check_html(ex.id, box.value)
 
         buttons.on_click(on_click)
 
@@ -216,18 +247,21 @@ class HomeworkPanel:
         return marks.marks[exercise_id]
 
     def check_html(self, exercise_id: str, text: object) -> str:
+        """The mark of the typed answer, as the page shows it: its message in the page's language."""
         m = self.check(exercise_id, text)
         color = _COLORS.get(m.status, "#495057")
-        return f'<div data-result="{m.status}" style="color:{color}">{text_html(m.message)}</div>'
+        said = sentence(self.tr.text(m.message))
+        return f'<div data-result="{m.status}" style="color:{color}">{text_html(said)}</div>'
 
     def hint(self, exercise_id: str) -> str:
+        """The exercise's hint in the page's language (the set's own, or its lesson's)."""
         assert self.variant is not None
         asked = self.variant.get(exercise_id)
         if asked.exercise.numeric:
-            return asked.exercise.hint or "Compute it from the values given, with the formula of the lessons."
-        import lessons
-
-        return lessons.exercise(asked.lesson).hint
+            if asked.exercise.hint:
+                return self.tr._(asked.exercise.hint)
+            return self.tr._("Compute it from the values given, with the formula of the lessons.")
+        return exercise_in(asked.lesson, self.tr.language).hint
 
     # -- what the browser keeps, and the file handed in ------------------------------------------------
     def submission(self) -> dict:
@@ -241,7 +275,9 @@ class HomeworkPanel:
         name = f"{self.variant.set}-{self.variant.student}.json"
         if self._download is not None:
             self._download(name, data)
-        self.notice.text = f"Sent {name}: hand it in through your school's LMS, as your teacher asks."
+        self.notice.text = self.tr._(
+            "Sent {name}: hand it in through your school's LMS, as your teacher asks.", name=name
+        )
 
     def _save(self) -> None:
         if self._storage is not None and self.variant is not None:
@@ -262,7 +298,9 @@ class HomeworkPanel:
         except (ValueError, RecursionError):
             data = None
         if not isinstance(data, dict) or not isinstance(data.get("answers"), dict):
-            self.notice.text = "The homework saved in this browser could not be read and was left out."
+            self.notice.text = self.tr._(
+                "The homework saved in this browser could not be read and was left out."
+            )
             return
         code, student = data.get("code"), data.get("student")
         if self.variant is None:  # nothing open yet: reopen what was saved
@@ -281,4 +319,8 @@ class HomeworkPanel:
         for k, t in kept.items():
             self._boxes[k].value = t
         self._save()
-        self.notice.text = f"Restored {len(kept)} answer(s) saved in this browser."
+        self.notice.text = self.tr.n_(
+            "Restored {n} answer saved in this browser.",
+            "Restored {n} answers saved in this browser.",
+            len(kept),
+        )

@@ -5,7 +5,8 @@ scores (``student,phase,item,choice``, one anonymous id per tab).
 Items, topics and scoring come from ``lessons.inventory``; this panel only lays them out. The answers
 are kept in this browser's localStorage (like the lessons' progress) so that a post-test weeks later
 finds the pre-test; what is read back is checked, as is every click: an answer counts only for the
-item on the page, of the test under way, with a letter that item has.
+item on the page, of the test under way, with a letter that item has. The items and the page's texts
+are shown in the page's language (``tr``); the ids, the letters and the CSV are the same in every one.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from typing import Any
 import viser
 
 from lessons import inventory
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 from lessons.inventory import PHASES, Row
 
 from ...safe_text import Notice, text_html
@@ -28,9 +29,9 @@ from ...safe_text import Notice, text_html
 log = logging.getLogger(__name__)
 STORAGE_KEY = "idm2r-inventory"
 MAX_STORED = 20_000  # characters: a record of both tests is ~1 KB
-TITLE = f"Concept inventory ({inventory.VERSION})"
-TESTS = {"pre-test": "pre", "post-test": "post"}  # the start buttons' labels -> the CSV's phase
-SKIP = "Skip"
+TITLE = f"Concept inventory ({inventory.VERSION})"  # as the English page shows it
+TESTS = {N_("pre-test"): "pre", N_("post-test"): "post"}  # the start buttons' labels -> the CSV's phase
+SKIP = N_("Skip")  # the button that passes an item (``answer`` takes it in English)
 _STUDENT = re.compile(r"^s-[0-9a-f]{8}$")
 
 
@@ -39,21 +40,30 @@ def new_student() -> str:
     return f"s-{secrets.token_hex(4)}"
 
 
-def item_html(item: inventory.Item, number: int, total: int) -> str:
-    """One item as the page shows it: the prompt and the lettered choices, all escaped text."""
+def title(tr: Translator = ENGLISH) -> str:
+    """The inventory's folder title, with its version, in ``tr``'s language."""
+    return tr._("Concept inventory ({version})", version=tr._(inventory.VERSION))
+
+
+def item_html(item: inventory.Item, number: int, total: int, tr: Translator = ENGLISH) -> str:
+    """One item as the page shows it: the prompt and the lettered choices, all escaped text, in ``tr``'s
+    language (the letters and the order of the choices are the same in every language)."""
+    item = inventory.in_language(item, tr)
+    where = tr._("Item {number} of {total} · {topic}", number=number, total=total, topic=item.topic)
     rows = "".join(
         f'<div style="margin:2px 0 2px 8px"><b>{inventory.letter(k)}.</b> {text_html(c.text)}</div>'
         for k, c in enumerate(item.choices)
     )
     return (
         f'<div data-inventory-item="{text_html(item.id)}" style="font-size:0.95em">'
-        f'<div style="color:#666">Item {number} of {total} · {text_html(item.topic)}</div>'
+        f'<div style="color:#666">{text_html(where)}</div>'
         f'<div style="margin:4px 0">{text_html(item.prompt)}</div>{rows}</div>'
     )
 
 
-def results_html(answers: dict[str, dict[str, int]]) -> str:
-    """The student's share right per topic, pre and post (a dash for a test not taken)."""
+def results_html(answers: dict[str, dict[str, int]], tr: Translator = ENGLISH) -> str:
+    """The student's share right per topic, pre and post (a dash for a test not taken), in ``tr``'s
+    language."""
     taken = {phase: inventory.by_topic(answers[phase]) for phase in PHASES if answers[phase]}
     if not taken:
         return ""
@@ -67,15 +77,20 @@ def results_html(answers: dict[str, dict[str, int]]) -> str:
 
     topics = list(inventory.by_topic({}))
     body = "".join(
-        f"<tr><td>{text_html(t)}</td><td>{cell('pre', t)}</td><td>{cell('post', t)}</td></tr>" for t in topics
+        f"<tr><td>{text_html(tr._(t))}</td><td>{cell('pre', t)}</td><td>{cell('post', t)}</td></tr>"
+        for t in topics
     )
-    total = f"<tr><td><b>all items</b></td><td>{cell('pre', None)}</td><td>{cell('post', None)}</td></tr>"
+    everything, topic = text_html(tr._("all items")), text_html(tr._("topic"))
+    total = f"<tr><td><b>{everything}</b></td><td>{cell('pre', None)}</td><td>{cell('post', None)}</td></tr>"
+    head = "".join(f"<th>{text_html(tr._(label))}</th>" for label in TESTS)
+    note = tr._(
+        "{version}: the items have not been validated on a class yet.", version=tr._(inventory.VERSION)
+    )
     return (
         '<table data-inventory-results style="font-size:0.9em;border-collapse:collapse">'
-        "<tr><th align=left>topic</th><th>pre-test</th><th>post-test</th></tr>"
+        f"<tr><th align=left>{topic}</th>{head}</tr>"
         f"{body}{total}</table>"
-        f'<div style="font-size:0.8em;color:#666">{text_html(inventory.VERSION)}: the items have not been '
-        "validated on a class yet.</div>"
+        f'<div style="font-size:0.8em;color:#666">{text_html(note)}</div>'
     )
 
 
@@ -120,29 +135,35 @@ class InventoryPanel:
         self.index = 0  # the item on the page
         self._lock = threading.Lock()  # clicks arrive on viser's thread pool, possibly together
         self._handles: list = []
-        with gui.add_folder(TITLE, expand_by_default=False):
+        self._tests = {tr._(label): phase for label, phase in TESTS.items()}  # shown label -> phase
+        self._skip = tr._(SKIP)
+        with gui.add_folder(title(tr), expand_by_default=False):
             gui.add_markdown(
-                f"{len(self.items)} multiple-choice items on the whole course. Take the **pre-test** "
-                "before the course and the **post-test** after it, alone; at the end you see your score "
-                "per topic. Your answers stay in this browser; download them to give them to your teacher."
+                tr._(
+                    "{n} multiple-choice items on the whole course. Take the **pre-test** before the "
+                    "course and the **post-test** after it, alone; at the end you see your score per "
+                    "topic. Your answers stay in this browser; download them to give them to your teacher.",
+                    n=len(self.items),
+                )
             )
-            self.gui_start = gui.add_button_group("Take the", tuple(TESTS))
+            self.gui_start = gui.add_button_group(tr._("Take the"), tuple(self._tests))
             self.notice = Notice(gui, style="font-size:0.85em;color:#c92a2a")
-            self.folder = gui.add_folder("Item", expand_by_default=True)
+            self.folder = gui.add_folder(tr.p_("inventory", "Item"), expand_by_default=True)
             self.gui_results = gui.add_html("")
-            self.gui_download = gui.add_button("Download my answers (CSV)", icon=viser.Icon.DOWNLOAD)
+            self.gui_download = gui.add_button(tr._("Download my answers (CSV)"), icon=viser.Icon.DOWNLOAD)
         self.gui_start.on_click(lambda _: self.start(self.gui_start.value))
         self.gui_download.on_click(self._download)
         if storage is not None:  # the browser answers later: do not hold up the page for it
             threading.Thread(target=self._restore, name="inventory-restore", daemon=True).start()
 
     def start(self, label: str) -> None:
-        """Begin the pre-test or the post-test from its first item (a retake replaces its answers)."""
+        """Begin the pre-test or the post-test from its first item (a retake replaces its answers);
+        ``label`` is a start button's, as the page shows it."""
         with self._lock:
-            if label not in TESTS:  # the page offers only these two
-                self.notice.text = "There is no such test: pick the pre-test or the post-test."
+            if label not in self._tests:  # the page offers only these two
+                self.notice.text = self.tr._("There is no such test: pick the pre-test or the post-test.")
                 return
-            self.phase, self.index = TESTS[label], 0
+            self.phase, self.index = self._tests[label], 0
             self.answers[self.phase] = {}
             self.notice.text = ""
             self._show_item()
@@ -151,12 +172,18 @@ class InventoryPanel:
         """The student's click on item ``index`` of ``phase``: recorded, then the next item."""
         with self._lock:
             if phase != self.phase or index != self.index:
-                self.notice.text = "That answer was for an item no longer on the page: it was not counted."
+                self.notice.text = self.tr._(
+                    "That answer was for an item no longer on the page: it was not counted."
+                )
                 return
             item = self.items[index]
             letters = [inventory.letter(k) for k in range(len(item.choices))]
             if value != SKIP and value not in letters:
-                self.notice.text = f"Item {index + 1} has the choices {', '.join(letters)}: pick one of them."
+                self.notice.text = self.tr._(
+                    "Item {number} has the choices {letters}: pick one of them.",
+                    number=index + 1,
+                    letters=", ".join(letters),
+                )
                 return
             if value != SKIP:
                 self.answers[phase][item.id] = letters.index(value)
@@ -178,19 +205,27 @@ class InventoryPanel:
         item, index, phase = self.items[self.index], self.index, self.phase
         assert phase is not None
         with self.folder:
-            self._handles.append(self.gui.add_html(item_html(item, index + 1, len(self.items))))
+            self._handles.append(self.gui.add_html(item_html(item, index + 1, len(self.items), self.tr)))
             letters = tuple(inventory.letter(k) for k in range(len(item.choices)))
-            buttons = self.gui.add_button_group("Your answer", (*letters, SKIP))
-            buttons.on_click(lambda _: self.answer(phase, index, buttons.value))
+            buttons = self.gui.add_button_group(self.tr._("Your answer"), (*letters, self._skip))
+            buttons.on_click(lambda _: self.answer(phase, index, self._value(buttons.value)))
             self._handles.append(buttons)
+
+    def _value(self, shown: str) -> str:
+        """A clicked answer button's value: a letter, or SKIP for the page's "Skip" in its language."""
+        if shown == self._skip:
+            return SKIP
+        return "" if shown == SKIP else shown  # "Skip" is not on a page in another language: refused
 
     def _finish(self) -> None:
         self._clear()
         done = self.phase
         self.phase = None
         with self.folder:
-            self._handles.append(self.gui.add_markdown(f"The {done}-test is done. Your scores are below."))
-        self.gui_results.content = results_html(self.answers)
+            said = {"pre": N_("The pre-test is done. Your scores are below."),
+                    "post": N_("The post-test is done. Your scores are below.")}  # fmt: skip
+            self._handles.append(self.gui.add_markdown(self.tr._(said[done or "pre"])))
+        self.gui_results.content = results_html(self.answers, self.tr)
 
     def rows(self) -> list[Row]:
         """The student's answers as the CSV's rows (an item skipped has no row)."""
@@ -203,7 +238,7 @@ class InventoryPanel:
     def _download(self, event: viser.GuiEvent) -> None:
         rows = self.rows()
         if not rows:
-            self.notice.text = "Nothing to download yet: take the pre-test first."
+            self.notice.text = self.tr._("Nothing to download yet: take the pre-test first.")
             return
         if event.client is not None:
             name = f"concept-inventory-{self.student}.csv"
@@ -242,8 +277,8 @@ class InventoryPanel:
             for phase in PHASES:
                 if saved and phase != self.phase and not self.answers[phase]:
                     self.answers[phase] = saved[phase]
-            self.gui_results.content = results_html(self.answers)
+            self.gui_results.content = results_html(self.answers, self.tr)
             if dropped:
-                self.notice.text = (
+                self.notice.text = self.tr._(
                     "Part of the answers saved in this browser could not be read and was left out."
                 )

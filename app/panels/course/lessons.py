@@ -19,7 +19,8 @@ import viser
 import lessons
 from dynamics import GLOSSARY
 from dynamics.model.printing import mathml
-from lessons.i18n import ENGLISH, Translator
+from lessons.editions import exercise_in
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ...readout import Readout
 from ...safe_text import Notice, text_html
@@ -36,18 +37,35 @@ _VERDICT_STYLE = {
     "extraction": "#f1f3f5;border-left:4px solid #868e96",
 }
 _KIND_COLOR = {"correct": "#2b8a3e", "mistake": "#c92a2a", "wrong": "#c92a2a"}
+_REMARK_TITLE = {"slip": N_("The note slips here"), "extraction": N_("Our copy of the note")}
+_NOTE = N_("Note")
+# What the student did with an exercise before, as the box says it (lessons.Progress.status).
+_STATUS = {
+    "solved": N_("(solved before)"),
+    "revealed": N_("(solution seen before)"),
+    "tried": N_("(tried before)"),
+}
+CHECK, HINT, SOLUTION = N_("Check"), N_("Hint"), N_("Solution")  # an exercise's buttons
 
 
-def control_label(name: str) -> str:
+def control_label(name: str, tr: Translator = ENGLISH) -> str:
     """The label of the control that sets ``name`` (a joint slider, or a parameter's box), as shown."""
     group, joint = name.rstrip("0123456789"), name[len(name.rstrip("0123456789")) :]
     if group in JOINT_SLIDERS:
         label, unit, *_ = JOINT_SLIDERS[group]
         return f"{label.format(j=joint)} [{unit}]"
-    return f"{name} [{GLOSSARY[name].unit}] (Parameters)"
+    return tr._("{name} [{unit}] (Parameters)", name=name, unit=GLOSSARY[name].unit)
 
 
-def block_html(block: lessons.Block) -> str:
+def names_help(ex: lessons.Exercise, tr: Translator = ENGLISH) -> str:
+    """The line beside an answer box: the names, functions and operators accepted (names are symbols)."""
+    if not ex.accept:
+        return tr._("Type a number (e.g. 4).")
+    names = ", ".join(n.label() for n in ex.names)
+    return tr._("Names: {names}. Functions: sin cos tan sqrt abs sgn, pi. Powers: ^ (or **).", names=names)
+
+
+def block_html(block: lessons.Block, tr: Translator = ENGLISH) -> str:
     """A math or remark block as HTML (text blocks go to viser's Markdown)."""
     if block.kind == "math":  # the formula scrolls in its own box, its number in a column beside it
         label = (
@@ -59,22 +77,25 @@ def block_html(block: lessons.Block) -> str:
         formula = f"<div {box}>{block.mathml()}</div>"
         return f'<div class="idm-eq" style="display:flex;align-items:center;gap:6px">{formula}{label}</div>'
     style = _VERDICT_STYLE.get(block.verdict, "#f1f3f5;border-left:4px solid #868e96")
-    title = {"slip": "The note slips here", "extraction": "Our copy of the note"}.get(block.verdict, "Note")
+    title = html.escape(tr._(_REMARK_TITLE.get(block.verdict, _NOTE)))
     printed = derived = ""
     if block.latex:
-        printed = f'<div>printed in the note:</div><div class="idm-eq">{block.mathml()}</div>'
+        said = html.escape(tr._("printed in the note:"))
+        printed = f'<div>{said}</div><div class="idm-eq">{block.mathml()}</div>'
     if block.derived:
-        derived = f'<div>derived:</div><div class="idm-eq">{block.derived_mathml()}</div>'
+        said = html.escape(tr._("derived:"))
+        derived = f'<div>{said}</div><div class="idm-eq">{block.derived_mathml()}</div>'
     where = f" ({html.escape(block.label)})" if block.label else ""
     return (
         f'<div style="background:{style};padding:6px 8px;margin:4px 0;font-size:0.9em">'
-        f"<b>{title}{where}.</b> {html.escape(block.text)}{printed}{derived}</div>"
+        f"<b>{title}{where}.</b> {html.escape(tr.text(block.text))}{printed}{derived}</div>"
     )
 
 
-def result_html(r: lessons.Result) -> str:
+def result_html(r: lessons.Result, tr: Translator = ENGLISH) -> str:
     color = _KIND_COLOR.get(r.kind, "#495057")
-    read = f'<div style="color:#666">read as: {mathml(r.latex, display=False)}</div>' if r.latex else ""
+    said = html.escape(tr._("read as:"))
+    read = f'<div style="color:#666">{said} {mathml(r.latex, display=False)}</div>' if r.latex else ""
     return f'<div data-result="{r.kind}" style="color:{color}">{text_html(r.message)}</div>{read}'
 
 
@@ -84,52 +105,66 @@ def add_exercise(
     progress: Callable[[], lessons.Progress],
     answered: Callable[[lessons.Result | None], None],
     inline: bool = False,
+    tr: Translator = ENGLISH,
 ) -> list[viser.GuiMarkdownHandle | viser.GuiTextHandle | viser.GuiButtonGroupHandle | viser.GuiHtmlHandle]:
     """One exercise's prompt, answer box, Check / Hint / Solution and verdict, on ``gui``; its handles.
 
     ``progress()``: the student's progress now (it may be replaced when the browser's record arrives);
-    ``answered(result)`` after each click (the checker's verdict, None for a hint or the solution)."""
-    prompt = gui.add_markdown(f"**{'Exercise: ' if inline else ''}{ex.prompt}**")
-    box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=ex.names_help)
-    buttons = gui.add_button_group(f"{ex.quantity}", ("Check", "Hint", "Solution"))
-    out = gui.add_html(status_html(progress(), ex.id))
+    ``answered(result)`` after each click (the checker's verdict, None for a hint or the solution).
+    The texts are in ``tr``'s language; ``ex`` is the exercise of the lessons in that language."""
+    asked = tr._("Exercise: {prompt}", prompt=ex.prompt) if inline else ex.prompt
+    prompt = gui.add_markdown(f"**{asked}**")
+    box = gui.add_text(f"{ex.quantity} =", initial_value="", hint=names_help(ex, tr))
+    shown = {tr._(CHECK): CHECK, tr._(HINT): HINT, tr._(SOLUTION): SOLUTION}  # label on the page -> action
+    buttons = gui.add_button_group(f"{ex.quantity}", tuple(shown))
+    out = gui.add_html(status_html(progress(), ex.id, tr))
 
     def on_click(_: viser.GuiEvent) -> None:
         result = None
-        if buttons.value == "Check":
+        action = shown.get(buttons.value)  # a client may send any value: only the page's buttons act
+        if action == CHECK:
             result = progress().check(ex.id, box.value)
-            out.content = result_html(result)
-        elif buttons.value == "Hint":
-            out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
-        else:
+            out.content = result_html(result, tr)
+        elif action == HINT:
+            hint = html.escape(tr._("Hint: {hint}", hint=ex.hint))
+            out.content = f'<div style="color:#495057">{hint}</div>'
+        elif action == SOLUTION:
             progress().reveal(ex.id)
             sol = lessons.solution(ex.id)
+            said, typed = html.escape(tr._("Solution:")), html.escape(tr._("typed:"))
             out.content = (
-                f'<div data-result="solution">Solution: {mathml(sol.latex, display=False)}'
-                f"<br><small>typed: <code>{text_html(sol.text)}</code></small></div>"
+                f'<div data-result="solution">{said} {mathml(sol.latex, display=False)}'
+                f"<br><small>{typed} <code>{text_html(sol.text)}</code></small></div>"
             )
+        else:
+            return
         answered(result)
 
     buttons.on_click(on_click)
     return [prompt, box, buttons, out]
 
 
-def status_html(progress: lessons.Progress, exercise_id: str) -> str:
+def status_html(progress: lessons.Progress, exercise_id: str, tr: Translator = ENGLISH) -> str:
     status = progress.status(exercise_id)
-    return "" if status == "new" else f'<div style="color:#666">({status} before)</div>'
+    said = _STATUS.get(status)
+    return "" if said is None else f'<div style="color:#666">{html.escape(tr._(said))}</div>'
+
+
+NOT_TEXT = N_("the saved record is not text of a sensible size")
+NOT_JSON = N_("the saved record is not readable JSON")
 
 
 def progress_from_text(text: object, dropped: list[str]) -> lessons.Progress:
     """The progress a browser kept (``STORAGE_KEY``), untrusted: any type, any size, any depth. What
-    cannot be read is left out and said in ``dropped``."""
+    cannot be read is left out and said in ``dropped`` (in English; a page shows each with ``tr.text``)."""
     if not isinstance(text, str) or len(text) > MAX_STORED:
-        dropped.append("the saved record is not text of a sensible size")
+        dropped.append(NOT_TEXT)
         data = None
     else:
         try:
             data = json.loads(text)
         except (ValueError, RecursionError):  # not JSON, or nested too deep to read
-            dropped.append("the saved record is not readable JSON")
+            dropped.append(NOT_JSON)
             data = None
     return lessons.Progress.from_dict(data, dropped)
 
@@ -159,12 +194,12 @@ class LessonPanel:
         self._current = 0
         self._wanted: int | None = None  # the latest pick not laid out yet
         titles = tuple(f"{lesson.number}. {lesson.title}" for lesson in self.course)
-        self.gui_pick = gui.add_dropdown("Lesson", titles, initial_value=titles[0])
+        self.gui_pick = gui.add_dropdown(tr.p_("lesson picker", "Lesson"), titles, initial_value=titles[0])
         self.gui_progress = gui.add_markdown("")
         self.restore_notice = Notice(gui, style="font-size:0.8em;color:#666")
-        with gui.add_folder("Course progress", expand_by_default=False):
+        with gui.add_folder(tr._("Course progress"), expand_by_default=False):
             self.gui_course = gui.add_markdown("")
-        self.folder = gui.add_folder("Lesson", expand_by_default=True)  # refilled by ``show``
+        self.folder = gui.add_folder(tr.p_("lesson folder", "Lesson"), expand_by_default=True)  # see ``show``
         self.gui_pick.on_update(lambda _: self.show(titles.index(self.gui_pick.value)))
         self.show(0)
         if storage is not None:  # the browser answers later: do not hold up the page for it
@@ -196,10 +231,9 @@ class LessonPanel:
         dropped: list[str] = []
         self.progress = progress_from_text(text, dropped)
         if dropped:
-            self.restore_notice.text = (
-                "Part of the progress saved in this browser could not be read and was left out ("
-                + "; ".join(dropped)
-                + ")."
+            self.restore_notice.text = self.tr._(
+                "Part of the progress saved in this browser could not be read and was left out ({why}).",
+                why="; ".join(self.tr.text(d) for d in dropped),
             )
         self._update_progress()
 
@@ -231,31 +265,34 @@ class LessonPanel:
         self._handles.clear()
         self._current, self._watch = index, None
         lesson = self.course[index]
-        gui, add = self.gui, self._handles.append
+        gui, add, tr = self.gui, self._handles.append, self.tr
         with self.folder:
-            add(gui.add_markdown(f"### {lesson.number}. {lesson.title}\n*{lesson.source} of the note.*"))
-            scene = gui.add_button("Set the scene", icon=viser.Icon.ROBOT)
+            where = tr._("{source} of the note.", source=lesson.source)
+            add(gui.add_markdown(f"### {lesson.number}. {lesson.title}\n*{where}*"))
+            scene = gui.add_button(tr._("Set the scene"), icon=viser.Icon.ROBOT)
             scene.on_click(lambda _: self.set_scene())
             add(scene)
             self.gui_watch = gui.add_html("")
             add(self.gui_watch)
             for setup in lesson.controls if self._setup_control is not None else ():
-                button = gui.add_button(f"Control tab: {setup.title}", icon=viser.Icon.STEERING_WHEEL)
+                label = tr._("Control tab: {title}", title=setup.title)
+                button = gui.add_button(label, icon=viser.Icon.STEERING_WHEEL)
                 button.on_click(lambda _, setup=setup: self.set_control(setup))
                 add(button)
             for block in lesson.blocks:
                 if block.kind == "exercise":  # asked here, before the equations that answer it
-                    self._exercise(lessons.exercise(block.text), inline=True)
+                    self._exercise(exercise_in(block.text, self.tr.language), inline=True)
                 elif block.kind == "text":
                     add(gui.add_markdown(block.text))
                 else:
-                    add(gui.add_html(block_html(block)))
+                    add(gui.add_html(block_html(block, tr)))
             if lesson.asked_after:
-                add(gui.add_markdown("---\n#### Exercises"))
+                add(gui.add_markdown("---\n#### " + tr._("Exercises")))
             for ex in lesson.asked_after:
                 self._exercise(ex)
             if index + 1 < len(self.course):
-                nxt = gui.add_button(f"Next: {self.course[index + 1].title}", icon=viser.Icon.ARROW_RIGHT)
+                label = tr._("Next: {title}", title=self.course[index + 1].title)
+                nxt = gui.add_button(label, icon=viser.Icon.ARROW_RIGHT)
                 nxt.on_click(lambda _: setattr(self.gui_pick, "value", self.gui_pick.options[index + 1]))
                 add(nxt)
         self._update_progress()
@@ -267,18 +304,23 @@ class LessonPanel:
             self._update_progress()
             self._save()
 
-        self._handles.extend(add_exercise(self.gui, ex, lambda: self.progress, answered, inline))
+        self._handles.extend(add_exercise(self.gui, ex, lambda: self.progress, answered, inline, self.tr))
 
     def _update_progress(self) -> None:
         rows = self.progress.summary()
         solved, total = sum(r["solved"] for r in rows), sum(r["total"] for r in rows)
         here = rows[self._current]
-        self.gui_progress.content = (
-            f"Solved **{here['solved']} of {here['total']}** here, **{solved} of {total}** in the course."
+        self.gui_progress.content = self.tr._(
+            "Solved **{here} of {here_total}** here, **{solved} of {total}** in the course.",
+            here=here["solved"],
+            here_total=here["total"],
+            solved=solved,
+            total=total,
         )
         mark = lambda r: "✓" if r["solved"] == r["total"] else f"{r['solved']}/{r['total']}"  # noqa: E731
-        self.gui_course.content = "\n".join(
-            f"- {i + 1}. {r['title']}: **{mark(r)}**" for i, r in enumerate(rows)
+        self.gui_course.content = "\n".join(  # the titles in the page's language, in the course's order
+            f"- {i + 1}. {lesson.title}: **{mark(r)}**"
+            for i, (r, lesson) in enumerate(zip(rows, self.course, strict=True))
         )
 
     def set_scene(self) -> None:
@@ -288,22 +330,24 @@ class LessonPanel:
         self._watch = scene.watch
         self.gui_watch.content = self._caption_html(scene)
 
-    @staticmethod
-    def _caption_html(scene: lessons.Scene) -> str:
+    def _caption_html(self, scene: lessons.Scene) -> str:
         """The scene's caption and, when it names them, the controls to try (as the page labels them)."""
         caption = f'<div style="font-size:0.9em">{html.escape(scene.caption)}</div>'
         if not scene.sliders:
             return caption
-        labels = ", ".join(html.escape(control_label(name)) for name in scene.sliders)
-        return caption + f'<div data-controls style="font-size:0.9em"><b>Try:</b> {labels}</div>'
+        labels = ", ".join(html.escape(control_label(name, self.tr)) for name in scene.sliders)
+        try_ = html.escape(self.tr._("Try:"))
+        return caption + f'<div data-controls style="font-size:0.9em"><b>{try_}</b> {labels}</div>'
 
     def set_control(self, setup: lessons.ControlSetup) -> None:
         """Set the Control tab up as the lesson says (it runs there) and say what to look at."""
         self._watch = None
-        self.gui_watch.content = (
-            f'<div style="font-size:0.9em"><b>{html.escape(setup.title)}</b> (open the Control tab): '
-            f"{html.escape(setup.caption)}</div>"
+        said = self.tr._(
+            "<b>{title}</b> (open the Control tab): {caption}",
+            title=html.escape(setup.title),
+            caption=html.escape(setup.caption),
         )
+        self.gui_watch.content = f'<div style="font-size:0.9em">{said}</div>'
         if self._setup_control is not None:
             self._setup_control(setup)
 
@@ -314,9 +358,14 @@ class LessonPanel:
         name = self._watch
         values = r.total if name == "total" else r.parts[name]
         color = TOTAL_COLOR if name == "total" else PART_COLORS[name]
-        label = "Γ total" if name == "total" else PART_LABELS[name]
+        label = self.tr._("Γ total") if name == "total" else self.tr._(PART_LABELS[name])
         caption = self._caption_html(self.course[self._current].scene)
+        watch = self.tr._(
+            "watch {part}: joint 1 {torque1}, joint 2 {torque2} N·m",
+            part=label,
+            torque1=torque(float(values[0])),
+            torque2=torque(float(values[1])),
+        )
         self.gui_watch.content = (
-            f'{caption}<div class="idm-values" style="color:{color}">'
-            f"watch {label}: joint 1 {torque(float(values[0]))}, joint 2 {torque(float(values[1]))} N·m</div>"
+            f'{caption}<div class="idm-values" style="color:{color}">{html.escape(watch)}</div>'
         )

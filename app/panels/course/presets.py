@@ -1,7 +1,8 @@
 """Lecture presets: one button each, and the point of the one pressed, with its equation.
 
 The presets are content (``lessons.presets()``, from ``lessons/content/presets.toml``): this panel lays
-them out and hands a pressed preset's scene to the view, which makes it the arm's state.
+them out and hands a pressed preset's scene to the view, which makes it the arm's state. Their titles
+and points are in the page's language (``lessons.presets(tr.language)``).
 """
 
 from __future__ import annotations
@@ -27,8 +28,8 @@ class PresetPanel:
         self.gui, self._apply = gui, apply
         self._lock = threading.Lock()  # two quick presses must not refill the explanation at once
         self._handles: list = []
-        self.presets = lessons.presets()
-        self.folder = gui.add_folder("What to look at", expand_by_default=True)
+        self.presets = lessons.presets(tr.language)
+        self.folder = gui.add_folder(tr._("What to look at"), expand_by_default=True)
         for preset in self.presets:
             button = gui.add_button(preset.title)
             button.on_click(lambda _, preset=preset: self.apply(preset))
