@@ -10,7 +10,8 @@ downloaded is the same as in English."""
 from __future__ import annotations
 
 import html
-import json
+import tomllib
+from pathlib import Path
 
 import pytest
 import viser
@@ -194,18 +195,17 @@ def test_the_presets_in_another_language_set_the_same_scene_with_the_same_equati
 
 def test_every_content_text_shown_is_a_text_of_the_catalogues():
     """The texts the panels look up are exactly the extracted ones (a changed key, a normalised space or
-    a stray newline would leave them English in every language)."""
-    inventory_po, homework_po, presets_po = (
-        _po("inventory", "fr"),
-        _po("homework", "fr"),
-        _po("presets", "fr"),
-    )
-    for item in inventory.items():
-        assert {item.topic, item.prompt, *(c.text for c in item.choices)} <= set(inventory_po), item.id
-    for name in ("torques", "derivation"):
-        hs = load(name)
-        assert hs.title in homework_po
-        for ex in hs.exercises:
-            assert ex.prompt in homework_po and (not ex.hint or ex.hint in homework_po), ex.id
-    assert len(lessons.presets("fr")) == len(lessons.presets()) and presets_po
-    assert json.dumps(inventory_po, ensure_ascii=False)  # readable as text
+    a stray newline would leave them English in every language), in both languages."""
+    presets = tomllib.loads((Path(lessons.__file__).parent / "content" / "presets.toml").read_text("utf-8"))
+    for language in ("fr", "de"):
+        inventory_po, homework_po = _po("inventory", language), _po("homework", language)
+        for item in inventory.items():
+            assert {item.topic, item.prompt, *(c.text for c in item.choices)} <= set(inventory_po), item.id
+        for name in ("torques", "derivation"):
+            hs = load(name)
+            assert hs.title in homework_po
+            for ex in hs.exercises:
+                assert ex.prompt in homework_po and (not ex.hint or ex.hint in homework_po), ex.id
+        presets_po = _po("presets", language)
+        for entry in presets["preset"]:
+            assert entry["title"] in presets_po and entry["point"] in presets_po, entry["id"]
