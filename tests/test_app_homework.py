@@ -4,6 +4,7 @@ words and typed text comes back escaped."""
 
 from __future__ import annotations
 
+import html
 import json
 
 import pytest
@@ -179,3 +180,57 @@ def test_the_homework_kept_in_the_browser_comes_back_and_junk_is_left_out(view, 
         assert other.restoring is not None
         other.restoring.join(30)  # raises nothing, whatever the browser sent
         assert other.variant is None and other.notice.text
+
+
+@pytest.mark.parametrize("language", ["fr", "de"])
+def test_the_teachers_link_in_another_language_shows_the_set_in_it_and_marks_as_in_english(
+    served, code, mine, language
+):
+    """The page at /fr/ (or /de/) over a real websocket: the set's prompt and the marking's message are
+    the catalogue's (read here from the .po with babel), the numbers and the mark the English page's."""
+    from babel.messages.pofile import read_po
+
+    from lessons.i18n.catalogues import domain
+
+    with domain("homework").po(language).open("rb") as f:
+        po = {str(m.id): str(m.string) for m in read_po(f, locale=language) if m.id}
+    prompt = load("torques").exercise("torques.H22").prompt
+    right = "Right (within a relative {tolerance:g})."
+
+    async def scenario() -> None:
+        client = ViserClient(_url(served, f"/{language}/homework/{code}/{STUDENT}"))
+        await client.connect()
+        try:
+            await client.wait_for(lambda: _has(client, "GuiTextMessage", label="H22 ="), 60)
+            shown = " ".join(el.text for el in client.elements.values() if "torques.H22" in el.text)
+            assert html.escape(po[prompt]) in shown and html.escape(prompt) not in shown
+            H22 = mine.get("torques.H22")
+            for name, x in H22.values:  # the student's own numbers, as on the English page
+                assert f"= {x:g}" in shown, name
+            box = client.find("GuiTextMessage", label="H22 =")
+            group = next(
+                u
+                for u, el in client.elements.items()
+                if el.kind == "GuiButtonGroupMessage" and el.props.get("label") == "H22"
+            )
+            assert client.elements[group].props["options"][0] == _course_po(language)["Check"]
+            await client.send(box, f"{H22.answer:.6g}")
+            order = list(client.elements).index(group)
+            out = list(client.elements)[order + 1]
+            await client.send(group, client.elements[group].props["options"][0])
+            await client.wait_for(lambda: 'data-result="right"' in client.elements[out].text, 30)
+            said = client.elements[out].text
+            assert html.escape(po[right].format(tolerance=1e-3)) in said and "Right" not in said
+        finally:
+            await client.close()
+
+    run_async(scenario())
+
+
+def _course_po(language: str) -> dict[str, str]:
+    from babel.messages.pofile import read_po
+
+    from lessons.i18n.catalogues import domain
+
+    with domain("course").po(language).open("rb") as f:
+        return {str(m.id): str(m.string) for m in read_po(f, locale=language) if m.id}
