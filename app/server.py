@@ -406,6 +406,14 @@ def warm_up() -> None:
     mathfont.css()
 
 
+def warm_languages() -> None:
+    """The other languages' catalogues and rendered lessons, after the first page: a French or German
+    page built later finds them ready (a few hundred ms each when read; seconds when rendered)."""
+    for language in LANGUAGES:
+        translator(language)
+        lessons.catalog(language)
+
+
 def start(
     host: str = "127.0.0.1",
     port: int = 8080,
@@ -438,7 +446,7 @@ def start(
     jobs = JobRunner(workers=workers, processes=job_processes, lead=(SHARED,) if lecture else ())
     # Seconds of work off the first page's path: the workers' processes start (each imports numpy and
     # scipy) on the core the server does not use, then the checker's preparation and the control lab's.
-    warming = Warming((jobs.warm_up, lessons.warm, warm_control))
+    warming = Warming((jobs.warm_up, lessons.warm, warm_control, warm_languages))
     server = viser.ViserServer(host=host, port=port, label="2R dynamics", verbose=verbose)
     callbacks = callback_pool.install(server)  # its threads leave when idle (viser's own keeps them)
     gate = ingress.install(server, limits or ingress.Limits())
