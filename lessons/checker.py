@@ -18,30 +18,49 @@ parsed.
 'refused'
 >>> check("potential.zG2", "l1 sin θ1 + c2 sin(θ1 + θ2)").ok
 True
+
+Every message is in the page's ``language`` (``lessons.i18n``; English by default); the verdict's kind,
+the mistake's id and the names a student types are the same in every language:
+
+>>> check("potential.zG2", "0,5*l1", language="fr").message
+'Écrivez les nombres décimaux avec un point : 0.5, et non 0,5.'
 """
 
 from __future__ import annotations
 
+import logging
 import time
 
 from .content import exercise
+from .i18n import DEFAULT, translator
 from .parse import InputError, parse
 from .result import Result
 
+log = logging.getLogger(__name__)
 BUDGET = 1.0  # CPU seconds the judging of one text may cost (loading excluded); typically about 1 ms
 
 
-def check(exercise_id: str, text: object, *, budget: float = BUDGET) -> Result:
-    """Check a typed answer. Never raises for any ``text``; raises KeyError for an unknown exercise."""
+def check(exercise_id: str, text: object, *, budget: float = BUDGET, language: str = DEFAULT) -> Result:
+    """Check a typed answer, its message in ``language`` (one of ``lessons.i18n.LANGUAGES``). Never
+    raises for any ``text``; raises KeyError for an unknown exercise, ValueError for an unknown language."""
     t0 = time.perf_counter()
     ex = exercise(exercise_id)
+    tr = translator(language)
     try:
         node = parse(text, ex.accept)
     except InputError as err:
-        message = err.message[:1].upper() + err.message[1:]  # the parser's messages start lower-case
+        said = tr.text(err.message)
+        message = said[:1].upper() + said[1:]  # the parser's messages start lower-case
         return Result(ex.id, False, err.kind, message, seconds=time.perf_counter() - t0)
     except RecursionError:  # cannot happen within the depth limit; refused all the same
-        return Result(ex.id, False, "refused", "This formula is nested too deeply.")
+        return Result(ex.id, False, "refused", tr._("This formula is nested too deeply."))
+    if tr.language != DEFAULT:  # the exercise's own texts in that language, read before the clock starts
+        from .editions import exercise_in
+
+        try:
+            exercise_in(ex.id, tr.language)
+        except Exception:  # a broken edition: the judge says its hints in English, and logs why
+            log.debug("no %s edition of %s", tr.language, ex.id)
     from .judge import judge  # the maths, for text that parsed: see the module's docstring
 
-    return judge(ex, node, t0, budget)
+    return judge(ex, node, t0, budget, tr)

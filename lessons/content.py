@@ -65,6 +65,7 @@ from dynamics import PARTS
 from dynamics.model.arrays import Array
 from dynamics.model.params import Params
 
+from .i18n import DEFAULT, translator
 from .names import STATE_NAMES, SYMBOL_NAMES, Name, describe, expand_accept
 
 WATCH: tuple[str, ...] = (*PARTS, "total")
@@ -245,6 +246,7 @@ class Exercise:
     wrong: tuple[WrongAnswer, ...] = ()
     equivalent: tuple[str, ...] = ()
     file: str = field(default="", compare=False)
+    language: str = field(default=DEFAULT, compare=False)  # of its texts (``lessons.editions``)
 
     @property
     def names(self) -> tuple[Name, ...]:
@@ -253,11 +255,15 @@ class Exercise:
 
     @property
     def names_help(self) -> str:
-        """A line to show beside the box: the names, functions and operators accepted."""
+        """A line to show beside the box: the names, functions and operators accepted (in the
+        exercise's language; the names and functions are typed the same in every language)."""
+        tr = translator(self.language)
         if not self.accept:
-            return "Type a number (e.g. 4)."
+            return tr._("Type a number (e.g. 4).")
         names = ", ".join(n.label() for n in self.names)
-        return f"Names: {names}. Functions: sin cos tan sqrt abs sgn, pi. Powers: ^ (or **)."
+        return tr._(
+            "Names: {names}. Functions: sin cos tan sqrt abs sgn, pi. Powers: ^ (or **).", names=names
+        )
 
     def hint_for(self, mistake: str, default: str) -> str:
         return dict(self.hints).get(mistake, default)

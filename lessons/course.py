@@ -32,6 +32,7 @@ class Lesson:
     scene: Scene
     exercises: tuple[Exercise, ...]
     controls: tuple[ControlSetup, ...] = ()  # set-ups of the Control tab, one button each
+    language: str = DEFAULT  # of its texts (lessons.i18n)
 
     @property
     def asked_after(self) -> tuple[Exercise, ...]:
@@ -41,7 +42,7 @@ class Lesson:
 
     def markdown(self) -> str:
         """The lesson as Markdown with $$ math $$ (a notebook shows it with IPython.display.Markdown)."""
-        return to_markdown(f"{self.number}. {self.title}", self.blocks)
+        return to_markdown(f"{self.number}. {self.title}", self.blocks, self.language)
 
 
 @stored("lessons.catalog", ("lessons", "dynamics"))
@@ -49,7 +50,17 @@ def catalog(language: str = DEFAULT) -> tuple[Lesson, ...]:
     """The lessons in the course's order, equations rendered (about a second the first time; cached),
     in ``language`` (``lessons.editions``; pass it positionally: ``catalog("fr")``)."""
     return tuple(
-        Lesson(src.id, src.number, src.title, src.source, render(src), src.scene, src.exercises, src.controls)
+        Lesson(
+            src.id,
+            src.number,
+            src.title,
+            src.source,
+            render(src, language),
+            src.scene,
+            src.exercises,
+            src.controls,
+            language,
+        )
         for src in editions(language)
     )
 

@@ -209,11 +209,16 @@ def pseudo_edition(english: LessonSource) -> LessonSource:
     )
 
 
+def _in_language(lesson: LessonSource, language: str) -> LessonSource:
+    """The lesson with its exercises knowing their language (``Exercise.names_help`` is said in it)."""
+    return replace(lesson, exercises=tuple(replace(ex, language=language) for ex in lesson.exercises))
+
+
 @cache
 def editions(language: str) -> tuple[LessonSource, ...]:
     """Every lesson in ``language`` (a lesson without an edition stays English, and says so in the log)."""
     if language == PSEUDO:
-        return tuple(pseudo_edition(src) for src in lesson_sources())
+        return tuple(_in_language(pseudo_edition(src), PSEUDO) for src in lesson_sources())
     if language == DEFAULT or language not in LANGUAGES:
         return lesson_sources()
     out, missing = [], []
@@ -221,9 +226,9 @@ def editions(language: str) -> tuple[LessonSource, ...]:
         text = edition_text(language, english.file)
         if text is None:
             missing.append(english.file)
-            out.append(english)
+            out.append(_in_language(english, language))
         else:
-            out.append(parse_edition(english, text, f"{language}/{english.file}"))
+            out.append(_in_language(parse_edition(english, text, f"{language}/{english.file}"), language))
     if missing:
         log.warning("no %s edition of %s: shown in English", language, ", ".join(missing))
     return tuple(out)

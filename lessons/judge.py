@@ -45,8 +45,9 @@ from dynamics.model.symbols import Sym
 from . import sampling
 from .build import plain, pretty, readable, to_sympy
 from .content import Exercise, exercise, mistake_hints
+from .i18n import DEFAULT, ENGLISH, Translator
 from .mistakes import GENERIC, fill, variants
-from .names import STATE_NAMES, unicode_of
+from .names import STATE_NAMES, listed, unicode_of
 from .parse import InputError, Node, parse
 from .refs import answer_expr, relations
 from .result import Kind, Result
@@ -67,9 +68,11 @@ class Solution:
 @dataclass(frozen=True)
 class _Wrong:
     mistake: str
-    hint: str
+    hint: str  # in English; :func:`_hint` says it in the page's language
     values: np.ndarray
     size: float  # of its terms (``sampling.size``): the scale of its rounding
+    written: int = -1  # the index of a written-out wrong answer (``Exercise.wrong``); -1 for a rule's
+    detail: tuple[tuple[str, str], ...] = ()  # what a rule's hint names ({term}, {params})
 
 
 @dataclass(frozen=True)
@@ -95,13 +98,13 @@ def answer_key(exercise_id: str) -> AnswerKey:
     defaults = mistake_hints()
     candidates: list[_Wrong] = []
     skipped: list[str] = []
-    for w in ex.wrong:
+    for i, w in enumerate(ex.wrong):
         try:
             expr = to_sympy(parse(w.text, ex.accept))
         except InputError:
             skipped.append(f"wrong answer {w.text!r} does not parse")
             continue
-        candidates.append(_Wrong(w.name, w.hint, sampling.evaluate(expr), sampling.size(expr)))
+        candidates.append(_Wrong(w.name, w.hint, sampling.evaluate(expr), sampling.size(expr), written=i))
     listed = list(ex.mistakes)
     if not reference.is_Number:  # "the opposite sign" or "a term missing" make no sense for a count
         listed += [g for g in GENERIC if g not in ex.mistakes]
@@ -113,7 +116,7 @@ def answer_key(exercise_id: str) -> AnswerKey:
                 continue
             found = True
             hint = fill(ex.hint_for(name, defaults.get(name, "")), v.detail)
-            candidates.append(_Wrong(name, hint, w.values, w.size))
+            candidates.append(_Wrong(name, hint, w.values, w.size, detail=v.detail))
         if not found and name in ex.mistakes:
             skipped.append(name)
     kept: list[_Wrong] = []
@@ -178,9 +181,27 @@ def _confirm(student: Sym, reference: Sym) -> bool:
         return False
 
 
-def _names(states: Collection[str]) -> str:
-    items = [unicode_of(n) for n in sorted(states)]
-    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+def _names(states: Collection[str], tr: Translator) -> str:
+    return tr.text(listed([unicode_of(n) for n in sorted(states)]))
+
+
+def _hint(ex: Exercise, w: _Wrong, tr: Translator) -> str:
+    """A wrong answer's hint in the page's language: the exercise's own wording from the lesson's
+    edition (``lessons.editions``), else the catalogue's of ``content/mistakes.toml``."""
+    if tr.language == DEFAULT:
+        return w.hint
+    from .editions import exercise_in
+
+    try:
+        edition = exercise_in(ex.id, tr.language)
+    except Exception:  # a broken edition file (python -m lessons reports it): its texts in English
+        log.exception("the %s edition of %s", tr.language, ex.id)
+        edition = ex
+    if w.written >= 0:
+        return edition.wrong[w.written].hint
+    default = mistake_hints().get(w.mistake, "")
+    hint = edition.hint_for(w.mistake, tr._(default) if default else "")
+    return fill(hint, tuple((k, tr.text(v)) for k, v in w.detail))
 
 
 @cache
@@ -198,20 +219,24 @@ def prepared(exercise_id: str) -> AnswerKey:
     return key
 
 
-def judge(ex: Exercise, node: Node, t0: float, budget: float) -> Result:
+def judge(ex: Exercise, node: Node, t0: float, budget: float, tr: Translator = ENGLISH) -> Result:
     """The result for a parsed answer ``node`` to ``ex``; ``t0`` is when the check started (wall clock,
-    for ``Result.seconds``); ``budget`` is in CPU seconds of this thread, from after the loading."""
+    for ``Result.seconds``); ``budget`` is in CPU seconds of this thread, from after the loading;
+    ``tr``, the page's translator (its message in the page's language)."""
     try:
         key = prepared(ex.id)
     except Exception:  # a broken answer key (python -m lessons reports it): tell the student politely
         log.exception("answer key of %s", ex.id)
-        message = "This exercise cannot be checked at the moment; please tell your teacher."
+        message = tr._("This exercise cannot be checked at the moment; please tell your teacher.")
         return Result(ex.id, False, "refused", message, seconds=time.perf_counter() - t0)
-    return _judge(ex, node, key, t0, budget)
+    return _judge(ex, node, key, t0, budget, tr)
 
 
-def _judge(ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float) -> Result:
+def _judge(
+    ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float, tr: Translator = ENGLISH
+) -> Result:
     start = time.thread_time()  # the budget's clock: see the module's docstring
+    quantity = tr._(ex.quantity)  # as the lesson names it (a symbol, or words: "the rank of W_all")
 
     def done(kind: Kind, message: str, **more: str) -> Result:
         cpu = time.thread_time() - start
@@ -223,26 +248,30 @@ def _judge(ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float) -
         expr = to_sympy(node)
         shown = {"latex": latex(expr), "read_as": readable(expr)}
     except (ValueError, TypeError, ZeroDivisionError, RecursionError, OverflowError):
-        return done("refused", "This formula could not be read; write it more simply.")
+        return done("refused", tr._("This formula could not be read; write it more simply."))
     if time.thread_time() - start > budget:
-        return done("refused", "This formula took too long to read; write it more simply.")
+        return done("refused", tr._("This formula took too long to read; write it more simply."))
 
     try:
         values = sampling.evaluate(expr)
     except (sampling.Unsupported, ValueError, TypeError, OverflowError):
-        return done("refused", "This formula could not be evaluated; write it more simply.", **shown)
+        return done("refused", tr._("This formula could not be evaluated; write it more simply."), **shown)
     if np.all(np.isfinite(values[: sampling.MOVING])) and not np.all(np.isfinite(values)):
         return done(
             "wrong",
-            "Your formula cannot be evaluated when a joint is at rest (θ̇ = 0), where the torque is "
-            "defined all the same: eq. (24) writes sgn(θ̇), which is 0 there.",
+            tr._(
+                "Your formula cannot be evaluated when a joint is at rest (θ̇ = 0), where the torque is "
+                "defined all the same: eq. (24) writes sgn(θ̇), which is 0 there."
+            ),
             **shown,
         )
     if not np.all(np.isfinite(values)):
         return done(
             "wrong",
-            "Your formula cannot be evaluated for some positions or speeds of the arm "
-            "(a division by zero, or the square root of a negative number?).",
+            tr._(
+                "Your formula cannot be evaluated for some positions or speeds of the arm "
+                "(a division by zero, or the square root of a negative number?)."
+            ),
             **shown,
         )
 
@@ -258,41 +287,63 @@ def _judge(ex: Exercise, node: Node, key: AnswerKey, t0: float, budget: float) -
             how = "symbolic"
         sol = solution(ex.id)
         same = _expanded_size(expr) <= 300 and plain(expr) == sol.text
-        text = "Correct!" if same else "Correct: your form is equivalent to the note's,"
-        return done("correct", f"{text} {sol.pretty}.", how=how, **shown)
+        pretty_ = _solution_in(sol, quantity)
+        if same:
+            return done("correct", tr._("Correct! {solution}.", solution=pretty_), how=how, **shown)
+        message = tr._("Correct: your form is equivalent to the note's, {solution}.", solution=pretty_)
+        return done("correct", message, how=how, **shown)
 
     for w in key.wrong:
         if _same(values, size, w.values, w.size):
-            return done("mistake", w.hint, mistake=w.mistake, **shown)
+            return done("mistake", _hint(ex, w, tr), mistake=w.mistake, **shown)
 
     if count and expr.is_Number and not expr.is_Integer:
-        what = ex.quantity[:1].upper() + ex.quantity[1:]
-        return done("wrong", f"{what} is a count: type it as a whole number.", **shown)
+        said = tr._("{quantity} is a count: type it as a whole number.", quantity=quantity)
+        return done("wrong", said[:1].upper() + said[1:], **shown)
 
     moving = slice(0, sampling.MOVING)
     if _same(values[moving], size, key.values[moving], key.size):
         return done(
             "wrong",
-            "Your answer is right while the joints move, but not when one is at rest (θ̇ = 0): there "
-            "sgn(θ̇) = 0, and only the terms that do not follow the direction of motion remain.",
+            tr._(
+                "Your answer is right while the joints move, but not when one is at rest (θ̇ = 0): there "
+                "sgn(θ̇) = 0, and only the terms that do not follow the direction of motion remain."
+            ),
             **shown,
         )
 
-    near = None if key.reference.is_Number else _near_miss(values, size, key)
+    near = None if key.reference.is_Number else _near_miss(values, size, key, tr)
     if near is not None:
         mistake, message = near
         return done("mistake", message, mistake=mistake, **shown)
 
-    parts = [f"Not yet: this is not {ex.quantity}."]
+    parts = [tr._("Not yet: this is not {quantity}.", quantity=quantity)]
     if not key.reference.is_Number:
         mine = {n for n in key.depends | _state_names(expr) if sampling.depends_on(expr, n, values)}
         missing, extra = key.depends - mine, mine - key.depends
         if missing:
-            parts.append(f"{ex.quantity} depends on {_names(missing)}; your answer does not.")
+            said = tr._(
+                "{quantity} depends on {names}; your answer does not.",
+                quantity=quantity,
+                names=_names(missing, tr),
+            )
+            parts.append(said[:1].upper() + said[1:])
         if extra:
-            parts.append(f"Your answer depends on {_names(extra)}; {ex.quantity} does not.")
-    parts.append("Ask for a hint if you are stuck.")
+            parts.append(
+                tr._(
+                    "Your answer depends on {names}; {quantity} does not.",
+                    quantity=quantity,
+                    names=_names(extra, tr),
+                )
+            )
+    parts.append(tr._("Ask for a hint if you are stuck."))
     return done("wrong", " ".join(parts), **shown)
+
+
+def _solution_in(sol: Solution, quantity: str) -> str:
+    """The solution's readable line with the quantity named in the page's language."""
+    _, sep, rest = sol.pretty.partition(" = ")
+    return f"{quantity}{sep}{rest}" if sep else sol.pretty
 
 
 def _state_names(expr: Sym) -> set[str]:
@@ -305,29 +356,42 @@ def _state_names(expr: Sym) -> set[str]:
 NEAR = 0.05
 
 
-def _near_miss(values: np.ndarray, size: float, key: AnswerKey) -> tuple[str, str] | None:
+def _near_miss(
+    values: np.ndarray, size: float, key: AnswerKey, tr: Translator = ENGLISH
+) -> tuple[str, str] | None:
     """(mistake, message) when the answer is the reference plus a number, or a constant times it."""
     scale = max(size, key.size)
     offset = sampling.constant_offset(values, key.values, scale)
     if offset is not None:
         close = abs(offset) <= NEAR * float(np.max(np.abs(key.values)))
-        return "constant_offset", (
-            ("Close, but not equal: y" if close else "Y")
-            + f"our answer differs from the right one by a constant, {_nice(offset, sampling.RTOL * scale)}, "
-            "at every state. The terms with names are right: a number is added, missing or rounded."
-        )
+        c = _nice(offset, sampling.RTOL * scale)
+        if close:
+            message = tr._(
+                "Close, but not equal: your answer differs from the right one by a constant, {c}, at every "
+                "state. The terms with names are right: a number is added, missing or rounded.",
+                c=c,
+            )
+        else:
+            message = tr._(
+                "Your answer differs from the right one by a constant, {c}, at every state. The terms "
+                "with names are right: a number is added, missing or rounded.",
+                c=c,
+            )
+        return "constant_offset", message
     ratio = sampling.constant_ratio(values, key.values, size, key.size)
     if ratio is None:
         return None
     k = _nice(ratio, sampling.RTOL * abs(ratio))
     if abs(ratio - 1) <= NEAR:
-        return "rounded", (
-            f"Close, but not equal: your answer is {k} times the right one at every state. Every term is "
-            "there: is a number rounded? Type numbers exactly (1/3, not 0.33; pi, not 3.14)."
+        return "rounded", tr._(
+            "Close, but not equal: your answer is {k} times the right one at every state. Every term is "
+            "there: is a number rounded? Type numbers exactly (1/3, not 0.33; pi, not 3.14).",
+            k=k,
         )
-    return "factor", (
-        f"Your answer is {k} times the right one: every term is there, check the constant factors "
-        "(a ½, a 2, a sign)."
+    return "factor", tr._(
+        "Your answer is {k} times the right one: every term is there, check the constant factors "
+        "(a ½, a 2, a sign).",
+        k=k,
     )
 
 

@@ -22,9 +22,10 @@ from dynamics.model import symbols as s
 from dynamics.model.derivation import derive
 from dynamics.model.glossary import GLOSSARY
 from dynamics.model.symbols import Sym
+from dynamics.model.text import N_, Text
 
 from .build import pretty
-from .names import unicode_of
+from .names import listed, unicode_of
 
 Detail = dict[str, str]
 Rule = Callable[[Sym], list[tuple[Sym, Detail]]]
@@ -58,7 +59,7 @@ def _describe(term: Sym) -> Detail:
     )
     return {
         "term": pretty(term),
-        "params": " and ".join(unicode_of(p.name) for p in params) if params else "no parameter",
+        "params": listed([unicode_of(p.name) for p in params]) if params else Text(N_("no parameter")),
     }
 
 

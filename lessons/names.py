@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 from dynamics.model.glossary import GLOSSARY
 from dynamics.model.params import CHI_NAMES, FRICTION_NAMES
+from dynamics.model.text import N_, Text
 
 # The glossary's kinds whose names a student may type besides the joint variables.
 _TYPED_KINDS = ("constant", "parameter", "regrouped", "appendix", "newton_euler", "control")
@@ -173,3 +174,14 @@ def unicode_of(canonical: str) -> str:
 def typed_of(canonical: str) -> str:
     """What a student types for a canonical name (``'qd1'`` -> ``'thd1'``)."""
     return _TYPING[canonical][0] if canonical in _TYPING else canonical
+
+
+def listed(items: list[str]) -> str:
+    """Names as a list in a sentence, its last "and" in the page's language (``Translator.text``).
+
+    >>> listed(["θ1"]), str(listed(["θ1", "θ̇1", "l1"]))
+    ('θ1', 'θ1, θ̇1 and l1')
+    """
+    if len(items) == 1:
+        return items[0]
+    return Text(N_("{names} and {last}"), names=", ".join(items[:-1]), last=items[-1])

@@ -31,18 +31,27 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Literal, NamedTuple
 
+from dynamics.model.text import N_, Text
+
 from .names import ALIASES, CONSTANTS, FUNCTIONS, typed_of, unicode_of
 
 ErrorKind = Literal["syntax", "refused", "name"]
 
 
 class InputError(Exception):
-    """The text was not accepted; ``kind`` says why and ``message`` says it politely, for a student."""
+    """The text was not accepted; ``kind`` says why and ``message`` says it politely, for a student.
+
+    ``message`` is English (a ``dynamics.model.text.Text``: the checker shows it in the page's language
+    through ``lessons.i18n.Translator.text``)."""
 
     def __init__(self, kind: ErrorKind, message: str) -> None:
         super().__init__(message)
         self.kind: ErrorKind = kind
         self.message = message
+
+
+def _refusal(kind: ErrorKind, template: str, /, **fields: object) -> InputError:
+    return InputError(kind, Text(template, **fields))
 
 
 @dataclass(frozen=True)
@@ -111,7 +120,6 @@ _TOKEN = re.compile(
     r"|(?P<op>\*\*|[-+*/^()\[\]])"
 )
 _CLOSE = {"(": ")", "[": "]"}
-_HELP = "type a formula with numbers, names such as theta1 or thd1, + - * / ^ and parentheses"
 _CODE_CHARS = set("_'\"`.,:;=@!#$%&|\\~{}<>?")
 
 
@@ -135,14 +143,27 @@ def tokenize(text: str, limits: Limits = LIMITS) -> list[Token]:
         m = _TOKEN.match(text, pos)
         if m is None:
             ch = text[pos]
+            if ch == "," and text[pos - 1 : pos].isdigit() and text[pos + 1 : pos + 2].isdigit():
+                raise decimal_comma(text, pos)  # no function here takes two arguments: 1,5 is 1.5
             if ch in _CODE_CHARS or not ch.isprintable():
-                raise InputError(
+                raise _refusal(
                     "refused",
-                    f"{_describe_char(ch)} is not part of a formula here (position {pos + 1}): this box "
-                    f"takes only a formula; {_HELP}.",
+                    N_(
+                        "{char} is not part of a formula here (position {pos}): this box takes only a "
+                        "formula; type a formula with numbers, names such as theta1 or thd1, + - * / ^ "
+                        "and parentheses."
+                    ),
+                    char=_describe_char(ch),
+                    pos=pos + 1,
                 )
-            raise InputError(
-                "syntax", f"{_describe_char(ch)} is not understood (position {pos + 1}); {_HELP}."
+            raise _refusal(
+                "syntax",
+                N_(
+                    "{char} is not understood (position {pos}); type a formula with numbers, names such "
+                    "as theta1 or thd1, + - * / ^ and parentheses."
+                ),
+                char=_describe_char(ch),
+                pos=pos + 1,
             )
         kind = m.lastgroup or ""
         if kind != "ws":
@@ -152,16 +173,43 @@ def tokenize(text: str, limits: Limits = LIMITS) -> list[Token]:
     return tokens
 
 
+def decimal_comma(text: str, pos: int) -> InputError:
+    """A decimal comma (``1,5``, as French and German write it): the number with a point, not a guess.
+
+    >>> decimal_comma("0,25*m2", 1).message
+    'write decimals with a point: 0.25, not 0,25.'
+    """
+    start, end = pos, pos + 1
+    while start > 0 and text[start - 1].isdigit():
+        start -= 1
+    while end < len(text) and text[end].isdigit():
+        end += 1
+    comma = text[start:end][:20]
+    return _refusal(
+        "syntax",
+        N_("write decimals with a point: {point}, not {comma}."),
+        point=comma.replace(",", "."),
+        comma=comma,
+    )
+
+
 def _number(text: str, pos: int, limits: Limits) -> Fraction:
     mantissa, _, exponent = text.lower().partition("e")
     digits = sum(ch.isdigit() for ch in mantissa)
     if digits > limits.max_digits:
-        raise InputError("refused", f"the number at position {pos + 1} has too many digits (at most 15).")
+        raise _refusal(
+            "refused",
+            N_("the number at position {pos} has too many digits (at most {digits})."),
+            pos=pos + 1,
+            digits=limits.max_digits,
+        )
     if exponent and abs(int(exponent)) > 6:
-        raise InputError("refused", f"the number at position {pos + 1} is too large or too small.")
+        raise _refusal("refused", N_("the number at position {pos} is too large or too small."), pos=pos + 1)
     value = Fraction(text)  # a decimal string of bounded size: exact and cheap
     if abs(value) > limits.max_literal:
-        raise InputError("refused", f"the number at position {pos + 1} is too large (at most 10^6).")
+        raise _refusal(
+            "refused", N_("the number at position {pos} is too large (at most 10^6)."), pos=pos + 1
+        )
     return value
 
 
@@ -193,34 +241,32 @@ class _Parser:
     def node(self, op: str, args: tuple, growth: int) -> Node:
         self.nodes += 1
         if self.nodes > self.limits.max_nodes:
-            raise InputError("refused", "this formula is too long for this box; the answer is shorter.")
+            raise _refusal("refused", N_("this formula is too long for this box; the answer is shorter."))
         if growth > self.limits.max_growth:
-            raise InputError(
-                "refused", "the powers in this formula are too large; the answer needs only small powers."
+            raise _refusal(
+                "refused", N_("the powers in this formula are too large; the answer needs only small powers.")
             )
         return Node(op, args, growth)
 
     def enter(self) -> None:
         self.depth += 1
         if self.depth > self.limits.max_depth:
-            raise InputError("refused", "this formula is nested too deeply (too many parentheses).")
+            raise _refusal("refused", N_("this formula is nested too deeply (too many parentheses)."))
 
     def leave(self) -> None:
         self.depth -= 1
 
-    def where(self, tok: Token) -> str:
-        return "at the end" if tok.kind == "end" else f"at position {tok.pos + 1} ('{tok.text[:20]}')"
-
     # -- grammar ---------------------------------------------------------------------------------------
     def parse(self) -> Node:
         if self.peek().kind == "end":
-            raise InputError("syntax", "type a formula first.")
+            raise _refusal("syntax", N_("type a formula first."))
         tree = self.expr()
         tok = self.peek()
         if tok.kind != "end":
+            where = {"pos": tok.pos + 1, "token": tok.text[:20]}
             if tok.text in (")", "]"):
-                raise InputError("syntax", f"unbalanced '{tok.text}' {self.where(tok)}.")
-            raise InputError("syntax", f"an operator is missing {self.where(tok)}.")
+                raise _refusal("syntax", N_("unbalanced '{token}' at position {pos}."), **where)
+            raise _refusal("syntax", N_("an operator is missing at position {pos} ('{token}')."), **where)
         return tree
 
     def expr(self) -> Node:
@@ -265,16 +311,16 @@ class _Parser:
             exponent = self.exponent()
             base = self.node("pow", (base, exponent), max(1, base.growth * _ceil_abs(exponent)))
             if self.peek().text in ("^", "**") and self.peek().kind == "op":
-                raise InputError(
+                raise _refusal(
                     "refused",
-                    "a power of a power needs parentheses, (a^2)^3, and exponents must be small numbers.",
+                    N_("a power of a power needs parentheses, (a^2)^3, and exponents must be small numbers."),
                 )
         return base
 
     def exponent(self) -> Fraction:
         """A small constant exponent: 2, -1, (1/2), (-3/2). Never an expression."""
-        refuse = InputError(
-            "refused", "exponents must be small numbers, such as ^2, ^-1 or ^(1/2), at most 6 in size."
+        refuse = _refusal(
+            "refused", N_("exponents must be small numbers, such as ^2, ^-1 or ^(1/2), at most 6 in size.")
         )
         sign = 1
         while self.peek().kind == "op" and self.peek().text in ("-", "+"):
@@ -299,7 +345,7 @@ class _Parser:
                     raise refuse
                 d = _number(den.text, den.pos, self.limits)
                 if d == 0:
-                    raise InputError("syntax", "division by zero in an exponent.")
+                    raise _refusal("syntax", N_("division by zero in an exponent."))
                 value = value / d
             close = self.take()
             if close.text != _CLOSE[tok.text]:
@@ -321,13 +367,23 @@ class _Parser:
             self.leave()
             close = self.take()
             if close.text != _CLOSE[tok.text]:
-                raise InputError("syntax", f"'{tok.text}' at position {tok.pos + 1} is not closed.")
+                raise _refusal(
+                    "syntax",
+                    N_("'{token}' at position {pos} is not closed."),
+                    token=tok.text,
+                    pos=tok.pos + 1,
+                )
             return inner
         if tok.kind == "name":
             return self.name(tok)
         if tok.kind == "end":
-            raise InputError("syntax", "the formula ends too early: something is missing at the end.")
-        raise InputError("syntax", f"something is missing before '{tok.text}' at position {tok.pos + 1}.")
+            raise _refusal("syntax", N_("the formula ends too early: something is missing at the end."))
+        raise _refusal(
+            "syntax",
+            N_("something is missing before '{token}' at position {pos}."),
+            token=tok.text,
+            pos=tok.pos + 1,
+        )
 
     def name(self, tok: Token) -> Node:
         word = tok.text
@@ -343,12 +399,12 @@ class _Parser:
             else:
                 opening = self.take()
                 if opening.text not in _CLOSE:
-                    raise InputError("syntax", f"write {low}(...) with parentheses, e.g. {low}(theta1).")
+                    raise _refusal("syntax", N_("write {f}(...) with parentheses, e.g. {f}(theta1)."), f=low)
                 self.enter()
                 arg = self.expr()
                 self.leave()
                 if self.take().text != _CLOSE[opening.text]:
-                    raise InputError("syntax", f"the parenthesis after {low} is not closed.")
+                    raise _refusal("syntax", N_("the parenthesis after {f} is not closed."), f=low)
             node = self.node("call", (func, arg), 1)
             if power is not None:
                 node = self.node("pow", (node, power), _ceil_abs(power))
@@ -359,14 +415,34 @@ class _Parser:
             return self.node("sym", (self.extra[word],), 1)
         canonical = ALIASES.get(low)
         if canonical is None:
-            raise InputError(
-                "name", f"unknown name '{word[:20]}'{self.suggest(low)}; {self.accepted_text()}."
+            near = self.suggest(low)
+            if not near:
+                raise _refusal(
+                    "name", N_("unknown name '{word}'; {accepted}."), word=word[:20], accepted=self.accepted()
+                )
+            if len(near) == 1:
+                raise _refusal(
+                    "name",
+                    N_("unknown name '{word}' (did you mean {name}?); {accepted}."),
+                    word=word[:20],
+                    name=near[0],
+                    accepted=self.accepted(),
+                )
+            raise _refusal(
+                "name",
+                N_("unknown name '{word}' (did you mean {name} or {other}?); {accepted}."),
+                word=word[:20],
+                name=near[0],
+                other=near[1],
+                accepted=self.accepted(),
             )
         if self.accept is not None and canonical not in self.accept:
-            raise InputError(
+            raise _refusal(
                 "name",
-                f"'{word[:20]}' ({unicode_of(canonical)}) is not used in this exercise; "
-                f"{self.accepted_text()}.",
+                N_("'{word}' ({symbol}) is not used in this exercise; {accepted}."),
+                word=word[:20],
+                symbol=unicode_of(canonical),
+                accepted=self.accepted(),
             )
         return self.node("sym", (canonical,), 1)
 
@@ -380,15 +456,19 @@ class _Parser:
         arg = self.name(tok)
         if self.peek().kind == "op" and self.peek().text in ("^", "**"):
             word = unicode_of(arg.args[0]) if arg.op == "sym" else tok.text[:20]
-            raise InputError(
+            raise _refusal(
                 "syntax",
-                f"'{func} {word}^…' could be {func}({word})^… or {func}({word}^…): "
-                "write the parentheses where you mean them.",
+                N_(
+                    "'{f} {word}^…' could be {f}({word})^… or {f}({word}^…): "
+                    "write the parentheses where you mean them."
+                ),
+                f=func,
+                word=word,
             )
         return arg
 
-    def suggest(self, low: str) -> str:
-        """ " (did you mean thd1?)" for a near miss among the accepted names, else ""."""
+    def suggest(self, low: str) -> list[str]:
+        """The (at most two) accepted names a near miss may have meant: ``['thd1']``, else none."""
         pool = {alias: c for alias, c in ALIASES.items() if self.accept is None or c in self.accept}
         pool.update({f: f for f in FUNCTIONS})
         shown: list[str] = []
@@ -396,18 +476,19 @@ class _Parser:
             name = hit if hit in FUNCTIONS else typed_of(pool[hit])
             if name not in shown:
                 shown.append(name)
-        return f" (did you mean {' or '.join(sorted(shown[:2]))}?)" if shown else ""
+        return sorted(shown[:2])
 
-    def accepted_text(self) -> str:
+    def accepted(self) -> Text:
+        """The clause that says which names this box takes (a sentence's second half, after ';')."""
         if self.accept is None:
-            return "see the list of names"
+            return Text(N_("see the list of names"))
         if not self.accept:
-            return "this answer is a number"
+            return Text(N_("this answer is a number"))
         shown = []
         for c in self.accept:
             typed, uni = typed_of(c), unicode_of(c)
             shown.append(typed if typed == uni else f"{typed} ({uni})")
-        return "accepted here: " + ", ".join(shown)
+        return Text(N_("accepted here: {names}"), names=", ".join(shown))
 
 
 def _ceil_abs(value: Fraction) -> int:
@@ -446,14 +527,17 @@ def parse(
     lessons.parse.InputError: exponents must be small numbers, such as ^2, ^-1 or ^(1/2), at most 6 in size.
     """
     if not isinstance(text, str):
-        raise InputError("refused", "the answer must be text.")
+        raise _refusal("refused", N_("the answer must be text."))
     if len(text) > limits.max_length:
-        raise InputError(
-            "refused", f"this answer is too long ({len(text)} characters; at most {limits.max_length})."
+        raise _refusal(
+            "refused",
+            N_("this answer is too long ({length} characters; at most {limit})."),
+            length=len(text),
+            limit=limits.max_length,
         )
     text = normalise(text)
     if len(text) > 2 * limits.max_length:
-        raise InputError("refused", "this answer is too long.")
+        raise _refusal("refused", N_("this answer is too long."))
     tokens = tokenize(text, limits)
     return _Parser(tokens, accept, extra or {}, limits).parse()
 

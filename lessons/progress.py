@@ -13,8 +13,11 @@ from __future__ import annotations
 import threading
 from typing import Any, Literal
 
+from dynamics.model.text import N_, Text
+
 from .checker import check
 from .content import exercises, lesson_sources
+from .i18n import DEFAULT
 from .result import Result
 
 Status = Literal["new", "tried", "revealed", "solved"]
@@ -48,9 +51,9 @@ class Progress:
             if result.ok and result.exercise not in self._solved:
                 self._solved[result.exercise] = n
 
-    def check(self, exercise_id: str, text: object) -> Result:
-        """Check an answer (``lessons.check``), then record it."""
-        result = check(exercise_id, text)
+    def check(self, exercise_id: str, text: object, language: str = DEFAULT) -> Result:
+        """Check an answer (``lessons.check``, its message in ``language``), then record it."""
+        result = check(exercise_id, text, language=language)
         self.record(result)
         return result
 
@@ -137,7 +140,8 @@ class Progress:
         """Restore from ``to_dict`` data, which may come from a browser: untrusted, so checked.
 
         Whatever does not parse (unknown ids, counts that are not positive integers, tables of the
-        wrong type) is left out, and a line saying what is appended to ``dropped`` when it is given.
+        wrong type) is left out, and a line saying what is appended to ``dropped`` when it is given
+        (English; a ``dynamics.model.text.Text`` that a page shows with ``tr.text``).
 
         >>> dropped = []
         >>> Progress.from_dict({"solved": {"potential.zG2": 1, "no.such": 2}}, dropped).solved
@@ -150,7 +154,7 @@ class Progress:
         notes: list[str] = []
         if not isinstance(data, dict):
             if data is not None:
-                notes.append(f"not a progress record ({type(data).__name__})")
+                notes.append(Text(N_("not a progress record ({type})"), type=type(data).__name__))
             data = {}
 
         def counts(name: str) -> dict[str, int]:
@@ -158,7 +162,7 @@ class Progress:
             if table is None:
                 return {}
             if not isinstance(table, dict):
-                notes.append(f"{name}: not a table ({type(table).__name__})")
+                notes.append(Text(N_("{name}: not a table ({type})"), name=name, type=type(table).__name__))
                 return {}
             kept = {
                 k: v
@@ -179,15 +183,17 @@ class Progress:
             p._revealed = {r for r in revealed if isinstance(r, str) and r in known}
             _note(notes, "revealed", len(revealed) - len(p._revealed))
         elif revealed is not None:
-            notes.append(f"revealed: not a list ({type(revealed).__name__})")
+            notes.append(Text(N_("revealed: not a list ({type})"), type=type(revealed).__name__))
         unknown = sorted(str(k)[:40] for k in data if k not in ("attempts", "solved", "revealed"))
         if unknown:
-            notes.append(f"unknown field(s) ignored: {', '.join(unknown[:5])}")
+            notes.append(Text(N_("unknown field(s) ignored: {names}"), names=", ".join(unknown[:5])))
         if dropped is not None:
             dropped.extend(notes)
         return p
 
 
 def _note(notes: list[str], name: str, ignored: int) -> None:
-    if ignored > 0:
-        notes.append(f"{name}: {ignored} {'entry' if ignored == 1 else 'entries'} ignored")
+    if ignored == 1:
+        notes.append(Text(N_("{name}: {n} entry ignored"), name=name, n=ignored))
+    elif ignored > 1:
+        notes.append(Text(N_("{name}: {n} entries ignored"), name=name, n=ignored))

@@ -20,6 +20,10 @@ equation
 
 An exercise without a placeholder is asked after the whole lesson.
 
+``render(lesson, language)`` writes what it adds to the prose (tables' headers, the glossary's meanings,
+the note's remarks, equations' labels) in that language (``lessons.i18n``); the lesson's own texts come
+from its edition (``lessons.editions``), the equations and numbers are the same in every language.
+
 Everything else is Markdown text, kept as it is (the app's Markdown has no math: write θ1, θ̇1, n1² in
 Unicode in the prose, and put formulas in placeholders). References are those of ``lessons.refs``.
 """
@@ -41,6 +45,7 @@ from dynamics.model.printing import latex, note_latex
 from dynamics.model.symbols import Sym
 
 from .content import Block, ContentError, LessonSource
+from .i18n import DEFAULT, ENGLISH, N_, Translator, translator
 from .names import typed_of, unicode_of
 from .refs import ReferenceError_, resolve, route_steps
 from .wrap import matrix_rows, table, wrapped
@@ -123,22 +128,36 @@ def _default_lhs(kind: str, target: str) -> str | None:
     return LHS.get(target)
 
 
-def _label_of(ref: str) -> str:
+# The labels of the Newton–Euler route's steps that are words, not equation numbers.
+_STEP_LABELS = {
+    "NE": N_("NE"),
+    "NE, forward": N_("NE, forward"),
+    "NE, backward": N_("NE, backward"),
+}
+
+
+def _label_of(ref: str, tr: Translator = ENGLISH) -> str:
     kind, _, rest = ref.partition(":")
     target = re.split(r"\[", rest)[0]
     if kind in ("newton", "property"):
-        return route_steps(kind).step(target).eq
+        eq = route_steps(kind).step(target).eq
+        return tr._(_STEP_LABELS[eq]) if eq in _STEP_LABELS else eq
     if kind in ("energy", "power"):
-        return "energy model"
+        return tr._("energy model")
     if kind in ("derive", "appendix"):
         steps = derive() if kind == "derive" else appendix()
         return steps.step(target).eq
     if kind in ("regressor", "linear", "params"):
-        return f"eq. {MODELS[target].eq}"
+        return tr._("eq. {number}", number=MODELS[target].eq)
     return ""
 
 
-def eq_block(arg: str, where: str) -> Block:
+def _latex_text(text: str) -> str:
+    r"""A translated word for ``\text{…}`` in LaTeX: the characters LaTeX reads as commands escaped."""
+    return re.sub(r"([\\{}$&#^_%~])", r"\\\1", text)
+
+
+def eq_block(arg: str, where: str, tr: Translator = ENGLISH) -> Block:
     ref, _, lhs = (part.strip() for part in arg.partition("|"))
     try:
         value = resolve(ref)
@@ -149,7 +168,7 @@ def eq_block(arg: str, where: str) -> Block:
     if isinstance(value, sp.Tuple):  # the appendix's regrouped parameters: one line each
         lines = [rf"{_entry_latex(lhs)} & = & {_entry_latex(rhs)}" for lhs, rhs in (eq.args for eq in value)]
         body = r"\begin{array}{rcl} " + r" \\ ".join(lines) + r" \end{array}"
-        return Block("math", latex=body, label=_label_of(ref))
+        return Block("math", latex=body, label=_label_of(ref, tr))
     if not lhs:
         lhs = None if index else _default_lhs(kind, target)
         if lhs is None:
@@ -162,24 +181,30 @@ def eq_block(arg: str, where: str) -> Block:
         rows = [[_entry_latex(value[i, j]) for j in range(value.shape[1])] for i in range(value.shape[0])]
         long = matrix_rows(lhs, rows)
     if long is not None:
-        return Block("math", latex=long, label=_label_of(ref))
+        return Block("math", latex=long, label=_label_of(ref, tr))
     rhs = matrix_latex(value) if isinstance(value, sp.MatrixBase) else _entry_latex(value)
-    return Block("math", latex=f"{lhs} = {rhs}", label=_label_of(ref))
+    return Block("math", latex=f"{lhs} = {rhs}", label=_label_of(ref, tr))
 
 
-def model_block(model: str, where: str) -> Block:
+def model_block(model: str, where: str, tr: Translator = ENGLISH) -> Block:
     """Γ = W K as a table: one row per parameter of K, its column of W for Γ1 and Γ2."""
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}; models: {', '.join(MODELS)}")
     W = regressor(model)
+    within = _latex_text(tr.p_("the column of W for Γ1", "in"))
     rows = [
-        (GLOSSARY[name].latex, [(rf"\text{{in }} \Gamma_{{{i + 1}}}", _entry_latex(W[i, j])) for i in (0, 1)])
+        (
+            GLOSSARY[name].latex,
+            [(rf"\text{{{within} }} \Gamma_{{{i + 1}}}", _entry_latex(W[i, j])) for i in (0, 1)],
+        )
         for j, name in enumerate(parameter_names(model))
     ]
-    return Block("math", latex=table(r"K & & \text{column of } W", rows), label=f"eq. {MODELS[model].eq}")
+    head = rf"K & & \text{{{_latex_text(tr._('column of'))} }} W"
+    label = tr._("eq. {number}", number=MODELS[model].eq)
+    return Block("math", latex=table(head, rows), label=label)
 
 
-def energy_block(model: str, where: str) -> Block:
+def energy_block(model: str, where: str, tr: Translator = ENGLISH) -> Block:
     """E + U = h K and q̇ᵀF = π K as a table: one row per parameter of K, its entry of h and of π."""
     from dynamics.model.energy_form import energy_regressor, friction_power_regressor
     from dynamics.model.glossary import GLOSSARY
@@ -195,10 +220,11 @@ def energy_block(model: str, where: str) -> Block:
         )
         for j, name in enumerate(parameter_names(model))
     ]
-    return Block("math", latex=table(r"K & & \text{entry}", rows), label="energy model")
+    head = rf"K & & \text{{{_latex_text(tr.p_('a table of h and π', 'entry'))}}}"
+    return Block("math", latex=table(head, rows), label=tr._("energy model"))
 
 
-def cost_block(arg: str, where: str) -> Block:
+def cost_block(arg: str, where: str, tr: Translator = ENGLISH) -> Block:
     """Operations per Γ of both routes for planar arms of 1 to N joints"
     " (``dynamics.model.newton_euler.cost``)."""
     from dynamics.model.newton_euler.cost import lagrange_cost, newton_euler_cost
@@ -206,7 +232,7 @@ def cost_block(arg: str, where: str) -> Block:
     if not arg.isdigit() or not 1 <= int(arg) <= 5:
         raise ContentError(f"{where}: cost takes a number of joints from 1 to 5, got {arg!r}")
     lines = [
-        "| joints | Newton–Euler: ×, + | Lagrange closed form: ×, + |",
+        tr._("| joints | Newton–Euler: ×, + | Lagrange closed form: ×, + |"),
         "| --- | --- | --- |",
     ]
     for n in range(1, int(arg) + 1):
@@ -215,7 +241,7 @@ def cost_block(arg: str, where: str) -> Block:
     return Block("text", text="\n".join(lines))
 
 
-def note_blocks(eq: str, where: str) -> list[Block]:
+def note_blocks(eq: str, where: str, tr: Translator = ENGLISH) -> list[Block]:
     entries = by_equation().get(eq)
     if not entries:
         raise ContentError(
@@ -226,10 +252,11 @@ def note_blocks(eq: str, where: str) -> list[Block]:
     for e in entries:
         if not e.remark:
             continue
+        remark = tr.text(e.remark)
         printed_rhs, derived_rhs = latex(e.printed()), _entry_latex(e.derived())
         printed = wrapped(e.quantity, [printed_rhs]) or f"{e.quantity} = {printed_rhs}"
         derived = wrapped(e.quantity, [derived_rhs]) or f"{e.quantity} = {derived_rhs}"
-        same = [i for i, b in enumerate(out) if b.text == e.remark]
+        same = [i for i, b in enumerate(out) if b.text == remark]
         if same:  # one remark for several entries of the equation (H11 and H22 of (17)): one block
             b = out[same[0]]
             out[same[0]] = Block(
@@ -242,7 +269,7 @@ def note_blocks(eq: str, where: str) -> list[Block]:
             )
             continue
         out.append(
-            Block("remark", text=e.remark, latex=printed, label=e.eq, verdict=e.verdict, derived=derived)
+            Block("remark", text=remark, latex=printed, label=e.eq, verdict=e.verdict, derived=derived)
         )
     if not out:
         raise ContentError(f"{where}: the note's {eq} agrees with the derivation: there is no remark to show")
@@ -257,40 +284,45 @@ def _stack(a: str, b: str) -> str:
     return head + a + r" \\ " + b + tail
 
 
-def slip_block(section: str, where: str) -> Block:
+def slip_block(section: str, where: str, tr: Translator = ENGLISH) -> Block:
     for key, text in TEXT_SLIPS:
         if key == section:
-            return Block("remark", text=text, label=key, verdict="prose")
+            return Block("remark", text=tr.text(text), label=key, verdict="prose")
     raise ContentError(f"{where}: no prose slip {section!r}; known: {', '.join(k for k, _ in TEXT_SLIPS)}")
 
 
-def glossary_block(names: str, where: str) -> Block:
+def glossary_block(names: str, where: str, tr: Translator = ENGLISH) -> Block:
     defaults = {f.name: getattr(Params(), f.name) for f in fields(Params)}
-    lines = ["| type | in the note | meaning | unit | default |", "| --- | --- | --- | --- | --- |"]
+    lines = [tr._("| type | in the note | meaning | unit | default |"), "| --- | --- | --- | --- | --- |"]
     for name in names.split():
         if name not in GLOSSARY:
             raise ContentError(f"{where}: {name!r} is not in the glossary")
         entry = GLOSSARY[name]
         default = f"{defaults[name]:g}" if name in defaults else ""
-        lines.append(
-            f"| `{typed_of(name)}` | {unicode_of(name)} | {entry.meaning} | {entry.unit} | {default} |"
-        )
+        meaning = tr.text(entry.meaning)
+        lines.append(f"| `{typed_of(name)}` | {unicode_of(name)} | {meaning} | {entry.unit} | {default} |")
     return Block("text", text="\n".join(lines))
 
 
-def base_block(model: str, where: str) -> Block:
+def base_block(model: str, where: str, tr: Translator = ENGLISH) -> Block:
     if model not in MODELS:
         raise ContentError(f"{where}: no model {model!r}")
     b = base_parameters(Params(), model)
     lines = [
-        f"Rank test on the model *{MODELS[model].title}* ({len(b.names)} parameters, {b.samples} random "
-        f"states, default parameters): **rank {b.rank}**.",
+        tr._(
+            "Rank test on the model *{model}* ({parameters} parameters, {samples} random states, default "
+            "parameters): **rank {rank}**.",
+            model=tr._(MODELS[model].title),
+            parameters=len(b.names),
+            samples=b.samples,
+            rank=b.rank,
+        ),
         "",
         *(f"- `{line}`" for line in b.describe(Params())),
     ]
     dropped = [b.names[j] for j in b.dependent]
     if dropped:
-        lines += ["", f"Not identifiable on their own: {', '.join(dropped)}."]
+        lines += ["", tr._("Not identifiable on their own: {names}.", names=", ".join(dropped))]
     return Block("text", text="\n".join(lines))
 
 
@@ -308,8 +340,10 @@ def exercise_block(lesson: LessonSource, arg: str, placed: set[str], where: str)
     return Block("exercise", text=full, label=by_id[arg].prompt)
 
 
-def render(lesson: LessonSource) -> tuple[Block, ...]:
-    """The blocks of a lesson, its placeholders resolved (raises ContentError naming the line)."""
+def render(lesson: LessonSource, language: str = DEFAULT) -> tuple[Block, ...]:
+    """The blocks of a lesson, its placeholders resolved (raises ContentError naming the line), the
+    texts they add in ``language``."""
+    tr = translator(language)
     blocks: list[Block] = []
     text: list[str] = []
 
@@ -331,21 +365,21 @@ def render(lesson: LessonSource) -> tuple[Block, ...]:
         flush()
         kind, arg = m["kind"], m["arg"]
         if kind == "eq":
-            blocks.append(eq_block(arg, where))
+            blocks.append(eq_block(arg, where, tr))
         elif kind == "model":
-            blocks.append(model_block(arg, where))
+            blocks.append(model_block(arg, where, tr))
         elif kind == "note":
-            blocks.extend(note_blocks(arg, where))
+            blocks.extend(note_blocks(arg, where, tr))
         elif kind == "slip":
-            blocks.append(slip_block(arg, where))
+            blocks.append(slip_block(arg, where, tr))
         elif kind == "glossary":
-            blocks.append(glossary_block(arg, where))
+            blocks.append(glossary_block(arg, where, tr))
         elif kind == "base":
-            blocks.append(base_block(arg, where))
+            blocks.append(base_block(arg, where, tr))
         elif kind == "energy":
-            blocks.append(energy_block(arg, where))
+            blocks.append(energy_block(arg, where, tr))
         elif kind == "cost":
-            blocks.append(cost_block(arg, where))
+            blocks.append(cost_block(arg, where, tr))
         elif kind == "math":
             blocks.append(Block("math", latex=arg))
         elif kind == "exercise":
@@ -359,22 +393,32 @@ def render(lesson: LessonSource) -> tuple[Block, ...]:
     return tuple(blocks)
 
 
-def to_markdown(title: str, blocks: tuple[Block, ...]) -> str:
+def to_markdown(title: str, blocks: tuple[Block, ...], language: str = DEFAULT) -> str:
     """The lesson as one Markdown text with $$ math $$, for a notebook (Jupyter renders it)."""
+    tr = translator(language)
     out = [f"# {title}", ""]
     for b in blocks:
         if b.kind == "text":
             out += [b.text, ""]
         elif b.kind == "exercise":
-            out += [f"> **Exercise.** {b.label}", ""]
+            out += [tr._("> **Exercise.** {prompt}", prompt=b.label), ""]
         elif b.kind == "math":
             tag = rf" \qquad \text{{{b.label}}}" if b.label else ""
             out += ["$$", b.latex + tag, "$$", ""]
         else:
-            head = "Where the note differs" + (f", {b.label}" if b.label else "")
-            out += [f"> **{head}.** {b.text}", ">"]
+            if b.label:
+                head = tr._("> **Where the note differs, {where}.** {remark}", where=b.label, remark=b.text)
+            else:
+                head = tr._("> **Where the note differs.** {remark}", remark=b.text)
+            out += [head, ">"]
             if b.latex:
-                out += [f"> printed: $${b.latex}$$", ">", f"> derived: $${b.derived}$$", ""]
+                printed, derived = f"$${b.latex}$$", f"$${b.derived}$$"
+                out += [
+                    tr._("> printed: {formula}", formula=printed),
+                    ">",
+                    tr._("> derived: {formula}", formula=derived),
+                    "",
+                ]
             else:
                 out.append("")
     return "\n".join(out).rstrip() + "\n"

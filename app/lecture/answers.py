@@ -16,6 +16,7 @@ from typing import Any
 import viser
 
 import lessons
+from lessons.i18n import ENGLISH, Translator
 
 from ..panels.course.lessons import STORAGE_KEY, add_exercise, progress_from_text
 
@@ -31,10 +32,13 @@ class Answers:
         storage: viser.LocalStorageHandle | None,
         on_checked: Callable[[lessons.Result], None],
         order: float,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
         self.gui, self._storage, self._on_checked = gui, storage, on_checked
+        self.tr = tr
         self.progress = lessons.Progress()
-        self.course = lessons.catalog()
+        self.course = lessons.catalog(tr.language)  # its exercises checked in the page's language
         self.folder = gui.add_folder("Your answers", order=order, expand_by_default=True)
         self._handles: list[Any] = []
         self._lock = threading.Lock()  # one refill at a time

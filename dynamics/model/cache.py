@@ -3,9 +3,10 @@ course, the panels' MathML (seconds each, the same at every start until the code
 
 ``@stored(name, packages)`` wraps a function of hashable arguments: its value is read from a file
 ``<name>-<args>-<key>.pickle`` of the cache folder, where ``key`` hashes every source file (``*.py``,
-``*.md``, ``*.toml``) of the named packages, Python's and sympy's versions. A missing, stale or corrupt
-entry is recomputed and written atomically (a temporary file renamed over it), so a half-written file is
-never read; an unwritable folder only costs the recomputation. The value is also kept in memory.
+``*.md``, ``*.toml``, the catalogues' ``*.po``) of the named packages, Python's and sympy's versions. A
+missing, stale or corrupt entry is recomputed and written atomically (a temporary file renamed over it), so a
+half-written file is never read; an unwritable folder only costs the recomputation. The value is also kept in
+memory.
 
 The folder: ``$IDM2R_CACHE``, else ``$XDG_CACHE_HOME/idm2r``, else ``~/.cache/idm2r``; ``IDM2R_CACHE=off``
 keeps nothing on disk. It holds pickles written by this code for this user (a folder of their own, as
@@ -31,7 +32,7 @@ from typing import Any, Generic, ParamSpec, TypeVar
 log = logging.getLogger(__name__)
 P = ParamSpec("P")
 T = TypeVar("T")
-SUFFIXES = (".py", ".md", ".toml")
+SUFFIXES = (".py", ".md", ".toml", ".po")  # .po: a rendered lesson holds its catalogue's texts
 KEEP = 4  # entries kept per name and arguments (several checkouts of the project may share the folder)
 FORMAT = "idm2r-cache-1"
 

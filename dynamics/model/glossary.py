@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from ._kernels import REGROUPED_TEXT  # generated from dynamics.model.linear_form.REGROUPED
+from .text import N_, Text
 
 # state: the joint variables; constant: known, not identified; parameter: of the robot, to identify;
 # regrouped: combinations of parameters (§3, and the appendix's reinterpreted ones); appendix: of the
@@ -32,7 +33,10 @@ PARTS: tuple[str, ...] = ("inertial", "coriolis", "gravity", "friction")
 
 @dataclass(frozen=True)
 class Entry:
-    """One symbol: how code spells it, how the note writes it, what it means."""
+    """One symbol: how code spells it, how the note writes it, what it means.
+
+    ``meaning`` is English, marked for the catalogues (``dynamics.model.text``): a page shows it with
+    ``tr.text(entry.meaning)``."""
 
     name: str
     latex: str
@@ -48,32 +52,48 @@ def _e(name: str, latex: str, meaning: str, unit: str, note: str, kind: Kind) ->
 
 _ENTRIES = (
     # Joint state (the note's θi and their time derivatives).
-    _e("q1", r"\theta_{1}", "angle of joint 1, from the horizontal x0 axis", "rad", "Fig. 1, §2.2", "state"),
-    _e("q2", r"\theta_{2}", "angle of joint 2, link 2 relative to link 1", "rad", "Fig. 1, §2.2", "state"),
-    _e("qd1", r"\dot{\theta}_{1}", "speed of joint 1", "rad/s", "§2.3", "state"),
-    _e("qd2", r"\dot{\theta}_{2}", "speed of joint 2", "rad/s", "§2.3", "state"),
-    _e("qdd1", r"\ddot{\theta}_{1}", "acceleration of joint 1", "rad/s²", "§2.5", "state"),
-    _e("qdd2", r"\ddot{\theta}_{2}", "acceleration of joint 2", "rad/s²", "§2.5", "state"),
+    _e(
+        "q1",
+        r"\theta_{1}",
+        N_("angle of joint 1, from the horizontal x0 axis"),
+        "rad",
+        "Fig. 1, §2.2",
+        "state",
+    ),
+    _e(
+        "q2", r"\theta_{2}", N_("angle of joint 2, link 2 relative to link 1"), "rad", "Fig. 1, §2.2", "state"
+    ),
+    _e("qd1", r"\dot{\theta}_{1}", N_("speed of joint 1"), "rad/s", "§2.3", "state"),
+    _e("qd2", r"\dot{\theta}_{2}", N_("speed of joint 2"), "rad/s", "§2.3", "state"),
+    _e("qdd1", r"\ddot{\theta}_{1}", N_("acceleration of joint 1"), "rad/s²", "§2.5", "state"),
+    _e("qdd2", r"\ddot{\theta}_{2}", N_("acceleration of joint 2"), "rad/s²", "§2.5", "state"),
     _e(
         "Gamma1",
         r"\Gamma_{1}",
-        "torque of joint 1 (motor torque seen at the joint)",
+        N_("torque of joint 1 (motor torque seen at the joint)"),
         "N·m",
         "eq. (23)-(24)",
         "derived",
     ),
-    _e("Gamma2", r"\Gamma_{2}", "torque of joint 2", "N·m", "eq. (23)-(24)", "derived"),
+    _e("Gamma2", r"\Gamma_{2}", N_("torque of joint 2"), "N·m", "eq. (23)-(24)", "derived"),
     # Constants of the robot that are not identified.
-    _e("l1", r"l_{1}", "length of link 1 (O1 to O2)", "m", "Fig. 1; §3.1: known, not identified", "constant"),
-    _e("l2", r"l_{2}", "length of link 2 (O2 to the tip), for drawing only", "m", "Fig. 1", "constant"),
-    _e("g", r"g", "acceleration of gravity", "m/s²", "eq. (5)", "constant"),
-    _e("n1", r"n_{1}", "gear ratio of joint 1 (rotor speed / joint speed)", "1", "eq. (12)", "constant"),
-    _e("n2", r"n_{2}", "gear ratio of joint 2", "1", "eq. (14)", "constant"),
+    _e(
+        "l1",
+        r"l_{1}",
+        N_("length of link 1 (O1 to O2)"),
+        "m",
+        "Fig. 1; §3.1: known, not identified",
+        "constant",
+    ),
+    _e("l2", r"l_{2}", N_("length of link 2 (O2 to the tip), for drawing only"), "m", "Fig. 1", "constant"),
+    _e("g", r"g", N_("acceleration of gravity"), "m/s²", "eq. (5)", "constant"),
+    _e("n1", r"n_{1}", N_("gear ratio of joint 1 (rotor speed / joint speed)"), "1", "eq. (12)", "constant"),
+    _e("n2", r"n_{2}", N_("gear ratio of joint 2"), "1", "eq. (14)", "constant"),
     # Standard inertial parameters, in the order of the note's vector χ, eq. (3).
     _e(
         "zz1",
         r"\mathit{zz}_{1}",
-        "inertia of link 1 about joint axis z1 (at O1)",
+        N_("inertia of link 1 about joint axis z1 (at O1)"),
         "kg·m²",
         "eq. (3), (10)",
         "parameter",
@@ -81,16 +101,16 @@ _ENTRIES = (
     _e(
         "mx1",
         r"\mathit{mx}_{1}",
-        "first moment of link 1 along x1: m1·c1",
+        N_("first moment of link 1 along x1: m1·c1"),
         "kg·m",
         "eq. (3), (6)",
         "parameter",
     ),
-    _e("m1", r"m_{1}", "mass of link 1 (with the stator of motor 2)", "kg", "eq. (3), (5)", "parameter"),
+    _e("m1", r"m_{1}", N_("mass of link 1 (with the stator of motor 2)"), "kg", "eq. (3), (5)", "parameter"),
     _e(
         "Ia1",
         r"\mathit{Ia}_{1}",
-        "inertia of the rotor of motor 1 (with its gearbox)",
+        N_("inertia of the rotor of motor 1 (with its gearbox)"),
         "kg·m²",
         "eq. (3), (12)",
         "parameter",
@@ -98,7 +118,7 @@ _ENTRIES = (
     _e(
         "zz2",
         r"\mathit{zz}_{2}",
-        "inertia of link 2 about joint axis z2 (at O2)",
+        N_("inertia of link 2 about joint axis z2 (at O2)"),
         "kg·m²",
         "eq. (3), (13)",
         "parameter",
@@ -106,39 +126,46 @@ _ENTRIES = (
     _e(
         "mx2",
         r"\mathit{mx}_{2}",
-        "first moment of link 2 along x2: m2·c2",
+        N_("first moment of link 2 along x2: m2·c2"),
         "kg·m",
         "eq. (3), (6)",
         "parameter",
     ),
-    _e("m2", r"m_{2}", "mass of link 2", "kg", "eq. (3), (5)", "parameter"),
+    _e("m2", r"m_{2}", N_("mass of link 2"), "kg", "eq. (3), (5)", "parameter"),
     _e(
         "Ia2",
         r"\mathit{Ia}_{2}",
-        "inertia of the rotor of motor 2 (with its gearbox)",
+        N_("inertia of the rotor of motor 2 (with its gearbox)"),
         "kg·m²",
         "eq. (3), (14)",
         "parameter",
     ),
     # Friction parameters, eq. (24).
-    _e("Fs1", r"F_{s1}", "Coulomb friction of joint 1", "N·m", "eq. (24)", "parameter"),
+    _e("Fs1", r"F_{s1}", N_("Coulomb friction of joint 1"), "N·m", "eq. (24)", "parameter"),
     _e(
         "o1",
         r"o_{1}",
-        "offset of the Coulomb friction of joint 1 (asymmetry)",
+        N_("offset of the Coulomb friction of joint 1 (asymmetry)"),
         "N·m",
         "eq. (24), Fig. 3",
         "parameter",
     ),
-    _e("Fv1", r"F_{v1}", "viscous friction of joint 1", "N·m·s/rad", "eq. (24)", "parameter"),
-    _e("Fs2", r"F_{s2}", "Coulomb friction of joint 2", "N·m", "eq. (24)", "parameter"),
-    _e("o2", r"o_{2}", "offset of the Coulomb friction of joint 2", "N·m", "eq. (24), Fig. 3", "parameter"),
-    _e("Fv2", r"F_{v2}", "viscous friction of joint 2", "N·m·s/rad", "eq. (24)", "parameter"),
+    _e("Fv1", r"F_{v1}", N_("viscous friction of joint 1"), "N·m·s/rad", "eq. (24)", "parameter"),
+    _e("Fs2", r"F_{s2}", N_("Coulomb friction of joint 2"), "N·m", "eq. (24)", "parameter"),
+    _e(
+        "o2",
+        r"o_{2}",
+        N_("offset of the Coulomb friction of joint 2"),
+        "N·m",
+        "eq. (24), Fig. 3",
+        "parameter",
+    ),
+    _e("Fv2", r"F_{v2}", N_("viscous friction of joint 2"), "N·m·s/rad", "eq. (24)", "parameter"),
     # Regrouped (minimal) parameters, §3.
     _e(
         "Ja",
         r"J_{a}",
-        f"regrouped inertia of joint 1: {REGROUPED_TEXT['Ja']}",
+        Text(N_("regrouped inertia of joint 1: {formula}"), formula=REGROUPED_TEXT["Ja"]),
         "kg·m²",
         "eq. (28)",
         "regrouped",
@@ -146,19 +173,19 @@ _ENTRIES = (
     _e(
         "MXa",
         r"\mathit{MX}_{a}",
-        f"regrouped first moment of link 1: {REGROUPED_TEXT['MXa']}",
+        Text(N_("regrouped first moment of link 1: {formula}"), formula=REGROUPED_TEXT["MXa"]),
         "kg·m",
         "eq. (34)",
         "regrouped",
     ),
     # Where the centres of mass are, before the note writes mx_j = m_j c_j.
-    _e("c1", r"c_{1}", "distance O1G1 along x1 (mx1 = m1·c1)", "m", "§2.2, Fig. 2", "parameter"),
-    _e("c2", r"c_{2}", "distance O2G2 along x2 (mx2 = m2·c2)", "m", "§2.2, Fig. 2", "parameter"),
+    _e("c1", r"c_{1}", N_("distance O1G1 along x1 (mx1 = m1·c1)"), "m", "§2.2, Fig. 2", "parameter"),
+    _e("c2", r"c_{2}", N_("distance O2G2 along x2 (mx2 = m2·c2)"), "m", "§2.2, Fig. 2", "parameter"),
     # The appendix (§4): rotor 2 as a solid of its own, and the parameters the note's model then holds.
     _e(
         "mr2",
         r"m_{r2}",
-        "mass of the rotor of motor 2, a solid of its own on link 1",
+        N_("mass of the rotor of motor 2, a solid of its own on link 1"),
         "kg",
         "§4, eq. (42)",
         "appendix",
@@ -166,7 +193,7 @@ _ENTRIES = (
     _e(
         "r1",
         r"r_{1}",
-        "distance from O1 to the axis of rotor 2, along x1 (r1 = l1 on this arm)",
+        N_("distance from O1 to the axis of rotor 2, along x1 (r1 = l1 on this arm)"),
         "m",
         "§4, eq. (42)",
         "appendix",
@@ -174,7 +201,7 @@ _ENTRIES = (
     _e(
         "zz1p",
         r"\mathit{zz}'_{1}",
-        "zz1 as the note's model sees the four-solid arm (rotor 2 included)",
+        N_("zz1 as the note's model sees the four-solid arm (rotor 2 included)"),
         "kg·m²",
         "§4, eq. (45)",
         "regrouped",
@@ -182,7 +209,7 @@ _ENTRIES = (
     _e(
         "mx1p",
         r"\mathit{mx}'_{1}",
-        "mx1 as the note's model sees the four-solid arm (rotor 2's weight included)",
+        N_("mx1 as the note's model sees the four-solid arm (rotor 2's weight included)"),
         "kg·m",
         "§4 (missing from eq. (45))",
         "regrouped",
@@ -190,7 +217,7 @@ _ENTRIES = (
     _e(
         "zz2p",
         r"\mathit{zz}'_{2}",
-        "zz2 as the note's model sees the four-solid arm",
+        N_("zz2 as the note's model sees the four-solid arm"),
         "kg·m²",
         "§4, eq. (45)",
         "regrouped",
@@ -198,7 +225,7 @@ _ENTRIES = (
     _e(
         "Ia2p",
         r"\mathit{Ia}'_{2}",
-        "Ia2 as the note's model sees the four-solid arm",
+        N_("Ia2 as the note's model sees the four-solid arm"),
         "kg·m²",
         "§4, eq. (45)",
         "regrouped",
@@ -207,21 +234,28 @@ _ENTRIES = (
     _e(
         "U",
         r"U",
-        "potential energy of the arm (zero when fully extended horizontally)",
+        N_("potential energy of the arm (zero when fully extended horizontally)"),
         "J",
         "eq. (5)-(6)",
         "derived",
     ),
-    _e("E", r"E", "kinetic energy of the arm, rotors included", "J", "eq. (15)-(16)", "derived"),
-    _e("L", r"L", "Lagrangian L = E - U", "J", "eq. (18)", "derived"),
-    _e("H11", r"H_{11}", "inertia matrix entry (1,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
-    _e("H12", r"H_{12}", "inertia matrix entry (1,2) = (2,1), depends on θ2", "kg·m²", "eq. (17)", "derived"),
-    _e("H22", r"H_{22}", "inertia matrix entry (2,2), constant", "kg·m²", "eq. (17)", "derived"),
+    _e("E", r"E", N_("kinetic energy of the arm, rotors included"), "J", "eq. (15)-(16)", "derived"),
+    _e("L", r"L", N_("Lagrangian L = E - U"), "J", "eq. (18)", "derived"),
+    _e("H11", r"H_{11}", N_("inertia matrix entry (1,1), depends on θ2"), "kg·m²", "eq. (17)", "derived"),
+    _e(
+        "H12",
+        r"H_{12}",
+        N_("inertia matrix entry (1,2) = (2,1), depends on θ2"),
+        "kg·m²",
+        "eq. (17)",
+        "derived",
+    ),
+    _e("H22", r"H_{22}", N_("inertia matrix entry (2,2), constant"), "kg·m²", "eq. (17)", "derived"),
     # The Newton–Euler route (dynamics.model.newton_euler): the joint moments' components along the axes.
     _e(
         "n1z",
         r"n_{1z}",
-        "moment about z1 that the base exerts on link 1 at O1 (Newton–Euler)",
+        N_("moment about z1 that the base exerts on link 1 at O1 (Newton–Euler)"),
         "N·m",
         "Newton–Euler, backward recursion",
         "newton_euler",
@@ -229,27 +263,27 @@ _ENTRIES = (
     _e(
         "n2z",
         r"n_{2z}",
-        "moment about z2 that link 1 exerts on link 2 at O2 (Newton–Euler)",
+        N_("moment about z2 that link 1 exerts on link 2 at O2 (Newton–Euler)"),
         "N·m",
         "Newton–Euler, backward recursion",
         "newton_euler",
     ),
     # The control lab (dynamics.control): tracking errors, the commanded acceleration, gains.
     *(
-        _e(f"{name}{j}", latex.format(j=j), f"{meaning} of joint {j}", unit, "control lab", "control")
+        _e(f"{name}{j}", latex.format(j=j), Text(meaning, j=j), unit, "control lab", "control")
         for name, latex, meaning, unit in (
-            ("e", r"e_{{{j}}}", "tracking error θ_r - θ", "rad"),
-            ("ed", r"\dot{{e}}_{{{j}}}", "rate of the tracking error", "rad/s"),
-            ("edd", r"\ddot{{e}}_{{{j}}}", "acceleration of the tracking error", "rad/s²"),
-            ("qddr", r"\ddot{{\theta}}_{{r{j}}}", "reference acceleration", "rad/s²"),
-            ("v", r"v_{{{j}}}", "acceleration computed torque asks for", "rad/s²"),
-            ("Kp", r"K_{{p{j}}}", "proportional gain of computed torque", "1/s²"),
-            ("Kv", r"K_{{v{j}}}", "derivative gain of computed torque", "1/s"),
+            ("e", r"e_{{{j}}}", N_("tracking error θ_r - θ of joint {j}"), "rad"),
+            ("ed", r"\dot{{e}}_{{{j}}}", N_("rate of the tracking error of joint {j}"), "rad/s"),
+            ("edd", r"\ddot{{e}}_{{{j}}}", N_("acceleration of the tracking error of joint {j}"), "rad/s²"),
+            ("qddr", r"\ddot{{\theta}}_{{r{j}}}", N_("reference acceleration of joint {j}"), "rad/s²"),
+            ("v", r"v_{{{j}}}", N_("acceleration that computed torque asks of joint {j}"), "rad/s²"),
+            ("Kp", r"K_{{p{j}}}", N_("proportional gain of computed torque of joint {j}"), "1/s²"),
+            ("Kv", r"K_{{v{j}}}", N_("derivative gain of computed torque of joint {j}"), "1/s"),
         )
         for j in (1, 2)
     ),
-    _e("omega", r"\omega", "natural frequency of the tracking error", "rad/s", "control lab", "control"),
-    _e("zeta", r"\zeta", "damping ratio of the tracking error", "1", "control lab", "control"),
+    _e("omega", r"\omega", N_("natural frequency of the tracking error"), "rad/s", "control lab", "control"),
+    _e("zeta", r"\zeta", N_("damping ratio of the tracking error"), "1", "control lab", "control"),
 )
 
 GLOSSARY: dict[str, Entry] = {entry.name: entry for entry in _ENTRIES}

@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .params import FRICTION_NAMES, STANDARD_NAMES
+from .text import N_
 
 
 @dataclass(frozen=True)
@@ -25,24 +26,24 @@ class Model:
     rank: int  # the rank the note announces for the stacked W of eq. (29)
 
 
-MODELS: dict[str, Model] = {
+MODELS: dict[str, Model] = {  # titles marked for the catalogues (dynamics.model.text)
     m.name: m
     for m in (
         Model(
             "horizontal", ("Ja", "zz2", "mx2", "Ia2"), False, False, "(26)-(28)",
-            "horizontal plane, no friction", 4,
+            N_("horizontal plane, no friction"), 4,
         ),
         Model(
             "horizontal_friction", ("Ja", "zz2", "mx2", "Ia2", *FRICTION_NAMES), False, True, "(30)-(31)",
-            "horizontal plane with friction", 10,
+            N_("horizontal plane with friction"), 10,
         ),
         Model(
             "vertical_friction", ("Ja", "zz2", "mx2", "MXa", "Ia2", *FRICTION_NAMES), True, True, "(35)-(36)",
-            "vertical plane with friction", 11,
+            N_("vertical plane with friction"), 11,
         ),
         Model(
             "standard", STANDARD_NAMES, True, True, "(37)-(38)",
-            "vertical plane with friction, standard parameters (no regrouping)", 11,
+            N_("vertical plane with friction, standard parameters (no regrouping)"), 11,
         ),
     )
 }  # fmt: skip

@@ -11,6 +11,9 @@ verdict:
   ``printed`` is the form restored, and it agrees.
 - "slip": the note is wrong as printed; ``printed`` is the note's form, ``remark`` says what differs.
 
+The remarks and ``TEXT_SLIPS`` are English, marked for the catalogues (``dynamics.model.text``): the
+lessons' renderer shows them in the page's language.
+
 Where our copy cannot show what the note printed (a lost superscript, a bracket whose end the layout
 hides), the verdict is "extraction" and the reading restored is the one the units allow: a printed form
 is a physical formula, every term of it in the same unit (``tests/test_note_forms.py`` checks that).
@@ -30,6 +33,7 @@ from . import symbols as s
 from .derivation import appendix, derive
 from .linear_form import regressor
 from .symbols import Sym
+from .text import N_, Text
 
 Verdict = Literal["agrees", "extraction", "slip"]
 
@@ -91,9 +95,9 @@ def _a(key: str, *index: int) -> Callable[[], Sym]:
     return lambda: appendix()[key][index]
 
 
-_SQUARES = "Our copy's text extraction loses superscripts ('n21' is n1²); restored, it agrees."
+_SQUARES = N_("Our copy's text extraction loses superscripts ('n21' is n1²); restored, it agrees.")
 # The gravity term of the columns of mx2, (36) and (38): printed in one layout, one verdict.
-_BRACKET = (
+_BRACKET = N_(
     "Our copy's text extraction cannot show where the bracket after l1 closes. Closed after "
     "g cos(θ1+θ2), the entry would hold l1 g cos(θ1+θ2), in m²/s², where every other term (l1 θ̈1, "
     "l1 θ̇1²) is in m/s²: not a formula. The units leave one reading, the bracket closed before "
@@ -122,7 +126,7 @@ PRINTED: tuple[Printed, ...] = (
         "(14)",
         "E_{2}",
         "agrees",
-        "The note calls this E_c2 in (14) and E2 in (13); it is link 2 with its rotor.",
+        N_("The note calls this E_c2 in (14) and E2 in (13); it is link 2 with its rotor."),
         lambda: (
             s.zz2 * (qd1 + qd2) ** 2 / 2
             + l1 * cos(q2) * s.mx2 * qd1 * (qd1 + qd2)
@@ -192,8 +196,11 @@ PRINTED: tuple[Printed, ...] = (
         "(26)",
         r"W_{24}",
         "extraction",
-        "Our copy reads 'n2 θ̈2' for the column of Ia2: the square is lost. It is n2² θ̈2, since the rotor's "
-        "inertia is seen through the square of the gear ratio, eq. (14).",
+        N_(
+            "Our copy reads 'n2 θ̈2' for the column of Ia2: the square is lost. It is n2² θ̈2, since the "
+            "rotor's "
+            "inertia is seen through the square of the gear ratio, eq. (14)."
+        ),
         lambda: n2**2 * qdd2,
         _W("horizontal", 1, 3),
     ),
@@ -217,9 +224,11 @@ PRINTED: tuple[Printed, ...] = (
         "(37)",
         r"W_{14}",
         "slip",
-        "The column of Ia1 reads n1² θ̇1 (a speed) in our copy, though the dots of θ̈ survive everywhere "
-        "else in the same matrix. Ia1 is an inertia: it multiplies an acceleration, n1² θ̈1, like zz1's "
-        "θ̈1 beside it.",
+        N_(
+            "The column of Ia1 reads n1² θ̇1 (a speed) in our copy, though the dots of θ̈ survive everywhere "
+            "else in the same matrix. Ia1 is an inertia: it multiplies an acceleration, n1² θ̈1, like zz1's "
+            "θ̈1 beside it."
+        ),
         lambda: n1**2 * qd1,
         _W("standard", 0, 3),
     ),
@@ -227,8 +236,13 @@ PRINTED: tuple[Printed, ...] = (
         "(38)",
         r"w_{16}",
         "extraction",
-        _BRACKET
-        + " Our copy also reads '−2 sin(θ2) θ̇1 2' at the end of the bracket: it is −2 sin(θ2) θ̇1 θ̇2.",
+        Text(
+            N_(
+                "{bracket} Our copy also reads '−2 sin(θ2) θ̇1 2' at the end of the bracket: it is −2 "
+                "sin(θ2) θ̇1 θ̇2."
+            ),
+            bracket=Text(_BRACKET),
+        ),
         lambda: _w13 + g * _c12,
         _W("standard", 0, 5),
     ),
@@ -245,8 +259,11 @@ PRINTED: tuple[Printed, ...] = (
         "(43)",
         r"H'_{12}",
         "slip",
-        "Rotor 2 turns at θ̇1 + n2 θ̇2, so ½ Ia2 (θ̇1 + n2 θ̇2)² holds n2 Ia2 θ̇1 θ̇2: H'12 gains n2 Ia2, "
-        "not Ia2. (Eq. (42) also calls this rotor's energy Er1 and its mass mr1: it is rotor 2's.)",
+        N_(
+            "Rotor 2 turns at θ̇1 + n2 θ̇2, so ½ Ia2 (θ̇1 + n2 θ̇2)² holds n2 Ia2 θ̇1 θ̇2: H'12 gains n2 "
+            "Ia2, "
+            "not Ia2. (Eq. (42) also calls this rotor's energy Er1 and its mass mr1: it is rotor 2's.)"
+        ),
         lambda: s.zz2 + s.Ia2 + l1 * s.mx2 * cos(q2),
         _a("H_prime", 0, 1),
     ),
@@ -254,11 +271,14 @@ PRINTED: tuple[Printed, ...] = (
         "(45)",
         r"\mathit{Ia}'_{2}",
         "slip",
-        "With the correct H'12, zz2' = zz2 + n2 Ia2 and n2² Ia2' = (n2² − n2) Ia2, so Ia2' = (1 − 1/n2) Ia2; "
-        "and for H'11 to keep the form of (17) it must hold zz2' as H'12 does, so "
-        "zz1' = zz1 + mr2 r1² + (1 − n2) Ia2. The note's (44) keeps zz2 in H'11 and its (45) reads "
-        "Ia2' = (n2 − 1) Ia2 in our copy (or (n2² − 1) Ia2 if a square was lost), which fits neither. "
-        "Its conclusion stands: the form of eqs. (16)-(17) is right, with reinterpreted parameters.",
+        N_(
+            "With the correct H'12, zz2' = zz2 + n2 Ia2 and n2² Ia2' = (n2² − n2) Ia2, so Ia2' = (1 − "
+            "1/n2) Ia2; "
+            "and for H'11 to keep the form of (17) it must hold zz2' as H'12 does, so "
+            "zz1' = zz1 + mr2 r1² + (1 − n2) Ia2. The note's (44) keeps zz2 in H'11 and its (45) reads "
+            "Ia2' = (n2 − 1) Ia2 in our copy (or (n2² − 1) Ia2 if a square was lost), which fits neither. "
+            "Its conclusion stands: the form of eqs. (16)-(17) is right, with reinterpreted parameters."
+        ),
         lambda: (n2 - 1) * s.Ia2,
         lambda: _regrouped(s.Ia2p),
     ),
@@ -274,26 +294,35 @@ def _regrouped(primed: sp.Symbol) -> sp.Expr:
 TEXT_SLIPS: tuple[tuple[str, str], ...] = (
     (
         "§2.7",
-        "the text refers to 'figure 2.7', case (a) and case (b), after the number of its section: the "
-        "figure of symmetrical and non-symmetrical Coulomb friction is the note's Figure 3.",
+        N_(
+            "the text refers to 'figure 2.7', case (a) and case (b), after the number of its section: the "
+            "figure of symmetrical and non-symmetrical Coulomb friction is the note's Figure 3."
+        ),
     ),
     (
         "(36), (38)",
-        "the columns of mx2 are labelled w'13(θ2), w'23(θ2) in (36) and w16(θ2), w26(θ2) in (38), but their "
-        "gravity term g cos(θ1+θ2) makes them functions of θ1 too.",
+        N_(
+            "the columns of mx2 are labelled w'13(θ2), w'23(θ2) in (36) and w16(θ2), w26(θ2) in (38), but "
+            "their "
+            "gravity term g cos(θ1+θ2) makes them functions of θ1 too."
+        ),
     ),
-    ("§3.2", "'our four Ki parameters (in this case Ja . . . Jb)': the four are Ja, zz2, mx2 and Ia2."),
+    ("§3.2", N_("'our four Ki parameters (in this case Ja . . . Jb)': the four are Ja, zz2, mx2 and Ia2.")),
     (
         "§4, eq. (42)",
-        "the energy of rotor 2 is labelled Er1 and its mass mr1; they are rotor 2's (Er2, mr2).",
+        N_("the energy of rotor 2 is labelled Er1 and its mass mr1; they are rotor 2's (Er2, mr2)."),
     ),
     (
         "§4, eq. (45)",
-        "the appendix rewrites the kinetic energy only (eq. (39)): rotor 2's mass, taken out of link 1, "
-        "enters E as ½ mr2 r1² θ̇1² but its weight is left out of U. Its centre is at height r1 sin θ1, so "
-        "in the vertical plane U gains g mr2 r1 sin θ1 and Γ1 gains g mr2 r1 cos θ1: the note's IDM needs "
-        "a fourth reinterpreted parameter, mx1' = mx1 + mr2 r1, beside zz1', zz2' and Ia2'. Without it, "
-        "the note's IDM misses g mr2 r1 cos θ1 at joint 1.",
+        N_(
+            "the appendix rewrites the kinetic energy only (eq. (39)): rotor 2's mass, taken out of link 1, "
+            "enters E as ½ mr2 r1² θ̇1² but its weight is left out of U. Its centre is at height r1 sin "
+            "θ1, so "
+            "in the vertical plane U gains g mr2 r1 sin θ1 and Γ1 gains g mr2 r1 cos θ1: the note's IDM "
+            "needs "
+            "a fourth reinterpreted parameter, mx1' = mx1 + mr2 r1, beside zz1', zz2' and Ia2'. Without it, "
+            "the note's IDM misses g mr2 r1 cos θ1 at joint 1."
+        ),
     ),
 )
 

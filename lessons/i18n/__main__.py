@@ -15,7 +15,9 @@ from .catalogues import DOMAINS, ROOT, domain, problems, read, template, update
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m lessons.i18n", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m lessons.i18n", description=(__doc__ or "").splitlines()[0]
+    )
     parser.add_argument("command", choices=("update", "check", "stats"))
     parser.add_argument("--domain", action="append", help="only this domain (repeatable)")
     args = parser.parse_args(argv)

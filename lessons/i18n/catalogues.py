@@ -68,6 +68,8 @@ DOMAINS: tuple[Domain, ...] = (
             Source("dynamics/model/**/*.py"),
             Source("dynamics/newton_euler/**/*.py"),
             Source("lessons/content/mistakes.toml", TOML, "hint,message,label"),
+            # how the checker's messages name each exercise's answer ("the rank of W_all", "Γ1")
+            Source("lessons/content/[0-9]*.md", FRONT_MATTER, "quantity"),
         ),
     ),
     Domain(
@@ -195,11 +197,12 @@ def problems(d: Domain, language: str) -> list[str]:
         if entry is None:
             out.append(f"{where}: no entry for {ident!r} (python -m lessons.i18n update)")
             continue
-        strings = list(entry.string) if isinstance(entry.string, (tuple, list)) else [entry.string]
+        raw = list(entry.string) if isinstance(entry.string, (tuple, list)) else [entry.string]
+        strings = [str(x) if x else "" for x in raw]
         if entry.fuzzy or not all(strings):
             out.append(f"{where}: {'fuzzy' if entry.fuzzy else 'no translation'} for {ident!r}")
             continue
-        ids = list(message.id) if isinstance(message.id, (tuple, list)) else [message.id]
+        ids = [str(x) for x in (message.id if isinstance(message.id, (tuple, list)) else [message.id])]
         for s in strings:
             if placeholders(s) != placeholders(ids[-1]) and placeholders(s) != placeholders(ids[0]):
                 out.append(

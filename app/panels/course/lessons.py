@@ -97,7 +97,7 @@ def add_exercise(
     def on_click(_: viser.GuiEvent) -> None:
         result = None
         if buttons.value == "Check":
-            result = progress().check(ex.id, box.value)
+            result = progress().check(ex.id, box.value, ex.language)  # the page's: ex is from its catalog
             out.content = result_html(result)
         elif buttons.value == "Hint":
             out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
