@@ -35,8 +35,8 @@ PARTS: tuple[str, ...] = ("inertial", "coriolis", "gravity", "friction")
 class Entry:
     """One symbol: how code spells it, how the note writes it, what it means.
 
-    ``meaning`` is English, marked for the catalogues (``dynamics.model.text``): a page shows it with
-    ``tr.text(entry.meaning)``."""
+    ``meaning`` and ``note`` are English, marked for the catalogues (``dynamics.model.text``): a page
+    shows them with ``tr.text(entry.meaning)``, ``tr.text(entry.note)``."""
 
     name: str
     latex: str
@@ -57,45 +57,64 @@ _ENTRIES = (
         r"\theta_{1}",
         N_("angle of joint 1, from the horizontal x0 axis"),
         "rad",
-        "Fig. 1, §2.2",
+        N_("Fig. 1, §2.2"),
         "state",
     ),
     _e(
-        "q2", r"\theta_{2}", N_("angle of joint 2, link 2 relative to link 1"), "rad", "Fig. 1, §2.2", "state"
+        "q2",
+        r"\theta_{2}",
+        N_("angle of joint 2, link 2 relative to link 1"),
+        "rad",
+        N_("Fig. 1, §2.2"),
+        "state",
     ),
-    _e("qd1", r"\dot{\theta}_{1}", N_("speed of joint 1"), "rad/s", "§2.3", "state"),
-    _e("qd2", r"\dot{\theta}_{2}", N_("speed of joint 2"), "rad/s", "§2.3", "state"),
-    _e("qdd1", r"\ddot{\theta}_{1}", N_("acceleration of joint 1"), "rad/s²", "§2.5", "state"),
-    _e("qdd2", r"\ddot{\theta}_{2}", N_("acceleration of joint 2"), "rad/s²", "§2.5", "state"),
+    _e("qd1", r"\dot{\theta}_{1}", N_("speed of joint 1"), "rad/s", N_("§2.3"), "state"),
+    _e("qd2", r"\dot{\theta}_{2}", N_("speed of joint 2"), "rad/s", N_("§2.3"), "state"),
+    _e("qdd1", r"\ddot{\theta}_{1}", N_("acceleration of joint 1"), "rad/s²", N_("§2.5"), "state"),
+    _e("qdd2", r"\ddot{\theta}_{2}", N_("acceleration of joint 2"), "rad/s²", N_("§2.5"), "state"),
     _e(
         "Gamma1",
         r"\Gamma_{1}",
         N_("torque of joint 1 (motor torque seen at the joint)"),
         "N·m",
-        "eq. (23)-(24)",
+        N_("eq. (23)-(24)"),
         "derived",
     ),
-    _e("Gamma2", r"\Gamma_{2}", N_("torque of joint 2"), "N·m", "eq. (23)-(24)", "derived"),
+    _e("Gamma2", r"\Gamma_{2}", N_("torque of joint 2"), "N·m", N_("eq. (23)-(24)"), "derived"),
     # Constants of the robot that are not identified.
     _e(
         "l1",
         r"l_{1}",
         N_("length of link 1 (O1 to O2)"),
         "m",
-        "Fig. 1; §3.1: known, not identified",
+        N_("Fig. 1; §3.1: known, not identified"),
         "constant",
     ),
-    _e("l2", r"l_{2}", N_("length of link 2 (O2 to the tip), for drawing only"), "m", "Fig. 1", "constant"),
-    _e("g", r"g", N_("acceleration of gravity"), "m/s²", "eq. (5)", "constant"),
-    _e("n1", r"n_{1}", N_("gear ratio of joint 1 (rotor speed / joint speed)"), "1", "eq. (12)", "constant"),
-    _e("n2", r"n_{2}", N_("gear ratio of joint 2"), "1", "eq. (14)", "constant"),
+    _e(
+        "l2",
+        r"l_{2}",
+        N_("length of link 2 (O2 to the tip), for drawing only"),
+        "m",
+        N_("Fig. 1"),
+        "constant",
+    ),
+    _e("g", r"g", N_("acceleration of gravity"), "m/s²", N_("eq. (5)"), "constant"),
+    _e(
+        "n1",
+        r"n_{1}",
+        N_("gear ratio of joint 1 (rotor speed / joint speed)"),
+        "1",
+        N_("eq. (12)"),
+        "constant",
+    ),
+    _e("n2", r"n_{2}", N_("gear ratio of joint 2"), "1", N_("eq. (14)"), "constant"),
     # Standard inertial parameters, in the order of the note's vector χ, eq. (3).
     _e(
         "zz1",
         r"\mathit{zz}_{1}",
         N_("inertia of link 1 about joint axis z1 (at O1)"),
         "kg·m²",
-        "eq. (3), (10)",
+        N_("eq. (3), (10)"),
         "parameter",
     ),
     _e(
@@ -103,16 +122,23 @@ _ENTRIES = (
         r"\mathit{mx}_{1}",
         N_("first moment of link 1 along x1: m1·c1"),
         "kg·m",
-        "eq. (3), (6)",
+        N_("eq. (3), (6)"),
         "parameter",
     ),
-    _e("m1", r"m_{1}", N_("mass of link 1 (with the stator of motor 2)"), "kg", "eq. (3), (5)", "parameter"),
+    _e(
+        "m1",
+        r"m_{1}",
+        N_("mass of link 1 (with the stator of motor 2)"),
+        "kg",
+        N_("eq. (3), (5)"),
+        "parameter",
+    ),
     _e(
         "Ia1",
         r"\mathit{Ia}_{1}",
         N_("inertia of the rotor of motor 1 (with its gearbox)"),
         "kg·m²",
-        "eq. (3), (12)",
+        N_("eq. (3), (12)"),
         "parameter",
     ),
     _e(
@@ -120,7 +146,7 @@ _ENTRIES = (
         r"\mathit{zz}_{2}",
         N_("inertia of link 2 about joint axis z2 (at O2)"),
         "kg·m²",
-        "eq. (3), (13)",
+        N_("eq. (3), (13)"),
         "parameter",
     ),
     _e(
@@ -128,46 +154,46 @@ _ENTRIES = (
         r"\mathit{mx}_{2}",
         N_("first moment of link 2 along x2: m2·c2"),
         "kg·m",
-        "eq. (3), (6)",
+        N_("eq. (3), (6)"),
         "parameter",
     ),
-    _e("m2", r"m_{2}", N_("mass of link 2"), "kg", "eq. (3), (5)", "parameter"),
+    _e("m2", r"m_{2}", N_("mass of link 2"), "kg", N_("eq. (3), (5)"), "parameter"),
     _e(
         "Ia2",
         r"\mathit{Ia}_{2}",
         N_("inertia of the rotor of motor 2 (with its gearbox)"),
         "kg·m²",
-        "eq. (3), (14)",
+        N_("eq. (3), (14)"),
         "parameter",
     ),
     # Friction parameters, eq. (24).
-    _e("Fs1", r"F_{s1}", N_("Coulomb friction of joint 1"), "N·m", "eq. (24)", "parameter"),
+    _e("Fs1", r"F_{s1}", N_("Coulomb friction of joint 1"), "N·m", N_("eq. (24)"), "parameter"),
     _e(
         "o1",
         r"o_{1}",
         N_("offset of the Coulomb friction of joint 1 (asymmetry)"),
         "N·m",
-        "eq. (24), Fig. 3",
+        N_("eq. (24), Fig. 3"),
         "parameter",
     ),
-    _e("Fv1", r"F_{v1}", N_("viscous friction of joint 1"), "N·m·s/rad", "eq. (24)", "parameter"),
-    _e("Fs2", r"F_{s2}", N_("Coulomb friction of joint 2"), "N·m", "eq. (24)", "parameter"),
+    _e("Fv1", r"F_{v1}", N_("viscous friction of joint 1"), "N·m·s/rad", N_("eq. (24)"), "parameter"),
+    _e("Fs2", r"F_{s2}", N_("Coulomb friction of joint 2"), "N·m", N_("eq. (24)"), "parameter"),
     _e(
         "o2",
         r"o_{2}",
         N_("offset of the Coulomb friction of joint 2"),
         "N·m",
-        "eq. (24), Fig. 3",
+        N_("eq. (24), Fig. 3"),
         "parameter",
     ),
-    _e("Fv2", r"F_{v2}", N_("viscous friction of joint 2"), "N·m·s/rad", "eq. (24)", "parameter"),
+    _e("Fv2", r"F_{v2}", N_("viscous friction of joint 2"), "N·m·s/rad", N_("eq. (24)"), "parameter"),
     # Regrouped (minimal) parameters, §3.
     _e(
         "Ja",
         r"J_{a}",
         Text(N_("regrouped inertia of joint 1: {formula}"), formula=REGROUPED_TEXT["Ja"]),
         "kg·m²",
-        "eq. (28)",
+        N_("eq. (28)"),
         "regrouped",
     ),
     _e(
@@ -175,19 +201,19 @@ _ENTRIES = (
         r"\mathit{MX}_{a}",
         Text(N_("regrouped first moment of link 1: {formula}"), formula=REGROUPED_TEXT["MXa"]),
         "kg·m",
-        "eq. (34)",
+        N_("eq. (34)"),
         "regrouped",
     ),
     # Where the centres of mass are, before the note writes mx_j = m_j c_j.
-    _e("c1", r"c_{1}", N_("distance O1G1 along x1 (mx1 = m1·c1)"), "m", "§2.2, Fig. 2", "parameter"),
-    _e("c2", r"c_{2}", N_("distance O2G2 along x2 (mx2 = m2·c2)"), "m", "§2.2, Fig. 2", "parameter"),
+    _e("c1", r"c_{1}", N_("distance O1G1 along x1 (mx1 = m1·c1)"), "m", N_("§2.2, Fig. 2"), "parameter"),
+    _e("c2", r"c_{2}", N_("distance O2G2 along x2 (mx2 = m2·c2)"), "m", N_("§2.2, Fig. 2"), "parameter"),
     # The appendix (§4): rotor 2 as a solid of its own, and the parameters the note's model then holds.
     _e(
         "mr2",
         r"m_{r2}",
         N_("mass of the rotor of motor 2, a solid of its own on link 1"),
         "kg",
-        "§4, eq. (42)",
+        N_("§4, eq. (42)"),
         "appendix",
     ),
     _e(
@@ -195,7 +221,7 @@ _ENTRIES = (
         r"r_{1}",
         N_("distance from O1 to the axis of rotor 2, along x1 (r1 = l1 on this arm)"),
         "m",
-        "§4, eq. (42)",
+        N_("§4, eq. (42)"),
         "appendix",
     ),
     _e(
@@ -203,7 +229,7 @@ _ENTRIES = (
         r"\mathit{zz}'_{1}",
         N_("zz1 as the note's model sees the four-solid arm (rotor 2 included)"),
         "kg·m²",
-        "§4, eq. (45)",
+        N_("§4, eq. (45)"),
         "regrouped",
     ),
     _e(
@@ -211,7 +237,7 @@ _ENTRIES = (
         r"\mathit{mx}'_{1}",
         N_("mx1 as the note's model sees the four-solid arm (rotor 2's weight included)"),
         "kg·m",
-        "§4 (missing from eq. (45))",
+        N_("§4 (missing from eq. (45))"),
         "regrouped",
     ),
     _e(
@@ -219,7 +245,7 @@ _ENTRIES = (
         r"\mathit{zz}'_{2}",
         N_("zz2 as the note's model sees the four-solid arm"),
         "kg·m²",
-        "§4, eq. (45)",
+        N_("§4, eq. (45)"),
         "regrouped",
     ),
     _e(
@@ -227,7 +253,7 @@ _ENTRIES = (
         r"\mathit{Ia}'_{2}",
         N_("Ia2 as the note's model sees the four-solid arm"),
         "kg·m²",
-        "§4, eq. (45)",
+        N_("§4, eq. (45)"),
         "regrouped",
     ),
     # Derived quantities shown by the lessons and the app.
@@ -236,28 +262,28 @@ _ENTRIES = (
         r"U",
         N_("potential energy of the arm (zero when fully extended horizontally)"),
         "J",
-        "eq. (5)-(6)",
+        N_("eq. (5)-(6)"),
         "derived",
     ),
-    _e("E", r"E", N_("kinetic energy of the arm, rotors included"), "J", "eq. (15)-(16)", "derived"),
-    _e("L", r"L", N_("Lagrangian L = E - U"), "J", "eq. (18)", "derived"),
-    _e("H11", r"H_{11}", N_("inertia matrix entry (1,1), depends on θ2"), "kg·m²", "eq. (17)", "derived"),
+    _e("E", r"E", N_("kinetic energy of the arm, rotors included"), "J", N_("eq. (15)-(16)"), "derived"),
+    _e("L", r"L", N_("Lagrangian L = E - U"), "J", N_("eq. (18)"), "derived"),
+    _e("H11", r"H_{11}", N_("inertia matrix entry (1,1), depends on θ2"), "kg·m²", N_("eq. (17)"), "derived"),
     _e(
         "H12",
         r"H_{12}",
         N_("inertia matrix entry (1,2) = (2,1), depends on θ2"),
         "kg·m²",
-        "eq. (17)",
+        N_("eq. (17)"),
         "derived",
     ),
-    _e("H22", r"H_{22}", N_("inertia matrix entry (2,2), constant"), "kg·m²", "eq. (17)", "derived"),
+    _e("H22", r"H_{22}", N_("inertia matrix entry (2,2), constant"), "kg·m²", N_("eq. (17)"), "derived"),
     # The Newton–Euler route (dynamics.model.newton_euler): the joint moments' components along the axes.
     _e(
         "n1z",
         r"n_{1z}",
         N_("moment about z1 that the base exerts on link 1 at O1 (Newton–Euler)"),
         "N·m",
-        "Newton–Euler, backward recursion",
+        N_("Newton–Euler, backward recursion"),
         "newton_euler",
     ),
     _e(
@@ -265,12 +291,12 @@ _ENTRIES = (
         r"n_{2z}",
         N_("moment about z2 that link 1 exerts on link 2 at O2 (Newton–Euler)"),
         "N·m",
-        "Newton–Euler, backward recursion",
+        N_("Newton–Euler, backward recursion"),
         "newton_euler",
     ),
     # The control lab (dynamics.control): tracking errors, the commanded acceleration, gains.
     *(
-        _e(f"{name}{j}", latex.format(j=j), Text(meaning, j=j), unit, "control lab", "control")
+        _e(f"{name}{j}", latex.format(j=j), Text(meaning, j=j), unit, N_("control lab"), "control")
         for name, latex, meaning, unit in (
             ("e", r"e_{{{j}}}", N_("tracking error θ_r - θ of joint {j}"), "rad"),
             ("ed", r"\dot{{e}}_{{{j}}}", N_("rate of the tracking error of joint {j}"), "rad/s"),
@@ -282,8 +308,15 @@ _ENTRIES = (
         )
         for j in (1, 2)
     ),
-    _e("omega", r"\omega", N_("natural frequency of the tracking error"), "rad/s", "control lab", "control"),
-    _e("zeta", r"\zeta", N_("damping ratio of the tracking error"), "1", "control lab", "control"),
+    _e(
+        "omega",
+        r"\omega",
+        N_("natural frequency of the tracking error"),
+        "rad/s",
+        N_("control lab"),
+        "control",
+    ),
+    _e("zeta", r"\zeta", N_("damping ratio of the tracking error"), "1", N_("control lab"), "control"),
 )
 
 GLOSSARY: dict[str, Entry] = {entry.name: entry for entry in _ENTRIES}

@@ -43,6 +43,8 @@ SAME_EVERYWHERE = {
     "pi",
     "theta",
     "th",
+    "thd",  # thd1, thdd1: how a student types θ̇1, θ̈1 (the glossary tables' first column)
+    "thdd",
     "qd",
     "qdd",
     "q",
