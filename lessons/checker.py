@@ -49,7 +49,7 @@ def check(exercise_id: str, text: object, *, budget: float = BUDGET, language: s
     try:
         node = parse(text, ex.accept)
     except InputError as err:
-        said = tr.text(err.message)
+        said = err.message if tr.language == DEFAULT else tr.text(err.message)  # English: already said
         message = said[:1].upper() + said[1:]  # the parser's messages start lower-case
         return Result(ex.id, False, err.kind, message, seconds=time.perf_counter() - t0)
     except RecursionError:  # cannot happen within the depth limit; refused all the same
