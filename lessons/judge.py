@@ -41,6 +41,7 @@ import sympy as sp
 from dynamics.model import symbols as s
 from dynamics.model.printing import latex, note_latex
 from dynamics.model.symbols import Sym
+from dynamics.model.text import Text
 
 from . import sampling
 from .build import plain, pretty, readable, to_sympy
@@ -72,7 +73,7 @@ class _Wrong:
     values: np.ndarray
     size: float  # of its terms (``sampling.size``): the scale of its rounding
     written: int = -1  # the index of a written-out wrong answer (``Exercise.wrong``); -1 for a rule's
-    detail: tuple[tuple[str, str], ...] = ()  # what a rule's hint names ({term}, {params})
+    detail: tuple[tuple[str, str], ...] = ()  # what a rule's hint names: {term} a formula, {params} a Text
 
 
 @dataclass(frozen=True)
@@ -201,7 +202,7 @@ def _hint(ex: Exercise, w: _Wrong, tr: Translator) -> str:
         return edition.wrong[w.written].hint
     default = mistake_hints().get(w.mistake, "")
     hint = edition.hint_for(w.mistake, tr._(default) if default else "")
-    return fill(hint, tuple((k, tr.text(v)) for k, v in w.detail))
+    return fill(hint, tuple((k, tr.text(v) if isinstance(v, Text) else v) for k, v in w.detail))
 
 
 @cache

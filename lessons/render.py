@@ -133,6 +133,8 @@ _STEP_LABELS = {
     "NE": N_("NE"),
     "NE, forward": N_("NE, forward"),
     "NE, backward": N_("NE, backward"),
+    "NE, Newton": N_("NE, Newton"),
+    "NE, Euler": N_("NE, Euler"),
 }
 
 
@@ -287,7 +289,7 @@ def _stack(a: str, b: str) -> str:
 def slip_block(section: str, where: str, tr: Translator = ENGLISH) -> Block:
     for key, text in TEXT_SLIPS:
         if key == section:
-            return Block("remark", text=tr.text(text), label=key, verdict="prose")
+            return Block("remark", text=tr.text(text), label=tr._(key), verdict="prose")
     raise ContentError(f"{where}: no prose slip {section!r}; known: {', '.join(k for k, _ in TEXT_SLIPS)}")
 
 

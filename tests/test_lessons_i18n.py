@@ -158,9 +158,24 @@ def test_the_note_remarks_and_slips_are_rendered_in_german():
     remarks = [b for lesson in lessons.catalog("de") for b in lesson.blocks if b.kind == "remark"]
     english = [b for lesson in lessons.catalog() for b in lesson.blocks if b.kind == "remark"]
     assert len(remarks) == len(english) > 0
-    assert [b.label for b in remarks] == [b.label for b in english]
     slips = {key: text for key, text in TEXT_SLIPS}
     for de, en in zip(remarks, english, strict=True):
         assert de.text != en.text and de.latex == en.latex, en.label
-        if en.verdict == "prose":
-            assert de.text == said("de", slips[en.label])
+        if en.verdict == "prose":  # labelled by its place in the note: "§4, eq. (42)" is "§4, Gl. (42)"
+            assert (de.label, de.text) == (said("de", en.label), said("de", slips[en.label]))
+        else:
+            assert de.label == en.label  # an equation number
+
+
+def test_every_text_the_renderer_adds_goes_through_the_translator():
+    """The course rendered in the pseudo-language: each text block (the lessons' prose from their
+    pseudo-editions, the tables the renderer writes), remark and equation label is ⟦…⟧ but for symbols,
+    units and numbers."""
+    left = [
+        (lesson.id, b.kind, text[:80])
+        for lesson in lessons.catalog(PSEUDO)
+        for b in lesson.blocks
+        for text in ((b.text, b.label) if b.kind != "exercise" else (b.label,))
+        if leftover(text)
+    ]
+    assert not left, left

@@ -290,30 +290,33 @@ def _regrouped(primed: sp.Symbol) -> sp.Expr:
     return next(eq.rhs for eq in appendix()["regroup"] if eq.lhs == primed)
 
 
-# Slips in the prose rather than in an equation.
+# Slips in the prose rather than in an equation: (where, what), both marked for the catalogues.
 TEXT_SLIPS: tuple[tuple[str, str], ...] = (
     (
-        "§2.7",
+        N_("§2.7"),
         N_(
             "the text refers to 'figure 2.7', case (a) and case (b), after the number of its section: the "
             "figure of symmetrical and non-symmetrical Coulomb friction is the note's Figure 3."
         ),
     ),
     (
-        "(36), (38)",
+        N_("(36), (38)"),
         N_(
             "the columns of mx2 are labelled w'13(θ2), w'23(θ2) in (36) and w16(θ2), w26(θ2) in (38), but "
             "their "
             "gravity term g cos(θ1+θ2) makes them functions of θ1 too."
         ),
     ),
-    ("§3.2", N_("'our four Ki parameters (in this case Ja . . . Jb)': the four are Ja, zz2, mx2 and Ia2.")),
     (
-        "§4, eq. (42)",
+        N_("§3.2"),
+        N_("'our four Ki parameters (in this case Ja . . . Jb)': the four are Ja, zz2, mx2 and Ia2."),
+    ),
+    (
+        N_("§4, eq. (42)"),
         N_("the energy of rotor 2 is labelled Er1 and its mass mr1; they are rotor 2's (Er2, mr2)."),
     ),
     (
-        "§4, eq. (45)",
+        N_("§4, eq. (45)"),
         N_(
             "the appendix rewrites the kinetic energy only (eq. (39)): rotor 2's mass, taken out of link 1, "
             "enters E as ½ mr2 r1² θ̇1² but its weight is left out of U. Its centre is at height r1 sin "
