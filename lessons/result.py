@@ -15,6 +15,8 @@ class Result:
     ``ok`` is True only for a correct answer; ``kind`` is "correct", "mistake" (a typical mistake was
     recognised: ``mistake`` names it and ``message`` is its hint), "wrong", or, when the text was not
     read as a formula, "syntax", "name" (a name not accepted here) or "refused" (beyond the limits).
+    ``message`` is in the language the check was asked in (``lessons.check(..., language=)``); ``kind``
+    and ``mistake`` are the same in every language.
     ``latex`` and ``read_as`` show how the text was read (empty when it was not). ``seconds`` is the
     wall time of the whole check (an exercise's one-time loading included); ``cpu``, what the budget
     was charged: this thread's CPU seconds spent on the text itself (``lessons.judge``).
