@@ -68,6 +68,8 @@ DOMAINS: tuple[Domain, ...] = (
             Source("dynamics/model/**/*.py"),
             Source("dynamics/newton_euler/**/*.py"),
             Source("lessons/content/mistakes.toml", TOML, "hint,message,label"),
+            # how the checker's messages name each exercise's answer ("the rank of W_all", "Γ1")
+            Source("lessons/content/[0-9]*.md", FRONT_MATTER, "quantity"),
         ),
     ),
     Domain(

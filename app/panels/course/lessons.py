@@ -123,7 +123,7 @@ def add_exercise(
         result = None
         action = shown.get(buttons.value)  # a client may send any value: only the page's buttons act
         if action == CHECK:
-            result = progress().check(ex.id, box.value)
+            result = progress().check(ex.id, box.value, ex.language)  # the page's: ex is from its catalog
             out.content = result_html(result, tr)
         elif action == HINT:
             hint = html.escape(tr._("Hint: {hint}", hint=ex.hint))
