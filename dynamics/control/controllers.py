@@ -25,13 +25,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..model.text import N_, Text
 from .gains import Gains, check_omega_zeta
 
+# Each law's name (English; marked for the catalogues: the page shows it in its language).
 CONTROLLERS: dict[str, str] = {
-    "pd": "PD alone",
-    "pd_gravity": "PD + gravity compensation",
-    "pd_feedforward": "PD + feedforward of the IDM",
-    "computed_torque": "computed torque",
+    "pd": N_("PD alone"),
+    "pd_gravity": N_("PD + gravity compensation"),
+    "pd_feedforward": N_("PD + feedforward of the IDM"),
+    "computed_torque": N_("computed torque"),
 }
 
 
@@ -78,12 +80,20 @@ class Controller:
         J = (1.0, 1.0) if self.kind == "computed_torque" else inertia
         return Gains.from_natural_frequency(self.omega, self.zeta, J)
 
-    def describe(self) -> str:
-        """One line: the law and its tuning."""
-        tuning = (
-            f"ω = {self.omega:g} rad/s, ζ = {self.zeta:g}"
-            if self.gains is None
-            else f"Kp = {self.gains.Kp}, Kv = {self.gains.Kv}"
-        )
-        comp = ", friction compensated" if self.friction_compensation and self.uses_model else ""
-        return f"{self.title} ({tuning}{comp})"
+    def describe(self) -> Text:
+        """One line: the law and its tuning (a ``Text``: the page shows it in its language)."""
+        title = Text(self.title)
+        compensated = self.friction_compensation and self.uses_model
+        if self.gains is None:
+            if compensated:
+                return Text(
+                    "{law} (ω = {omega:g} rad/s, ζ = {zeta:g}, friction compensated)",
+                    law=title, omega=self.omega, zeta=self.zeta,
+                )  # fmt: skip
+            return Text(
+                "{law} (ω = {omega:g} rad/s, ζ = {zeta:g})", law=title, omega=self.omega, zeta=self.zeta
+            )
+        Kp, Kv = self.gains.Kp, self.gains.Kv
+        if compensated:
+            return Text("{law} (Kp = {Kp}, Kv = {Kv}, friction compensated)", law=title, Kp=Kp, Kv=Kv)
+        return Text("{law} (Kp = {Kp}, Kv = {Kv})", law=title, Kp=Kp, Kv=Kv)

@@ -17,6 +17,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..model.text import Text
+
 OMEGA_MAX = 1e4  # rad/s: far beyond what a 1 kHz loop can hold (it shows what breaks), finite
 GAIN_MAX = 1e8
 
@@ -25,10 +27,20 @@ def _pair(value: object, name: str, high: float) -> tuple[float, float]:
     try:
         a, b = (float(v) for v in value)  # type: ignore[union-attr]
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be two numbers (joint 1, joint 2), got {value!r}") from None
+        raise ValueError(
+            Text("{name} must be two numbers (joint 1, joint 2), got {value!r}", name=name, value=value)
+        ) from None
     for v in (a, b):
         if not (math.isfinite(v) and 0 <= v <= high):
-            raise ValueError(f"{name} must be two gains between 0 and {high:g}, got ({a:g}, {b:g})")
+            raise ValueError(
+                Text(
+                    "{name} must be two gains between 0 and {high:g}, got ({a:g}, {b:g})",
+                    name=name,
+                    high=high,
+                    a=a,
+                    b=b,
+                )
+            )
     return a, b
 
 
@@ -67,6 +79,14 @@ class Gains:
 def check_omega_zeta(omega: float, zeta: float) -> None:
     """A ValueError, in words, for an ω or a ζ that no second-order system has."""
     if not (isinstance(omega, int | float) and math.isfinite(omega) and 0 < omega <= OMEGA_MAX):
-        raise ValueError(f"ω must be a natural frequency in (0, {OMEGA_MAX:g}] rad/s, got {omega:g}")
+        raise ValueError(
+            Text(
+                "ω must be a natural frequency in (0, {high:g}] rad/s, got {omega:g}",
+                high=OMEGA_MAX,
+                omega=omega,
+            )
+        )
     if not (isinstance(zeta, int | float) and math.isfinite(zeta) and 0 <= zeta <= 10):
-        raise ValueError(f"ζ must be a damping ratio in [0, 10] (1: critical damping), got {zeta:g}")
+        raise ValueError(
+            Text("ζ must be a damping ratio in [0, 10] (1: critical damping), got {zeta:g}", zeta=zeta)
+        )

@@ -14,6 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..model.arrays import Array
+from ..model.text import Text
 from ..simulation import sinusoid
 
 
@@ -40,10 +41,17 @@ class Sinusoid:
         for name, high in (("centre", 2 * math.pi), ("amplitude", 2 * math.pi), ("frequency", 20.0)):
             value = tuple(float(v) for v in getattr(self, name))
             if len(value) != 2 or not all(math.isfinite(v) and abs(v) <= high for v in value):
-                raise ValueError(f"{name} must be two numbers within ±{high:g}, got {getattr(self, name)}")
+                raise ValueError(
+                    Text(
+                        "{name} must be two numbers within ±{high:g}, got {value}",
+                        name=name,
+                        high=high,
+                        value=getattr(self, name),
+                    )
+                )
             object.__setattr__(self, name, value)
         if min(self.amplitude) < 0 or min(self.frequency) < 0:
-            raise ValueError("amplitudes and frequencies cannot be negative")
+            raise ValueError(Text("amplitudes and frequencies cannot be negative"))
 
     def evaluate(self, t: npt.ArrayLike) -> tuple[Array, Array, Array]:
         m = sinusoid(np.asarray(t, dtype=np.float64).reshape(-1), self.centre, self.amplitude, self.frequency)

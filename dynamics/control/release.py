@@ -24,6 +24,7 @@ import numpy.typing as npt
 from ..model.arrays import Array
 from ..model.numeric import kinetic_energy, potential_energy
 from ..model.params import Params
+from ..model.text import Text
 from ..simulation import Motion, SimulationError
 from .arms import arm_ddm, param_tuple
 from .simulate import integrate
@@ -55,13 +56,17 @@ def release(
     True
     """
     if not (np.isfinite(duration) and 0 < duration <= 600):
-        raise ValueError(f"duration must be in (0, 600] s, got {duration}")
+        raise ValueError(Text("duration must be in (0, 600] s, got {duration}", duration=duration))
     if not (np.isfinite(dt) and 0 < dt <= 0.05):
-        raise ValueError(f"dt must be in (0, 0.05] s, got {dt}")
+        raise ValueError(Text("dt must be in (0, 0.05] s, got {dt}", dt=dt))
     x0 = np.concatenate([np.asarray(q0, dtype=np.float64), np.asarray(qd0, dtype=np.float64)])
     if x0.shape != (4,) or not np.isfinite(x0).all():
         raise ValueError(
-            f"the initial state must be two finite angles and two speeds, got q0={q0}, qd0={qd0}"
+            Text(
+                "the initial state must be two finite angles and two speeds, got q0={q0}, qd0={qd0}",
+                q0=q0,
+                qd0=qd0,
+            )
         )
     arm = param_tuple(p, gravity, friction)
     n = round(duration / dt) + 1
@@ -70,8 +75,12 @@ def release(
     if diverged >= 0:
         x = xs[diverged]
         raise SimulationError(
-            f"the direct model could not be integrated past t = {t[diverged]:.3f} s (q = {x[:2].round(3)}"
-            f" rad): the speeds ran away. Is H(q) nearly singular (zz_j = mx_j²/m_j with no rotor)?"
+            Text(
+                "the direct model could not be integrated past t = {t:.3f} s (q = {q} rad): the speeds ran "
+                "away. Is H(q) nearly singular (zz_j = mx_j²/m_j with no rotor)?",
+                t=float(t[diverged]),
+                q=x[:2].round(3),
+            )
         )
     q, qd = xs[:, :2], xs[:, 2:]
     Gamma = np.zeros((n, 2))

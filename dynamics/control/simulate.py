@@ -29,6 +29,7 @@ import numpy.typing as npt
 
 from ..model.arrays import Array
 from ..model.params import Params
+from ..model.text import Text
 from ..simulation import MAX_SPEED, SimulationError
 from .arms import (
     ArmLike,
@@ -78,12 +79,21 @@ class Hardware:
     def __post_init__(self) -> None:
         lo, hi = RATE_RANGE
         if not (isinstance(self.rate, int | float) and math.isfinite(self.rate) and lo <= self.rate <= hi):
-            raise ValueError(f"rate must be a control rate in [{lo:g}, {hi:g}] Hz, got {self.rate:g}")
+            raise ValueError(
+                Text(
+                    "rate must be a control rate in [{lo:g}, {hi:g}] Hz, got {rate:g}",
+                    lo=lo,
+                    hi=hi,
+                    rate=self.rate,
+                )
+            )
         if int(self.substeps) != self.substeps or not 1 <= self.substeps <= 100:
-            raise ValueError(f"substeps must be a whole number from 1 to 100, got {self.substeps}")
+            raise ValueError(Text("substeps must be a whole number from 1 to 100, got {n}", n=self.substeps))
         object.__setattr__(self, "substeps", int(self.substeps))
         if self.counts is not None and (int(self.counts) != self.counts or not 1 <= self.counts <= 10**9):
-            raise ValueError(f"counts must be a whole number of counts per revolution, got {self.counts}")
+            raise ValueError(
+                Text("counts must be a whole number of counts per revolution, got {n}", n=self.counts)
+            )
         if self.saturation is not None:
             try:
                 sat = tuple(float(v) for v in self.saturation)
@@ -91,7 +101,10 @@ class Hardware:
                 sat = ()
             if len(sat) != 2 or not all(math.isfinite(v) and v > 0 for v in sat):
                 raise ValueError(
-                    f"saturation must be two positive torques (N·m, joint 1 and 2), got {self.saturation}"
+                    Text(
+                        "saturation must be two positive torques (N·m, joint 1 and 2), got {value}",
+                        value=self.saturation,
+                    )
                 )
             object.__setattr__(self, "saturation", sat)
 
@@ -265,7 +278,7 @@ def check_arm(arm: ArmLike) -> None:
     if isinstance(arm, LinearArm):
         found = arm.problems()
         if found:
-            raise ValueError("this arm cannot be simulated: " + "; ".join(found))
+            raise ValueError(Text("this arm cannot be simulated: {problems}", problems="; ".join(found)))
     elif not isinstance(arm, Params) and not four_solids(arm):
         raise TypeError(
             f"an arm is a dynamics.Params, a LinearArm or a FourSolidArm, got {type(arm).__name__}"
@@ -299,12 +312,20 @@ class ClosedLoop:
         self.controller = controller or Controller()
         self.hardware = hardware or Hardware()
         if not (isinstance(duration, int | float) and math.isfinite(duration) and duration > 0):
-            raise ValueError(f"duration must be a positive number of seconds, got {duration}")
+            raise ValueError(
+                Text("duration must be a positive number of seconds, got {duration}", duration=duration)
+            )
         n = round(duration * self.hardware.rate)
         if not 2 <= n <= MAX_PERIODS:
             raise ValueError(
-                f"duration × rate must give 2 to {MAX_PERIODS} control periods, got {n} "
-                f"({duration:g} s at {self.hardware.rate:g} Hz)"
+                Text(
+                    "duration × rate must give 2 to {most} control periods, got {n} ({duration:g} s at "
+                    "{rate:g} Hz)",
+                    most=MAX_PERIODS,
+                    n=n,
+                    duration=duration,
+                    rate=self.hardware.rate,
+                )
             )
         self.t = np.asarray(t0 + np.arange(n) * self.hardware.dt, dtype=np.float64)
         self._source = reference
@@ -312,7 +333,7 @@ class ClosedLoop:
         q0, qd0 = start if start is not None else (self.reference[0][0], self.reference[1][0])
         self.x0 = np.concatenate([np.asarray(q0, dtype=np.float64), np.asarray(qd0, dtype=np.float64)])
         if self.x0.shape != (4,) or not np.isfinite(self.x0).all():
-            raise ValueError(f"start must be two finite angles and two speeds, got {start}")
+            raise ValueError(Text("start must be two finite angles and two speeds, got {start}", start=start))
         self.gravity, self.friction = bool(gravity), bool(friction)
         # The reference's mean posture: where a PD is tuned (dynamics.control.gains).
         self.q_mean = self.reference[0].mean(axis=0)
@@ -320,7 +341,7 @@ class ClosedLoop:
     def _sampled(self, t: Array) -> tuple[Array, Array, Array]:
         out = tuple(np.ascontiguousarray(a, dtype=np.float64) for a in self._source.evaluate(t))
         if len(out) != 3 or not all(a.shape == (len(t), 2) and np.isfinite(a).all() for a in out):
-            raise ValueError("the reference must give finite q, q̇, q̈ of shape (n, 2) at every instant")
+            raise ValueError(Text("the reference must give finite q, q̇, q̈ of shape (n, 2) at every instant"))
         return out  # type: ignore[return-value]
 
     @cached_property
@@ -385,9 +406,17 @@ class ClosedLoop:
         if diverged >= 0:
             t, x = self.t[diverged], xs[diverged]
             raise SimulationError(
-                f"the closed loop diverged at t = {t:.3f} s: the speeds ran past {MAX_SPEED:g} rad/s "
-                f"(last state θ = ({x[0]:.3g}, {x[1]:.3g}) rad, θ̇ = ({x[2]:.3g}, {x[3]:.3g}) rad/s). "
-                "Lower the gains, remove the delay or raise the control rate."
+                Text(
+                    "the closed loop diverged at t = {t:.3f} s: the speeds ran past {most:g} rad/s (last "
+                    "state θ = ({q1:.3g}, {q2:.3g}) rad, θ̇ = ({qd1:.3g}, {qd2:.3g}) rad/s). Lower the gains, "
+                    "remove the delay or raise the control rate.",
+                    t=float(t),
+                    most=MAX_SPEED,
+                    q1=x[0],
+                    q2=x[1],
+                    qd1=x[2],
+                    qd2=x[3],
+                )
             )
         q, qd = xs[:-1, :2], xs[:-1, 2:]
         note = (

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from xml.sax.saxutils import escape
 
+from ..model.text import Text
 from .model import Exportable, ExportError
 from .printing import number
 from .urdf import AXIS, THIN, inertia_at_com
@@ -31,8 +32,12 @@ def source(model: Exportable) -> str:
         zz, mx, m = (getattr(p, f"{n}{j}") for n in ("zz", "mx", "m"))
         if inertia_at_com(zz, mx, m) <= 1e-12 * zz:
             raise ExportError(
-                f"MJCF: link {j} is a point mass (zz{j} = mx{j}²/m{j}), and MuJoCo needs an inertia about "
-                f"its centre of mass above zero: make zz{j} a little larger than {mx * mx / m:.6g} kg·m²"
+                Text(
+                    "MJCF: link {j} is a point mass (zz{j} = mx{j}²/m{j}), and MuJoCo needs an inertia about "
+                    "its centre of mass above zero: make zz{j} a little larger than {least:.6g} kg·m²",
+                    j=j,
+                    least=mx * mx / m,
+                )
             )
     tip = f'        <site name="tip" pos="{number(p.l2)} 0 0"/>\n'
     link2 = _body(2, p.l1, p.m2, p.mx2, p.zz2, p.n2**2 * p.Ia2, tip)

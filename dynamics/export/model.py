@@ -16,6 +16,7 @@ from ..model.linear_form import REGROUPED
 from ..model.linear_models import parameter_names
 from ..model.params import CONSTANT_NAMES, Params
 from ..model.regressor import parameter_vector
+from ..model.text import Text
 
 MODEL = "vertical_friction"  # the base parameters of eq. (35): what the IDM depends on
 BASE_NAMES: tuple[str, ...] = parameter_names(MODEL)
@@ -61,7 +62,9 @@ class Exportable:
         values = dict(zip(names, (float(k) for k in np.asarray(K, dtype=float)), strict=True))
         unknown = sorted(set(values) - set(BASE_NAMES))
         if unknown:
-            raise ExportError(f"cannot export an estimate of {', '.join(unknown)}: not base parameters")
+            raise ExportError(
+                Text("cannot export an estimate of {names}: not base parameters", names=", ".join(unknown))
+            )
         base = {n: values.get(n, 0.0) for n in BASE_NAMES}
         c = {**{n: getattr(Params(), n) for n in CONSTANT_NAMES}, **constants}
         if "MXa" not in values:
@@ -114,15 +117,19 @@ class Exportable:
         """The standard parameters a format of rigid bodies needs, or an ExportError that says why not."""
         if self.params is None:
             raise ExportError(
-                f"{what} needs each link's mass, centre of mass and inertia (m1, mx1, zz1, m2, Ia1), but "
-                f"{self.source} give(s) only the base parameters Ja, MXa, which mix them: give the standard "
-                "parameters instead"
+                Text(
+                    "{what} needs each link's mass, centre of mass and inertia (m1, mx1, zz1, m2, Ia1), but "
+                    "{source} give(s) only the base parameters Ja, MXa, which mix them: give the standard "
+                    "parameters instead",
+                    what=what,
+                    source=self.source,
+                )
             )
         p = self.params
         K = np.array([getattr(p, n) for n in ("zz1", "mx1", "m1", "Ia1", "zz2", "mx2", "m2", "Ia2")])
         found = check_consistency(("zz1", "mx1", "m1", "Ia1", "zz2", "mx2", "m2", "Ia2"), K, p.l1).problems
         if found:  # Params already refuses these; kept so that a format never writes a body that cannot exist
-            raise ExportError(f"{what}: " + "; ".join(found))
+            raise ExportError(Text("{what}: {problems}", what=what, problems="; ".join(found)))
         return p
 
     def values(self) -> dict[str, float]:
