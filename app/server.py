@@ -31,6 +31,7 @@ from lessons.i18n import DEFAULT, ENGLISH, LANGUAGES, PSEUDO, Translator
 from . import mathfont
 from .i18n import translator
 from .lecture import Lecture, token_refusal
+from .panels.arm.camera import CameraButtons, prefers_reduced_motion
 from .panels.arm.export import ExportFolder
 from .panels.arm.joints import JointControls
 from .panels.arm.motion import BROADCAST_FPS, FPS, MotionPanel
@@ -132,6 +133,7 @@ class ArmView:
             self.controls = JointControls(gui, session, on_user_input=self._user_input, tr=tr)
             self.gui_frames = gui.add_checkbox("Show frames R0, R1, R2", initial_value=True)
             self.gui_reset = gui.add_button("Reset to defaults", icon=viser.Icon.REFRESH)
+            self.camera = CameraButtons(gui, lambda camera: frame_camera(camera, self._vertical), tr=tr)
             with gui.add_folder("Lecture presets"):
                 # In lecture mode each page has its own (app.lecture): the hall's view has none.
                 self.presentation = Presentation(gui, tr=tr) if presentation else None
@@ -174,7 +176,10 @@ class ArmView:
             )
         self._stage(still)
         with readouts.add_tab("Control", viser.Icon.STEERING_WHEEL):
-            self.control = ControlPanel(gui, scene, session, self.motion.pause, self.controls.show, tr=tr)
+            self.control = ControlPanel(
+                gui, scene, session, self.motion.pause, self.controls.show,
+                reduced_motion=lambda: prefers_reduced_motion(storage), tr=tr,
+            )  # fmt: skip
         self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
@@ -234,6 +239,7 @@ class ArmView:
     def close(self) -> None:
         """Stop what the view runs (also a view whose build stopped halfway: what it has)."""
         self.jobs.cancel()
+        self.torques.close()
         if hasattr(self, "identification"):
             self.identification.recording.release_upload()
         if hasattr(self, "export"):

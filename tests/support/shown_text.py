@@ -49,6 +49,9 @@ SAME_EVERYWHERE = {
     "zz",
     "mx",
     "Ia",
+    "dE",  # dE/dt, dU/dt: the power balance's derivatives
+    "dU",
+    "dt",
     "Fs",
     "Fv",
     "Ja",

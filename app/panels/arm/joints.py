@@ -14,7 +14,7 @@ from dataclasses import replace
 import numpy as np
 import viser
 
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ...session import Session
 from ...state import ArmState
@@ -25,10 +25,10 @@ JOINT_SLIDERS: dict[str, tuple[str, str, float, float, float]] = {
     "qd": ("θ̇{j}", "rad/s", -10.0, 10.0, 0.05),
     "qdd": ("θ̈{j}", "rad/s²", -50.0, 50.0, 0.5),
 }
-HINTS = {
-    "q": "joint angle θ{j}; radians inside, degrees here",
-    "qd": "joint speed θ̇{j}",
-    "qdd": "joint acceleration θ̈{j}",
+HINTS = {  # translated where shown (tr._(HINTS[name], j=...))
+    "q": N_("joint angle θ{j}; radians inside, degrees here"),
+    "qd": N_("joint speed θ̇{j}"),
+    "qdd": N_("joint acceleration θ̈{j}"),
 }
 
 # s between updates of the joint sliders while a player drives the arm (the motion, the control lab's
@@ -62,21 +62,23 @@ class JointControls:
         self.sliders: dict[tuple[str, int], viser.GuiSliderHandle] = {}
         self._on_user_input = on_user_input
         self._shown: dict[tuple[str, int], float] = {}  # values put there by ``show``: their echo is ignored
-        with gui.add_folder("Joint state"):
+        with gui.add_folder(tr._("Joint state")):
             for name, (label, unit, lo, hi, step) in JOINT_SLIDERS.items():
                 for j in (0, 1):
                     handle = gui.add_slider(
                         f"{label.format(j=j + 1)} [{unit}]", min=lo, max=hi, step=step, initial_value=0.0,
-                        hint=HINTS[name].format(j=j + 1),
+                        hint=tr._(HINTS[name], j=j + 1),
                     )  # fmt: skip
                     handle.on_update(self._joint_callback(name, j, handle))
                     self.sliders[name, j] = handle
             self.gui_vertical = gui.add_checkbox(
-                "Vertical plane (gravity)", initial_value=True,
-                hint="on: the arm moves in a vertical plane; off: in a horizontal plane (g gives no torque)",
+                tr._("Vertical plane (gravity)"), initial_value=True,
+                hint=tr._(
+                    "on: the arm moves in a vertical plane; off: in a horizontal plane (g gives no torque)"
+                ),
             )  # fmt: skip
             self.gui_friction = gui.add_checkbox(
-                "Friction", initial_value=True, hint="eq. (24); off: eq. (23)"
+                tr._("Friction"), initial_value=True, hint=tr._("eq. (24); off: eq. (23)")
             )
             self.gui_vertical.on_update(self._switch_callback("gravity", self.gui_vertical))
             self.gui_friction.on_update(self._switch_callback("friction", self.gui_friction))

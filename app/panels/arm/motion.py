@@ -22,7 +22,7 @@ import viser.uplot
 from dynamics import breakdown
 from dynamics.control.release import release
 from dynamics.simulation import Motion, sinusoid
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ...player import Player
 from ...readout import PARTS
@@ -30,8 +30,9 @@ from ...safe_text import Notice
 from ...session import Session
 from ...state import ArmState
 from ...theme import PART_COLORS, TOTAL_COLOR
-from ..failures import failure_message
+from ..readouts.parts import series_labels
 from .joints import FOLLOW_EVERY
+from .words import failure_words
 
 DURATION = 10.0  # s, the length of every motion
 PLOT_SAMPLES = 250
@@ -41,7 +42,7 @@ FPS = 40.0  # frames a second a tab's player shows at most (a broadcast view: BR
 BROADCAST_FPS = 20.0
 CLOCK_EVERY = 0.1  # s between updates of the time slider while playing (the joint sliders: FOLLOW_EVERY)
 CHART_EVERY = 0.25  # s between updates of the charts' cursor (each one resends the charts)
-SINUSOID, RELEASE = "sinusoid per joint", "release (Γ = 0)"
+SINUSOID, RELEASE = N_("sinusoid per joint"), N_("release (Γ = 0)")  # the dropdown's, translated
 CURSOR_AWAY = -1e3  # the cursor series' value off the cursor: far below its [0, 1] scale
 
 
@@ -64,22 +65,36 @@ class MotionPanel:
         self._lock = threading.Lock()
         self._motion: Motion | None = None
         self._plots: dict[str, tuple[np.ndarray, ...]] = {}
-        self.gui_kind = gui.add_dropdown("Motion", (SINUSOID, RELEASE), initial_value=SINUSOID)
+        self._sinusoid = tr._(SINUSOID)  # the dropdown's options as this page shows them
+        self.gui_kind = gui.add_dropdown(
+            tr._("Motion"), (self._sinusoid, tr._(RELEASE)), initial_value=self._sinusoid
+        )
         self.gui_amplitude = [
-            gui.add_slider(f"amplitude θ{j + 1} [deg]", min=0.0, max=120.0, step=1.0, initial_value=a)
+            gui.add_slider(
+                tr._("amplitude θ{j} [deg]", j=j + 1), min=0.0, max=120.0, step=1.0, initial_value=a
+            )
             for j, a in enumerate((40.0, 60.0))
         ]
         self.gui_frequency = [
-            gui.add_slider(f"frequency θ{j + 1} [Hz]", min=0.0, max=2.0, step=0.05, initial_value=f)
+            gui.add_slider(tr._("frequency θ{j} [Hz]", j=j + 1), min=0.0, max=2.0, step=0.05, initial_value=f)
             for j, f in enumerate((0.3, 0.5))
         ]
-        with gui.add_folder("Player"):
-            self.gui_play = gui.add_button("Play from the current state", icon=viser.Icon.PLAYER_PLAY)
-            self.gui_pause = gui.add_button("Pause", icon=viser.Icon.PLAYER_PAUSE, color="gray")
-            self.gui_loop = gui.add_checkbox("Loop", initial_value=True)
-            self.gui_time = gui.add_slider("time [s]", min=0.0, max=DURATION, step=0.01, initial_value=0.0)
-            self.notice = Notice(gui, "Press Play: the sliders of the Arm tab give the centre of the motion.")
-        self.gui_plot = [self._chart(gui, f"Γ{j + 1} and its parts [N·m]") for j in (0, 1)]
+        with gui.add_folder(tr._("Player")):
+            self.gui_play = gui.add_button(tr._("Play from the current state"), icon=viser.Icon.PLAYER_PLAY)
+            self.gui_pause = gui.add_button(tr._("Pause"), icon=viser.Icon.PLAYER_PAUSE, color="gray")
+            self.gui_loop = gui.add_checkbox(tr._("Loop"), initial_value=True)
+            self.gui_time = gui.add_slider(
+                tr._("time [s]"), min=0.0, max=DURATION, step=0.01, initial_value=0.0
+            )
+            self.notice = Notice(
+                gui,
+                tr._(
+                    "Press {play}: the sliders of the {tab} tab give the centre of the motion.",
+                    play=tr._("Play from the current state"),
+                    tab=tr._("Arm"),
+                ),
+            )
+        self.gui_plot = [self._chart(gui, tr._("Γ{j} and its parts [N·m]", j=j + 1), tr) for j in (0, 1)]
         self.gui_energy = gui.add_uplot(
             (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
             (
@@ -88,7 +103,7 @@ class MotionPanel:
                 viser.uplot.Series(label="U", stroke="#2ca02c", width=1.5),
                 viser.uplot.Series(label="E+U", stroke=TOTAL_COLOR, width=2),
             ),
-            title="energy [J] (release)", scales={"x": viser.uplot.Scale(time=False, auto=True)},
+            title=tr._("energy [J] (release)"), scales={"x": viser.uplot.Scale(time=False, auto=True)},
             aspect=2.0, visible=False,
         )  # fmt: skip
         self.gui_kind.on_update(lambda _: self._show_knobs())
@@ -102,12 +117,15 @@ class MotionPanel:
         )  # fmt: skip
 
     @staticmethod
-    def _chart(gui: viser.GuiApi, title: str) -> viser.GuiUplotHandle:
+    def _chart(gui: viser.GuiApi, title: str, tr: Translator) -> viser.GuiUplotHandle:
         series = [viser.uplot.Series(label="t [s]")]
-        series += [viser.uplot.Series(label=p, stroke=PART_COLORS[p], width=1.5) for p in PARTS]
+        series += [
+            viser.uplot.Series(label=label, stroke=PART_COLORS[p], width=1.5)
+            for p, label in zip(PARTS, series_labels(tr), strict=True)
+        ]
         series += [
             viser.uplot.Series(label="Γ", stroke=TOTAL_COLOR, width=2.5),
-            viser.uplot.Series(label="now", stroke="#666666", width=1.5, scale="cursor"),
+            viser.uplot.Series(label=tr._("now"), stroke="#666666", width=1.5, scale="cursor"),
         ]
         empty = tuple(np.zeros(2) for _ in series)
         scales = {
@@ -117,7 +135,7 @@ class MotionPanel:
         return gui.add_uplot(empty, tuple(series), title=title, scales=scales, aspect=2.0)
 
     def _show_knobs(self) -> None:
-        sinus = self.gui_kind.value == SINUSOID
+        sinus = self.gui_kind.value == self._sinusoid
         for handle in (*self.gui_amplitude, *self.gui_frequency):
             handle.visible = sinus
         self.gui_energy.visible = not sinus
@@ -125,8 +143,9 @@ class MotionPanel:
     def compute(self) -> None:
         """Compute the motion from the current state and the knobs (raises SimulationError)."""
         st = self.session.state
-        t = np.linspace(0.0, DURATION, 1001 if self.gui_kind.value == SINUSOID else 10_001)
-        if self.gui_kind.value == SINUSOID:
+        sinus = self.gui_kind.value == self._sinusoid
+        t = np.linspace(0.0, DURATION, 1001 if sinus else 10_001)
+        if sinus:
             amplitude = np.deg2rad([h.value for h in self.gui_amplitude])
             motion = sinusoid(t, st.q, amplitude, [h.value for h in self.gui_frequency])
             energy = None
@@ -151,13 +170,21 @@ class MotionPanel:
         try:
             self.compute()
         except Exception as exc:  # said in words (a library's own text to the log), the player stays usable
-            self.notice.text = f"⚠️ the motion could not be computed: {failure_message(exc)}"
+            self.notice.text = "⚠️ " + self.tr._(
+                "the motion could not be computed: {why}", why=failure_words(self.tr, exc)
+            )
             return
-        kind = "the released arm (Γ = 0)" if self.gui_kind.value == RELEASE else "the sinusoid"
-        self.notice.text = (
-            f"Playing {kind}; drag the time slider to scrub, move a joint slider to stop. The equations' "
-            "values follow more slowly than the torque table, and catch up on Pause."
-        )
+        if self.gui_kind.value == self._sinusoid:
+            playing = self.tr._(
+                "Playing the sinusoid; drag the time slider to scrub, move a joint slider to stop. The "
+                "equations' values follow more slowly than the torque table, and catch up on Pause."
+            )
+        else:
+            playing = self.tr._(
+                "Playing the released arm (Γ = 0); drag the time slider to scrub, move a joint slider to "
+                "stop. The equations' values follow more slowly than the torque table, and catch up on Pause."
+            )
+        self.notice.text = playing
         self.player.play(0.0)
 
     def pause(self) -> None:

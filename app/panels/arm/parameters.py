@@ -12,11 +12,21 @@ from dataclasses import replace
 import viser
 
 from dynamics import GLOSSARY, PARAM_GROUPS, Params, problems
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ...inputs import parse_number
 from ...safe_text import Notice
 from ...session import Session
+from .words import error_words
+
+# The folders' titles, by dynamics.PARAM_GROUPS' keys (translated where shown).
+GROUP_TITLES = {
+    "geometry": N_("Geometry"),
+    "link 1": N_("Link 1"),
+    "link 2": N_("Link 2"),
+    "motors and gears": N_("Motors and gears"),
+    "friction": N_("Friction"),
+}
 
 
 def fmt(value: float) -> str:
@@ -32,16 +42,18 @@ class ParameterControls:
         self.boxes: dict[str, viser.GuiTextHandle] = {}
         self._errors: dict[str, str] = {}
         defaults = Params()
-        gui.add_markdown("SI units. Hover a box for the parameter's place in the course note.")
+        gui.add_markdown(tr._("SI units. Hover a box for the parameter's place in the course note."))
         self.notice = Notice(gui)  # quotes what was typed: plain text, never Markdown
         for group, names in PARAM_GROUPS.items():
-            with gui.add_folder(group.capitalize(), expand_by_default=group != "geometry"):
+            title = tr._(GROUP_TITLES.get(group, group.capitalize()))
+            with gui.add_folder(title, expand_by_default=group != "geometry"):
                 for name in names:
                     entry = GLOSSARY[name]
-                    gui.add_markdown(f"*{name}: {entry.meaning}*")
+                    meaning = tr._(entry.meaning)  # the glossary's words, in the checker's catalogue
+                    gui.add_markdown(f"*{name}: {meaning}*")
                     box = gui.add_text(
                         f"{name} [{entry.unit}]", initial_value=fmt(getattr(defaults, name)),
-                        hint=f"{entry.meaning} (note: {entry.note})",
+                        hint=tr._("{meaning} (note: {note})", meaning=meaning, note=tr._(entry.note)),
                     )  # fmt: skip
                     box.on_update(self._callback(name, box))
                     self.boxes[name] = box
@@ -51,7 +63,7 @@ class ParameterControls:
             try:
                 value = parse_number(name, box.value, GLOSSARY[name].unit)
             except ValueError as exc:
-                self._errors[name] = str(exc)
+                self._errors[name] = error_words(self.tr, exc)
                 self._show_errors()
                 return
             self._errors.pop(name, None)
@@ -68,7 +80,10 @@ class ParameterControls:
             self.session.update(change)
             if outcome:
                 kept = fmt(getattr(self.session.state.params, name))
-                self._errors[name] = "; ".join(outcome) + f" — keeping {name} = {kept}"
+                found = "; ".join(self.tr.text(m) for m in outcome)
+                self._errors[name] = self.tr._(
+                    "{problems} — keeping {name} = {kept}", problems=found, name=name, kept=kept
+                )
             self._show_errors()
 
         return _
@@ -78,7 +93,10 @@ class ParameterControls:
         for name in self.boxes:
             value, previous = getattr(tried, name), getattr(kept, name)
             if value != previous:
-                self._errors[name] = f"{name} = {fmt(value)}: {why} — keeping {name} = {fmt(previous)}"
+                self._errors[name] = self.tr._(
+                    "{name} = {value}: {why} — keeping {name} = {kept}",
+                    name=name, value=fmt(value), why=self.tr.text(why), kept=fmt(previous),
+                )  # fmt: skip
         self._show_errors()
 
     def _show_errors(self) -> None:

@@ -201,7 +201,7 @@ class ArmScene:
     def _set_plane(self, vertical: bool) -> None:
         self.arm.wxyz = VERTICAL_WXYZ if vertical else HORIZONTAL_WXYZ
         self.table.visible = not vertical
-        self.gravity_label.text = "g" if vertical else "g (normal to the plane: no torque)"
+        self.gravity_label.text = "g" if vertical else self.tr._("g (normal to the plane: no torque)")
 
     def render(self, r: Readout) -> None:
         st = r.state

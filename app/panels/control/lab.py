@@ -36,8 +36,9 @@ from dynamics.lab.control import (
     run_lab,
 )
 from dynamics.model.four_solids import FourSolidArm
+from dynamics.model.text import Text
 from dynamics.simulation import SimulationError
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ...inputs import parse_number
 from ...player import Player
@@ -48,20 +49,29 @@ from ...state import ArmState
 from ...theme import PART_COLORS, TOTAL_COLOR
 from ..arm.joints import FOLLOW_EVERY
 from ..arm.motion import with_cursor
-from ..failures import failure_message
+from ..arm.words import failure_words
+from ..readouts.parts import series_labels
 from .ghost import Ghost
 
 log = logging.getLogger(__name__)
 
-REFERENCE_LABELS = {"fourier": "the lab's optimised Fourier trajectory", "sinusoid": "a sinusoid per joint"}
-MODEL_LABELS = {
-    "true": "the true model",
-    "perturbed": "a perturbed model",
-    "identified": "the identified model (from the identification lab)",
+# The dropdowns' options by key, in English (each page shows them in its language: ``ControlPanel._options``).
+REFERENCE_LABELS = {
+    "fourier": N_("the lab's optimised Fourier trajectory"),
+    "sinusoid": N_("a sinusoid per joint"),
 }
-PERTURB_LABELS = {"all": "every base parameter (±, signs from the seed)", **{n: n for n in BASE_NAMES}}
+MODEL_LABELS = {
+    "true": N_("the true model"),
+    "perturbed": N_("a perturbed model"),
+    "identified": N_("the identified model (from the identification lab)"),
+}
+PERTURB_LABELS = {"all": N_("every base parameter (±, signs from the seed)"), **{n: n for n in BASE_NAMES}}
 RATES = ("250", "500", "1000", "2000", "5000")
 HISTORY = 8  # runs kept in the comparison table
+# Names of buttons and tabs the messages quote, looked up in the catalogues of the panels that show them
+# (the identification lab's button; the server's tab), so a message names them as the page does.
+USE_ESTIMATE = "Use this estimate in the control lab"
+TAB = "Control"
 PLOT_POINTS = 500
 FPS = 30.0
 CHART_EVERY = 0.1  # s between updates of the charts' cursor while a run plays (each one resends them)
@@ -74,13 +84,21 @@ def _choice(label: str, value: object, options: dict[str, str]) -> str:
     for key, shown in options.items():
         if value == shown:
             return key
-    raise ValueError(f"{label}: {str(value)[:40]!r} is not one of the options")
+    raise ValueError(Text("{label}: {value!r} is not one of the options", label=label, value=str(value)[:40]))
 
 
 def _within(label: str, value: object, low: float, high: float, unit: str) -> float:
     """A slider's value, checked against the bounds the slider shows."""
     if not isinstance(value, int | float) or isinstance(value, bool) or not low <= value <= high:
-        raise ValueError(f"{label} must be between {low:g} and {high:g} {unit}")
+        raise ValueError(
+            Text(
+                "{label} must be between {low:g} and {high:g} {unit}",
+                label=label,
+                low=low,
+                high=high,
+                unit=unit,
+            )
+        )
     return float(value)
 
 
@@ -88,7 +106,13 @@ def _pair(label: str, text: str, unit: str) -> tuple[float, float]:
     """Two numbers typed in one box ("3, 1" or "3 1")."""
     parts = [p for p in re.split(r"[,;\s]+", text.strip()) if p]
     if len(parts) != 2:
-        raise ValueError(f"{label}: type two numbers, joint 1 then joint 2 (e.g. 3, 1), or 'none' ({unit})")
+        raise ValueError(
+            Text(
+                "{label}: type two numbers, joint 1 then joint 2 (e.g. 3, 1), or 'none' ({unit})",
+                label=label,
+                unit=unit,
+            )
+        )
     return parse_number(label, parts[0], unit), parse_number(label, parts[1], unit)
 
 
@@ -108,9 +132,9 @@ def _fmt(x: np.ndarray, spec: str = ".3g") -> str:
     return ", ".join(f"{v:{spec}}" for v in x)
 
 
-def history_html(rows: list[dict]) -> str:
+def history_html(rows: list[dict], tr: Translator = ENGLISH) -> str:
     """The comparison table of the last runs (newest first); every cell is escaped."""
-    head = (
+    head = tr._(
         "<tr><th>#</th><th align=left>controller</th><th align=left>model</th><th>RMS e [rad]</th>"
         "<th>max |e| [rad]</th><th>RMS Γ [N·m]</th><th>saturated [s]</th></tr>"
     )
@@ -118,8 +142,8 @@ def history_html(rows: list[dict]) -> str:
     for r in rows:
         cells = [
             f'<td data-run="{r["number"]}">{r["number"]}</td>',
-            f"<td>{text_html(r['controller'])}</td>",
-            f'<td data-model="{text_html(r["model"])}">{text_html(r["model"])}</td>',
+            f"<td>{text_html(tr.text(r['controller']))}</td>",
+            f'<td data-model="{text_html(r["model"])}">{text_html(tr.text(r["model"]))}</td>',
             *(
                 f'<td data-{key.replace("_", "-")}="{_fmt(r[key], ".6g")}">{_fmt(r[key], fmt)}</td>'
                 for key, fmt in (("rms_error", ".2e"), ("max_error", ".2e"), ("rms_torque", ".3f"))
@@ -131,7 +155,9 @@ def history_html(rows: list[dict]) -> str:
         '<table data-control-history style="font-size:0.8em;border-collapse:collapse;width:100%">'
         + head
         + "".join(body)
-        + "</table><div style='font-size:0.8em;color:#666'>joint 1, joint 2 in each cell</div>"
+        + "</table><div style='font-size:0.8em;color:#666'>"
+        + tr._("joint 1, joint 2 in each cell")
+        + "</div>"
     )
 
 
@@ -158,9 +184,13 @@ class ControlPanel:
         on_play: Callable[[], None] = lambda: None,
         show_state: Callable[[ArmState], None] = lambda _: None,
         *,
+        reduced_motion: Callable[[], bool] = lambda: False,
         tr: Translator = ENGLISH,
     ) -> None:
+        """``reduced_motion()``: whether the page prefers reduced motion (``app.panels.arm.camera``): a
+        run is then shown still, at its start, and played only when asked ("Play the run again")."""
         self.tr = tr
+        self._reduced_motion = reduced_motion
         self.gui, self.session, self._on_play = gui, session, on_play
         self._show_state = show_state  # the joint sliders follow the played motion
         self._lock = threading.Lock()  # one run at a time per session
@@ -168,92 +198,116 @@ class ControlPanel:
         self.result: Run | None = None
         self.history: list[dict] = []
         self._count = 0
+        # Each dropdown's options as this page shows them, by key (the knobs are read back by key).
+        self._references = {k: tr._(v) for k, v in REFERENCE_LABELS.items()}
+        self._controllers = {k: tr._(v) for k, v in CONTROLLERS.items()}
+        self._models = {k: tr._(v) for k, v in MODEL_LABELS.items()}
+        self._perturbs = {k: tr._(v) for k, v in PERTURB_LABELS.items()}
         gui.add_markdown(
-            "Close the loop: the arm follows a reference under a controller that uses the model, or not. "
-            "Run, then compare the rows of the table below."
+            tr._(
+                "Close the loop: the arm follows a reference under a controller that uses the model, or not. "
+                "Run, then compare the rows of the table below."
+            )
         )
-        with gui.add_folder("Reference"):
+        with gui.add_folder(tr._("Reference")):
             self.gui_reference = gui.add_dropdown(
-                "reference", tuple(REFERENCE_LABELS.values()), initial_value=REFERENCE_LABELS["fourier"]
+                tr._("reference"), tuple(self._references.values()), initial_value=self._references["fourier"]
             )
             self.gui_amplitude = [
                 gui.add_slider(
-                    f"sine θ{j + 1} amplitude [deg]", min=0.0, max=90.0, step=5.0, initial_value=45.0
+                    tr._("sine θ{j} amplitude [deg]", j=j + 1),
+                    min=0.0,
+                    max=90.0,
+                    step=5.0,
+                    initial_value=45.0,
                 )
                 for j in (0, 1)
             ]
             self.gui_frequency = [
-                gui.add_slider(f"sine θ{j + 1} frequency [Hz]", min=0.05, max=2.0, step=0.05, initial_value=f)
+                gui.add_slider(
+                    tr._("sine θ{j} frequency [Hz]", j=j + 1), min=0.05, max=2.0, step=0.05, initial_value=f
+                )
                 for j, f in enumerate((0.5, 0.7))
             ]
             self.gui_duration = gui.add_slider(
-                "duration [s]", min=1.0, max=30.0, step=1.0, initial_value=10.0
+                tr._("duration [s]"), min=1.0, max=30.0, step=1.0, initial_value=10.0
             )
-        with gui.add_folder("Controller"):
+        with gui.add_folder(tr._("Controller")):
             self.gui_controller = gui.add_dropdown(
-                "controller", tuple(CONTROLLERS.values()), initial_value=CONTROLLERS["computed_torque"]
-            )
+                tr._("controller"), tuple(self._controllers.values()),
+                initial_value=self._controllers["computed_torque"],
+            )  # fmt: skip
             self.gui_omega = gui.add_text(
-                "ω [rad/s]", initial_value="100", hint="natural frequency of the error"
+                "ω [rad/s]", initial_value="100", hint=tr._("natural frequency of the error")
             )
-            self.gui_zeta = gui.add_text("ζ", initial_value="1", hint="damping ratio; 1: critical damping")
-            self.gui_own_gains = gui.add_checkbox("set Kp, Kv myself", initial_value=False)
+            self.gui_zeta = gui.add_text(
+                "ζ", initial_value="1", hint=tr._("damping ratio; 1: critical damping")
+            )
+            self.gui_own_gains = gui.add_checkbox(tr._("set Kp, Kv myself"), initial_value=False)
             self.gui_kp = gui.add_text(
                 "Kp1, Kp2", initial_value="10000, 10000", visible=False,
-                hint="1/s² for computed torque (they set v); N·m/rad for the PD laws",
+                hint=tr._("1/s² for computed torque (they set v); N·m/rad for the PD laws"),
             )  # fmt: skip
             self.gui_kv = gui.add_text(
                 "Kv1, Kv2", initial_value="200, 200", visible=False,
-                hint="1/s for computed torque; N·m·s/rad for the PD laws",
+                hint=tr._("1/s for computed torque; N·m·s/rad for the PD laws"),
             )  # fmt: skip
-            self.gui_friction = gui.add_checkbox("friction compensation", initial_value=True)
+            self.gui_friction = gui.add_checkbox(tr._("friction compensation"), initial_value=True)
             self.gui_zoh = gui.add_checkbox(
-                "ask for the mean θ̈r over each period", initial_value=True,
-                hint="off: θ̈r at the update instant, which lags the held torque by half a period",
+                tr._("ask for the mean θ̈r over each period"), initial_value=True,
+                hint=tr._("off: θ̈r at the update instant, which lags the held torque by half a period"),
             )  # fmt: skip
-        with gui.add_folder("The model the controller believes"):
+        with gui.add_folder(tr._("The model the controller believes")):
             self.gui_model = gui.add_dropdown(
-                "model", tuple(MODEL_LABELS.values()), initial_value=MODEL_LABELS["true"]
+                tr._("model"), tuple(self._models.values()), initial_value=self._models["true"]
             )
-            self.gui_percent = gui.add_text("perturbation [%]", initial_value="20")
+            self.gui_percent = gui.add_text(tr._("perturbation [%]"), initial_value="20")
             self.gui_parameter = gui.add_dropdown(
-                "perturb", tuple(PERTURB_LABELS.values()), initial_value=PERTURB_LABELS["all"]
+                tr._("perturb"), tuple(self._perturbs.values()), initial_value=self._perturbs["all"]
             )
-            self.gui_perturb_seed = gui.add_text("perturbation seed", initial_value="0")
+            self.gui_perturb_seed = gui.add_text(tr._("perturbation seed"), initial_value="0")
             self.gui_robot = gui.add_text(
-                "arm: the lab's robot seed", initial_value="0",
-                hint="the identification lab's hidden robot for this seed, or 'defaults'",
+                tr._("arm: the lab's robot seed"), initial_value="0",
+                hint=tr._("the identification lab's hidden robot for this seed, or 'defaults'"),
             )  # fmt: skip
             self.estimate_notice = Notice(
                 gui,
-                "No estimate yet: run the identification lab, then press 'Use this estimate in the "
-                "control lab'.",
+                tr._(
+                    "No estimate yet: run the identification lab, then press '{button}'.",
+                    button=tr._(USE_ESTIMATE),
+                ),
             )  # names what the lab's knobs held: plain text
-        with gui.add_folder("Hardware", expand_by_default=False):
-            self.gui_rate = gui.add_dropdown("control rate [Hz]", RATES, initial_value="1000")
-            self.gui_delay = gui.add_checkbox("torque applied one period late", initial_value=False)
+        with gui.add_folder(tr._("Hardware"), expand_by_default=False):
+            self.gui_rate = gui.add_dropdown(tr._("control rate [Hz]"), RATES, initial_value="1000")
+            self.gui_delay = gui.add_checkbox(tr._("torque applied one period late"), initial_value=False)
             self.gui_counts = gui.add_text(
-                "encoder [counts/motor rev]", initial_value="0", hint="0: the exact angles and speeds"
+                tr._("encoder [counts/motor rev]"),
+                initial_value="0",
+                hint=tr._("0: the exact angles and speeds"),
             )
             self.gui_saturation = gui.add_text(
-                "torque limits Γ1, Γ2 [N·m]", initial_value="none", hint="e.g. 3, 1; none: no limit"
+                tr._("torque limits Γ1, Γ2 [N·m]"),
+                initial_value="none",
+                hint=tr._("e.g. 3, 1; none: no limit"),
             )
-        self.gui_run = gui.add_button("Run", icon=viser.Icon.PLAYER_PLAY)
+        self.gui_run = gui.add_button(tr._("Run"), icon=viser.Icon.PLAYER_PLAY)
         self.message = Notice(gui)  # may quote what was typed: plain text
-        with gui.add_folder("Result"):
+        with gui.add_folder(tr._("Result")):
             self.gui_summary = gui.add_markdown("")
-            self.gui_replay = gui.add_button("Play the run again", icon=viser.Icon.REPEAT, disabled=True)
+            self.gui_replay = gui.add_button(
+                tr._("Play the run again"), icon=viser.Icon.REPEAT, disabled=True
+            )
             self.gui_error = gui.add_uplot(
                 (np.zeros(2),) * 4,
                 (*_series(("e1", "#1f77b4"), ("e2", "#ff7f0e")),
-                 viser.uplot.Series(label="now", stroke="#666666", width=1.5, scale="cursor")),
-                title="tracking error e = θr − θ [mrad]", aspect=2.2,
+                 viser.uplot.Series(label=tr._("now"), stroke="#666666", width=1.5, scale="cursor")),
+                title=tr._("tracking error e = θr − θ [mrad]"), aspect=2.2,
                 scales={**_X, "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0))},
             )  # fmt: skip
-            self.gui_torque = [self._torque_chart(gui, j) for j in (0, 1)]
-        with gui.add_folder("The last runs, side by side"):
-            self.gui_history = gui.add_html(history_html([]))
-            self.gui_clear = gui.add_button("Clear the table", color="gray")
+            self.gui_torque = [self._torque_chart(gui, j, tr) for j in (0, 1)]
+        with gui.add_folder(tr._("The last runs, side by side")):
+            self.gui_history = gui.add_html(history_html([], tr))
+            self.gui_clear = gui.add_button(tr._("Clear the table"), color="gray")
         self.ghost = Ghost(scene)
         self._plots: dict[str, tuple[np.ndarray, ...]] = {}
         self.gui_own_gains.on_update(lambda _: self._show_gain_boxes())
@@ -266,17 +320,20 @@ class ControlPanel:
         )  # fmt: skip
 
     @staticmethod
-    def _torque_chart(gui: viser.GuiApi, j: int) -> viser.GuiUplotHandle:
+    def _torque_chart(gui: viser.GuiApi, j: int, tr: Translator) -> viser.GuiUplotHandle:
         series = [viser.uplot.Series(label="t [s]")]
-        series += [viser.uplot.Series(label=p, stroke=PART_COLORS[p], width=1.5) for p in PARTS]
+        series += [
+            viser.uplot.Series(label=label, stroke=PART_COLORS[p], width=1.5)
+            for p, label in zip(PARTS, series_labels(tr), strict=True)
+        ]
         series += [
             viser.uplot.Series(label="Γ", stroke=TOTAL_COLOR, width=2.5),
-            viser.uplot.Series(label="now", stroke="#666666", width=1.5, scale="cursor"),
+            viser.uplot.Series(label=tr._("now"), stroke="#666666", width=1.5, scale="cursor"),
         ]
         scales = {**_X, "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0))}
         return gui.add_uplot(
             tuple(np.zeros(2) for _ in series), tuple(series),
-            title=f"Γ{j + 1} applied and its parts [N·m]", scales=scales, aspect=2.2,
+            title=tr._("Γ{j} applied and its parts [N·m]", j=j + 1), scales=scales, aspect=2.2,
         )  # fmt: skip
 
     def _show_gain_boxes(self) -> None:
@@ -288,11 +345,12 @@ class ControlPanel:
 
     def settings(self) -> tuple[LabSettings, Params | FourSolidArm, LinearArm | None]:
         """The run the knobs describe: settings, arm and estimate (ValueError, in words, for a bad knob)."""
-        reference = _choice("reference", self.gui_reference.value, REFERENCE_LABELS)
-        kind = _choice("controller", self.gui_controller.value, CONTROLLERS)
-        model = _choice("model", self.gui_model.value, MODEL_LABELS)
-        parameter = _choice("perturb", self.gui_parameter.value, PERTURB_LABELS)
-        rate = float(_choice("control rate", self.gui_rate.value, {r: r for r in RATES}))
+        tr = self.tr
+        reference = _choice(tr._("reference"), self.gui_reference.value, self._references)
+        kind = _choice(tr._("controller"), self.gui_controller.value, self._controllers)
+        model = _choice(tr._("model"), self.gui_model.value, self._models)
+        parameter = _choice(tr._("perturb"), self.gui_parameter.value, self._perturbs)
+        rate = float(_choice(tr._("control rate"), self.gui_rate.value, {r: r for r in RATES}))
         gains = None
         if self.gui_own_gains.value:
             gains = Gains(_pair("Kp1, Kp2", self.gui_kp.value, ""), _pair("Kv1, Kv2", self.gui_kv.value, ""))
@@ -304,9 +362,14 @@ class ControlPanel:
             friction_compensation=bool(self.gui_friction.value),
             zoh_feedforward=bool(self.gui_zoh.value),
         )
-        counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e9))
+        counts = int(parse_number(tr._("encoder"), self.gui_counts.value, tr._("counts"), 0, 1e9))
         sat_text = self.gui_saturation.value.strip().lower()
-        saturation = None if sat_text in ("", "none") else _pair("torque limits", sat_text, "N·m")
+        # "none" in any of the page's languages (the hint says the page's word)
+        saturation = (
+            None
+            if sat_text in ("", "none", tr._("none").lower())
+            else _pair(tr._("torque limits"), sat_text, "N·m")
+        )
         hardware = Hardware(
             rate=rate, delay=bool(self.gui_delay.value), counts=counts or None, saturation=saturation
         )
@@ -317,27 +380,33 @@ class ControlPanel:
         settings = LabSettings(
             controller=controller,
             model=model,
-            percent=parse_number("perturbation", self.gui_percent.value, "%"),
+            percent=parse_number(tr._("perturbation"), self.gui_percent.value, "%"),
             parameter=parameter,
             perturbation_seed=int(
-                parse_number("perturbation seed", self.gui_perturb_seed.value, "", 0, 2**31 - 1)
+                parse_number(tr._("perturbation seed"), self.gui_perturb_seed.value, "", 0, 2**31 - 1)
             ),
             reference=reference,
             sinusoid=sinusoid,
-            duration=_within("duration", self.gui_duration.value, 1.0, 30.0, "s"),
+            duration=_within(tr._("duration"), self.gui_duration.value, 1.0, 30.0, "s"),
             hardware=hardware,
         )
         estimate = None
         if model == "identified":
             if self._estimate is None:
                 raise ValueError(
-                    "no estimate yet: run the identification lab, then press 'Use this estimate in the "
-                    "control lab'"
+                    Text(
+                        "no estimate yet: run the identification lab, then press '{button}'",
+                        button=Text(USE_ESTIMATE),
+                    )
                 )
             estimate, arm, _ = self._estimate
         else:
             robot = self.gui_robot.value.strip().lower()
-            seed = None if robot == "defaults" else int(parse_number("robot seed", robot, "", 0, 2**31 - 1))
+            seed = (
+                None
+                if robot in ("defaults", tr._("defaults").lower())
+                else int(parse_number(tr._("robot seed"), robot, "", 0, 2**31 - 1))
+            )
             arm = Params() if seed is None else lab_arm(seed)
         return settings, arm, estimate
 
@@ -350,9 +419,9 @@ class ControlPanel:
             model = estimate_model(result)
             check_physical(model)
         except (TypeError, ValueError) as exc:
-            words = failure_message(exc)
+            words = failure_words(self.tr, exc)
             self.estimate_notice.text = f"⚠️ {words}"
-            return f"⚠️ Not carried over: {words}"
+            return "⚠️ " + self.tr._("Not carried over: {why}", why=words)
         config = result.config
         robot = (
             "defaults"
@@ -362,22 +431,30 @@ class ControlPanel:
         arm = arm_of(result)
         self._estimate = (model, arm, robot)
         self.gui_robot.value = robot
-        self.gui_model.value = MODEL_LABELS["identified"]
+        self.gui_model.value = self._models["identified"]
         rows = ", ".join(f"{n} = {v:.4g}" for n, v in zip(model.names, model.K, strict=True))
-        solids = " (its four solids, the appendix's model)" if isinstance(arm, FourSolidArm) else ""
-        self.estimate_notice.text = (
-            f"Estimate carried over: {model.label}, {config.model} model, the arm of robot "
-            f"{robot}{solids}.\n{rows}"
-        )
-        return "Carried over: open the Control tab and press Run."
+        tr = self.tr
+        if isinstance(arm, FourSolidArm):
+            carried = tr._(
+                "Estimate carried over: {label}, {model} model, the arm of robot {robot} (its four solids, "
+                "the appendix's model).",
+                label=tr.text(model.label), model=config.model, robot=robot,
+            )  # fmt: skip
+        else:
+            carried = tr._(
+                "Estimate carried over: {label}, {model} model, the arm of robot {robot}.",
+                label=tr.text(model.label), model=config.model, robot=robot,
+            )  # fmt: skip
+        self.estimate_notice.text = f"{carried}\n{rows}"
+        return tr._("Carried over: open the {tab} tab and press {run}.", tab=tr._(TAB), run=tr._("Run"))
 
     def apply_setup(self, setup: lessons.ControlSetup) -> None:
         """Set the knobs as a lesson's ``lessons.ControlSetup`` says, and run."""
         s = setup  # checked by the lessons package as it read the lesson
-        self.gui_controller.value = CONTROLLERS[s.controller]
-        self.gui_model.value = MODEL_LABELS[s.model]
-        self.gui_reference.value = REFERENCE_LABELS[s.reference]
-        self.gui_parameter.value = PERTURB_LABELS[s.parameter]
+        self.gui_controller.value = self._controllers[s.controller]
+        self.gui_model.value = self._models[s.model]
+        self.gui_reference.value = self._references[s.reference]
+        self.gui_parameter.value = self._perturbs[s.parameter]
         self.gui_percent.value = f"{s.percent:g}"
         self.gui_own_gains.value = False
         self.gui_omega.value = f"{s.omega:g}"
@@ -386,7 +463,7 @@ class ControlPanel:
         self.gui_zoh.value = s.zoh_feedforward
         self.gui_delay.value = s.delay
         sat = s.saturation
-        self.gui_saturation.value = "none" if sat is None else f"{sat[0]:g}, {sat[1]:g}"
+        self.gui_saturation.value = self.tr._("none") if sat is None else f"{sat[0]:g}, {sat[1]:g}"
         self._show_gain_boxes()
         self.start()
 
@@ -402,60 +479,76 @@ class ControlPanel:
         try:
             job = self.settings()
         except ValueError as exc:
-            self.message.text = f"⚠️ {failure_message(exc)}"
+            self.message.text = f"⚠️ {failure_words(self.tr, exc)}"
             return
         if not self._lock.acquire(blocking=False):
-            self.message.text = "Already running: wait for it to finish."
+            self.message.text = self.tr._("Already running: wait for it to finish.")
             return
         self.gui_run.disabled = True
-        self.message.text = "Running…"
+        self.message.text = self.tr._("Running…")
         threading.Thread(target=self._work, args=job, daemon=True, name="control-lab").start()
 
     def _work(self, settings: LabSettings, arm: Params | FourSolidArm, estimate: LinearArm | None) -> None:
         try:
             if settings.reference == "fourier":
-                self.message.text = "Designing the reference (once, a few seconds)…"
+                self.message.text = self.tr._("Designing the reference (once, a few seconds)…")
             run = run_lab(settings, estimate, arm)
-            self._show(run)
-            self.message.text = (
-                f"Done: {len(run.t)} control periods simulated in {run.seconds * 1e3:.1f} ms. "
-                "Change a knob and run again: the table keeps the last runs."
-            )
+            played = self._show(run)
+            done = self.tr._(
+                "Done: {n} control periods simulated in {ms:.1f} ms. Change a knob and run again: the table "
+                "keeps the last runs.",
+                n=len(run.t), ms=run.seconds * 1e3,
+            )  # fmt: skip
+            if not played:
+                done += "\n" + self.tr._(
+                    "Your page prefers reduced motion: press '{button}' to watch the arm move.",
+                    button=self.tr._("Play the run again"),
+                )
+            self.message.text = done
         except (SimulationError, ValueError) as exc:  # the previous result stays on the page
-            self.message.text = f"⚠️ {failure_message(exc)}"
+            self.message.text = f"⚠️ {failure_words(self.tr, exc)}"
         except Exception:
             log.exception("control lab run failed")
-            self.message.text = "⚠️ The run failed unexpectedly; the previous result is kept."
+            self.message.text = "⚠️ " + self.tr._("The run failed unexpectedly; the previous result is kept.")
         finally:
             self.gui_run.disabled = False
             self._lock.release()
 
     # -- showing ---------------------------------------------------------------------------------------
 
-    def _show(self, run: Run) -> None:
+    def _show(self, run: Run) -> bool:
+        """Show ``run``'s figures and play it (False: shown still, the page prefers reduced motion)."""
         self.pause()
         c, g = run.controller, run.gains
-        self.gui_summary.content = (
-            f"**{text_html(c.describe())}**, believing **{text_html(run.label)}**: RMS error "
-            f"{_fmt(run.rms_error)} rad, max {_fmt(run.max_error)} rad; RMS Γ {_fmt(run.rms_torque)} N·m; "
-            f"at the limits {_fmt(run.saturated_s, '.2f')} s. Gains Kp = {_fmt(np.array(g.Kp), '.4g')}, "
-            f"Kv = {_fmt(np.array(g.Kv), '.4g')}; simulated in {run.seconds * 1e3:.1f} ms."
-        )
+        tr = self.tr
+        self.gui_summary.content = tr._(
+            "**{law}**, believing **{model}**: RMS error {rms} rad, max {most} rad; RMS Γ {torque} N·m; at "
+            "the limits {saturated} s. Gains Kp = {Kp}, Kv = {Kv}; simulated in {ms:.1f} ms.",
+            law=text_html(tr.text(c.describe())), model=text_html(tr.text(run.label)),
+            rms=_fmt(run.rms_error),
+            most=_fmt(run.max_error), torque=_fmt(run.rms_torque), saturated=_fmt(run.saturated_s, ".2f"),
+            Kp=_fmt(np.array(g.Kp), ".4g"), Kv=_fmt(np.array(g.Kv), ".4g"), ms=run.seconds * 1e3,
+        )  # fmt: skip
         parts = run.parts
         plots = {"error": _thin(run.t, 1e3 * run.error[:, 0], 1e3 * run.error[:, 1])}
         for j in (0, 1):
             plots[f"torque{j}"] = _thin(run.t, *(parts[p][:, j] for p in PARTS), run.Gamma[:, j])
         self._count += 1
         summary = run.summary()
-        row = {"number": self._count, "controller": c.title, "model": run.label}
+        row = {"number": self._count, "controller": Text(c.title), "model": run.label}
         row |= {k: np.array(summary[k]) for k in ("rms_error", "max_error", "rms_torque", "saturated_s")}
         self.history = [row, *self.history][:HISTORY]
-        self.gui_history.content = history_html(self.history)
+        self.gui_history.content = history_html(self.history, self.tr)
         with self.player.lock:
             self.result, self._plots = run, plots
         self.gui_replay.disabled = False
         self._draw_charts(0.0)
+        if self._reduced_motion():  # no motion the student did not ask for: the run's first instant, still
+            self._on_play()
+            self._show_frame(0.0, frozenset(self.player.every))
+            return False
         self.play()
+        return True
 
     def _draw_charts(self, clock: float) -> None:
         plots = self._plots
@@ -467,7 +560,7 @@ class ControlPanel:
 
     def _clear(self) -> None:
         self.history = []
-        self.gui_history.content = history_html([])
+        self.gui_history.content = history_html([], self.tr)
 
     # -- the player ------------------------------------------------------------------------------------
 

@@ -21,7 +21,7 @@ from dynamics.model.cache import stored
 from dynamics.model.derivation import derive
 from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.model.printing import mathml, note_latex
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 from lessons.wrap import lines, wrapped
 
 from ...readout import PARTS, Readout
@@ -33,7 +33,7 @@ _H = sp.Matrix([[sp.Symbol("H11"), sp.Symbol("H12")], [sp.Symbol("H12"), sp.Symb
 EQ_NUMBER = {
     (True, True): "(24)",
     (True, False): "(23)",
-    (False, True): "(30), no gravity",
+    (False, True): N_("(30), no gravity"),  # translated where shown, as the others
     (False, False): "(25)",
 }
 
@@ -119,21 +119,32 @@ def inertia_mathml() -> dict[str, str]:
     return out
 
 
-@stored("app.note_comparison_html", APP)
-def note_comparison_html() -> str:
-    """Where the course note as printed differs from the derivation (from ``dynamics.note``)."""
-    items = [
-        f"<li><b>eq. {e.eq}</b>, {mathml(e.quantity, display=False)}: {html.escape(e.remark)}</li>"
-        for e in PRINTED
-        if e.verdict == "slip"
-    ]
-    items += [f"<li><b>{html.escape(where)}</b>: {html.escape(text)}</li>" for where, text in TEXT_SLIPS]
+@stored("app.note_slip_mathml", APP)
+def note_slip_mathml() -> tuple[str, ...]:
+    """MathML of each quantity the printed note got wrong (``dynamics.model.note_forms.PRINTED``'s slips)."""
+    return tuple(mathml(e.quantity, display=False) for e in PRINTED if e.verdict == "slip")
+
+
+def note_comparison_html(tr: Translator = ENGLISH) -> str:
+    """Where the course note as printed differs from the derivation (``dynamics.model.note_forms``), in
+    the page's language (the remarks are the checker's catalogue's)."""
+    slips = [e for e in PRINTED if e.verdict == "slip"]
+    items = []
+    for e, formula in zip(slips, note_slip_mathml(), strict=True):
+        where, remark = html.escape(tr._("eq. {number}", number=e.eq)), html.escape(tr._(e.remark))
+        items.append(f"<li><b>{where}</b>, {formula}: {remark}</li>")
+    for where, text in TEXT_SLIPS:
+        items.append(f"<li><b>{html.escape(tr._(where))}</b>: {html.escape(tr._(text))}</li>")
     n_extraction = sum(e.verdict == "extraction" for e in PRINTED)
-    return (
-        '<div style="font-size:0.85em"><p>Every equation was derived again with sympy. Where the printed '
-        f"note differs from the derivation:</p><ul>{''.join(items)}</ul><p>{n_extraction} more equations "
-        "differ in our copy only where its text extraction lost a superscript or a dot.</p></div>"
+    intro = tr._(
+        "Every equation was derived again with sympy. Where the printed note differs from the derivation:"
     )
+    rest = tr.n_(
+        "{n} more equation differs in our copy only where its text extraction lost a superscript or a dot.",
+        "{n} more equations differ in our copy only where its text extraction lost a superscript or a dot.",
+        n_extraction,
+    )
+    return f'<div style="font-size:0.85em"><p>{intro}</p><ul>{"".join(items)}</ul><p>{rest}</p></div>'
 
 
 class EquationPanel:
@@ -142,26 +153,27 @@ class EquationPanel:
     def __init__(self, gui: viser.GuiApi, *, tr: Translator = ENGLISH) -> None:
         self.tr = tr
         self._switches: tuple[bool, bool] | None = None
-        with gui.add_folder("Equations"):
+        with gui.add_folder(tr._("Equations")):
             self.gui_title = gui.add_markdown("")
             self.gui_formulas, self.gui_values = [], []
             for _ in (0, 1):
                 self.gui_formulas.append(gui.add_html(""))
                 self.gui_values.append(gui.add_html(""))
-            gui.add_markdown("**Inertia matrix H(θ2)**, eq. (17), kg·m²:")
+            gui.add_markdown(tr._("**Inertia matrix H(θ2)**, eq. (17), kg·m²:"))
             self.gui_H = {
                 name: gui.add_html(f'<div class="idm-eq">{m}</div>') for name, m in inertia_mathml().items()
             }
             self.gui_H_values = gui.add_html("")
-            with gui.add_folder("The course note vs the derivation", expand_by_default=False):
-                gui.add_html(note_comparison_html())
+            with gui.add_folder(tr._("The course note vs the derivation"), expand_by_default=False):
+                gui.add_html(note_comparison_html(tr))
 
     def render(self, r: Readout) -> None:
         st = r.state
         switches = (st.gravity, st.friction)
         if switches != self._switches:
-            self.gui_title.content = (
-                f"**Joint torques**, eq. {EQ_NUMBER[switches]}, with their values now (N·m):"
+            self.gui_title.content = self.tr._(
+                "**Joint torques**, eq. {number}, with their values now (N·m):",
+                number=self.tr._(EQ_NUMBER[switches]),
             )
             for j in (0, 1):
                 self.gui_formulas[j].content = formulas_html(j, *switches)

@@ -9,6 +9,7 @@ MathML once (cached, shared by every tab); a render sends only the small value c
 
 from __future__ import annotations
 
+import html
 from collections.abc import Callable
 from contextlib import AbstractContextManager, nullcontext
 
@@ -20,7 +21,7 @@ from dynamics.model.cache import stored
 from dynamics.model.newton_euler import STEPS, derive, recursion
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.symbols import Sym
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 from lessons.wrap import wrapped
 
 from ...readout import Readout
@@ -28,11 +29,11 @@ from ...theme import torque
 
 APP = ("app", "lessons", "dynamics")  # the code its MathML is computed from (dynamics.model.cache)
 
-PHASES = {
-    "forward": "Forward, base to tip: how each link moves",
-    "link": "Each link: Newton's and Euler's equations about O_j",
-    "backward": "Backward, tip to base: what each joint transmits",
-    "torque": "The torques",
+PHASES = {  # the folders' titles, translated where shown
+    "forward": N_("Forward, base to tip: how each link moves"),
+    "link": N_("Each link: Newton's and Euler's equations about O_j"),
+    "backward": N_("Backward, tip to base: what each joint transmits"),
+    "torque": N_("The torques"),
 }
 
 
@@ -65,7 +66,7 @@ def value_html(key: str, value: np.ndarray, unit: str) -> str:
     return f'<div class="idm-values" data-quantity="ne-{key}">= [{cells}] {unit}</div>'
 
 
-def comparison_html(lagrange: np.ndarray, newton: np.ndarray) -> str:
+def comparison_html(lagrange: np.ndarray, newton: np.ndarray, tr: Translator = ENGLISH) -> str:
     """Γ by both routes and their difference, joint by joint."""
     rows = []
     for j in (0, 1):
@@ -79,7 +80,7 @@ def comparison_html(lagrange: np.ndarray, newton: np.ndarray) -> str:
     return (
         '<table class="idm-values" style="border-collapse:collapse;width:100%">'
         '<tr><th style="text-align:left">N·m</th><th>Lagrange</th><th>Newton–Euler</th>'
-        "<th>difference</th></tr>" + "".join(rows) + "</table>"
+        "<th>" + tr._("difference") + "</th></tr>" + "".join(rows) + "</table>"
     )
 
 
@@ -96,18 +97,23 @@ class NewtonEulerPanel:
         self.tr = tr
         self._atomic = atomic  # one wake-up of the websocket for all of a render's updates
         gui.add_markdown(
-            "The same torques by a second route: the **recursive Newton–Euler algorithm**, with the "
-            "note's frames and parameters. Vectors are in their link's frame (a leading superscript); "
-            "values at the sliders' state, with the plane and friction switches."
+            tr._(
+                "The same torques by a second route: the **recursive Newton–Euler algorithm**, with the "
+                "note's frames and parameters. Vectors are in their link's frame (a leading superscript); "
+                "values at the sliders' state, with the plane and friction switches."
+            )
         )
         self.gui_compare = gui.add_html("")
         formulas = step_mathml()
         self.gui_values: dict[str, viser.GuiHtmlHandle] = {}
         self._shown: dict[str, str] = {}
         for phase, title in PHASES.items():
-            with gui.add_folder(title):
+            with gui.add_folder(tr._(title)):
                 for st in (s for s in STEPS if s.phase == phase):
-                    gui.add_html(f'<div class="idm-eq" title="{st.title}">{formulas[st.key]}</div>')
+                    said = html.escape(
+                        tr._(st.title), quote=True
+                    )  # the step's words: the checker's catalogue
+                    gui.add_html(f'<div class="idm-eq" title="{said}">{formulas[st.key]}</div>')
                     self.gui_values[st.key] = gui.add_html("")
 
     def render(self, r: Readout) -> None:
@@ -119,7 +125,7 @@ class NewtonEulerPanel:
         q, qd, qdd = st.arrays()
         values = recursion(q, qd, qdd, st.params, st.gravity, st.friction)
         lagrange = idm(q, qd, qdd, st.params, st.gravity, st.friction)
-        self.gui_compare.content = comparison_html(lagrange, values["Gamma"])
+        self.gui_compare.content = comparison_html(lagrange, values["Gamma"], self.tr)
         for info in STEPS:
             html = value_html(info.key, values[info.key], info.unit)
             if self._shown.get(info.key) != html:  # send only the cells that changed

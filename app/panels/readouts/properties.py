@@ -26,7 +26,7 @@ from dynamics.model.cache import stored
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.properties import coriolis_matrix_alt, coriolis_powers, power_balance
 from dynamics.model.properties_form import LATEX, properties
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 from lessons.wrap import matrix_rows, wrapped
 
 from ...readout import Readout
@@ -41,11 +41,11 @@ CORIOLIS_POWERS = (  # (key of coriolis_powers, step of properties_form whose fo
     ("half_Hdot", "P_Hdot"),
     ("rest", "P_C_rest"),
 )
-POWER_TERMS = (
-    ("motors", "q̇ᵀΓ, the motors"),
+POWER_TERMS = (  # the labels translated where shown
+    ("motors", N_("q̇ᵀΓ, the motors")),
     ("kinetic", "dE/dt"),
     ("potential", "dU/dt"),
-    ("friction", "q̇ᵀF, friction"),
+    ("friction", N_("q̇ᵀF, friction")),
 )
 
 
@@ -115,23 +115,25 @@ def matrix_html(M: np.ndarray, name: str) -> str:
     return f'<table class="idm-values" style="border-collapse:collapse">{rows}</table>'
 
 
-def skew_html(N: np.ndarray, name: str) -> str:
+def skew_html(N: np.ndarray, name: str, tr: Translator = ENGLISH) -> str:
     """What makes the matrix skew-symmetric, or not: its diagonal and N12 + N21."""
     sym = float(N[0, 1] + N[1, 0])
     skew = abs(sym) + abs(float(N[0, 0])) + abs(float(N[1, 1])) <= 1e-12 * (1 + np.abs(N).max())
     if np.abs(N).max() < 1e-12:  # sin θ2 = 0, or the arm still: every entry vanishes, nothing to see
-        verdict = "all zero at this state (θ2 at 0° or 180°, or no speed): move θ2 and a speed"
+        verdict = tr._("all zero at this state (θ2 at 0° or 180°, or no speed): move θ2 and a speed")
     else:
-        verdict = "skew-symmetric" if skew else "<b>not</b> skew-symmetric"
-    return (
-        f'<div class="idm-values" data-quantity="{name}-verdict">diagonal {torque(float(N[0, 0]))}, '
-        f"{torque(float(N[1, 1]))}; entry 12 + entry 21 = {sym:+.1e}: {verdict}</div>"
-    )
+        verdict = tr._("skew-symmetric") if skew else tr._("<b>not</b> skew-symmetric")
+    total = f"{sym:+.1e}"
+    said = tr._(
+        "diagonal {d11}, {d22}; entry 12 + entry 21 = {sum}: {verdict}",
+        d11=torque(float(N[0, 0])), d22=torque(float(N[1, 1])), sum=total, verdict=verdict,
+    )  # fmt: skip
+    return f'<div class="idm-values" data-quantity="{name}-verdict">{said}</div>'
 
 
-def balance_html(b: dict[str, np.ndarray]) -> str:
+def balance_html(b: dict[str, np.ndarray], tr: Translator = ENGLISH) -> str:
     rows = [
-        f'<tr><td>{label}</td><td data-quantity="power-{key}" style="text-align:right">'
+        f'<tr><td>{tr._(label)}</td><td data-quantity="power-{key}" style="text-align:right">'
         f"{torque(float(b[key]))}</td></tr>"
         for key, label in POWER_TERMS
     ]
@@ -161,32 +163,40 @@ class PropertiesPanel:
         self.tr = tr
         self._atomic = atomic  # one wake-up of the websocket for all of a render's updates
         m = formula_mathml()
-        with gui.add_folder("Ḣ − 2C is skew-symmetric"):
-            gui.add_markdown("With the C of the breakdown, from the Christoffel symbols of H:")
+        now_units = tr._("Now (N·m·s/rad):")
+        with gui.add_folder(tr._("Ḣ − 2C is skew-symmetric")):
+            gui.add_markdown(tr._("With the C of the breakdown, from the Christoffel symbols of H:"))
             for key in ("C", "Hdot", "N"):
                 gui.add_html(f'<div class="idm-eq">{m[key]}</div>')
-            gui.add_markdown("Now (N·m·s/rad):")
+            gui.add_markdown(now_units)
             self.gui_N = gui.add_html("")
-        with gui.add_folder("C is not unique"):
+        with gui.add_folder(tr._("C is not unique")):
             gui.add_markdown(
-                "Another C with the same C q̇ — the same torques — read off the Lagrange equation "
-                "term by term. Ḣ − 2C' is not skew-symmetric:"
+                tr._(
+                    "Another C with the same C q̇ — the same torques — read off the Lagrange equation "
+                    "term by term. Ḣ − 2C' is not skew-symmetric:"
+                )
             )
             for key in ("C_alt", "N_alt"):
                 gui.add_html(f'<div class="idm-eq">{m[key]}</div>')
-            gui.add_markdown("Now (N·m·s/rad):")
+            gui.add_markdown(now_units)
             self.gui_N_alt = gui.add_html("")
             self.gui_Cqd = gui.add_html("")
-        with gui.add_folder("The power of C q̇ is not zero"):
+        with gui.add_folder(tr._("The power of C q̇ is not zero")):
             gui.add_markdown(
-                "The skew-symmetry gives q̇ᵀ(Ḣ − 2C)q̇ = 0, so the motors give the Coriolis and centrifugal "
-                "torques the power q̇ᵀC q̇ = ½ q̇ᵀḢ q̇: the kinetic energy ½ q̇ᵀH q̇ changes as H(θ2) does. "
-                "What does no work is (C − ½Ḣ)q̇. Now (move θ̇2 to make Ḣ non-zero):"
+                tr._(
+                    "The skew-symmetry gives q̇ᵀ(Ḣ − 2C)q̇ = 0, so the motors give the Coriolis and "
+                    "centrifugal torques the power q̇ᵀC q̇ = ½ q̇ᵀḢ q̇: the kinetic energy ½ q̇ᵀH q̇ changes "
+                    "as H(θ2) does. "
+                    "What does no work is (C − ½Ḣ)q̇. Now (move θ̇2 to make Ḣ non-zero):"
+                )
             )
             self.gui_coriolis_power = gui.add_html("")
-        with gui.add_folder("Power balance"):
+        with gui.add_folder(tr._("Power balance")):
             gui.add_html(f'<div class="idm-eq">{balance_mathml()}</div>')
-            gui.add_markdown("At this state; play a motion in the Motion tab and watch it hold:")
+            gui.add_markdown(
+                tr._("At this state; play a motion in the {tab} tab and watch it hold:", tab=tr._("Motion"))
+            )
             self.gui_balance = gui.add_html("")
             series = (
                 viser.uplot.Series(label="t [s]"),
@@ -197,7 +207,7 @@ class PropertiesPanel:
                 viser.uplot.Series(label="q̇ᵀF", stroke="#d62728", width=1),
             )
             self.gui_chart = gui.add_uplot(
-                tuple(np.zeros(2) for _ in series), series, title="power [W], the last renders",
+                tuple(np.zeros(2) for _ in series), series, title=tr._("power [W], the last renders"),
                 scales={"x": viser.uplot.Scale(time=False, auto=True)}, aspect=2.0,
             )  # fmt: skip
         self._start = time.monotonic()
@@ -214,8 +224,8 @@ class PropertiesPanel:
         p = st.params
         N = skew_test(q, qd, p)
         N_alt = skew_test(q, qd, p, "alternative")
-        self.gui_N.content = matrix_html(N, "skew") + skew_html(N, "skew")
-        self.gui_N_alt.content = matrix_html(N_alt, "skew-alt") + skew_html(N_alt, "skew-alt")
+        self.gui_N.content = matrix_html(N, "skew") + skew_html(N, "skew", self.tr)
+        self.gui_N_alt.content = matrix_html(N_alt, "skew-alt") + skew_html(N_alt, "skew-alt", self.tr)
         Cqd = coriolis_matrix(q, qd, p) @ qd
         Cqd_alt = coriolis_matrix_alt(q, qd, p) @ qd
         self.gui_Cqd.content = (
@@ -224,7 +234,7 @@ class PropertiesPanel:
         )
         self.gui_coriolis_power.content = coriolis_power_html(coriolis_powers(q, qd, p))
         b = power_balance(q, qd, qdd, p, st.gravity, st.friction)
-        self.gui_balance.content = balance_html(b)
+        self.gui_balance.content = balance_html(b, self.tr)
         now = time.monotonic()
         right = float(b["kinetic"] + b["potential"] + b["friction"])
         self._history.append(

@@ -1,7 +1,10 @@
-"""The live torque breakdown: for each joint the four parts and the total, as numbers and as bars.
+"""The live torque breakdown: for each joint the four parts and the total, as numbers and as bars, and
+on request the same in words for a screen reader (``app.panels.readouts.live``).
 
 The colours are the scene's and the equations' (``app.theme``). Cells carry ``data-quantity`` so that
-tests (and curious students with the browser's inspector) can find each number.
+tests (and curious students with the browser's inspector) can find each number. The labels are the
+page's language's, looked up at each render (a dictionary look-up each: the table is re-sent at every
+frame of a motion).
 """
 
 from __future__ import annotations
@@ -13,7 +16,9 @@ from lessons.i18n import ENGLISH, Translator
 from ...readout import PARTS, Readout
 from ...safe_text import Notice
 from ...state import ArmState
-from ...theme import PART_COLORS, PART_LABELS, TOTAL_COLOR, torque
+from ...theme import PART_COLORS, TOTAL_COLOR, torque
+from .live import LiveRegion, words
+from .parts import TABLE_LABELS
 
 BAR_PX = 70  # half-width of a bar for |Γ| = scale
 
@@ -36,7 +41,7 @@ def _bar(value: float, scale: float, color: str) -> str:
     return f'<div class="idm-bar" style="width:{2 * BAR_PX}px;height:10px;background:{zero},{fill}"></div>'
 
 
-def table_html(r: Readout) -> str:
+def table_html(r: Readout, tr: Translator = ENGLISH) -> str:
     """The breakdown table for one readout (pure function: the browser test compares its numbers)."""
     scale = max(0.5, max(abs(float(v)) for values in (*r.parts.values(), r.total) for v in values))
     rows = []
@@ -47,39 +52,68 @@ def table_html(r: Readout) -> str:
             f"<td>{_bar(values[j], scale, PART_COLORS[name])}</td>"
             for j in range(2)
         )
-        label = f'<td style="color:{PART_COLORS[name]};white-space:nowrap">■ {PART_LABELS[name]}</td>'
+        shown = tr._(TABLE_LABELS[name])
+        label = f'<td style="color:{PART_COLORS[name]};white-space:nowrap">■ {shown}</td>'
         rows.append(f"<tr>{label}{cells}</tr>")
     total = "".join(
         f'<td data-quantity="Gamma{j + 1}" style="text-align:right"><b>{torque(float(r.total[j]))}</b></td>'
         f"<td>{_bar(float(r.total[j]), scale, TOTAL_COLOR)}</td>"
         for j in range(2)
     )
-    rows.append(f"<tr><td><b>Γ total</b></td>{total}</tr>")
+    rows.append("<tr><td><b>" + tr._("Γ total") + f"</b></td>{total}</tr>")
+    joint1, joint2 = tr._("joint {j}", j=1), tr._("joint {j}", j=2)
     return (
         '<table style="border-collapse:collapse;font-size:0.85em;width:100%">'
         '<tr><th style="text-align:left">N·m</th>'
-        '<th colspan="2">joint 1</th><th colspan="2">joint 2</th></tr>'
+        f'<th colspan="2">{joint1}</th><th colspan="2">{joint2}</th></tr>'
         + "".join(rows)
-        + f'</table><div style="font-size:0.75em;color:#666">bars: full width = {scale:.2f} N·m</div>'
+        + '</table><div style="font-size:0.75em;color:#666">'
+        + tr._("bars: full width = {scale:.2f} N·m", scale=scale)
+        + "</div>"
     )
 
 
 class TorquePanel:
-    """Owns the breakdown's HTML element of one session, and the line that says when a state was refused."""
+    """Owns the breakdown's HTML element of one session, the line that says when a state was refused, and
+    the torques in words (a checkbox turns them on)."""
 
     def __init__(self, gui: viser.GuiApi, *, tr: Translator = ENGLISH) -> None:
         self.tr = tr
-        with gui.add_folder("Torque breakdown"):
+        with gui.add_folder(tr._("Torque breakdown")):
             self.notice = Notice(gui, style="font-size:0.85em;color:#c92a2a")
             self.gui_table = gui.add_html("")
+            self.gui_speak = gui.add_checkbox(
+                tr._("Describe the torques in words (screen reader)"), initial_value=False,
+                hint=tr._("a polite live region says which part dominates at each joint, at most every 2 s"),
+            )  # fmt: skip
+            self.gui_live = gui.add_html("")
+        self.live = LiveRegion(self._show_live)
+        self._last: Readout | None = None
         self._warned: ArmState | None = None
+        self.gui_speak.on_update(lambda _: self._speak_changed())
+
+    def _show_live(self, content: str) -> None:
+        self.gui_live.content = content
+
+    def _speak_changed(self) -> None:
+        if self.gui_speak.value and self._last is not None:
+            self.live.say(words(self.tr, self._last))
+        elif not self.gui_speak.value:
+            self.live.clear()
+
+    def close(self) -> None:
+        """Stop the live region's pending update (the view is closing)."""
+        self.live.close()
 
     def warn(self, why: str, kept: ArmState) -> None:
         """Say why the last change was not shown; the message stays while ``kept`` is on screen."""
         self._warned = kept
-        self.notice.text = f"⚠️ {why}: the previous values are kept."
+        self.notice.text = "⚠️ " + self.tr._("{why}: the previous values are kept.", why=self.tr.text(why))
 
     def render(self, r: Readout) -> None:
         if self._warned is not None and r.state != self._warned:
             self._warned, self.notice.text = None, ""
-        self.gui_table.content = table_html(r)
+        self.gui_table.content = table_html(r, self.tr)
+        self._last = r
+        if self.gui_speak.value:
+            self.live.say(words(self.tr, r))
