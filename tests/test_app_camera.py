@@ -224,3 +224,33 @@ def test_a_page_that_prefers_reduced_motion_gets_a_run_shown_still_at_its_start(
     finally:
         control._reduced_motion = lambda: False
         control.stop()
+
+
+def test_neither_player_moves_the_camera(served):
+    """The motion and the control lab's replay drive the arm, never the page's camera (real websocket)."""
+
+    async def played() -> None:
+        page = StoringClient(f"ws://127.0.0.1:{served.server.get_port()}")
+        await page.connect()
+        try:
+            await eventually(lambda: len(served.views) == 1 and served.views.pending() == 0, timeout=120)
+            view = served.views[next(iter(served.views))]
+            framed = len(page.camera_messages)  # the first framing of the page (none: already framed)
+            play = page.find("GuiButtonMessage", label="Play from the current state")
+            await page.send(play, True)
+            await eventually(lambda: view.motion.player.clock > 0.5, timeout=30)
+            view.motion.pause()
+            view.control.gui_reference.value = view.control.gui_reference.options[1]  # a sinusoid
+            view.control.gui_duration.value = 1.0
+            await asyncio.to_thread(view.control.start)
+            await eventually(lambda: view.control.player.playing or view.control.result is not None, 60)
+            await eventually(lambda: view.control.player.clock > 0.3, timeout=30)
+            view.control.stop()
+            assert page.camera_messages[framed:] == []
+            turn = page.find("GuiButtonGroupMessage", label="Turn")  # this page does see camera moves
+            await page.send(turn, "right")
+            await page.wait_for(lambda: len(page.camera_messages) > framed, 10)
+        finally:
+            await page.close()
+
+    run_async(played())
