@@ -18,6 +18,7 @@ import numpy as np
 
 from ..model.arrays import Array
 from ..model.params import Params
+from ..model.text import N_, Text
 from .didim import didim
 from .estimation import Estimate
 from .hausman import DWH, dwh_test
@@ -34,8 +35,10 @@ def loop_of(data: Measurements, system: System, constants: Params, model: str) -
     """The experiment of ``data`` as a function of the arm (its reference, gains and time grid)."""
     if data.config.source != "closed_loop":
         raise ValueError(
-            "IV and DIDIM need closed-loop data (the torques from a PD tracking loop): their instruments and "
-            "outputs come from simulating that loop"
+            Text(
+                "IV and DIDIM need closed-loop data (the torques from a PD tracking loop): their instruments "
+                "and outputs come from simulating that loop"
+            )
         )
     return SimulatedLoop(data.reference, data.t, data.config.gains, constants, model, system.names)
 
@@ -140,5 +143,5 @@ def compare(result: Any, progress: Progress | None = None, alpha: float = 0.01) 
     r_didim = closed_loop_estimate("didim", *args, progress=part(0.5, 1.0))
     test = dwh_test(result.system, r_iv.simulated, ls, r_iv.estimate, alpha)
     if progress is not None:
-        progress("done", 1.0)
+        progress(N_("done"), 1.0)
     return Comparison(result.names, result.true_K, ls, r_iv, r_didim, test)

@@ -26,6 +26,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ..model.arrays import Array
+from ..model.text import N_
 from .estimation import Estimate, _residual_rms, _solve, joint_weights
 from .excitation import normalised_cond
 from .instrumental import Iterated, simulated_system
@@ -59,7 +60,7 @@ def didim(
     cov = np.full((len(K), len(K)), np.inf)
     for i in range(iterations):
         if progress is not None:
-            progress("DIDIM: simulating the closed loop with the estimate", i / iterations)
+            progress(N_("DIDIM: simulating the closed loop with the estimate"), i / iterations)
         q, qd, qdd, Gamma = loop(K)
         Z = simulated_system(data_t, (q, qd, qdd), Gamma, system, fs, bandwidth, loop.constants, filters)
         Zw = Z.W * w[:, None]

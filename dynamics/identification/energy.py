@@ -29,6 +29,7 @@ import numpy as np
 from ..model.arrays import Array
 from ..model.energy_model import energy_regressor, friction_power_regressor
 from ..model.params import Params
+from ..model.text import Text
 from .estimation import Estimate, _solve
 from .excitation import normalised_cond
 from .preprocessing import System
@@ -70,8 +71,13 @@ def energy_system(
     ends = np.arange(0, len(t), step)
     if len(ends) < len(columns) + 2:
         raise ValueError(
-            f"{len(ends) - 1} intervals of {step * dt:g} s for {len(columns)} parameters: shorten the "
-            "interval or lengthen the record"
+            Text(
+                "{n} intervals of {seconds:g} s for {b} parameters: shorten the interval or lengthen the "
+                "record",
+                n=len(ends) - 1,
+                seconds=step * dt,
+                b=len(columns),
+            )
         )
     cols = list(columns)
     h = energy_regressor(q[ends], qd[ends], p, model)[:, cols]

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from ..model.arrays import Array
+from ..model.text import Text
 from .estimation import Estimate, _residual_rms, _solve, joint_weights
 from .excitation import normalised_cond
 from .preprocessing import System
@@ -63,23 +64,29 @@ class Essential:
 
     def summary(self) -> str:
         if not self.removed:
-            return (
-                f"every one of the {len(self.names)} base parameters is essential: removing "
-                f"{self.steps[0].removed} (σ% {self.steps[0].sigma_pct:.3g}) would raise the residual "
-                f"beyond the noise (χ² {self.steps[0].statistic:.3g} > {self.steps[0].threshold:.3g})"
-                if self.steps
-                else "nothing to remove"
-            )
+            if not self.steps:
+                return Text("nothing to remove")
+            first = self.steps[0]
+            return Text(
+                "every one of the {n} base parameters is essential: removing {removed} (σ% {sigma:.3g}) "
+                "would "
+                "raise the residual beyond the noise (χ² {statistic:.3g} > {threshold:.3g})",
+                n=len(self.names), removed=first.removed, sigma=first.sigma_pct, statistic=first.statistic,
+                threshold=first.threshold,
+            )  # fmt: skip
         last = self.steps[-1]
-        stop = (
-            f"; {last.removed} stays (χ² {last.statistic:.3g} > {last.threshold:.3g})"
-            if not last.accepted
-            else ""
-        )
-        return (
-            f"{len(self.kept)} essential parameters of {len(self.names)}: removed "
-            f"{', '.join(self.removed)} (the residual grows by less than the noise){stop}"
-        )
+        fields = {"kept": len(self.kept), "n": len(self.names), "removed": ", ".join(self.removed)}
+        if last.accepted:
+            return Text(
+                "{kept} essential parameters of {n}: removed {removed} (the residual grows by less than the "
+                "noise)",
+                **fields,
+            )
+        return Text(
+            "{kept} essential parameters of {n}: removed {removed} (the residual grows by less than the "
+            "noise); {stays} stays (χ² {statistic:.3g} > {threshold:.3g})",
+            stays=last.removed, statistic=last.statistic, threshold=last.threshold, **fields,
+        )  # fmt: skip
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -123,7 +130,7 @@ def essential_parameters(system: System, level: float = 0.99, weighted: bool = T
     keep = list(range(b))
     K, inv, rank, rss_full = _fit(Ww, Yw, keep)
     if rank < b:
-        raise ValueError("the data lose the rank: find the base parameters before the essential ones")
+        raise ValueError(Text("the data lose the rank: find the base parameters before the essential ones"))
     sigma2 = rss_full / (r - b)
     steps: list[Step] = []
     while len(keep) > 1:

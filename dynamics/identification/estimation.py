@@ -23,6 +23,7 @@ import numpy as np
 
 from ..model.arrays import Array
 from ..model.linalg import tall_r
+from ..model.text import Text
 from .excitation import normalised, normalised_cond
 from .preprocessing import System
 
@@ -97,9 +98,16 @@ def ols(system: System) -> Estimate:
     r, b = W.shape
     if r <= b:
         raise ValueError(
-            f"{r} rows for {b} parameters: least squares needs more rows than parameters (the record keeps "
-            f"{system.samples} instants, one in {system.decimation} after decimation); lengthen the record, "
-            "raise the cutoff or turn decimation off"
+            Text(
+                "{r} rows for {b} parameters: least squares needs more rows than parameters (the record "
+                "keeps "
+                "{samples} instants, one in {decimation} after decimation); lengthen the record, raise the "
+                "cutoff or turn decimation off",
+                r=r,
+                b=b,
+                samples=system.samples,
+                decimation=system.decimation,
+            )
         )
     K, inv, rank = _solve(W, Y)
     sigma2 = float(np.sum((Y - W @ K) ** 2) / (r - b))

@@ -22,6 +22,7 @@ from ..model.arrays import Array
 from ..model.linalg import svd_of_tall
 from ..model.params import Params
 from ..model.regressor import regressor, stack
+from ..model.text import Text
 from .base_set import identifiable
 
 # Above this normalised condition number the estimate is called poorly conditioned: random feasible
@@ -49,11 +50,17 @@ class Excitation:
     def poor(self) -> bool:
         return not self.full_rank or self.cond > POOR_COND
 
+    def headline(self) -> Text:
+        """Rank, condition number and verdict in one line (its verdict a Text of its own)."""
+        verdict = Text("rank lost") if not self.full_rank else Text("poor") if self.poor else Text("good")
+        return Text(
+            "rank {rank}/{n}, normalised cond {cond:.3g} ({verdict})",
+            rank=self.rank, n=len(self.names), cond=self.cond, verdict=verdict,
+        )  # fmt: skip
+
     def summary(self) -> str:
         """One line for a status bar, then the reasons."""
-        verdict = "rank lost" if not self.full_rank else "poor" if self.poor else "good"
-        head = f"rank {self.rank}/{len(self.names)}, normalised cond {self.cond:.3g} ({verdict})"
-        return "\n".join([head, *(f"- {r}" for r in self.reasons)])
+        return "\n".join([self.headline(), *(f"- {r}" for r in self.reasons)])
 
 
 def normalised(W: Array) -> tuple[Array, Array]:
@@ -89,14 +96,21 @@ def _joint_reasons(q: Array, qd: Array, qdd: Array) -> list[str]:
         if speed == 0:
             lost = "Ia2, Fs2, Fv2" if n == 2 else "Ja, Fs1, Fv1"
             out.append(
-                f"joint {n} never moves (q̇{n} = 0): its acceleration and speed columns are zero, "
-                f"so {lost} and the terms of q̈{n} cannot be seen"
-            )
+                Text(
+                    "joint {n} never moves (q̇{n} = 0): its acceleration and speed columns are zero, so "
+                    "{lost} "
+                    "and the terms of q̈{n} cannot be seen",
+                    n=n, lost=lost,
+                )
+            )  # fmt: skip
             continue
         if (qd[:, j] >= 0).all() or (qd[:, j] <= 0).all():
             out.append(
-                f"q̇{n} never changes sign: sgn(q̇{n}) is the same column as the constant 1, "
-                f"so Fs{n} and o{n} cannot be told apart"
+                Text(
+                    "q̇{n} never changes sign: sgn(q̇{n}) is the same column as the constant 1, so Fs{n} and "
+                    "o{n} cannot be told apart",
+                    n=n,
+                )
             )
         # A single sine: q̈ = -ω² (q - q0) exactly; fit q̈ on [q, 1] and look at what is left.
         dq, dqdd = q[:, j] - q[:, j].mean(), qdd[:, j] - qdd[:, j].mean()
@@ -105,14 +119,19 @@ def _joint_reasons(q: Array, qd: Array, qdd: Array) -> list[str]:
         if rest < 1e-3 and slope < 0:
             omega[j] = np.sqrt(-slope)
             out.append(
-                f"q̈{n} = -ω²(q{n} - q0{n}) with ω = 2π·{omega[j] / (2 * np.pi):.3g} Hz: joint {n} is a "
-                "single sine, its acceleration carries no information its position does not"
-            )
+                Text(
+                    "q̈{n} = -ω²(q{n} - q0{n}) with ω = 2π·{f:.3g} Hz: joint {n} is a single sine, its "
+                    "acceleration carries no information its position does not",
+                    n=n, f=omega[j] / (2 * np.pi),
+                )
+            )  # fmt: skip
     if omega[0] and omega[1] and abs(omega[0] - omega[1]) <= 1e-3 * omega[0]:
         out.append(
-            "both joints are sines of one frequency: every q̇j and q̈j is a combination of sin ωt and "
-            "cos ωt, so the inertial columns (Ja, zz2, Ia2: q̈) and the viscous ones (Fv1, Fv2: q̇) are "
-            "linearly dependent"
+            Text(
+                "both joints are sines of one frequency: every q̇j and q̈j is a combination of sin ωt and "
+                "cos ωt, so the inertial columns (Ja, zz2, Ia2: q̈) and the viscous ones (Fv1, Fv2: q̇) are "
+                "linearly dependent"
+            )
         )
     return out
 
@@ -122,7 +141,9 @@ def _weakest_direction(sv: Array, Vt: Array, norms: Array, names: tuple[str, ...
     out = []
     zero = [names[i] for i in np.flatnonzero(norms == 0)]
     if zero:
-        out.append(f"the columns of {', '.join(zero)} are zero: no motion here excites them")
+        out.append(
+            Text("the columns of {names} are zero: no motion here excites them", names=", ".join(zero))
+        )
     lost = len(names) - rank
     for k in range(len(names) - max(lost, 1), len(names)):
         v = Vt[k]
@@ -130,8 +151,18 @@ def _weakest_direction(sv: Array, Vt: Array, norms: Array, names: tuple[str, ...
         if len(big) < 2:
             continue
         terms = " ".join(f"{'+' if v[i] > 0 else '-'} {abs(v[i]):.2f}·{names[i]}" for i in big)
-        kind = "no information on" if k >= rank else f"least information (σ = {sv[k]:.2g}) on"
-        out.append(f"{kind} the combination {terms.lstrip('+ ')} (normalised columns)")
+        combination = terms.lstrip("+ ")
+        if k >= rank:
+            out.append(
+                Text("no information on the combination {terms} (normalised columns)", terms=combination)
+            )
+        else:
+            out.append(
+                Text(
+                    "least information (σ = {sigma:.2g}) on the combination {terms} (normalised columns)",
+                    sigma=sv[k], terms=combination,
+                )
+            )  # fmt: skip
     return out
 
 

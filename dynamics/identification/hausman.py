@@ -35,6 +35,7 @@ import numpy as np
 
 from ..model.arrays import Array
 from ..model.linalg import tall_r
+from ..model.text import Text
 from .estimation import Estimate, joint_weights
 from .preprocessing import System
 
@@ -68,18 +69,22 @@ class DWH:
 
     def summary(self) -> str:
         weak = [f"{n} (R² {r:.3f})" for n, r in zip(self.tested, self.r2, strict=True) if r < MIN_R2]
-        instruments = "valid" if self.instruments_valid else f"weak for {', '.join(weak)}"
+        instruments = (
+            Text("instruments valid") if self.instruments_valid
+            else Text("instruments weak for {names}", names=", ".join(weak))
+        )  # fmt: skip
         if self.biased:
-            verdict = "LS is BIASED on these data (W is correlated with the error): use IV or DIDIM"
+            verdict = Text("LS is BIASED on these data (W is correlated with the error): use IV or DIDIM")
         elif self.significant:
-            verdict = "a correlation too small to matter (LS within its σ of IV): LS is fine"
+            verdict = Text("a correlation too small to matter (LS within its σ of IV): LS is fine")
         else:
-            verdict = "no evidence that LS is biased"
-        return (
-            f"Durbin-Wu-Hausman: F = {self.statistic:.4g} on ({self.dof[0]}, {self.dof[1]}) degrees of "
-            f"freedom, p = {self.p_value:.3g} (level {self.alpha:g}); LS is at most {self.shift:.3g} σ "
-            f"from IV ({self.shift_name}); instruments {instruments}: {verdict}"
-        )
+            verdict = Text("no evidence that LS is biased")
+        return Text(
+            "Durbin-Wu-Hausman: F = {F:.4g} on ({dof1}, {dof2}) degrees of freedom, p = {p:.3g} (level "
+            "{alpha:g}); LS is at most {shift:.3g} σ from IV ({name}); {instruments}: {verdict}",
+            F=self.statistic, dof1=self.dof[0], dof2=self.dof[1], p=self.p_value, alpha=self.alpha,
+            shift=self.shift, name=self.shift_name, instruments=instruments, verdict=verdict,
+        )  # fmt: skip
 
     def as_json(self) -> dict[str, Any]:
         return {

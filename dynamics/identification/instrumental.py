@@ -32,6 +32,7 @@ import numpy as np
 from ..model.arrays import Array
 from ..model.params import Params
 from ..model.regressor import regressor, stack
+from ..model.text import N_
 from .estimation import Estimate, _residual_rms, joint_weights
 from .excitation import normalised, normalised_cond
 from .loop_model import SimulatedLoop
@@ -122,7 +123,7 @@ def iv(
     cov = np.full((len(K), len(K)), np.inf)
     for i in range(iterations):
         if progress is not None:
-            progress("IV: simulating the closed loop with the estimate", i / iterations)
+            progress(N_("IV: simulating the closed loop with the estimate"), i / iterations)
         q, qd, qdd, Gamma = loop(K)
         Z = simulated_system(data_t, (q, qd, qdd), Gamma, system, fs, bandwidth, loop.constants, filters)
         K_new, cov, _ = iv_step(system, Z, weights)

@@ -26,10 +26,17 @@ import numpy as np
 from ..model.arrays import Array
 from ..model.linear_models import model_spec
 from ..model.params import Params
+from ..model.text import Text
 from .closed_loop import PDGains, track
 from .trajectory import FourierTrajectory
 
 _FRICTION = ("Fs1", "o1", "Fv1", "Fs2", "o2", "Fv2")
+
+
+def _impossible(name: str, value: float) -> Text:
+    return Text(
+        "the estimate has {name} = {value:.3g} < 0: no arm can be simulated with it", name=name, value=value
+    )
 
 
 def params_from_base(names: tuple[str, ...], K: Array, constants: Params) -> Params:
@@ -49,21 +56,23 @@ def params_from_base(names: tuple[str, ...], K: Array, constants: Params) -> Par
         out[name] = v.get(name, 0.0)
     for name in ("Fs1", "Fv1", "Fs2", "Fv2"):
         if out[name] < 0:
-            raise ValueError(
-                f"the estimate has {name} = {out[name]:.3g} < 0: no arm can be simulated with it"
-            )
+            raise ValueError(_impossible(name, out[name]))
     zz2, mx2 = v.get("zz2", c.zz2), v.get("mx2", c.mx2)
     Ia2 = v.get("Ia2", 0.0)
     if Ia2 < 0:
-        raise ValueError(f"the estimate has Ia2 = {Ia2:.3g} < 0: no arm can be simulated with it")
+        raise ValueError(_impossible("Ia2", Ia2))
     if "Ja" in v:
         Ja, MXa = v["Ja"], v.get("MXa", 0.0)
         lo = mx2 * mx2 / zz2 if zz2 > 0 else math.inf
         hi = Ja / c.l1**2
         if not (zz2 > 0 and Ja > 0 and lo < hi):
             raise ValueError(
-                f"the estimate is not a possible robot (Ja·zz2 = {Ja * zz2:.3g} must exceed (l1·mx2)² = "
-                f"{(c.l1 * mx2) ** 2:.3g}): its closed loop cannot be simulated"
+                Text(
+                    "the estimate is not a possible robot (Ja·zz2 = {product:.3g} must exceed (l1·mx2)² = "
+                    "{square:.3g}): its closed loop cannot be simulated",
+                    product=Ja * zz2,
+                    square=(c.l1 * mx2) ** 2,
+                )
             )
         m2 = math.sqrt(max(lo, 1e-12 * hi) * hi)
         mx1 = MXa - c.l1 * m2

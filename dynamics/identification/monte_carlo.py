@@ -38,6 +38,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..model.arrays import Array
+from ..model.text import N_, Text
 from .estimation import joint_weights
 from .measurement import Measurements, sense
 from .pipeline import LabConfig, identify, make_trajectory
@@ -158,30 +159,35 @@ class MonteCarlo:
         """One line: how many parameters have an honest σ, and the worst ratio."""
         honest = self.honest
         worst = int(np.nanargmax(np.abs(np.log(self.ratio))))
-        return (
-            f"{self.repetitions} runs ({self.method.upper()}): σ honest for {int(honest.sum())} of "
-            f"{len(self.names)} parameters; spread / σ from {np.nanmin(self.ratio):.2f} to "
-            f"{np.nanmax(self.ratio):.2f} (worst {self.names[worst]}), errors within 3σ: "
-            f"{100 * self.within_3sigma.min():.0f}-{100 * self.within_3sigma.max():.0f} %"
-        )
+        return Text(
+            "{runs} runs ({method}): σ honest for {honest} of {n} parameters; spread / σ from {low:.2f} to "
+            "{high:.2f} (worst {worst}), errors within 3σ: {within_low:.0f}-{within_high:.0f} %",
+            runs=self.repetitions, method=self.method.upper(), honest=int(honest.sum()), n=len(self.names),
+            low=np.nanmin(self.ratio), high=np.nanmax(self.ratio), worst=self.names[worst],
+            within_low=100 * self.within_3sigma.min(), within_high=100 * self.within_3sigma.max(),
+        )  # fmt: skip
 
     def correlation_summary(self) -> str:
         """One line: the window the runs allow, the residuals' lag-1 autocorrelation and what it does to σ."""
         lo, hi = self.ratio_interval
-        line = (
-            f"{self.repetitions} runs tell spread / σ from 1 only outside {lo:.2f}-{hi:.2f} "
-            f"(±3 standard errors, 1/√(2(N - 1)) each)"
-        )
+        line = Text(
+            "{runs} runs tell spread / σ from 1 only outside {low:.2f}-{high:.2f} (±3 standard errors, "
+            "1/√(2(N - 1)) each)",
+            runs=self.repetitions, low=lo, high=hi,
+        )  # fmt: skip
         if self.lag1 is None:
             return line
         r1, r2 = self.residual_lag1
         f = self.ar1_factor
         worst = int(np.argmax(f))
-        return (
-            f"{line}; residuals' lag-1 autocorrelation after decimation {r1:.2f} (joint 1), {r2:.2f} "
-            f"(joint 2): the σ formula assumes 0; with AR(1) residuals of these coefficients σ would be "
-            f"{f.min():.2f}-{f.max():.2f} × larger ({self.names[worst]} the most)"
-        )
+        return Text(
+            "{line}; residuals' lag-1 autocorrelation after decimation {r1:.2f} (joint 1), {r2:.2f} (joint "
+            "2): "
+            "the σ formula assumes 0; with AR(1) residuals of these coefficients σ would be "
+            "{low:.2f}-{high:.2f} "
+            "× larger ({worst} the most)",
+            line=line, r1=r1, r2=r2, low=f.min(), high=f.max(), worst=self.names[worst],
+        )  # fmt: skip
 
     def table(self) -> str:
         head = (
@@ -239,11 +245,21 @@ def monte_carlo(
 
     if config.estimator in ("iv", "didim"):
         raise ValueError(
-            f"a Monte Carlo of {config.estimator.upper()} would simulate the closed loop several times "
-            "a run: run it with ols or wls"
+            Text(
+                "a Monte Carlo of {estimator} would simulate the closed loop several times a run: run it "
+                "with "
+                "OLS or WLS",
+                estimator=config.estimator.upper(),
+            )
         )
     if int(repetitions) != repetitions or not 2 <= repetitions <= MAX_REPETITIONS:
-        raise ValueError(f"repetitions must be a whole number from 2 to {MAX_REPETITIONS}, got {repetitions}")
+        raise ValueError(
+            Text(
+                "repetitions must be a whole number from 2 to {most}, got {value}",
+                most=MAX_REPETITIONS,
+                value=repetitions,
+            )
+        )
     start = time.perf_counter()
     m = config.measurement
     t = sample_times(m.duration, m.fs)
@@ -270,9 +286,9 @@ def monte_carlo(
         L.append(rhos)
         F.append(ar1_sigma_factor(system, weights, rhos))
         if progress is not None and (i % 5 == 4 or i == repetitions - 1):
-            progress("Monte Carlo", (i + 1) / repetitions)
+            progress(N_("Monte Carlo"), (i + 1) / repetitions)
     if len(K) < 2:
-        raise ValueError("the Monte-Carlo run was stopped before two repetitions")
+        raise ValueError(Text("the Monte-Carlo run was stopped before two repetitions"))
     from .truth import recoverable
 
     return MonteCarlo(

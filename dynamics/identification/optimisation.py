@@ -57,6 +57,7 @@ import numpy as np
 from ..model.arrays import Array
 from ..model.params import Params
 from ..model.regressor import regressor, stack
+from ..model.text import N_
 from .base_set import identifiable, true_base_vector
 from .excitation import normalised
 from .torque_limits import Binding, NominalTorque, approximate_factor, check_feasible, nominal_prior
@@ -316,7 +317,7 @@ def optimise_trajectory(
         if best is None or result.fun < best.fun:
             best = result
         if progress is not None:
-            progress("optimise trajectory", (i + 1) / config.restarts)
+            progress(N_("optimise trajectory"), (i + 1) / config.restarts)
     assert best is not None
     trajectory = scale_to_limits(f.trajectory(best.x), limits, t, torque)
     binding = binding_limits(trajectory, limits, t, torque)

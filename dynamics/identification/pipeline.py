@@ -26,6 +26,7 @@ from ..model.four_solids import Rotor2
 from ..model.linear_models import MODELS, model_spec
 from ..model.params import Params
 from ..model.regressor import regressor, stack
+from ..model.text import N_, Text
 from .base_set import base_of_data, identifiable
 from .consistency import constrained_fit
 from .energy import INTERVAL, energy_estimate, energy_system
@@ -88,8 +89,12 @@ class LabConfig:
             raise ValueError(f"estimator must be one of {', '.join(ESTIMATORS)}, got {self.estimator!r}")
         if self.estimator in ("iv", "didim") and self.measurement.source != "closed_loop":
             raise ValueError(
-                f"estimator {self.estimator!r} needs closed-loop data (source 'closed_loop'): it simulates "
-                "the lab's PD tracking loop with each new estimate"
+                Text(
+                    "estimator {estimator} needs closed-loop data (source 'closed_loop'): it simulates the "
+                    "lab's "
+                    "PD tracking loop with each new estimate",
+                    estimator=repr(self.estimator),
+                )
             )
         if not (np.isfinite(self.energy_interval) and 0 < self.energy_interval <= 1):
             raise ValueError(f"energy_interval must be in (0, 1] s, got {self.energy_interval}")
@@ -100,7 +105,12 @@ class LabConfig:
             value = getattr(self.filters, name)
             if value is not None and value >= fs / 2:
                 raise ValueError(
-                    f"{name} must be below the Nyquist frequency fs/2 = {fs / 2:g} Hz, got {value:g}"
+                    Text(
+                        "{name} must be below the Nyquist frequency fs/2 = {nyquist:g} Hz, got {value:g} Hz",
+                        name=name,
+                        nyquist=fs / 2,
+                        value=value,
+                    )
                 )
 
     @property
@@ -258,28 +268,28 @@ def run(
     m = config.measurement
     t = sample_times(m.duration, m.fs)
     truth = config.robot
-    report("trajectory", 0.0)
+    report(N_("trajectory"), 0.0)
     if trajectory is None:
         sub = None if progress is None else (lambda step, f: progress(step, 0.6 * f))
         trajectory = make_trajectory(config, t, sub)
     ref_states = trajectory.evaluate(t)
     excitation = excitation_of(*ref_states, truth, config.model)
 
-    report("measure", 0.6)
+    report(N_("measure"), 0.6)
     rng = np.random.default_rng(config.seed)
     data = measure(trajectory, truth, m, rng, config.model, config.true_model, config.rotor)
 
-    report("pre-process and estimate", 0.7)
+    report(N_("pre-process and estimate"), 0.7)
     sub = None if progress is None else (lambda step, f: progress(step, 0.7 + 0.1 * f))
     system, states, first, chosen = identify(config, data, truth, sub)
 
-    report("base parameters", 0.8)
+    report(N_("base parameters"), 0.8)
     base, base_note = base_parameters_of_motion(ref_states, truth)
 
     true_K = recoverable(truth, config.model, config.true_model, config.rotor)
     consistency = check_consistency(chosen.names, chosen.K, truth.l1)
 
-    report("validate", 0.9)
+    report(N_("validate"), 0.9)
     o = config.optimiser
     val_traj = random_trajectory(
         np.random.default_rng([config.seed, 2]),
@@ -299,7 +309,7 @@ def run(
         consistency, val_data, val,
     )  # fmt: skip
     if config.constrained:
-        report("constrained fit", 0.95)
+        report(N_("constrained fit"), 0.95)
         c = constrained_fit(system, truth.l1, None if config.estimator != "ols" else np.ones(2))
         result = replace(
             result,
@@ -309,7 +319,7 @@ def run(
                 c.K, columns, val_data, truth, config.model, config.filters, exact
             ),
         )
-    report("done", 1.0)
+    report(N_("done"), 1.0)
     return result
 
 

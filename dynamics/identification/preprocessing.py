@@ -33,6 +33,7 @@ import numpy as np
 from ..model.arrays import Array
 from ..model.params import Params
 from ..model.regressor import regressor, stack
+from ..model.text import Text
 from .base_set import identifiable
 
 Parallel = Literal["both", "torque", "none"]
@@ -86,7 +87,12 @@ class FilterConfig:
         for name, value in (("cutoff", fc), ("parallel_cutoff", fp)):
             if not 0 < value < fs / 2:
                 raise ValueError(
-                    f"{name} must be below the Nyquist frequency fs/2 = {fs / 2:g} Hz, got {value:g} Hz"
+                    Text(
+                        "{name} must be below the Nyquist frequency fs/2 = {nyquist:g} Hz, got {value:g} Hz",
+                        name=name,
+                        nyquist=fs / 2,
+                        value=value,
+                    )
                 )
         return fc, fp
 
@@ -202,8 +208,15 @@ def trim_slice(n: int, fs: float, trim: float) -> slice:
     k = round(trim * fs)
     if n - 2 * k < 10:
         raise ValueError(
-            f"trim = {trim:g} s at each end leaves {max(n - 2 * k, 0)} of {n} samples ({n / fs:g} s): "
-            "shorten the trim or lengthen the record"
+            Text(
+                "trim = {trim:g} s at each end leaves {left} of {n} samples ({seconds:g} s): shorten the "
+                "trim or "
+                "lengthen the record",
+                trim=trim,
+                left=max(n - 2 * k, 0),
+                n=n,
+                seconds=n / fs,
+            )
         )
     return slice(k, n - k)
 

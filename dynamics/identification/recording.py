@@ -34,8 +34,10 @@ import numpy as np
 from ..model.arrays import Array
 from ..model.consistency import Consistency, check_consistency
 from ..model.params import Params
+from ..model.text import Text
 from .estimation import Estimate, estimate, ols
 from .excitation import POOR_COND, Excitation, excitation_of
+from .messages import message_of
 from .preprocessing import FilterConfig, System, build_system, estimate_derivatives, trim_slice
 from .validation import Validation, predict
 
@@ -86,9 +88,21 @@ def _number(text: str, line: int, column: str) -> float:
         value = float(text)
     except ValueError:
         shown = text if len(text) <= 20 else text[:20] + "…"
-        raise RecordingError(f"line {line}, column {column}: {shown!r} is not a number") from None
+        raise RecordingError(
+            Text(
+                "line {line}, column {column}: {cell} is not a number",
+                line=line,
+                column=column,
+                cell=repr(shown),
+            )
+        ) from None
     if "_" in text or not math.isfinite(value):
-        raise RecordingError(f"line {line}, column {column}: {text.strip()!r} is not a finite number")
+        raise RecordingError(
+            Text(
+                "line {line}, column {column}: {cell} is not a finite number",
+                line=line, column=column, cell=repr(text.strip()),
+            )
+        )  # fmt: skip
     return value
 
 
@@ -96,26 +110,29 @@ def parse_recording(data: str | bytes, name: str = "") -> Recording:
     """A ``Recording`` from the text of a CSV file, or a ``RecordingError`` that says what is wrong."""
     if isinstance(data, bytes):
         if len(data) > MAX_BYTES:
-            raise RecordingError(f"the file is {len(data) / 1e6:.1f} MB; the limit is {MAX_BYTES / 1e6:g} MB")
+            raise RecordingError(_too_large(len(data)))
         try:
             data = data.decode("utf-8-sig")
         except UnicodeDecodeError:
-            raise RecordingError("the file is not UTF-8 text: a CSV file is expected") from None
+            raise RecordingError(Text("the file is not UTF-8 text: a CSV file is expected")) from None
     if len(data) > MAX_BYTES:
-        raise RecordingError(f"the file is {len(data) / 1e6:.1f} MB; the limit is {MAX_BYTES / 1e6:g} MB")
+        raise RecordingError(_too_large(len(data)))
     rows = csv.reader(io.StringIO(data))
     try:
         header = [h.strip() for h in next(rows)]
     except StopIteration:
-        raise RecordingError("the file is empty") from None
+        raise RecordingError(Text("the file is empty")) from None
     except csv.Error as exc:
-        raise RecordingError(f"line 1 is not CSV: {exc}") from None
+        raise RecordingError(Text("line 1 is not CSV: {reason}", reason=str(exc))) from None
     missing = [c for c in COLUMNS if c not in header]
     if missing:
         raise RecordingError(
-            f"missing column(s) {', '.join(missing)}: the first line must name the columns "
-            f"{', '.join(COLUMNS)} ({UNITS}), as the lab's data download writes them"
-        )
+            Text(
+                "missing column(s) {missing}: the first line must name the columns {columns} ({units}), as "
+                "the lab's data download writes them",
+                missing=", ".join(missing), columns=", ".join(COLUMNS), units=UNITS,
+            )
+        )  # fmt: skip
     where = [header.index(c) for c in COLUMNS]
     values: list[list[float]] = []
     lines: list[int] = []  # the file's line of each row kept
@@ -124,13 +141,22 @@ def parse_recording(data: str | bytes, name: str = "") -> Recording:
             if not row or all(not cell.strip() for cell in row):
                 continue  # blank lines (a trailing newline) are harmless
             if len(row) != len(header):
-                raise RecordingError(f"line {line} has {len(row)} fields, the header {len(header)}")
+                raise RecordingError(
+                    Text(
+                        "line {line} has {n} fields, the header {header}",
+                        line=line,
+                        n=len(row),
+                        header=len(header),
+                    )
+                )
             values.append([_number(row[i], line, c) for i, c in zip(where, COLUMNS, strict=True)])
             lines.append(line)
     except csv.Error as exc:
-        raise RecordingError(f"the file is not CSV: {exc}") from None
+        raise RecordingError(Text("the file is not CSV: {reason}", reason=str(exc))) from None
     if len(values) < MIN_ROWS:
-        raise RecordingError(f"{len(values)} rows of data: at least {MIN_ROWS} are needed")
+        raise RecordingError(
+            Text("{n} rows of data: at least {least} are needed", n=len(values), least=MIN_ROWS)
+        )
     a = np.array(values)
     return _uniform(a[:, 0], a[:, 1:3], a[:, 3:5], name, lines)
 
@@ -142,18 +168,25 @@ def _uniform(t: Array, q: Array, Gamma: Array, name: str, lines: list[int]) -> R
     if bad.size:
         k = int(bad[0])
         raise RecordingError(
-            f"time does not increase at line {lines[k + 1]}: t = {t[k + 1]:.6g} s after {t[k]:.6g} s "
-            "(rows must be in time order, one per instant)"
-        )
-    for bad, why in ((dt < MIN_STEP, "is the time column in seconds?"), (dt > MAX_STEP, "a pause in the "
-                     "recording, or a time column not in seconds?")):  # fmt: skip
+            Text(
+                "time does not increase at line {line}: t = {t:.6g} s after {before:.6g} s (rows must be in "
+                "time order, one per instant)",
+                line=lines[k + 1], t=t[k + 1], before=t[k],
+            )
+        )  # fmt: skip
+    for bad, why in ((dt < MIN_STEP, Text("is the time column in seconds?")), (dt > MAX_STEP, Text("a pause "
+                     "in the recording, or a time column not in seconds?"))):  # fmt: skip
         if bad.any():
             k = int(np.argmax(bad))
             raise RecordingError(
-                f"line {lines[k + 1]}: t = {t[k + 1]:.6g} s comes {dt[k]:.3g} s after the line before; the "
-                f"lab takes time steps of {MIN_STEP * 1e6:g} µs to {MAX_STEP:g} s (sampling rates of "
-                f"{1 / MAX_STEP:g} Hz to {1 / MIN_STEP / 1e6:g} MHz): {why}"
-            )
+                Text(
+                    "line {line}: t = {t:.6g} s comes {dt:.3g} s after the line before; the lab takes time "
+                    "steps of {low:g} µs to {high:g} s (sampling rates of {fs_low:g} Hz to {fs_high:g} MHz): "
+                    "{why}",
+                    line=lines[k + 1], t=t[k + 1], dt=dt[k], low=MIN_STEP * 1e6, high=MAX_STEP,
+                    fs_low=1 / MAX_STEP, fs_high=1 / MIN_STEP / 1e6, why=why,
+                )
+            )  # fmt: skip
     step = float((t[-1] - t[0]) / (len(t) - 1))  # the mean step: as many samples as the file has
     fs = 1.0 / step
     spread = float(np.max(np.abs(dt - step)) / step)
@@ -164,10 +197,11 @@ def _uniform(t: Array, q: Array, Gamma: Array, name: str, lines: list[int]) -> R
     grid = t[0] + np.arange(n) * step
     qi = np.column_stack([np.interp(grid, t, q[:, j]) for j in (0, 1)])
     Gi = np.column_stack([np.interp(grid, t, Gamma[:, j]) for j in (0, 1)])
-    note = (
-        f"time is not uniform (steps {dt.min() * 1e3:.3g} to {dt.max() * 1e3:.3g} ms, mean "
-        f"{step * 1e3:.4g} ms): resampled by linear interpolation to {fs:.4g} Hz, {n} samples"
-    )
+    note = Text(
+        "time is not uniform (steps {low:.3g} to {high:.3g} ms, mean {mean:.4g} ms): resampled by linear "
+        "interpolation to {fs:.4g} Hz, {n} samples",
+        low=dt.min() * 1e3, high=dt.max() * 1e3, mean=step * 1e3, fs=fs, n=n,
+    )  # fmt: skip
     return Recording(grid - grid[0], qi, Gi, fs, name, (note,), noise)
 
 
@@ -177,14 +211,27 @@ def read_recording(path: str | Path) -> Recording:
     try:
         size = path.stat().st_size
     except OSError as exc:
-        raise RecordingError(f"cannot read {path}: {exc.strerror or exc}") from None
+        raise RecordingError(_unreadable(path, exc)) from None
     if size > MAX_BYTES:
-        raise RecordingError(f"{path.name} is {size / 1e6:.1f} MB; the limit is {MAX_BYTES / 1e6:g} MB")
+        raise RecordingError(
+            Text("{name} is {size:.1f} MB; the limit is {limit:g} MB", name=path.name, size=size / 1e6,
+                 limit=MAX_BYTES / 1e6)
+        )  # fmt: skip
     try:
         data = path.read_bytes()
     except OSError as exc:
-        raise RecordingError(f"cannot read {path}: {exc.strerror or exc}") from None
+        raise RecordingError(_unreadable(path, exc)) from None
     return parse_recording(data, path.name)
+
+
+def _too_large(size: int) -> Text:
+    return Text(
+        "the file is {size:.1f} MB; the limit is {limit:g} MB", size=size / 1e6, limit=MAX_BYTES / 1e6
+    )
+
+
+def _unreadable(path: Path, exc: OSError) -> Text:
+    return Text("cannot read {path}: {reason}", path=str(path), reason=str(exc.strerror or exc))
 
 
 def recording_csv(rec: Recording) -> str:
@@ -211,7 +258,7 @@ def bandwidth_of(q: Array, fs: float, share: float = BANDWIDTH_SHARE) -> float:
     freq = np.fft.rfftfreq(len(x), 1.0 / fs)
     total = power.sum()
     if total == 0:
-        raise RecordingError("the joints do not move: there is nothing to identify")
+        raise RecordingError(Text("the joints do not move: there is nothing to identify"))
     return float(freq[min(int(np.searchsorted(np.cumsum(power) / total, share)), len(freq) - 1)])
 
 
@@ -235,17 +282,24 @@ class RecordingConfig:
         for name in ("l1", "n1", "n2"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be positive, got {value:g}")
+                raise ValueError(Text("{name} must be positive, got {value:g}", name=name, value=value))
         if not (math.isfinite(self.g) and self.g >= 0):
-            raise ValueError(f"g must be zero or positive (m/s²), got {self.g:g}")
+            raise ValueError(Text("g must be zero or positive (m/s²), got {value:g}", value=self.g))
         if self.estimator not in ("ols", "wls"):
             raise ValueError(
-                f"estimator must be 'ols' or 'wls' for a recording, got {self.estimator!r} (the closed-loop "
-                "estimators need the lab's own controller and reference, which a recording does not carry)"
+                Text(
+                    "estimator must be 'ols' or 'wls' for a recording, got {estimator} (the closed-loop "
+                    "estimators need the lab's own controller and reference, which a recording does not "
+                    "carry)",
+                    estimator=repr(self.estimator),
+                )
             )
         if not 0.1 <= self.holdout <= 0.5:
             raise ValueError(
-                f"holdout must be between 0.1 and 0.5 (a share of the record), got {self.holdout}"
+                Text(
+                    "holdout must be between 0.1 and 0.5 (a share of the record), got {value}",
+                    value=self.holdout,
+                )
             )
 
     @property
@@ -395,9 +449,13 @@ def identify_recording(rec: Recording, config: RecordingConfig | None = None) ->
     bandwidth = bandwidth_of(rec.q, rec.fs)
     if f.cutoff is None and f.cutoff_factor * max(bandwidth, 1e-9) >= rec.fs / 2:
         raise RecordingError(
-            f"the sampling rate {rec.fs:.4g} Hz is too low for these motions: their bandwidth "
-            f"{bandwidth:.3g} Hz times {f.cutoff_factor:g} is above the Nyquist frequency {rec.fs / 2:.4g} Hz"
-        )
+            Text(
+                "the sampling rate {fs:.4g} Hz is too low for these motions: their bandwidth {bandwidth:.3g} "
+                "Hz "
+                "times {factor:g} is above the Nyquist frequency {nyquist:.4g} Hz",
+                fs=rec.fs, bandwidth=bandwidth, factor=f.cutoff_factor, nyquist=rec.fs / 2,
+            )
+        )  # fmt: skip
     fc, _ = f.cutoffs(max(bandwidth, 1e-9), rec.fs)  # raises in words when the cutoff is above Nyquist
     n = len(rec.t)
     split_index = round((1 - config.holdout) * n)
@@ -408,7 +466,10 @@ def identify_recording(rec: Recording, config: RecordingConfig | None = None) ->
     try:
         system, states = build_system(t, q, Gamma, rec.fs, bandwidth, p, config.model, f)
     except ValueError as exc:
-        raise RecordingError(f"the identification part ({t[-1] - t[0]:.3g} s) is too short: {exc}") from None
+        raise RecordingError(
+            Text("the identification part ({seconds:.3g} s) is too short: {reason}", seconds=t[-1] - t[0],
+                 reason=message_of(exc))
+        ) from None  # fmt: skip
     first = ols(system)
     chosen = first if config.estimator == "ols" else estimate(system, config.estimator)
     excitation = excitation_of(*states, p, config.model)
@@ -417,7 +478,9 @@ def identify_recording(rec: Recording, config: RecordingConfig | None = None) ->
     try:
         validation = validate_recording(chosen.K, system, rec, config, fc, held, noise)
     except ValueError as exc:
-        raise RecordingError(f"the held-out part is too short to validate on: {exc}") from None
+        raise RecordingError(
+            Text("the held-out part is too short to validate on: {reason}", reason=message_of(exc))
+        ) from None
     problems = diagnose(rec, bandwidth, fc, chosen, excitation, consistency, validation, noise)
     return RecordingResult(
         rec, config, bandwidth, fc, system, first, chosen, excitation, consistency, validation,
@@ -439,36 +502,63 @@ def diagnose(
     out = []
     b = len(e.names)
     if e.rank < b:
-        out.append(f"rank {e.rank} of {b}: the motion cannot tell some parameters apart")
+        out.append(Text("rank {rank} of {b}: the motion cannot tell some parameters apart", rank=e.rank, b=b))
         out += list(excitation.reasons)
     elif e.cond > POOR_COND:
         out.append(
-            f"normalised condition number {e.cond:.3g} > {POOR_COND:g}: the motion excites the parameters "
-            "poorly (it was not designed for them)"
+            Text(
+                "normalised condition number {cond:.3g} > {poor:g}: the motion excites the parameters poorly "
+                "(it "
+                "was not designed for them)",
+                cond=e.cond,
+                poor=POOR_COND,
+            )
         )
         out += [r for r in excitation.reasons if r.startswith("least information")]
     for j, (rms, floor) in enumerate(zip(validation.rms, noise, strict=True)):
         if floor > 0 and rms > RESIDUAL_ALARM * floor:
             out.append(
-                f"joint {j + 1}: the held-out torque is predicted to {rms:.3g} N·m RMS, {rms / floor:.1f} × "
-                f"the estimated torque noise {floor:.3g} N·m: the model misses something (friction that is "
-                "not Coulomb + viscous, a rotor the model places elsewhere, flexibility, a torque that is "
-                "commanded rather than measured)"
+                Text(
+                    "joint {j}: the held-out torque is predicted to {rms:.3g} N·m RMS, {ratio:.1f} × the "
+                    "estimated torque noise {floor:.3g} N·m: the model misses something (friction that is "
+                    "not "
+                    "Coulomb + viscous, a rotor the model places elsewhere, flexibility, a torque that is "
+                    "commanded rather than measured)",
+                    j=j + 1,
+                    rms=rms,
+                    ratio=rms / floor,
+                    floor=floor,
+                )
             )
     out += list(consistency.problems)
     if cutoff > rec.fs / 5:
         out.append(
-            f"the sampling rate {rec.fs:.4g} Hz is low for the cutoff {cutoff:.3g} Hz: the filters and the "
-            "differences want fs at least 5 × the cutoff"
+            Text(
+                "the sampling rate {fs:.4g} Hz is low for the cutoff {cutoff:.3g} Hz: the filters and the "
+                "differences want fs at least 5 × the cutoff",
+                fs=rec.fs,
+                cutoff=cutoff,
+            )
         )
     if cutoff < 2 * bandwidth:
         out.append(
-            f"the cutoff {cutoff:.3g} Hz is close to the motion's bandwidth {bandwidth:.3g} Hz: the filter "
-            "distorts the motion itself"
+            Text(
+                "the cutoff {cutoff:.3g} Hz is close to the motion's bandwidth {bandwidth:.3g} Hz: the "
+                "filter "
+                "distorts the motion itself",
+                cutoff=cutoff,
+                bandwidth=bandwidth,
+            )
         )
     large = [f"{n} ({s:.3g} %)" for n, s in zip(e.names, e.sigma_pct, strict=True) if s > LARGE_SIGMA_PCT]
     if large:
-        out.append(f"σ% above {LARGE_SIGMA_PCT:g} %: {', '.join(large)}: poorly determined by these data")
+        out.append(
+            Text(
+                "σ% above {large:g} %: {names}: poorly determined by these data",
+                large=LARGE_SIGMA_PCT,
+                names=", ".join(large),
+            )
+        )
     return tuple(out)
 
 

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..model.glossary import GLOSSARY
+from ..model.text import Text
 from .measurement import Measurements, quantisation_step
 from .pipeline import LabConfig, LabResult
 from .trajectory import binding_limits, sample_times
@@ -131,11 +132,14 @@ def _limits_json(result: LabResult) -> dict[str, Any]:
 def data_from(c: LabConfig) -> str:
     """Which physics generated the data, in words (the table, the JSON and the app's page say it)."""
     if c.true_model == "appendix":
-        return (
-            f"the four solids of the appendix (rotor 2 a solid of its own: {c.rotor.mr2:g} kg at r1 = "
-            f"{c.rotor.r1:g} m); the true values are those of zz1', mx1', zz2', Ia2'"
+        return Text(
+            "the four solids of the appendix (rotor 2 a solid of its own: {mr2:g} kg at r1 = {r1:g} m); the "
+            "true "
+            "values are those of zz1', mx1', zz2', Ia2'",
+            mr2=c.rotor.mr2,
+            r1=c.rotor.r1,
         )
-    return "the note's model (rotor 2 turning at n2 θ̇2, its mass in link 1)"
+    return Text("the note's model (rotor 2 turning at n2 θ̇2, its mass in link 1)")
 
 
 def _fmt(x: float | None, spec: str) -> str:

@@ -25,6 +25,7 @@ from ..model.arrays import Array
 from ..model.linear_models import model_spec
 from ..model.numeric import idm
 from ..model.params import Params
+from ..model.text import N_, Text
 
 # Below this factor the motion would be too small to identify anything: the limit is refused.
 MIN_FACTOR = 1e-3
@@ -78,10 +79,13 @@ def check_feasible(q0: Array, Gamma_max: tuple[float, float], torque: NominalTor
     for j in (0, 1):
         if hold[j] >= Gamma_max[j] * (1 - MIN_FACTOR):
             raise ValueError(
-                f"torque limit of joint {j + 1}, {Gamma_max[j]:g} N·m, is below what holding the nominal "
-                f"arm at q0 = {np.asarray(q0).round(3).tolist()} rad takes ({hold[j]:.3g} N·m: gravity "
-                f"and Coulomb friction): raise it above {hold[j]:.3g} N·m"
-            )
+                Text(
+                    "torque limit of joint {j}, {limit:g} N·m, is below what holding the nominal arm at q0 = "
+                    "{q0} rad takes ({hold:.3g} N·m: gravity and Coulomb friction): raise it above "
+                    "{hold:.3g} N·m",
+                    j=j + 1, limit=Gamma_max[j], q0=str(np.asarray(q0).round(3).tolist()), hold=hold[j],
+                )
+            )  # fmt: skip
 
 
 def _scaled(q0: Array, dq: Array, qd: Array, qdd: Array, s: float) -> tuple[Array, Array, Array]:
@@ -112,9 +116,13 @@ def common_factor(
             hi = mid
     if lo < MIN_FACTOR:
         raise ValueError(
-            f"the torque limits {list(Gamma_max)} N·m leave less than {MIN_FACTOR:g} of the motion: "
-            "raise them or lower the speed and acceleration limits"
-        )
+            Text(
+                "the torque limits {limits} N·m leave less than {least:g} of the motion: raise them or lower "
+                "the "
+                "speed and acceleration limits",
+                limits=str(list(Gamma_max)), least=MIN_FACTOR,
+            )
+        )  # fmt: skip
     return lo
 
 
@@ -159,12 +167,16 @@ class Binding:
     bound: float
     unit: str
 
-    def __str__(self) -> str:
-        what = {
-            "q_max": f"q{self.joint} reaches its upper limit",
-            "q_min": f"q{self.joint} reaches its lower limit",
-            "qd_max": f"|q̇{self.joint}| reaches its limit",
-            "qdd_max": f"|q̈{self.joint}| reaches its limit",
-            "Gamma_max": f"|Γ{self.joint}| of the nominal robot reaches its limit",
+    def text(self) -> Text:
+        """In words, translatable: which limit, and its bound."""
+        template = {
+            "q_max": N_("q{joint} reaches its upper limit {bound:.4g} {unit}"),
+            "q_min": N_("q{joint} reaches its lower limit {bound:.4g} {unit}"),
+            "qd_max": N_("|q̇{joint}| reaches its limit {bound:.4g} {unit}"),
+            "qdd_max": N_("|q̈{joint}| reaches its limit {bound:.4g} {unit}"),
+            "Gamma_max": N_("|Γ{joint}| of the nominal robot reaches its limit {bound:.4g} {unit}"),
         }[self.quantity]
-        return f"{what} {self.bound:.4g} {self.unit}"
+        return Text(template, joint=self.joint, bound=self.bound, unit=self.unit)
+
+    def __str__(self) -> str:
+        return str(self.text())

@@ -25,6 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..model.arrays import Array
+from ..model.text import Text
 from .torque_limits import Binding, NominalTorque, check_feasible, common_factor
 
 
@@ -185,21 +186,38 @@ def violations(
             bound = limits.Gamma_max[j]
             if G[j] > bound * (1 + 1e-9):
                 out.append(
-                    f"|Γ{j + 1}| of the nominal robot reaches {G[j]:.4g} N·m, "
-                    f"above Gamma_max = {bound:.4g} N·m"
-                )
+                    Text(
+                        "|Γ{j}| of the nominal robot reaches {value:.4g} N·m, above Gamma_max = {bound:.4g} "
+                        "N·m",
+                        j=j + 1, value=G[j], bound=bound,
+                    )
+                )  # fmt: skip
     for j in range(2):
         checks = (
-            (f"q{j + 1} reaches", q[:, j].max(), limits.q_max[j], "rad", "above q_max"),
-            (f"q{j + 1} reaches", q[:, j].min(), limits.q_min[j], "rad", "below q_min"),
-            (f"|q̇{j + 1}| reaches", np.abs(qd[:, j]).max(), limits.qd_max[j], "rad/s", "above qd_max"),
-            (f"|q̈{j + 1}| reaches", np.abs(qdd[:, j]).max(), limits.qdd_max[j], "rad/s²", "above qdd_max"),
+            ("q", q[:, j].max(), limits.q_max[j], "rad", "above q_max"),
+            ("q", q[:, j].min(), limits.q_min[j], "rad", "below q_min"),
+            ("|q̇", np.abs(qd[:, j]).max(), limits.qd_max[j], "rad/s", "above qd_max"),
+            ("|q̈", np.abs(qdd[:, j]).max(), limits.qdd_max[j], "rad/s²", "above qdd_max"),
         )
         for what, value, bound, unit, side in checks:
             slack = 1e-9 * max(abs(bound), 1.0)
             broken = value < bound - slack if side == "below q_min" else value > bound + slack
             if broken:
-                out.append(f"{what} {value:.4g} {unit}, {side} = {bound:.4g} {unit}")
+                name = f"{what}{j + 1}" + ("|" if what.startswith("|") else "")
+                fields = {"name": name, "value": value, "bound": bound, "unit": unit}
+                if side == "below q_min":
+                    out.append(
+                        Text("{name} reaches {value:.4g} {unit}, below q_min = {bound:.4g} {unit}", **fields)
+                    )
+                else:
+                    limit = side.removeprefix("above ")
+                    out.append(
+                        Text(
+                            "{name} reaches {value:.4g} {unit}, above {limit} = {bound:.4g} {unit}",
+                            limit=limit,
+                            **fields,
+                        )
+                    )
     return out
 
 
@@ -220,7 +238,9 @@ def scale_to_limits(
     """
     lo, hi = np.array(limits.q_min), np.array(limits.q_max)
     if ((traj.q0 <= lo) | (traj.q0 >= hi)).any():
-        raise ValueError(f"q0 = {traj.q0.tolist()} rad must lie strictly inside the position limits")
+        raise ValueError(
+            Text("q0 = {q0} rad must lie strictly inside the position limits", q0=str(traj.q0.tolist()))
+        )
     q, qd, qdd = traj.evaluate(t)
     ratio = limit_ratios(q, qd, qdd, traj.q0, limits)
     scaled = traj.scaled(np.where(np.isfinite(ratio), ratio * (1 - 1e-9), 1.0))

@@ -26,13 +26,18 @@ from ..identification.trajectory import sample_times
 from ..model.four_solids import FourSolidArm
 from ..model.linear_models import parameter_names
 from ..model.params import Params
+from ..model.text import N_, Text
 
+# The words a page shows for each (N_: translated where they are shown).
 MODELS: dict[str, str] = {
-    "true": "the true model",
-    "perturbed": "a perturbed model",
-    "identified": "the identified model",
+    "true": N_("the true model"),
+    "perturbed": N_("a perturbed model"),
+    "identified": N_("the identified model"),
 }
-REFERENCES: dict[str, str] = {"fourier": "the lab's optimised Fourier trajectory", "sinusoid": "a sinusoid"}
+REFERENCES: dict[str, str] = {
+    "fourier": N_("the lab's optimised Fourier trajectory"),
+    "sinusoid": N_("a sinusoid"),
+}
 BASE_NAMES: tuple[str, ...] = parameter_names("vertical_friction")
 PERCENT_MAX = 90.0
 _design_lock = threading.Lock()
@@ -72,7 +77,11 @@ def perturbed_model(
     (1.2, 'Ja +20 %')
     """
     if not (isinstance(percent, int | float) and np.isfinite(percent) and abs(percent) <= PERCENT_MAX):
-        raise ValueError(f"the perturbation must be within ±{PERCENT_MAX:g} %, got {percent:g}")
+        raise ValueError(
+            Text(
+                "the perturbation must be within ±{most:g} %, got {value:g}", most=PERCENT_MAX, value=percent
+            )
+        )
     truth = true_model(arm)
     if parameter == "all":
         signs = np.random.default_rng(seed).choice([-1.0, 1.0], len(truth.names))
@@ -82,7 +91,13 @@ def perturbed_model(
         values = {parameter: truth.value(parameter) * (1 + percent / 100)}
         label = f"{parameter} {percent:+g} %"
     else:
-        raise ValueError(f"perturb 'all' or one of {', '.join(truth.names)}, got {parameter!r}")
+        raise ValueError(
+            Text(
+                "perturb 'all' or one of {names}, got {value}",
+                names=", ".join(truth.names),
+                value=repr(parameter),
+            )
+        )
     return truth.with_values(values, label)
 
 
@@ -116,9 +131,14 @@ def check_physical(model: LinearArm) -> None:
     found = model.problems()
     if found:
         raise ValueError(
-            f"the model '{model.label}' is not physically possible: " + "; ".join(found) + ". A controller"
-            " built on it would push the arm with a negative inertia; use the identification lab's"
-            " constrained fit, or another model."
+            Text(
+                "the model '{label}' is not physically possible: {problems}. A controller built on it would "
+                "push "
+                "the arm with a negative inertia; use the identification lab's constrained fit, or another "
+                "model.",
+                label=model.label,
+                problems="; ".join(found),
+            )
         )
 
 
@@ -164,7 +184,7 @@ def belief(settings: LabSettings, arm: Params | FourSolidArm, estimate: LinearAr
         model = perturbed_model(arm, settings.percent, settings.perturbation_seed, settings.parameter)
     else:
         if estimate is None:
-            raise ValueError("the identified model needs an estimate: run the identification lab first")
+            raise ValueError(Text("the identified model needs an estimate: run the identification lab first"))
         model = estimate
     check_physical(model)
     return model

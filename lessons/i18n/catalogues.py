@@ -19,7 +19,8 @@ from pathlib import Path
 from . import LANGUAGES
 
 ROOT = Path(__file__).resolve().parents[2]  # the repository (the packages' parent)
-KEYWORDS = {"_": None, "N_": None, "p_": ((1, "c"), 2), "n_": (1, 2)}
+# Text("… {x} …", x=v): a message dynamics writes for a page to translate (dynamics.model.text).
+KEYWORDS = {"_": None, "N_": None, "Text": None, "p_": ((1, "c"), 2), "n_": (1, 2)}
 PYTHON = "python"
 TOML = "lessons.i18n.extract:extract_toml"
 FRONT_MATTER = "lessons.i18n.extract:extract_front_matter"

@@ -12,15 +12,17 @@ from collections.abc import Callable
 import viser
 
 from dynamics.identification.closed_loop_methods import Comparison
+from lessons.i18n import ENGLISH, Translator
 
 from ...safe_text import text_html
 from ...theme import WARNING_COLOR
 
 
-def comparison_html(c: Comparison) -> str:
+def comparison_html(c: Comparison, tr: Translator = ENGLISH) -> str:
     """Error % against the hidden truth and σ% of each estimator; errors beyond 3σ in red."""
     e = c.estimates()
-    head = "".join(f"<th>{k.upper()} err %</th><th>σ %</th>" for k in e)
+    errors = [tr._("{estimator} err %", estimator=k.upper()) for k in e]
+    head = "".join(f"<th>{text_html(error)}</th><th>σ %</th>" for error in errors)
     rows = []
     for i, name in enumerate(c.names):
         cells = []
@@ -32,28 +34,36 @@ def comparison_html(c: Comparison) -> str:
             )
         rows.append(f"<tr><td>{text_html(name)}</td>{''.join(cells)}</tr>")
     verdict = "biased" if c.dwh.biased else "fine"
+    fields = {"iv": c.iv.iterations, "didim": c.didim.iterations}
+    runs = (
+        tr._("IV: {iv} simulations, DIDIM: {didim}; LS, IV and DIDIM agree within 3σ.", **fields)
+        if c.agree()
+        else tr._("IV: {iv} simulations, DIDIM: {didim}; LS, IV and DIDIM disagree.", **fields)
+    )
     return (
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
         f"<tr><th align=left>K</th>{head}</tr>{''.join(rows)}</table>"
-        f'<div style="font-size:0.85em" data-dwh="{verdict}">IV: {c.iv.iterations} simulations, DIDIM: '
-        f"{c.didim.iterations}; LS, IV and DIDIM {'agree within 3σ' if c.agree() else 'disagree'}.<br>"
-        f"{text_html(c.dwh.summary())}</div>"
+        f'<div style="font-size:0.85em" data-dwh="{verdict}">{text_html(runs)}<br>'
+        f"{text_html(tr.text(c.dwh.summary()))}</div>"
     )
 
 
 class ClosedLoopSection:
     """The compare button, its progress bar and the table; ``start`` is the lab's job starter."""
 
-    def __init__(self, gui: viser.GuiApi, start: Callable[[], None]) -> None:
+    def __init__(self, gui: viser.GuiApi, start: Callable[[], None], *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         gui.add_markdown(
-            "On closed-loop data (folder 2: a PD tracking loop), compare least squares with the "
-            "school's closed-loop estimators: IV (instruments from the simulated loop) and DIDIM (the "
-            "simulated loop's torques fitted to the measured ones). Try a cutoff of 200 Hz."
+            tr._(
+                "On closed-loop data (folder 2: a PD tracking loop), compare least squares with the "
+                "school's closed-loop estimators: IV (instruments from the simulated loop) and DIDIM (the "
+                "simulated loop's torques fitted to the measured ones). Try a cutoff of 200 Hz."
+            )
         )
-        self.gui_run = gui.add_button("Compare LS, IV and DIDIM", icon=viser.Icon.SCALE)
+        self.gui_run = gui.add_button(tr._("Compare LS, IV and DIDIM"), icon=viser.Icon.SCALE)
         self.gui_progress = gui.add_progress_bar(0.0, animated=False)
         self.gui_table = gui.add_html("")
         self.gui_run.on_click(lambda _: start())
 
     def show(self, c: Comparison) -> None:
-        self.gui_table.content = comparison_html(c)
+        self.gui_table.content = comparison_html(c, self.tr)

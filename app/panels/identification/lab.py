@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import logging
 from collections.abc import Callable
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import viser
@@ -22,8 +22,6 @@ import viser.uplot
 
 from dynamics import MODELS, STANDARD_NAMES
 from dynamics.identification import (
-    CRITERIA,
-    ESTIMATORS,
     FilterConfig,
     JointLimits,
     LabConfig,
@@ -37,10 +35,14 @@ from dynamics.identification import (
 )
 from dynamics.identification.energy import INTERVAL
 from dynamics.identification.essential import Essential, essential_of
+from dynamics.identification.measurement import Source
+from dynamics.identification.messages import message_of
+from dynamics.identification.optimisation import Criterion
+from dynamics.identification.pipeline import Estimator
 from dynamics.identification.truth import TrueModel
 from dynamics.identification.validation import Validation
 from dynamics.model.choices import one_of
-from lessons.i18n import ENGLISH, Translator
+from lessons.i18n import ENGLISH, N_, Translator
 
 from ...inputs import parse_number
 from ...safe_text import Notice, text_html
@@ -55,27 +57,55 @@ from ...theme import (
 )
 from ..failures import failure_message
 from .closed_loop import ClosedLoopSection
-from .lab_work import FourierTrajectory, LabJob, LabOutcome, design_key, lab_job, thin
+from .lab_work import FourierTrajectory, LabJob, LabOutcome, TrajectoryView, design_key, lab_job, thin
 from .monte_carlo import MonteCarloSection
+from .options import Options
 from .recording import RecordingSection, Settings
 
 log = logging.getLogger(__name__)
+TrueRobot = Literal["perturbed", "defaults"]
 
+# Each dropdown's values and the English words shown for them (translated on each page: .options).
 TRAJECTORY_LABELS = {
-    "optimised": "optimised Fourier series",
-    "random": "random Fourier series",
-    "single_sine": "poor: a single sine",
-    "one_joint_still": "poor: one joint still",
-    "one_sign_speeds": "poor: speeds of one sign",
+    "optimised": N_("optimised Fourier series"),
+    "random": N_("random Fourier series"),
+    "single_sine": N_("poor: a single sine"),
+    "one_joint_still": N_("poor: one joint still"),
+    "one_sign_speeds": N_("poor: speeds of one sign"),
 }
 # The physics of the data: the note's model, or the four solids of the appendix (its lesson is the last).
 TRUE_MODEL_LABELS: dict[TrueModel, str] = {
-    "note": "the note's model",
-    "appendix": "the four solids (appendix)",
+    "note": N_("the note's model"),
+    "appendix": N_("the four solids (appendix)"),
 }
-PARALLEL_MODES: dict[str, Parallel] = {"Γ and W alike": "both", "Γ only (wrong)": "torque", "none": "none"}
+PARALLEL_LABELS: dict[Parallel, str] = {
+    "both": N_("Γ and W alike"),
+    "torque": N_("Γ only (wrong)"),
+    "none": N_("none"),
+}
+TRUTH_LABELS: dict[TrueRobot, str] = {
+    "perturbed": N_("hidden ±20 % perturbation"),
+    "defaults": N_("the defaults"),
+}
+SOURCE_LABELS: dict[Source, str] = {"idm": N_("the IDM (open loop)"), "closed_loop": N_("a PD tracking loop")}
+# The models by the note's words for them (dynamics.model.linear_models' titles; a test holds them equal).
+MODEL_LABELS = {
+    "horizontal": N_("horizontal plane, no friction"),
+    "horizontal_friction": N_("horizontal plane with friction"),
+    "vertical_friction": N_("vertical plane with friction"),
+    "standard": N_("vertical plane with friction, standard parameters (no regrouping)"),
+}
+# The estimators and criteria go by their usual short names; the words among them are translated.
+ESTIMATOR_LABELS: dict[Estimator, str] = {
+    "wls": "wls",
+    "ols": "ols",
+    "energy": N_("energy"),
+    "iv": "iv",
+    "didim": "didim",
+}
+CRITERION_LABELS: dict[Criterion, str] = {"precision": N_("precision"), "cond": "cond", "logdet": "logdet"}
+SAMPLING_RATES = ("250", "500", "1000", "2000")  # Hz
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
-KIND_FROM_LABEL = {label: kind for kind, label in TRAJECTORY_LABELS.items()}
 
 
 def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
@@ -85,7 +115,7 @@ def _series(*labels_colors: tuple[str, str]) -> tuple[viser.uplot.Series, ...]:
     )
 
 
-def results_html(r: LabResult) -> str:
+def results_html(r: LabResult, tr: Translator = ENGLISH) -> str:
     """The table of estimates: true, estimate, error, σ%; an error beyond 3σ is shown in red."""
     e = r.estimate
     energy = e.method == "energy"  # then the IDM route on the same data is shown beside it
@@ -100,48 +130,78 @@ def results_html(r: LabResult) -> str:
             f'<tr{style}><td>{name}</td><td>{true:.5g}</td><td data-estimate="{name}">{est:.5g}</td>'
             f"<td>{err:+.3f}</td><td>{spct:.3f}</td>{extra}</tr>"
         )
-    extra_head = "<th>IDM (OLS) error %</th>" if energy else ""
+    idm_head = tr._("IDM (OLS) error %")
+    extra_head = f"<th>{text_html(idm_head)}</th>" if energy else ""
     v = r.validation
     ratio = ", ".join("–" if x is None else f"{x:.3f}" for x in v.ratio)
-    problems = "".join(f"<li>{text_html(p)}</li>" for p in r.consistency.problems)
-    verdict = (
-        "physically consistent"
-        if r.consistency.physical
-        else f"<b style='color:{WARNING_COLOR}'>not physically possible</b>:<ul>{problems}</ul>"
-    )
+    problems = "".join(f"<li>{text_html(tr.text(p))}</li>" for p in r.consistency.problems)
+    if r.consistency.physical:
+        verdict = text_html(tr._("estimate physically consistent."))
+    else:
+        verdict = (
+            tr._("estimate <b style='color:{color}'>not physically possible</b>:", color=WARNING_COLOR)
+            + f"<ul>{problems}</ul>"
+        )
     constrained = ""
     if r.constrained_validation is not None:
         cv = r.constrained_validation
         ok = r.constrained_consistency is not None and r.constrained_consistency.physical
-        constrained = (
-            f"<br>constrained fit: validation RMS {cv.rms[0]:.4f}, {cv.rms[1]:.4f} N·m "
-            f"({'physically consistent' if ok else 'still inconsistent'})"
+        rms = {"rms1": cv.rms[0], "rms2": cv.rms[1]}
+        fit = (
+            tr._("constrained fit: validation RMS {rms1:.4f}, {rms2:.4f} N·m (physically consistent)", **rms)
+            if ok
+            else tr._(
+                "constrained fit: validation RMS {rms1:.4f}, {rms2:.4f} N·m (still inconsistent)", **rms
+            )
         )
+        constrained = "<br>" + text_html(fit)
+    head = "".join(
+        f"<th>{text_html(tr._(h))}</th>" for h in (N_("true"), N_("estimate"), N_("error %"), N_("σ %"))
+    )
+    fit = tr._(
+        "{method}: rank {rank}, normalised cond {cond:.3g}, residual RMS {rms1:.4f}, {rms2:.4f} N·m",
+        method=e.method.upper(), rank=e.rank, cond=e.cond, rms1=e.residual_rms[0], rms2=e.residual_rms[1],
+    )  # fmt: skip
+    validation = tr._(
+        "validation RMS {rms1:.4f}, {rms2:.4f} N·m; noise floor {floor1:.4f}, {floor2:.4f} N·m (ratio "
+        "{ratio})",
+        rms1=v.rms[0], rms2=v.rms[1], floor1=v.noise_floor[0], floor2=v.noise_floor[1], ratio=ratio,
+    )  # fmt: skip
+    source = tr._("data from {source}.", source=tr.text(data_from(r.config)))
+    red = tr._("Red rows: error beyond 3σ (σ% does not tell the truth there).")
     return (
-        f'<div style="font-size:0.85em" data-true-model="{r.config.true_model}">data from '
-        f"{text_html(data_from(r.config))}.</div>"
+        f'<div style="font-size:0.85em" data-true-model="{r.config.true_model}">'
+        f"{text_html(source)}</div>"
         '<table style="font-size:0.85em;border-collapse:collapse;width:100%">'
-        "<tr><th align=left>K</th><th>true</th><th>estimate</th><th>error %</th><th>σ %</th>"
-        + extra_head
-        + "</tr>"
-        + "".join(rows)
-        + "</table>"
-        f'<div style="font-size:0.85em">{e.method.upper()}: rank {e.rank}, normalised cond {e.cond:.3g}, '
-        f"residual RMS {e.residual_rms[0]:.4f}, {e.residual_rms[1]:.4f} N·m<br>"
-        f"validation RMS {v.rms[0]:.4f}, {v.rms[1]:.4f} N·m; noise floor {v.noise_floor[0]:.4f}, "
-        f"{v.noise_floor[1]:.4f} N·m (ratio {ratio}){constrained}<br>estimate {verdict}. "
-        "Red rows: error beyond 3σ (σ% does not tell the truth there).</div>"
+        f"<tr><th align=left>K</th>{head}{extra_head}</tr>" + "".join(rows) + "</table>"
+        f'<div style="font-size:0.85em">{text_html(fit)}<br>{text_html(validation)}{constrained}<br>'
+        f"{verdict} {text_html(red)}</div>"
     )
 
 
-def essential_html(e: Essential, reduced: Validation, full: Validation) -> str:
+def essential_html(e: Essential, reduced: Validation, full: Validation, tr: Translator = ENGLISH) -> str:
     """The essential parameters and the reduced model's validation beside the full one's."""
+    rms = tr._(
+        "validation RMS, full model {full1:.4f}, {full2:.4f} N·m; reduced ({n} parameters) {reduced1:.4f}, "
+        "{reduced2:.4f} N·m",
+        full1=full.rms[0], full2=full.rms[1], n=len(e.kept), reduced1=reduced.rms[0], reduced2=reduced.rms[1],
+    )  # fmt: skip
+    title = tr._("Essential parameters")
     return (
-        f'<div style="font-size:0.85em" data-essential="{len(e.kept)}"><b>Essential parameters</b> '
-        f"(Pham &amp; Gautier): {text_html(e.summary())}.<br>validation RMS, full model "
-        f"{full.rms[0]:.4f}, {full.rms[1]:.4f} N·m; reduced ({len(e.kept)} parameters) "
-        f"{reduced.rms[0]:.4f}, {reduced.rms[1]:.4f} N·m</div>"
+        f'<div style="font-size:0.85em" data-essential="{len(e.kept)}"><b>'
+        f"{text_html(title)}</b> (Pham &amp; Gautier): "
+        f"{text_html(tr.text(e.summary()))}.<br>{text_html(rms)}</div>"
     )
+
+
+def trajectory_markdown(view: TrajectoryView, tr: Translator = ENGLISH) -> str:
+    """The trajectory's excitation, the limits it reaches and those it breaks, in the page's language."""
+    head, *reasons = view.excitation
+    lines = [tr.text(head), *(f"- {tr.text(reason)}" for reason in reasons)]
+    reached = "; ".join(tr.text(b) for b in view.binding) or tr._("none")
+    lines += ["", tr._("Limits reached: {limits}.", limits=reached)]
+    lines += [f"- ⚠️ {tr.text(v)}" for v in view.broken]
+    return "\n".join(lines)
 
 
 class IdentificationPanel:
@@ -156,147 +216,168 @@ class IdentificationPanel:
         tr: Translator = ENGLISH,
     ) -> None:
         self.tr = tr
+        _ = tr._
         self.gui, self.jobs = gui, jobs
         self._job: Job | None = None
         self._use_estimate = use_estimate  # hands the estimate to the control lab; returns a message
         self._designed: tuple[LabConfig, FourierTrajectory] | None = None
         self.trajectory: FourierTrajectory | None = None  # the last one shown (and measured)
         self.result: LabResult | None = None
+        # This page's options of each dropdown (the code keeps the values: see options.py).
+        self.kinds = Options(tr, TRAJECTORY_LABELS)
+        self.criteria = Options(tr, CRITERION_LABELS)
+        self.truths = Options(tr, TRUTH_LABELS)
+        self.true_models = Options(tr, TRUE_MODEL_LABELS)
+        self.sources = Options(tr, SOURCE_LABELS)
+        self.parallels = Options(tr, PARALLEL_LABELS)
+        self.models = Options(tr, {m: MODEL_LABELS[m] for m in MODELS})
+        self.estimators = Options(tr, ESTIMATOR_LABELS)
         gui.add_markdown(
-            "Identify the base parameters of a hidden robot from data you generate. The defaults are the "
-            "textbook choices; each knob has a way to make it fail — try them."
+            _(
+                "Identify the base parameters of a hidden robot from data you generate. The defaults are the "
+                "textbook choices; each knob has a way to make it fail — try them."
+            )
         )
-        with gui.add_folder("1. Exciting trajectory"):
+        with gui.add_folder(_("1. Exciting trajectory")):
             self.gui_kind = gui.add_dropdown(
-                "trajectory", tuple(TRAJECTORY_LABELS.values()), initial_value=TRAJECTORY_LABELS["optimised"]
+                _("trajectory"), self.kinds.options, initial_value=self.kinds.label("optimised")
             )
             o = OptimiserConfig()  # the lab's defaults, so that the tab and the command line agree
-            self.gui_harmonics = gui.add_slider("harmonics", min=1, max=12, step=1, initial_value=o.harmonics)
+            self.gui_harmonics = gui.add_slider(
+                _("harmonics"), min=1, max=12, step=1, initial_value=o.harmonics
+            )
             self.gui_base = gui.add_slider(
-                "base frequency [Hz]", min=0.1, max=1.0, step=0.05, initial_value=o.base_frequency
+                _("base frequency [Hz]"), min=0.1, max=1.0, step=0.05, initial_value=o.base_frequency
             )
             self.gui_criterion = gui.add_dropdown(
-                "optimise", CRITERIA, initial_value=o.criterion,
-                hint="precision: the predicted σ% against the accuracy bounds; cond: the normalised "
-                "condition number; logdet: -log det(WᵀW), D-optimality",
+                _("optimise"), self.criteria.options, initial_value=self.criteria.label(o.criterion),
+                hint=_("precision: the predicted σ% against the accuracy bounds; cond: the normalised "
+                "condition number; logdet: -log det(WᵀW), D-optimality"),
             )  # fmt: skip
             self.gui_amplitude = gui.add_slider(
-                "amplitude [% of design]", min=5, max=100, step=5, initial_value=100
+                _("amplitude [% of design]"), min=5, max=100, step=5, initial_value=100
             )
             self.gui_torque1 = gui.add_text(
-                "torque limit Γ1 [N·m]", initial_value="none", hint="none, or the most the drive gives"
+                _("torque limit Γ1 [N·m]"),
+                initial_value=_("none"),
+                hint=_("none, or the most the drive gives"),
             )
             self.gui_torque2 = gui.add_text(
-                "torque limit Γ2 [N·m]", initial_value="none", hint="checked on the nominal robot"
+                _("torque limit Γ2 [N·m]"), initial_value=_("none"), hint=_("checked on the nominal robot")
             )
-            self.gui_design = gui.add_button("Design the trajectory", icon=viser.Icon.WAVE_SINE)
+            self.gui_design = gui.add_button(_("Design the trajectory"), icon=viser.Icon.WAVE_SINE)
             self.gui_excitation = gui.add_markdown("")
             angles = _series(("θ1 [deg]", JOINT_COLORS[0]), ("θ2 [deg]", JOINT_COLORS[1]))
             self.gui_traj_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, angles, title="reference trajectory", scales=_X, aspect=2.2
+                (np.zeros(2),) * 3, angles, title=_("reference trajectory"), scales=_X, aspect=2.2
             )
             torques = _series(
                 ("Γ1 [N·m]", JOINT_COLORS[0]), ("Γ2 [N·m]", JOINT_COLORS[1]),
-                ("+limit Γ1", JOINT_COLORS[0]), ("−limit Γ1", JOINT_COLORS[0]),
-                ("+limit Γ2", JOINT_COLORS[1]), ("−limit Γ2", JOINT_COLORS[1]),
+                (_("+limit Γ1"), JOINT_COLORS[0]), (_("−limit Γ1"), JOINT_COLORS[0]),
+                (_("+limit Γ2"), JOINT_COLORS[1]), (_("−limit Γ2"), JOINT_COLORS[1]),
             )  # fmt: skip
             for limit_series in torques[3:]:
                 limit_series["dash"] = (6.0, 4.0)
             self.gui_torque_plot = gui.add_uplot(
-                (np.zeros(2),) * 7, torques, title="nominal robot's torque along it [N·m]", scales=_X,
+                (np.zeros(2),) * 7, torques, title=_("nominal robot's torque along it [N·m]"), scales=_X,
                 aspect=2.2,
             )  # fmt: skip
-        with gui.add_folder("2. True robot and measurements", expand_by_default=False):
-            self.gui_truth = gui.add_dropdown("true robot", ("hidden ±20 % perturbation", "the defaults"))
+        with gui.add_folder(_("2. True robot and measurements"), expand_by_default=False):
+            self.gui_truth = gui.add_dropdown(_("true robot"), self.truths.options)
             self.gui_true_model = gui.add_dropdown(
-                "data from", tuple(TRUE_MODEL_LABELS.values()), initial_value=TRUE_MODEL_LABELS["note"],
-                hint="the four solids: rotor 2 a solid of its own (the appendix lesson); identified with the "
-                "note's model, the estimates are then the primed parameters",
+                _("data from"), self.true_models.options, initial_value=self.true_models.label("note"),
+                hint=_("the four solids: rotor 2 a solid of its own (the appendix lesson); identified with "
+                "the note's model, the estimates are then the primed parameters"),
             )  # fmt: skip
-            self.gui_robot_seed = gui.add_text("robot seed", initial_value="0", hint="a class shares a robot")
-            self.gui_seed = gui.add_text("noise seed", initial_value="0")
+            self.gui_robot_seed = gui.add_text(
+                _("robot seed"), initial_value="0", hint=_("a class shares a robot")
+            )
+            self.gui_seed = gui.add_text(_("noise seed"), initial_value="0")
             self.gui_duration = gui.add_slider(
-                "duration [s]", min=2.0, max=30.0, step=1.0, initial_value=10.0
+                _("duration [s]"), min=2.0, max=30.0, step=1.0, initial_value=10.0
             )
-            self.gui_fs = gui.add_dropdown(
-                "sampling rate [Hz]", ("250", "500", "1000", "2000"), initial_value="1000"
-            )
+            self.gui_fs = gui.add_dropdown(_("sampling rate [Hz]"), SAMPLING_RATES, initial_value="1000")
             self.gui_counts = gui.add_text(
-                "encoder [counts/motor rev]", initial_value="4096", hint="0: no quantisation"
+                _("encoder [counts/motor rev]"), initial_value="4096", hint=_("0: no quantisation")
             )
-            self.gui_q_noise = gui.add_text("position noise [deg]", initial_value="1e-3")
-            self.gui_noise1 = gui.add_text("torque noise σ1 [N·m]", initial_value="0.05")
-            self.gui_noise2 = gui.add_text("torque noise σ2 [N·m]", initial_value="0.02")
-            self.gui_source = gui.add_dropdown("torques from", ("the IDM (open loop)", "a PD tracking loop"))
-        with gui.add_folder("3. From measurements to W", expand_by_default=False):
-            self.gui_filter = gui.add_checkbox("low-pass the positions", initial_value=True)
+            self.gui_q_noise = gui.add_text(_("position noise [deg]"), initial_value="1e-3")
+            self.gui_noise1 = gui.add_text(_("torque noise σ1 [N·m]"), initial_value="0.05")
+            self.gui_noise2 = gui.add_text(_("torque noise σ2 [N·m]"), initial_value="0.02")
+            self.gui_source = gui.add_dropdown(_("torques from"), self.sources.options)
+        with gui.add_folder(_("3. From measurements to W"), expand_by_default=False):
+            self.gui_filter = gui.add_checkbox(_("low-pass the positions"), initial_value=True)
             self.gui_cutoff = gui.add_text(
-                "cutoff [Hz]", initial_value="auto", hint="auto: 5 × the bandwidth"
+                _("cutoff [Hz]"), initial_value=_("auto"), hint=_("auto: 5 × the bandwidth")
             )
             self.gui_parallel = gui.add_dropdown(
-                "parallel filter", tuple(PARALLEL_MODES), initial_value="Γ and W alike"
+                _("parallel filter"), self.parallels.options, initial_value=self.parallels.label("both")
             )
-            self.gui_decimate = gui.add_checkbox("decimate", initial_value=True)
-            self.gui_exact = gui.add_checkbox("exact q̇, q̈ (no measurement)", initial_value=False)
-        with gui.add_folder("4. Estimate"):
-            self.gui_model = gui.add_dropdown("model", tuple(MODELS), initial_value="vertical_friction")
+            self.gui_decimate = gui.add_checkbox(_("decimate"), initial_value=True)
+            self.gui_exact = gui.add_checkbox(_("exact q̇, q̈ (no measurement)"), initial_value=False)
+        with gui.add_folder(_("4. Estimate")):
+            self.gui_model = gui.add_dropdown(
+                _("model"), self.models.options, initial_value=self.models.label("vertical_friction")
+            )
             self.gui_estimator = gui.add_dropdown(
-                "estimator", ESTIMATORS, initial_value="wls",
-                hint="wls, ols: least squares on the IDM Γ = W K; energy: the energy model, the power "
-                "integrated over intervals, no q̈; iv, didim: closed-loop data only (folder 2), seconds a run",
+                _("estimator"), self.estimators.options, initial_value=self.estimators.label("wls"),
+                hint=_("wls, ols: least squares on the IDM Γ = W K; energy: the energy model, the power "
+                "integrated over intervals, no q̈; iv, didim: closed-loop data only (folder 2), seconds a "
+                "run"),
             )  # fmt: skip
             self.gui_interval = gui.add_text(
-                "energy interval [s]",
+                _("energy interval [s]"),
                 initial_value=f"{INTERVAL:g}",
-                hint="the energy model's integration interval",
+                hint=_("the energy model's integration interval"),
             )
-            self.gui_constrained = gui.add_checkbox("also a physically constrained fit", initial_value=False)
-            self.gui_run = gui.add_button("Run the identification", icon=viser.Icon.PLAYER_PLAY)
+            self.gui_constrained = gui.add_checkbox(
+                _("also a physically constrained fit"), initial_value=False
+            )
+            self.gui_run = gui.add_button(_("Run the identification"), icon=viser.Icon.PLAYER_PLAY)
             self.gui_progress = gui.add_progress_bar(0.0, animated=False)
             self.notice = Notice(gui)  # may quote what was typed: plain text
             # Shown while this client's job waits for a worker (its place is said above).
-            self.gui_leave = gui.add_button("Leave the queue", icon=viser.Icon.X, visible=False)
-        with gui.add_folder("Results"):
+            self.gui_leave = gui.add_button(_("Leave the queue"), icon=viser.Icon.X, visible=False)
+        with gui.add_folder(_("Results")):
             self.gui_results = gui.add_html("")
             self.gui_essential = gui.add_html("")
             self.gui_base_params = gui.add_markdown("")
-            self.gui_joint = gui.add_dropdown("derivatives of joint", ("1", "2"), initial_value="1")
+            self.gui_joint = gui.add_dropdown(_("derivatives of joint"), ("1", "2"), initial_value="1")
             self.gui_qd_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, _series(("true θ̇", TRUE_COLOR), ("estimated θ̇", ESTIMATE_COLOR)),
-                title="θ̇ [rad/s]: true vs estimated", scales=_X, aspect=2.2,
+                (np.zeros(2),) * 3, _series((_("true θ̇"), TRUE_COLOR), (_("estimated θ̇"), ESTIMATE_COLOR)),
+                title=_("θ̇ [rad/s]: true vs estimated"), scales=_X, aspect=2.2,
             )  # fmt: skip
             self.gui_qdd_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, _series(("true θ̈", TRUE_COLOR), ("estimated θ̈", ESTIMATE_COLOR)),
-                title="θ̈ [rad/s²]: true vs estimated", scales=_X, aspect=2.2,
+                (np.zeros(2),) * 3, _series((_("true θ̈"), TRUE_COLOR), (_("estimated θ̈"), ESTIMATE_COLOR)),
+                title=_("θ̈ [rad/s²]: true vs estimated"), scales=_X, aspect=2.2,
             )  # fmt: skip
             self.gui_val_plot = [
                 gui.add_uplot(
                     (np.zeros(2),) * 3,
-                    _series(("measured", MEASURED_COLOR), ("predicted with K̂", PREDICTED_COLOR)),
-                    title=f"validation Γ{j + 1} [N·m]",
+                    _series((_("measured"), MEASURED_COLOR), (_("predicted with K̂"), PREDICTED_COLOR)),
+                    title=_("validation Γ{j} [N·m]", j=j + 1),
                     scales=_X,
                     aspect=2.2,
                 )
                 for j in (0, 1)
             ]
             self.gui_csv = gui.add_button(
-                "Download the data set (CSV)", icon=viser.Icon.DOWNLOAD, disabled=True
+                _("Download the data set (CSV)"), icon=viser.Icon.DOWNLOAD, disabled=True
             )
             self.gui_json = gui.add_button(
-                "Download the results (JSON)", icon=viser.Icon.DOWNLOAD, disabled=True
+                _("Download the results (JSON)"), icon=viser.Icon.DOWNLOAD, disabled=True
             )
             self.gui_to_control = gui.add_button(
-                "Use this estimate in the control lab", icon=viser.Icon.STEERING_WHEEL, disabled=True,
+                _("Use this estimate in the control lab"), icon=viser.Icon.STEERING_WHEEL, disabled=True,
                 visible=use_estimate is not None,
             )  # fmt: skip
-        with gui.add_folder("5. Is σ honest? Monte Carlo", expand_by_default=False):
-            self.monte_carlo = MonteCarloSection(gui, lambda: self._start(job="monte_carlo"))
-        with gui.add_folder("6. Your own data, and a real robot", expand_by_default=False):
-            self.recording = RecordingSection(gui, self.submit, self.recording_settings, self.say)
+        with gui.add_folder(_("5. Is σ honest? Monte Carlo"), expand_by_default=False):
+            self.monte_carlo = MonteCarloSection(gui, lambda: self._start(job="monte_carlo"), tr=tr)
+        with gui.add_folder(_("6. Your own data, and a real robot"), expand_by_default=False):
+            self.recording = RecordingSection(gui, self.submit, self.recording_settings, self.say, tr=tr)
         with gui.add_folder(
-            "7. Closed-loop estimators and the Durbin-Wu-Hausman test", expand_by_default=False
+            _("7. Closed-loop estimators and the Durbin-Wu-Hausman test"), expand_by_default=False
         ):
-            self.closed_loop = ClosedLoopSection(gui, lambda: self._start(job="compare"))
+            self.closed_loop = ClosedLoopSection(gui, lambda: self._start(job="compare"), tr=tr)
         self.gui_design.on_click(lambda _: self._start(design_only=True))
         self.gui_run.on_click(lambda _: self._start(design_only=False))
         self.gui_leave.on_click(lambda _: self._leave_queue())
@@ -309,80 +390,87 @@ class IdentificationPanel:
 
     def config(self) -> LabConfig:
         """The LabConfig the knobs describe (ValueError, in words, for a bad one)."""
-        kind = KIND_FROM_LABEL[one_of("trajectory", self.gui_kind.value, tuple(KIND_FROM_LABEL))]
-        seed = int(parse_number("noise seed", self.gui_seed.value, "", 0, 2**31 - 1))
-        robot_seed = int(parse_number("robot seed", self.gui_robot_seed.value, "", 0, 2**31 - 1))
-        counts = int(parse_number("encoder", self.gui_counts.value, "counts", 0, 1e7))
+        _ = self.tr._
+        kind = self.kinds.value(_("trajectory"), self.gui_kind.value)
+        seed = int(parse_number(_("noise seed"), self.gui_seed.value, "", 0, 2**31 - 1))
+        robot_seed = int(parse_number(_("robot seed"), self.gui_robot_seed.value, "", 0, 2**31 - 1))
+        counts = int(parse_number(_("encoder"), self.gui_counts.value, _("counts"), 0, 1e7))
+        q_noise = parse_number(_("position noise"), self.gui_q_noise.value, "deg", 0, 10)
         measurement = MeasurementConfig(
-            fs=float(self.gui_fs.value),
+            fs=float(one_of(_("sampling rate [Hz]"), self.gui_fs.value, SAMPLING_RATES)),
             duration=float(self.gui_duration.value),
             counts=counts or None,
-            q_noise=float(np.deg2rad(parse_number("position noise", self.gui_q_noise.value, "deg", 0, 10))),
+            q_noise=float(np.deg2rad(q_noise)),
             torque_noise=(
-                parse_number("torque noise σ1", self.gui_noise1.value, "N·m", 0, 100),
-                parse_number("torque noise σ2", self.gui_noise2.value, "N·m", 0, 100),
+                parse_number(_("torque noise σ1"), self.gui_noise1.value, "N·m", 0, 100),
+                parse_number(_("torque noise σ2"), self.gui_noise2.value, "N·m", 0, 100),
             ),
-            source="idm" if self.gui_source.value.startswith("the IDM") else "closed_loop",
+            source=self.sources.value(_("torques from"), self.gui_source.value),
         )
         filters = self.filters()
         T1, T2 = (self._torque_limit(j) for j in (1, 2))
         if (T1 is None) != (T2 is None):
-            raise ValueError("torque limits: give both Γ1 and Γ2 (N·m), or 'none' in both")
+            raise ValueError(_("torque limits: give both Γ1 and Γ2 (N·m), or 'none' in both"))
         Gamma_max = None if T1 is None or T2 is None else (T1, T2)
         optimiser = OptimiserConfig(
             harmonics=int(self.gui_harmonics.value),
             base_frequency=float(self.gui_base.value),
-            criterion=one_of("optimise", self.gui_criterion.value, CRITERIA),
+            criterion=self.criteria.value(_("optimise"), self.gui_criterion.value),
         )
         return LabConfig(
-            model=self.gui_model.value,
+            model=self.models.value(_("model"), self.gui_model.value),
             limits=JointLimits(Gamma_max=Gamma_max),
             seed=seed,
             robot_seed=robot_seed,
-            true_robot="perturbed" if self.gui_truth.value.startswith("hidden") else "defaults",
-            true_model=self._true_model(),
+            true_robot=self.truths.value(_("true robot"), self.gui_truth.value),
+            true_model=self.true_models.value(_("data from"), self.gui_true_model.value),
             trajectory=kind,
             optimiser=optimiser,
             measurement=measurement,
             filters=filters,
             derivatives="exact" if self.gui_exact.value else "estimated",
-            estimator=one_of("estimator", self.gui_estimator.value, ESTIMATORS),
-            energy_interval=parse_number("energy interval", self.gui_interval.value, "s", 0.002, 1.0),
+            estimator=self.estimators.value(_("estimator"), self.gui_estimator.value),
+            energy_interval=parse_number(_("energy interval"), self.gui_interval.value, "s", 0.002, 1.0),
             constrained=self.gui_constrained.value,
         )
 
+    def _typed(self, text: str, word: str) -> bool:
+        """Whether a box holds ``word`` ('none', 'auto'), in English or in the page's language."""
+        return text.strip().lower() in ("", word, self.tr._(word).lower())
+
     def filters(self) -> FilterConfig:
         """The pre-processing knobs (folder 3), for generated data and recordings alike."""
-        cutoff_text = self.gui_cutoff.value.strip().lower()
-        cutoff = None if cutoff_text in ("", "auto") else parse_number("cutoff", cutoff_text, "Hz", 0.01, 1e5)
-        parallel = PARALLEL_MODES[one_of("parallel filter", self.gui_parallel.value, tuple(PARALLEL_MODES))]
+        cutoff_text = self.gui_cutoff.value
+        cutoff = (
+            None if self._typed(cutoff_text, N_("auto"))
+            else parse_number(self.tr._("cutoff"), cutoff_text, "Hz", 0.01, 1e5)
+        )  # fmt: skip
         return FilterConfig(
             cutoff=cutoff,
             filter_positions=self.gui_filter.value,
-            parallel=parallel,
+            parallel=self.parallels.value(self.tr._("parallel filter"), self.gui_parallel.value),
             decimate=self.gui_decimate.value,
         )
 
     def recording_settings(self) -> Settings:
         """Model, estimator and filters for a recording (the closed-loop estimators need the lab's loop)."""
-        estimator = self.gui_estimator.value
+        _ = self.tr._
+        estimator = self.estimators.value(_("estimator"), self.gui_estimator.value)
         if estimator != "ols" and estimator != "wls":
             raise ValueError(
-                f"estimator {estimator} needs the lab's own controller and reference: choose ols or wls "
-                "for a recording"
+                _(
+                    "estimator {estimator} needs the lab's own controller and reference: choose ols or wls "
+                    "for a recording",
+                    estimator=self.gui_estimator.value,
+                )
             )
-        return Settings(self.gui_model.value, estimator, self.filters())
+        return Settings(self.models.value(_("model"), self.gui_model.value), estimator, self.filters())
 
     def _torque_limit(self, joint: int) -> float | None:
-        text = (self.gui_torque1 if joint == 1 else self.gui_torque2).value.strip().lower()
-        if text in ("", "none"):
+        text = (self.gui_torque1 if joint == 1 else self.gui_torque2).value
+        if self._typed(text, N_("none")):
             return None
-        return parse_number(f"torque limit Γ{joint}", text, "N·m", 0.01, 1000)
-
-    def _true_model(self) -> TrueModel:
-        """The physics the "data from" dropdown names (a ValueError, in words, for one it never offered)."""
-        label = one_of("data from", self.gui_true_model.value, tuple(TRUE_MODEL_LABELS.values()))
-        return next(model for model, shown in TRUE_MODEL_LABELS.items() if shown == label)
+        return parse_number(self.tr._("torque limit Γ{j}", j=joint), text, "N·m", 0.01, 1000)
 
     # -- running ---------------------------------------------------------------------------------------
 
@@ -400,11 +488,14 @@ class IdentificationPanel:
             repetitions = self.monte_carlo.repetitions() if job == "monte_carlo" else 0
             if job == "compare" and config.measurement.source != "closed_loop":
                 raise ValueError(
-                    "IV and DIDIM need closed-loop data: choose 'a PD tracking loop' under 'torques from' "
-                    "in folder 2"
+                    self.tr._(
+                        "IV and DIDIM need closed-loop data: choose '{source}' under '{knob}' in folder 2",
+                        source=self.sources.label("closed_loop"),
+                        knob=self.tr._("torques from"),
+                    )
                 )
         except Exception as exc:  # a bad knob (ValueError) or a crafted one: said, nothing runs
-            self.say(f"⚠️ {failure_message(exc)}")
+            self.say(f"⚠️ {self.failure(exc)}")
             return
         designed = None
         if self._designed is not None and self._designed[0] == design_key(config):
@@ -433,7 +524,7 @@ class IdentificationPanel:
         def progress(step: str, fraction: float) -> None:
             for b in bars:
                 b.value = round(100 * fraction, 1)
-            self.say(f"{step}…")
+            self.say(f"{self.tr._(step)}…")  # dynamics' steps are marked N_ where they are reported
 
         def done(result: Any) -> None:
             try:
@@ -447,7 +538,7 @@ class IdentificationPanel:
                 self._set_busy(False)
 
         def failed(exc: BaseException) -> None:
-            words = failure_message(exc)
+            words = self.failure(exc)
             self.say(f"⚠️ {words}")
             if on_error is not None:
                 on_error(words)
@@ -468,20 +559,29 @@ class IdentificationPanel:
         """The status line under the run button: plain text, shown as is (it may quote what was typed)."""
         self.notice.text = text
 
+    def failure(self, exc: BaseException) -> str:
+        """What went wrong, in the page's language: the project's own message (a dynamics ``Text``, or
+        words this page wrote), else ``failure_message``'s words for the kind of failure."""
+        words = failure_message(exc)
+        message = message_of(exc)
+        if words == str(message):  # the exception's own message is shown (failures.ours)
+            return self.tr.text(message)
+        return self.tr._(words)
+
     def _queued(self, place: int) -> None:
-        self.say(f"Queued: number {place} in line for the server's lab workers…")
+        self.say(self.tr._("Queued: number {place} in line for the server's lab workers…", place=place))
         self.gui_leave.visible = True  # hidden again when it starts, ends or leaves
 
     def _started(self) -> None:
         self.gui_leave.visible = False
-        self.say("Starting…")
+        self.say(self.tr._("Starting…"))
 
     def _leave_queue(self) -> None:
         """The student gives up their place: the job is taken out of the queue before it starts."""
         job = self._job
         self.gui_leave.visible = False
         if job is not None and self.jobs.withdraw(job):
-            self.say("You left the queue: nothing was computed.")
+            self.say(self.tr._("You left the queue: nothing was computed."))
             self._set_busy(False)
 
     def _set_busy(self, busy: bool) -> None:
@@ -500,20 +600,21 @@ class IdentificationPanel:
             self._show_result(outcome.result)
         if outcome.monte_carlo is not None:
             self.monte_carlo.show(outcome.monte_carlo)
-            self.say(f"Monte Carlo done: {outcome.monte_carlo.summary()}.")
+            summary = self.tr.text(outcome.monte_carlo.summary())
+            self.say(self.tr._("Monte Carlo done: {summary}.", summary=summary))
         elif outcome.comparison is not None:
             self.closed_loop.show(outcome.comparison)
-            self.say(f"Compared: {outcome.comparison.dwh.summary()}")
+            self.say(self.tr._("Compared: {summary}", summary=self.tr.text(outcome.comparison.dwh.summary())))
         elif job == "design":
-            self.say("Trajectory ready: run the identification.")
+            self.say(self.tr._("Trajectory ready: run the identification."))
         else:
-            self.say("Done. Change a knob and run again to compare.")
+            self.say(self.tr._("Done. Change a knob and run again to compare."))
 
     # -- showing ---------------------------------------------------------------------------------------
 
     def _show_trajectory(self, outcome: LabOutcome) -> None:
         view = outcome.view
-        self.gui_excitation.content = view.summary
+        self.gui_excitation.content = trajectory_markdown(view, self.tr)
         self.gui_traj_plot.data = view.angles
         series = list(self.gui_torque_plot.series)
         for i in range(3, 7):  # the ±limit lines: hidden (and out of the scale) without a limit
@@ -522,18 +623,20 @@ class IdentificationPanel:
         self.gui_torque_plot.data = view.torques
 
     def _show_result(self, r: LabResult) -> None:
-        self.gui_results.content = results_html(r)
+        _ = self.tr._
+        self.gui_results.content = results_html(r, self.tr)
         try:
             e, reduced = essential_of(r)
-            self.gui_essential.content = essential_html(e, reduced, r.validation)
+            self.gui_essential.content = essential_html(e, reduced, r.validation, self.tr)
         except ValueError as exc:  # a lost rank: no essential set to look for
-            self.gui_essential.content = f'<div style="font-size:0.85em">{text_html(str(exc))}</div>'
-        rank = f"rank {r.base.rank} of {len(STANDARD_NAMES)}"
-        text = [f"**Base parameters of the standard model on this motion** ({rank}).", ""]
-        text += ["QR with column pivoting (the largest column first):"]
+            words = text_html(self.tr.text(message_of(exc)))
+            self.gui_essential.content = f'<div style="font-size:0.85em">{words}</div>'
+        rank = _("rank {rank} of {n}", rank=r.base.rank, n=len(STANDARD_NAMES))
+        text = [_("**Base parameters of the standard model on this motion** ({rank}).", rank=rank), ""]
+        text += [_("QR with column pivoting (the largest column first):")]
         text += [f"- `{line}`" for line in r.base.describe(r.truth)]
         if r.base_note is not None:
-            text += ["", "Columns kept in the note's order:"]
+            text += ["", _("Columns kept in the note's order:")]
             text += [f"- `{line}`" for line in r.base_note.describe(r.truth) if " = " in line]
         self.gui_base_params.content = "\n".join(text)
         v = r.validation
@@ -544,7 +647,7 @@ class IdentificationPanel:
 
     def _hand_over(self) -> None:
         if self.result is not None and self._use_estimate is not None:
-            self.say(self._use_estimate(self.result))
+            self.say(self.tr.text(self._use_estimate(self.result)))
 
     def _plot_derivatives(self) -> None:
         r = self.result

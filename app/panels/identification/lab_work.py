@@ -39,6 +39,7 @@ from dynamics.identification.recording import (
 )
 from dynamics.identification.trajectory import binding_limits
 from dynamics.identification.validation import Validation
+from dynamics.model.text import N_
 
 from ...serving.jobs import Progress
 
@@ -62,10 +63,13 @@ def design_key(config: LabConfig) -> LabConfig:
 
 @dataclass(frozen=True)
 class TrajectoryView:
-    """What the lab shows of a trajectory: excitation and limits (Markdown of the server's own words),
-    the angles' plot and the nominal torque's plot with its ±limit lines."""
+    """What the lab shows of a trajectory: its excitation (the headline, then the reasons), the limits it
+    reaches and those it breaks (dynamics' messages, translated by the page that shows them), the
+    angles' plot and the nominal torque's plot with its ±limit lines."""
 
-    summary: str
+    excitation: tuple[str, ...]
+    binding: tuple[str, ...]
+    broken: tuple[str, ...]
     angles: tuple[np.ndarray, ...]  # t, θ1 [deg], θ2 [deg]
     torques: tuple[np.ndarray, ...]  # t, Γ1, Γ2, +L1, −L1, +L2, −L2
     limited: bool  # whether there are torque limits to draw
@@ -76,13 +80,13 @@ def trajectory_view(config: LabConfig, trajectory: FourierTrajectory) -> Traject
     q, qd, qdd = trajectory.evaluate(t)
     ex = excitation_of(q, qd, qdd, config.robot, config.model)
     torque, limits = config.nominal_torque, config.limits
-    binding = "; ".join(str(b) for b in binding_limits(trajectory, limits, t, torque)) or "none"
-    broken = "".join(f"\n- ⚠️ {v}" for v in violations(trajectory, limits, t, torque))
     G = torque(q, qd, qdd)
     L1, L2 = limits.Gamma_max if limits.Gamma_max is not None else (0.0, 0.0)
     lines = tuple(np.full(len(t), v) for v in (L1, -L1, L2, -L2))
     return TrajectoryView(
-        f"{ex.summary()}\n\nLimits reached: {binding}.{broken}",
+        (ex.headline(), *ex.reasons),
+        tuple(b.text() for b in binding_limits(trajectory, limits, t, torque)),
+        tuple(violations(trajectory, limits, t, torque)),
         thin(t, np.rad2deg(q[:, 0]), np.rad2deg(q[:, 1])),
         thin(t, G[:, 0], G[:, 1], *lines),
         limits.Gamma_max is not None,
@@ -152,7 +156,7 @@ RecordingSource = (
 
 def recording_job(source: RecordingSource, config: RecordingConfig, progress: Progress) -> RecordingOutcome:
     """Read a recording and identify it (``source``: see :data:`RecordingSource`)."""
-    progress("Reading the recording", 0.0)
+    progress(N_("Reading the recording"), 0.0)
     if source[0] == "example":
         rec = read_recording(RECORDINGS[source[1]])
     elif source[0] == "upload":
@@ -160,7 +164,7 @@ def recording_job(source: RecordingSource, config: RecordingConfig, progress: Pr
         rec = parse_recording(content, name)  # a RecordingError (a ValueError) says what is wrong
     else:
         rec = source[1]
-    progress("Identifying", 0.5)
+    progress(N_("Identifying"), 0.5)
     result = identify_recording(rec, config)
     names = {p.name: key for key, p in RECORDINGS.items()}
     key = names.get(result.recording.name)
