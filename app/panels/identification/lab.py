@@ -186,20 +186,23 @@ def essential_html(e: Essential, reduced: Validation, full: Validation, tr: Tran
         "{reduced2:.4f} N·m",
         full1=full.rms[0], full2=full.rms[1], n=len(e.kept), reduced1=reduced.rms[0], reduced2=reduced.rms[1],
     )  # fmt: skip
-    title = tr._("Essential parameters")
-    return (
-        f'<div style="font-size:0.85em" data-essential="{len(e.kept)}"><b>'
-        f"{text_html(title)}</b> (Pham &amp; Gautier): "
-        f"{text_html(tr.text(e.summary()))}.<br>{text_html(rms)}</div>"
+    # The summary is escaped before it fills the translated sentence (whose markup is the catalogue's).
+    said = tr._(
+        "<b>Essential parameters</b> (Pham &amp; Gautier): {summary}.",
+        summary=text_html(tr.text(e.summary())),
     )
+    return f'<div style="font-size:0.85em" data-essential="{len(e.kept)}">{said}<br>{text_html(rms)}</div>'
 
 
 def trajectory_markdown(view: TrajectoryView, tr: Translator = ENGLISH) -> str:
     """The trajectory's excitation, the limits it reaches and those it breaks, in the page's language."""
     head, *reasons = view.excitation
     lines = [tr.text(head), *(f"- {tr.text(reason)}" for reason in reasons)]
-    reached = "; ".join(tr.text(b) for b in view.binding) or tr._("none")
-    lines += ["", tr._("Limits reached: {limits}.", limits=reached)]
+    if view.binding:
+        reached = tr._("Limits reached: {limits}.", limits="; ".join(tr.text(b) for b in view.binding))
+    else:
+        reached = tr._("Limits reached: none.")
+    lines += ["", reached]
     lines += [f"- ⚠️ {tr.text(v)}" for v in view.broken]
     return "\n".join(lines)
 
@@ -259,11 +262,13 @@ class IdentificationPanel:
             )
             self.gui_torque1 = gui.add_text(
                 _("torque limit Γ1 [N·m]"),
-                initial_value=_("none"),
+                initial_value=tr.p_("torque limit", "none"),
                 hint=_("none, or the most the drive gives"),
             )
             self.gui_torque2 = gui.add_text(
-                _("torque limit Γ2 [N·m]"), initial_value=_("none"), hint=_("checked on the nominal robot")
+                _("torque limit Γ2 [N·m]"),
+                initial_value=tr.p_("torque limit", "none"),
+                hint=_("checked on the nominal robot"),
             )
             self.gui_design = gui.add_button(_("Design the trajectory"), icon=viser.Icon.WAVE_SINE)
             self.gui_excitation = gui.add_markdown("")
@@ -434,15 +439,16 @@ class IdentificationPanel:
             constrained=self.gui_constrained.value,
         )
 
-    def _typed(self, text: str, word: str) -> bool:
-        """Whether a box holds ``word`` ('none', 'auto'), in English or in the page's language."""
-        return text.strip().lower() in ("", word, self.tr._(word).lower())
+    @staticmethod
+    def _typed(text: str, word: str, shown: str) -> bool:
+        """Whether a box holds ``word`` ('none', 'auto'), in English or as this page shows it."""
+        return text.strip().lower() in ("", word, shown.lower())
 
     def filters(self) -> FilterConfig:
         """The pre-processing knobs (folder 3), for generated data and recordings alike."""
         cutoff_text = self.gui_cutoff.value
         cutoff = (
-            None if self._typed(cutoff_text, N_("auto"))
+            None if self._typed(cutoff_text, "auto", self.tr._("auto"))
             else parse_number(self.tr._("cutoff"), cutoff_text, "Hz", 0.01, 1e5)
         )  # fmt: skip
         return FilterConfig(
@@ -468,7 +474,7 @@ class IdentificationPanel:
 
     def _torque_limit(self, joint: int) -> float | None:
         text = (self.gui_torque1 if joint == 1 else self.gui_torque2).value
-        if self._typed(text, N_("none")):
+        if self._typed(text, "none", self.tr.p_("torque limit", "none")):
             return None
         return parse_number(self.tr._("torque limit Γ{j}", j=joint), text, "N·m", 0.01, 1000)
 
