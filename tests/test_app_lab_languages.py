@@ -161,6 +161,15 @@ def test_a_refused_recording_names_its_line_in_german_and_in_english(pages):
         said[lang] = rec.upload_notice.text
     assert said["en"] == "⚠️ bad.csv was not used: line 5, column Gamma2_Nm: 'x' is not a number"
     assert said["de"] == "⚠️ bad.csv wurde nicht verwendet: Zeile 5, Spalte Gamma2_Nm: 'x' ist keine Zahl"
+    rec = labs["de"].recording
+    rec.gui_upload._impl.value = UploadedFile("short.csv", b"t_s,q1_rad\n0,1\n")
+    rec.uploaded()
+    finish(labs["de"])
+    said = rec.upload_notice.text  # the columns, their units and θ1's convention, all in German
+    assert said.startswith(
+        "⚠️ short.csv wurde nicht verwendet: fehlende Spalte(n) q2_rad, Gamma1_Nm, Gamma2_Nm"
+    )
+    assert "die Gelenkwinkel in Radiant, θ1 von der Horizontalen" in said and "radians" not in said
 
 
 def test_the_pseudo_page_shows_no_lab_text_without_a_translator(pages):

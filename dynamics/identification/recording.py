@@ -42,7 +42,10 @@ from .preprocessing import FilterConfig, System, build_system, estimate_derivati
 from .validation import Validation, predict
 
 COLUMNS = ("t_s", "q1_rad", "q2_rad", "Gamma1_Nm", "Gamma2_Nm")
-UNITS = "time in s; the joint angles in radians, θ1 from the horizontal, θ2 from link 1; the torques in N·m"
+# A Text: it fills the message of a missing column, which a page shows in its own language.
+UNITS = Text(
+    "time in s; the joint angles in radians, θ1 from the horizontal, θ2 from link 1; the torques in N·m"
+)
 MAX_BYTES = 20_000_000  # about 300 000 rows: minutes of data at 1 kHz
 MIN_ROWS = 200
 # The time steps the lab takes: below 1 µs the differences' fs² (1e12 at 1 MHz) leave double precision
