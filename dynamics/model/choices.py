@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TypeVar
 
+from .text import Text
+
 T = TypeVar("T")
 
 
@@ -25,4 +27,11 @@ def one_of(name: str, value: object, options: Sequence[T]) -> T:
     for option in options:
         if value == option:
             return option
-    raise ValueError(f"{name} must be one of {', '.join(map(str, options))}, got {value!r}")
+    raise ValueError(
+        Text(
+            "{name} must be one of {options}, got {value!r}",
+            name=name,
+            options=", ".join(map(str, options)),
+            value=value,
+        )
+    )

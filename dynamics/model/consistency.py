@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .arrays import Array
+from .text import Text
 
 _ROUNDING = 1e-9
 
@@ -61,20 +62,37 @@ def check_consistency(names: tuple[str, ...], K: Array, l1: float) -> Consistenc
         min_eig = float(np.linalg.eigvalsh(M)[0])
         if min_eig < -_ROUNDING * np.abs(M).max():  # a fit on the boundary is physical, to rounding
             problems.append(
-                f"H(q) is not positive definite for every q: [[Ja, l1·mx2], [l1·mx2, zz2]] has the "
-                f"eigenvalue {min_eig:.3g} kg·m² < 0 (Ja·zz2 = {Ja * zz2:.3g}, (l1·mx2)² = "
-                f"{(l1 * mx2) ** 2:.3g}): some motion would have a negative kinetic energy"
-            )
+                Text(
+                    "H(q) is not positive definite for every q: [[Ja, l1·mx2], [l1·mx2, zz2]] has the "
+                    "eigenvalue {eig:.3g} kg·m² < 0 (Ja·zz2 = {product:.3g}, (l1·mx2)² = {square:.3g}): "
+                    "some motion would have a negative kinetic energy",
+                    eig=min_eig, product=Ja * zz2, square=(l1 * mx2) ** 2,
+                )
+            )  # fmt: skip
     problems += _link_problems(names, K)
     for name in ("Ia1", "Ia2"):
         Ia = _value(names, K, name)
         if Ia is not None and Ia < 0:
-            problems.append(f"{name} = {Ia:.3g} kg·m² < 0: a rotor inertia cannot be negative")
-    for name, what in (("Fs1", "Coulomb"), ("Fv1", "viscous"), ("Fs2", "Coulomb"), ("Fv2", "viscous")):
+            problems.append(
+                Text(
+                    "{name} = {value:.3g} kg·m² < 0: a rotor inertia cannot be negative", name=name, value=Ia
+                )
+            )
+    for name in ("Fs1", "Fv1", "Fs2", "Fv2"):
         value = _value(names, K, name)
         if value is not None and value < 0:
             problems.append(
-                f"{name} = {value:.3g} < 0: {what} friction cannot push the joint (it dissipates)"
+                Text(
+                    "{name} = {value:.3g} < 0: Coulomb friction cannot push the joint (it dissipates)",
+                    name=name,
+                    value=value,
+                )
+                if name.startswith("Fs")
+                else Text(
+                    "{name} = {value:.3g} < 0: viscous friction cannot push the joint (it dissipates)",
+                    name=name,
+                    value=value,
+                )
             )
     return Consistency(not problems, tuple(problems), min_eig)
 
@@ -87,12 +105,15 @@ def _link_problems(names: tuple[str, ...], K: Array) -> list[str]:
         if m is None or mx is None or zz is None:
             continue
         if m <= 0:
-            out.append(f"m{j} = {m:.3g} kg: a mass must be positive")
+            out.append(Text("m{j} = {m:.3g} kg: a mass must be positive", j=j, m=m))
             continue
         zz_G = zz - mx**2 / m
         if zz_G < -_ROUNDING * zz:
             out.append(
-                f"zz{j} - mx{j}²/m{j} = {zz:.3g} - {mx**2 / m:.3g} = {zz_G:.3g} kg·m² < 0: link {j}'s "
-                f"inertia about its centre of mass G{j} would be negative (zz{j} is about the joint axis)"
-            )
+                Text(
+                    "zz{j} - mx{j}²/m{j} = {zz:.3g} - {shift:.3g} = {zz_G:.3g} kg·m² < 0: link {j}'s inertia "
+                    "about its centre of mass G{j} would be negative (zz{j} is about the joint axis)",
+                    j=j, zz=zz, shift=mx**2 / m, zz_G=zz_G,
+                )
+            )  # fmt: skip
     return out
