@@ -219,3 +219,50 @@ def test_what_is_shown_leaves_out_what_the_state_makes_degenerate():
     for state in STATES:
         for posed in concepts.shown(state):
             assert posed.telling and posed.choices[posed.answer].text not in ("zero", "stays the same")
+
+
+def _texts(posed: concepts.Posed) -> list[str]:
+    return [posed.prompt, posed.evidence, *(c.text for c in posed.choices)]
+
+
+@pytest.mark.parametrize("language", ["fr", "de"])
+def test_a_question_in_french_or_german_has_the_same_right_choice_and_every_text_translated(language):
+    """Posed once (the model decides the right choice), shown in each page's language: the translated
+    choices stay distinct, the right one is still the one the model chose, and every text with words in
+    it reads in the page's language (the catalogue ``concepts`` has it), its numbers the English ones'."""
+    import app.i18n  # noqa: F401  (the app's catalogues too: a voter's page has both)
+    from lessons.i18n import translator
+    from tests.support.shown_text import leftover
+
+    tr = translator(language)
+    number = re.compile(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?")
+    for state in (HallState(), HallState(gravity=False), *STATES[:4]):
+        for question in concepts.bank():
+            posed = question.pose(state)
+            shown = [tr.text(c.text) for c in posed.choices]
+            assert len(set(shown)) == len(shown), (question.id, shown)
+            assert shown.index(tr.text(posed.choices[posed.answer].text)) == posed.answer
+            assert posed.choices[posed.answer].misconception is None
+            for text in _texts(posed):
+                said = tr.text(text)
+                if leftover(str(text)):  # English words in it: the page's language shows others
+                    assert said != str(text), (question.id, language, str(text))
+                assert sorted(number.findall(said)) == sorted(number.findall(str(text))), (question.id, said)
+
+
+def test_every_concept_text_goes_through_a_translator():
+    """In the pseudo-language every prompt, choice, evidence and misconception is wholly ⟦…⟧: nothing of
+    a question reaches a page in English whatever its language (no fragment glued outside a template)."""
+    from lessons.i18n import PSEUDO, translator
+    from tests.support.shown_text import leftover
+
+    tr = translator(PSEUDO)
+    for state in (HallState(), *STATES[:3]):
+        for question in concepts.bank():
+            posed = question.pose(state)
+            for text in (
+                *_texts(posed),
+                *(concepts.misconception_text(c.misconception) for c in posed.choices),
+            ):
+                assert leftover(tr.text(text)) == "", (question.id, str(text))
+            assert leftover(tr._(question.topic)) == ""

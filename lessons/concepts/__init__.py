@@ -24,20 +24,26 @@ linear form, the base parameters, identification's limits, the PD). Where a stat
 ill-posed (two parts equal, a part zero, a speed zero), a choice says so and is then the right one
 ("no single part...", "zero", "stays the same"), or the prompt poses it about a decided state (each
 template's docstring says which).
+
+The texts are English and remember their templates (``dynamics.model.text.Text`` or ``N_``): a page
+shows them in its language (``tr.text``, catalogue ``concepts``); which choice is right is computed
+once, from the model, whatever the language of the pages that show it.
 """
 
 from __future__ import annotations
 
 from . import structure, torques
-from .base import MISCONCEPTIONS, Choice, ConceptQuestion, HallState, Posed
+from .base import MISCONCEPTIONS, MISTAKES_HELD, Choice, ConceptQuestion, HallState, Posed, misconception_text
 
 __all__ = [
     "MISCONCEPTIONS",
+    "MISTAKES_HELD",
     "Choice",
     "ConceptQuestion",
     "HallState",
     "Posed",
     "bank",
+    "misconception_text",
     "question",
     "shown",
     "warm",

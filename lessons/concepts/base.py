@@ -13,6 +13,7 @@ import numpy as np
 import dynamics
 from dynamics import Params
 from dynamics.model.arrays import Array
+from dynamics.model.text import N_
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,10 @@ class HallState:
 
 @dataclass(frozen=True)
 class Choice:
-    """One choice, as plain text (never markup); ``misconception`` is None for the right one."""
+    """One choice, as plain text (never markup); ``misconception`` is None for the right one.
+
+    ``text`` is English (a :class:`dynamics.model.text.Text` or an ``N_``-marked string): a page shows it
+    in its own language (``tr.text(choice.text)``), so the right choice never depends on a language."""
 
     text: str
     misconception: str | None = None
@@ -46,7 +50,8 @@ class Posed:
     """A question asked at one state: the right choice is ``choices[answer]``.
 
     ``evidence`` is the arm's answer: the model's numbers that decide it, in plain text, for the teacher
-    to show after the vote.
+    to show after the vote. The prompt, the choices and the evidence are English texts that remember
+    their templates (``Text``): each voter's page translates them (``tr.text``), the round is one.
     """
 
     question_id: str
@@ -71,14 +76,29 @@ class ConceptQuestion:
     about_state: bool = True
 
 
-def _misconceptions() -> dict[str, str]:
+def _misconceptions() -> tuple[dict[str, str], dict[str, str]]:
     text = (resources.files("lessons") / "content" / "misconceptions.toml").read_text(encoding="utf-8")
-    return {name: entry["holds"].strip() for name, entry in tomllib.loads(text).items()}
+    data = tomllib.loads(text)
+    mistakes = data.pop("typical_mistakes", {})
+    return (
+        {name: entry["holds"].strip() for name, entry in data.items()},
+        {name: entry["holds"].strip() for name, entry in mistakes.items()},
+    )
 
 
 # Misconceptions that are not a typed-formula mistake of lessons.mistakes: id -> what the student holds
-# (lessons/content/misconceptions.toml).
-MISCONCEPTIONS: dict[str, str] = _misconceptions()
+# (lessons/content/misconceptions.toml); and, for the typical mistakes a concept question's choice stands
+# for, what a student who makes it holds (its [typical_mistakes] table), for the teacher's histogram.
+MISCONCEPTIONS, MISTAKES_HELD = _misconceptions()
+
+
+def misconception_text(key: str | None) -> str:
+    """What a wrong choice's misconception says, in English ('' for the right choice); the page
+    translates it (the texts of misconceptions.toml are in the concepts catalogue)."""
+    if not key:
+        return ""
+    return MISCONCEPTIONS.get(key) or MISTAKES_HELD.get(key) or key
+
 
 # Below this a torque counts as zero (N·m): far under what the panels show (three significant digits of
 # torques of tenths of N·m), so "zero" is right only where the model gives zero, not a rounding.
@@ -118,7 +138,7 @@ DEGENERATE = (
 
 def sign_word(value: float, zero: float = ZERO_TORQUE) -> str:
     """'positive', 'negative' or 'zero' (within ``zero``)."""
-    return "zero" if abs(value) <= zero else ("positive" if value > 0 else "negative")
+    return N_("zero") if abs(value) <= zero else (N_("positive") if value > 0 else N_("negative"))
 
 
 CHANGES = (
@@ -129,6 +149,24 @@ CHANGES = (
     "grows, but less than double",
     "more than doubles",
 )
+# A change as a whole choice, about a torque's magnitude or about Γ1 ("it ..."): one sentence each, so
+# that a translation is one sentence too (word order differs in French and German).
+MAGNITUDE = {
+    "stays the same": N_("its magnitude stays the same"),
+    "doubles": N_("its magnitude doubles"),
+    "is multiplied by 4": N_("its magnitude is multiplied by 4"),
+    "shrinks": N_("its magnitude shrinks"),
+    "grows, but less than double": N_("its magnitude grows, but less than double"),
+    "more than doubles": N_("its magnitude more than doubles"),
+}
+IT = {
+    "stays the same": N_("it stays the same"),
+    "doubles": N_("it doubles"),
+    "is multiplied by 4": N_("it is multiplied by 4"),
+    "shrinks": N_("it shrinks"),
+    "grows, but less than double": N_("it grows, but less than double"),
+    "more than doubles": N_("it more than doubles"),
+}
 
 
 def change_word(before: float, after: float, offered: Sequence[str] = CHANGES) -> str:

@@ -12,11 +12,25 @@ import dynamics
 from dynamics.control import Gains
 from dynamics.model.base_params import base_parameters_of, random_states, stacked_regressor
 from dynamics.model.numeric import effective
+from dynamics.model.text import N_, Text
 
-from .base import EXACT, SAME, ZERO_TORQUE, ConceptQuestion, HallState, Posed, change_word, posed, sign_word
+from .base import (
+    EXACT,
+    IT,
+    SAME,
+    ZERO_TORQUE,
+    ConceptQuestion,
+    HallState,
+    Posed,
+    change_word,
+    posed,
+    sign_word,
+)
 
 _ZERO_POWER = 1e-9  # W
 _ZERO_ENERGY = 1e-12  # J
+_GROWS, _SHRINKS, _STAYS = N_("grows"), N_("shrinks"), N_("stays the same")
+_ENERGIES, _BASE = N_("energies and H"), N_("base parameters")  # topics
 
 
 def _arrays(state: HallState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -26,8 +40,8 @@ def _arrays(state: HallState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def _more_less(before: float, after: float, scale: float) -> str:
     """'grows', 'shrinks' or 'stays the same' (to rounding: below ``scale`` or EXACT relative)."""
     if abs(after - before) <= max(EXACT * max(abs(before), abs(after)), scale):
-        return "stays the same"
-    return "grows" if after > before else "shrinks"
+        return _STAYS
+    return _GROWS if after > before else _SHRINKS
 
 
 def h_entry_links_aligned(i: int, j: int) -> ConceptQuestion:
@@ -44,14 +58,22 @@ def h_entry_links_aligned(i: int, j: int) -> ConceptQuestion:
         wrong_change = "every_entry_varies" if constant else "sin_cos_swapped"
         return posed(
             qid,
-            f"Link 2 turns until the links are aligned (θ2 = 0), θ1 and the parameters kept. What does "
-            f"{name}, an entry of the inertia matrix H, do?",
-            [("grows", wrong_change), ("shrinks", wrong_change), ("stays the same", "inertia_constant")],
+            Text(
+                "Link 2 turns until the links are aligned (θ2 = 0), θ1 and the parameters kept. What does "
+                "{name}, an entry of the inertia matrix H, do?",
+                name=name,
+            ),
+            [(_GROWS, wrong_change), (_SHRINKS, wrong_change), (_STAYS, "inertia_constant")],
             right,
-            f"{name} = {before:.5g} kg·m² now, {after:.5g} kg·m² with θ2 = 0",
+            Text(
+                "{name} = {before:.5g} kg·m² now, {after:.5g} kg·m² with θ2 = 0",
+                name=name,
+                before=before,
+                after=after,
+            ),
         )
 
-    return ConceptQuestion(qid, "energies and H", pose, about_state=(i, j) != (1, 1))
+    return ConceptQuestion(qid, _ENERGIES, pose, about_state=(i, j) != (1, 1))
 
 
 def h_theta1_turns() -> ConceptQuestion:
@@ -62,18 +84,27 @@ def h_theta1_turns() -> ConceptQuestion:
         H = dynamics.inertia_matrix(np.array(state.q), p)
         turned = dynamics.inertia_matrix(np.array(state.q) + np.array([np.pi / 6, 0.0]), p)
         same = bool(np.allclose(H, turned, rtol=1e-12, atol=1e-15))
-        stays, changes = "H stays the same", "H changes with it"
+        stays, changes = N_("H stays the same"), N_("H changes with it")
         return posed(
             qid,
-            "The whole arm turns 30° about joint 1 (θ1 grows by 30°, θ2 kept). What does the inertia matrix "
-            "H do?",
+            N_(
+                "The whole arm turns 30° about joint 1 (θ1 grows by 30°, θ2 kept). What does the inertia "
+                "matrix H do?"
+            ),
             [(changes, "absolute_for_relative"), (stays, "inertia_constant")],
             stays if same else changes,
-            f"H11, H12, H22 = {H[0, 0]:.5g}, {H[0, 1]:.5g}, {H[1, 1]:.5g} kg·m² now; "
-            f"{turned[0, 0]:.5g}, {turned[0, 1]:.5g}, {turned[1, 1]:.5g} after",
+            Text(
+                "H11, H12, H22 = {a:.5g}, {b:.5g}, {c:.5g} kg·m² now; {d:.5g}, {e:.5g}, {f:.5g} after",
+                a=H[0, 0],
+                b=H[0, 1],
+                c=H[1, 1],
+                d=turned[0, 0],
+                e=turned[0, 1],
+                f=turned[1, 1],
+            ),
         )
 
-    return ConceptQuestion(qid, "energies and H", pose, about_state=False)
+    return ConceptQuestion(qid, _ENERGIES, pose, about_state=False)
 
 
 def h11_or_h22() -> ConceptQuestion:
@@ -82,21 +113,24 @@ def h11_or_h22() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         H = dynamics.inertia_matrix(np.array(state.q), state.params)
         a, b = float(H[0, 0]), float(H[1, 1])
-        right = "equal within 1 %" if abs(a - b) <= SAME * max(a, b) else ("H11" if a > b else "H22")
+        equal = N_("equal within 1 %")
+        right = equal if abs(a - b) <= SAME * max(a, b) else ("H11" if a > b else "H22")
         return posed(
             qid,
-            "At this posture, which diagonal entry of H is larger: H11, the inertia joint 1's motor drives, "
-            "or H22, joint 2's?",
+            N_(
+                "At this posture, which diagonal entry of H is larger: H11, the inertia joint 1's motor "
+                "drives, or H22, joint 2's?"
+            ),
             [
                 ("H11", "proximal_joint_always_heavier"),
                 ("H22", "joint_carries_own_link_only"),
-                ("equal within 1 %", "joints_alike"),
+                (equal, "joints_alike"),
             ],
             right,
-            f"H11 = {a:.5g} kg·m², H22 = {b:.5g} kg·m²",
+            Text("H11 = {a:.5g} kg·m², H22 = {b:.5g} kg·m²", a=a, b=b),
         )
 
-    return ConceptQuestion(qid, "energies and H", pose)
+    return ConceptQuestion(qid, _ENERGIES, pose)
 
 
 def kinetic_reverse_qd2() -> ConceptQuestion:
@@ -109,17 +143,19 @@ def kinetic_reverse_qd2() -> ConceptQuestion:
         after = float(dynamics.kinetic_energy(q, np.array([state.qd[0], -state.qd[1]]), p))
         right = _more_less(before, after, _ZERO_ENERGY)
         same_wrong = "energy_sums_per_joint"
-        change_wrong = "sign" if right != "stays the same" else "energy_sign_of_speed"
+        change_wrong = "sign" if right != _STAYS else "energy_sign_of_speed"
         return posed(
             qid,
-            "Joint 2's speed θ̇2 reverses (same size, other sign), the posture and θ̇1 kept. What does the "
-            "kinetic energy E do?",
-            [("grows", change_wrong), ("shrinks", change_wrong), ("stays the same", same_wrong)],
+            N_(
+                "Joint 2's speed θ̇2 reverses (same size, other sign), the posture and θ̇1 kept. What does the "
+                "kinetic energy E do?"
+            ),
+            [(_GROWS, change_wrong), (_SHRINKS, change_wrong), (_STAYS, same_wrong)],
             right,
-            f"E = {before:.5g} J now, {after:.5g} J with θ̇2 reversed",
+            Text("E = {before:.5g} J now, {after:.5g} J with θ̇2 reversed", before=before, after=after),
         )
 
-    return ConceptQuestion(qid, "energies and H", pose)
+    return ConceptQuestion(qid, _ENERGIES, pose)
 
 
 def potential_sign() -> ConceptQuestion:
@@ -128,18 +164,23 @@ def potential_sign() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         U = float(dynamics.potential_energy(np.array(state.q), state.params, state.gravity))
         word = sign_word(U, _ZERO_ENERGY)
-        right = {"positive": "higher", "negative": "lower", "zero": "the same"}[word]
+        higher, lower, same = N_("higher"), N_("lower"), N_("the same")
+        right = {"positive": higher, "negative": lower, "zero": same}[word]
         moved = "sign" if word != "zero" else "gravity_in_horizontal_plane"
         return posed(
             qid,
-            "U is zero with the arm held out horizontally. Is the arm's potential energy U now higher, "
-            "lower or the same?",
-            [("higher", moved), ("lower", moved), ("the same", "gravity_ignored")],
+            N_(
+                "U is zero with the arm held out horizontally. Is the arm's potential energy U now higher, "
+                "lower or the same?"
+            ),
+            [(higher, moved), (lower, moved), (same, "gravity_ignored")],
             right,
-            f"U = {U:.5g} J" + ("" if state.gravity else " (horizontal plane: g does not act in it)"),
+            Text("U = {U:.5g} J", U=U)
+            if state.gravity
+            else Text("U = {U:.5g} J (horizontal plane: g does not act in it)", U=U),
         )
 
-    return ConceptQuestion(qid, "energies and H", pose)
+    return ConceptQuestion(qid, _ENERGIES, pose)
 
 
 def motor_power_sign() -> ConceptQuestion:
@@ -151,20 +192,20 @@ def motor_power_sign() -> ConceptQuestion:
         power = float(qd @ Gamma)
         word = sign_word(power, _ZERO_POWER)
         texts = {
-            "positive": "they give it energy (q̇ᵀΓ > 0)",
-            "negative": "they take energy from it (q̇ᵀΓ < 0)",
-            "zero": "neither (q̇ᵀΓ = 0)",
+            "positive": N_("they give it energy (q̇ᵀΓ > 0)"),
+            "negative": N_("they take energy from it (q̇ᵀΓ < 0)"),
+            "zero": N_("neither (q̇ᵀΓ = 0)"),
         }
         signed = "sign" if word != "zero" else "power_without_motion"
         return posed(
             qid,
-            "Right now, do the motors give the arm energy or take it back?",
+            N_("Right now, do the motors give the arm energy or take it back?"),
             [(texts["positive"], signed), (texts["negative"], signed), (texts["zero"], "motors_idle")],
             texts[word],
             f"q̇ᵀΓ = {power:+.4g} W",
         )
 
-    return ConceptQuestion(qid, "energies and H", pose)
+    return ConceptQuestion(qid, _ENERGIES, pose)
 
 
 def coriolis_power() -> ConceptQuestion:
@@ -178,14 +219,16 @@ def coriolis_power() -> ConceptQuestion:
         signed = "sign" if word != "zero" else "coriolis_always_works"
         return posed(
             qid,
-            "What power do the motors give the Coriolis/centrifugal torques now, q̇ᵀ(C q̇) with C from the "
-            "Christoffel symbols?",
-            [("positive", signed), ("negative", signed), ("zero", "coriolis_does_no_work")],
+            N_(
+                "What power do the motors give the Coriolis/centrifugal torques now, q̇ᵀ(C q̇) with C from "
+                "the Christoffel symbols?"
+            ),
+            [(N_("positive"), signed), (N_("negative"), signed), (N_("zero"), "coriolis_does_no_work")],
             word,
             f"q̇ᵀ C q̇ = {power:+.4g} W (= ½ q̇ᵀ Ḣ q̇)",
         )
 
-    return ConceptQuestion(qid, "Coriolis and centrifugal effects", pose)
+    return ConceptQuestion(qid, N_("Coriolis and centrifugal effects"), pose)
 
 
 def linear_k_doubles() -> ConceptQuestion:
@@ -207,14 +250,16 @@ def linear_k_doubles() -> ConceptQuestion:
         right = change_word(before, after, tuple(offered))
         return posed(
             qid,
-            "Every inertial and friction parameter (the vector K of Γ = W K) doubles; l1, g, n1, n2 and the "
-            "state are kept. What happens to the magnitude of Γ1?",
-            [(f"it {w}", m) for w, m in offered.items()],
-            f"it {right}",
-            f"Γ1 = W K = {before:+.4g} N·m now, W (2K) = {after:+.4g} N·m",
+            N_(
+                "Every inertial and friction parameter (the vector K of Γ = W K) doubles; l1, g, n1, n2 and "
+                "the state are kept. What happens to the magnitude of Γ1?"
+            ),
+            [(IT[w], m) for w, m in offered.items()],
+            IT[right],
+            Text("Γ1 = W K = {before:+.4g} N·m now, W (2K) = {after:+.4g} N·m", before=before, after=after),
         )
 
-    return ConceptQuestion(qid, "the linear form", pose, about_state=False)
+    return ConceptQuestion(qid, N_("the linear form"), pose, about_state=False)
 
 
 def _constants(p: dynamics.Params, gravity: bool) -> dynamics.Params:
@@ -256,15 +301,22 @@ def horizontal_unidentifiable() -> ConceptQuestion:
         right = next(text for text, name in options.items() if name in lost)
         return posed(
             qid,
-            "The arm is identified from motions in a horizontal plane (gravity perpendicular to it). Which "
-            "of these can then not be identified, though it can be in the vertical plane?",
+            N_(
+                "The arm is identified from motions in a horizontal plane (gravity perpendicular to it). "
+                "Which of these can then not be identified, though it can be in the vertical plane?"
+            ),
             [(text, wrong[name]) for text, name in options.items()],
             right,
-            f"rank test on W of eqs. (35)-(36): rank {rank_v} with gravity, {rank_h} with g = 0; the "
-            f"column lost: {', '.join(lost)}",
+            Text(
+                "rank test on W of eqs. (35)-(36): rank {rank_v} with gravity, {rank_h} with g = 0; the "
+                "column lost: {lost}",
+                rank_v=rank_v,
+                rank_h=rank_h,
+                lost=", ".join(lost),
+            ),
         )
 
-    return ConceptQuestion(qid, "base parameters", pose, about_state=False)
+    return ConceptQuestion(qid, _BASE, pose, about_state=False)
 
 
 def no_effect_parameter() -> ConceptQuestion:
@@ -285,14 +337,23 @@ def no_effect_parameter() -> ConceptQuestion:
         right = next(n for n, v in norms.items() if v == 0.0)
         return posed(
             qid,
-            "Which of these parameters has no effect at all on the joint torques Γ, at any state?",
+            N_("Which of these parameters has no effect at all on the joint torques Γ, at any state?"),
             [(n, m) for n, m in wrong.items()],
             right,
-            "norm of each column of W over 40 random states: "
-            + ", ".join(f"{n} {v:.3g}" for n, v in norms.items()),
+            Text(
+                "norm of each column of W over 40 random states: {norms}",
+                norms=", ".join(f"{n} {v:.3g}" for n, v in norms.items()),
+            ),
         )
 
-    return ConceptQuestion(qid, "base parameters", pose, about_state=False)
+    return ConceptQuestion(qid, _BASE, pose, about_state=False)
+
+
+# The evidence of at_rest_identifies, per plane: one sentence each (the model's title is dynamics').
+_AT_REST = {
+    "vertical_friction": N_("W at rest (vertical plane with friction): nonzero columns {names}"),
+    "horizontal_friction": N_("W at rest (horizontal plane with friction): nonzero columns {names}"),
+}
 
 
 def at_rest_identifies() -> ConceptQuestion:
@@ -305,22 +366,25 @@ def at_rest_identifies() -> ConceptQuestion:
         W = dynamics.regressor(np.array(state.q), np.zeros(2), np.zeros(2), p, model)
         names = dynamics.parameter_names(model)
         seen = [n for k, n in enumerate(names) if np.abs(W[:, k]).max() > ZERO_TORQUE]
-        right = "only " + ", ".join(seen)
+        right = Text("only {names}", names=", ".join(seen))
         return posed(
             qid,
-            "Γ is measured with the arm held at rest at this posture (θ̇ = θ̈ = 0), in the plane shown. Which "
-            "parameters of Γ = W K (the model with friction) do these measurements tell anything about?",
+            N_(
+                "Γ is measured with the arm held at rest at this posture (θ̇ = θ̈ = 0), in the plane shown. "
+                "Which parameters of Γ = W K (the model with friction) do these measurements tell anything "
+                "about?"
+            ),
             [
-                ("every parameter of K", "static_identifies_all"),
+                (N_("every parameter of K"), "static_identifies_all"),
                 (right, "static_identifies_all"),  # the right one: its misconception is dropped
-                ("only the inertias Ja, zz2 and Ia2", "rest_shows_inertia"),
-                ("none: Γ is zero at rest", "gravity_ignored"),
+                (N_("only the inertias Ja, zz2 and Ia2"), "rest_shows_inertia"),
+                (N_("none: Γ is zero at rest"), "gravity_ignored"),
             ],
             right,
-            f"W at rest ({dynamics.MODELS[model].title}): nonzero columns {', '.join(seen)}",
+            Text(_AT_REST[model], names=", ".join(seen)),
         )
 
-    return ConceptQuestion(qid, "identification", pose)
+    return ConceptQuestion(qid, N_("identification"), pose)
 
 
 @lru_cache(maxsize=32)
@@ -340,8 +404,12 @@ def one_sign_speed() -> ConceptQuestion:
     """If every sample had θ̇1 of the sign it has now, Fs1 sgn(θ̇1) and o1 make the same column of W.
     Ill-posed when θ̇1 = 0: it is then posed about θ̇1 > 0 (the prompt says so)."""
     qid = "one-sign-speed"
-    pairs = {"Fs1 and o1": ("Fs1", "o1"), "Fs1 and Fv1": ("Fs1", "Fv1"), "Ja and zz2": ("Ja", "zz2")}
-    none = "none: enough samples identify every base parameter"
+    pairs = {
+        Text("Fs1 and o1"): ("Fs1", "o1"),
+        Text("Fs1 and Fv1"): ("Fs1", "Fv1"),
+        Text("Ja and zz2"): ("Ja", "zz2"),
+    }
+    none = N_("none: enough samples identify every base parameter")
     wrong = {
         "Fs1 and o1": "coulomb_without_sign",
         "Fs1 and Fv1": "friction_all_viscous",
@@ -353,19 +421,38 @@ def one_sign_speed() -> ConceptQuestion:
         sign = -1.0 if state.qd[0] < 0 else 1.0
         rank, columns = _one_sign_ranks(_constants(state.params, True), sign, tuple(pairs.values()))
         right = next((text for text, n in zip(pairs, columns, strict=True) if n < 2), none)
-        way = "negative" if sign < 0 else "positive"
+        prompt = _ALWAYS_NEGATIVE if sign < 0 else _ALWAYS_POSITIVE
+        (a, b, c), (na, nb, nc) = tuple(pairs), columns
         return posed(
             qid,
-            f"The arm is identified from motions in which θ̇1 is always {way} (its sign now, or positive when "
-            "it is zero), in the vertical plane with friction. Which parameters can then not be told apart?",
+            prompt,
             list(wrong.items()),
             right,
-            f"rank of W over 60 such samples: {rank} of {len(dynamics.parameter_names('vertical_friction'))}"
-            " columns; independent columns of "
-            + ", ".join(f"{t}: {n}" for t, n in zip(pairs, columns, strict=True)),
+            Text(
+                "rank of W over 60 such samples: {rank} of {n} columns; independent columns of {a}: {na}, "
+                "{b}: {nb}, {c}: {nc}",
+                rank=rank,
+                n=len(dynamics.parameter_names("vertical_friction")),
+                a=a,
+                na=na,
+                b=b,
+                nb=nb,
+                c=c,
+                nc=nc,
+            ),
         )
 
-    return ConceptQuestion(qid, "identification", pose, about_state=False)
+    return ConceptQuestion(qid, N_("identification"), pose, about_state=False)
+
+
+_ALWAYS_POSITIVE = N_(
+    "The arm is identified from motions in which θ̇1 is always positive (its sign now, or positive when it "
+    "is zero), in the vertical plane with friction. Which parameters can then not be told apart?"
+)
+_ALWAYS_NEGATIVE = N_(
+    "The arm is identified from motions in which θ̇1 is always negative (its sign now, or positive when it "
+    "is zero), in the vertical plane with friction. Which parameters can then not be told apart?"
+)
 
 
 def pd_static_error() -> ConceptQuestion:
@@ -373,13 +460,13 @@ def pd_static_error() -> ConceptQuestion:
     control lab's gains (ω = 100 rad/s, ζ = 1, on H_jj at this posture). 'No error' is right where
     that torque is zero (horizontal plane, friction off)."""
     qid = "pd-static-error"
-    none = "no error: the PD brings the arm exactly onto its target"
-    steady = "a constant error, whose torque Kp e holds the arm against the load"
+    none = N_("no error: the PD brings the arm exactly onto its target")
+    steady = N_("a constant error, whose torque Kp e holds the arm against the load")
     options = [
         (none, "pd_no_static_error"),
         (steady, "pd_always_error"),
-        ("an error that keeps growing: a PD cannot hold a load", "pd_cannot_hold_load"),
-        ("an error that oscillates for ever", "pd_oscillates"),
+        (N_("an error that keeps growing: a PD cannot hold a load"), "pd_cannot_hold_load"),
+        (N_("an error that oscillates for ever"), "pd_oscillates"),
     ]
 
     def pose(state: HallState) -> Posed:
@@ -391,20 +478,30 @@ def pd_static_error() -> ConceptQuestion:
         right = none if np.abs(load).max() <= ZERO_TORQUE else steady
         return posed(
             qid,
-            "The arm is held at rest at this posture by a PD alone, Γ = Kp e + Kv ė (the control lab's "
-            "gains, ω = 100 rad/s, ζ = 1). What tracking error e remains once it has settled?",
+            N_(
+                "The arm is held at rest at this posture by a PD alone, Γ = Kp e + Kv ė (the control lab's "
+                "gains, ω = 100 rad/s, ζ = 1). What tracking error e remains once it has settled?"
+            ),
             options,
             right,
-            f"torque at rest {load[0]:+.4g}, {load[1]:+.4g} N·m; Kp = {gains.Kp[0]:.4g}, {gains.Kp[1]:.4g} "
-            f"N·m/rad; e = Γ/Kp = {e[0] * 1e3:+.4g}, {e[1] * 1e3:+.4g} mrad",
+            Text(
+                "torque at rest {g1:+.4g}, {g2:+.4g} N·m; Kp = {k1:.4g}, {k2:.4g} N·m/rad; e = Γ/Kp = "
+                "{e1:+.4g}, {e2:+.4g} mrad",
+                g1=load[0],
+                g2=load[1],
+                k1=gains.Kp[0],
+                k2=gains.Kp[1],
+                e1=e[0] * 1e3,
+                e2=e[1] * 1e3,
+            ),
         )
 
-    return ConceptQuestion(qid, "control", pose)
+    return ConceptQuestion(qid, N_("control"), pose)
 
 
 def ja_largest_term() -> ConceptQuestion:
     qid = "ja-largest-term"
-    tie = "two of them are equal within 1 %"
+    tie = N_("two of them are equal within 1 %")
 
     def pose(state: HallState) -> Posed:
         p = state.params
@@ -413,8 +510,10 @@ def ja_largest_term() -> ConceptQuestion:
         right = tie if ranked[0][1] - ranked[1][1] <= SAME * ranked[0][1] else ranked[0][0]
         return posed(
             qid,
-            "The base parameter Ja = zz1 + n1² Ia1 + l1² m2 holds link 1, rotor 1 and link 2's mass seen at "
-            "O2. With these parameters, which of its three terms is largest?",
+            N_(
+                "The base parameter Ja = zz1 + n1² Ia1 + l1² m2 holds link 1, rotor 1 and link 2's mass seen "
+                "at O2. With these parameters, which of its three terms is largest?"
+            ),
             [
                 ("zz1", "link_inertia_only"),
                 ("n1² Ia1", "rotor_dominates_always"),
@@ -425,7 +524,7 @@ def ja_largest_term() -> ConceptQuestion:
             "; ".join(f"{n} = {v:.4g} kg·m²" for n, v in terms.items()),
         )
 
-    return ConceptQuestion(qid, "base parameters", pose)
+    return ConceptQuestion(qid, _BASE, pose)
 
 
 def questions() -> tuple[ConceptQuestion, ...]:

@@ -7,7 +7,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import replace
 
+from dynamics.model.text import N_, Text
+
 from .base import (
+    MAGNITUDE,
     SAME,
     ZERO_TORQUE,
     ConceptQuestion,
@@ -20,10 +23,10 @@ from .base import (
 )
 
 _PART_TEXT = {
-    "inertial": "the inertial part H q̈",
-    "coriolis": "the Coriolis/centrifugal part C q̇",
-    "gravity": "the gravity part",
-    "friction": "the friction part",
+    "inertial": N_("the inertial part H q̈"),
+    "coriolis": N_("the Coriolis/centrifugal part C q̇"),
+    "gravity": N_("the gravity part"),
+    "friction": N_("the friction part"),
 }
 _PART_MISCONCEPTION = {
     "inertial": "inertia_dominates_always",
@@ -31,13 +34,30 @@ _PART_MISCONCEPTION = {
     "gravity": "gravity_dominates_always",
     "friction": "friction_negligible",
 }
-_TIE = "no single part: the largest two are equal within 1 %"
+_TIE = N_("no single part: the largest two are equal within 1 %")
 
 
-def _evidence(parts: dict, joint: int) -> str:
-    return f"Γ{joint + 1}: " + ", ".join(
-        f"{_PART_TEXT[n]} {newton_metres(v[joint])}" for n, v in parts.items()
+def _evidence(parts: dict, joint: int) -> Text:
+    return Text(
+        "Γ{j}: the inertial part H q̈ {inertial}, the Coriolis/centrifugal part C q̇ {coriolis}, the gravity "
+        "part {gravity}, the friction part {friction}",
+        j=joint + 1,
+        **{n: newton_metres(parts[n][joint]) for n in _PART_TEXT},
     )
+
+
+# "… of Γj: {value}" for each part, one sentence each.
+_PART_OF = {
+    "inertial": N_("the inertial part H q̈ of Γ{j}: {value}"),
+    "coriolis": N_("the Coriolis/centrifugal part C q̇ of Γ{j}: {value}"),
+    "gravity": N_("the gravity part of Γ{j}: {value}"),
+    "friction": N_("the friction part of Γ{j}: {value}"),
+}
+_PART_CHANGE = {
+    "coriolis": N_("the Coriolis/centrifugal part C q̇ of Γ{j}: {before} now, {after} after"),
+    "gravity": N_("the gravity part of Γ{j}: {before} now, {after} after"),
+    "friction": N_("the friction part of Γ{j}: {before} now, {after} after"),
+}
 
 
 def dominant_part(joint: int) -> ConceptQuestion:
@@ -55,13 +75,13 @@ def dominant_part(joint: int) -> ConceptQuestion:
         ]
         return posed(
             f"dominant-part-gamma{joint + 1}",
-            f"At the arm's state now, which part of Γ{joint + 1} is the largest in magnitude?",
+            Text("At the arm's state now, which part of Γ{j} is the largest in magnitude?", j=joint + 1),
             options,
             _TIE if tie else _PART_TEXT[name],
             _evidence(parts, joint),
         )
 
-    return ConceptQuestion(f"dominant-part-gamma{joint + 1}", "the torque parts", pose)
+    return ConceptQuestion(f"dominant-part-gamma{joint + 1}", N_("the torque parts"), pose)
 
 
 _SIGN_MISCONCEPTION_ZERO = {
@@ -75,12 +95,23 @@ _SIGN_MISCONCEPTION_NONZERO = {
     "friction": "friction_at_rest_zero",
 }
 _SIGN_PROMPT = {
-    "coriolis": "What is the sign of the Coriolis/centrifugal part of Γ{j} now (C q̇, the torque motor {j} "
-    "supplies for it)?",
-    "gravity": "What is the sign of the gravity part of Γ{j} now (the torque motor {j} supplies to hold "
-    "against gravity)?",
-    "friction": "What is the sign of the friction part of Γ{j} now (the torque motor {j} supplies to "
-    "overcome friction)?",
+    "coriolis": N_(
+        "What is the sign of the Coriolis/centrifugal part of Γ{j} now (C q̇, the torque motor {j} supplies "
+        "for it)? Positive: in the direction of increasing θ{j}."
+    ),
+    "gravity": N_(
+        "What is the sign of the gravity part of Γ{j} now (the torque motor {j} supplies to hold against "
+        "gravity)? Positive: in the direction of increasing θ{j}."
+    ),
+    "friction": N_(
+        "What is the sign of the friction part of Γ{j} now (the torque motor {j} supplies to overcome "
+        "friction)? Positive: in the direction of increasing θ{j}."
+    ),
+}
+_DIRECTION_TOPIC = {
+    "coriolis": N_("coriolis direction"),
+    "gravity": N_("gravity direction"),
+    "friction": N_("friction direction"),
 }
 
 
@@ -94,22 +125,21 @@ def direction(part: str, joint: int) -> ConceptQuestion:
         value = float(state.parts()[part][joint])
         right = sign_word(value)
         options = [
-            ("positive", "sign"),
-            ("negative", "sign"),
-            ("zero", _SIGN_MISCONCEPTION_ZERO[part]),
+            (N_("positive"), "sign"),
+            (N_("negative"), "sign"),
+            (N_("zero"), _SIGN_MISCONCEPTION_ZERO[part]),
         ]
         if right == "zero":  # the signs then stand for believing the part acts here
             options = [(k, _SIGN_MISCONCEPTION_NONZERO[part] if k != "zero" else m) for k, m in options]
         return posed(
             qid,
-            _SIGN_PROMPT[part].format(j=joint + 1)
-            + f" Positive: in the direction of increasing θ{joint + 1}.",
+            Text(_SIGN_PROMPT[part], j=joint + 1),
             options,
             right,
-            f"{_PART_TEXT[part]} of Γ{joint + 1}: {newton_metres(value)}",
+            Text(_PART_OF[part], j=joint + 1, value=newton_metres(value)),
         )
 
-    return ConceptQuestion(qid, f"{part} direction", pose)
+    return ConceptQuestion(qid, _DIRECTION_TOPIC[part], pose)
 
 
 def _change_question(
@@ -132,10 +162,10 @@ def _change_question(
         right = change_word(before, after, tuple(misconception))
         return posed(
             qid,
-            prompt.format(j=joint + 1),
-            [(f"its magnitude {w}", m) for w, m in misconception.items()],
-            f"its magnitude {right}",
-            f"{_PART_TEXT[part]} of Γ{joint + 1}: {newton_metres(before)} now, {newton_metres(after)} after",
+            Text(prompt, j=joint + 1),
+            [(MAGNITUDE[w], m) for w, m in misconception.items()],
+            MAGNITUDE[right],
+            Text(_PART_CHANGE[part], j=joint + 1, before=newton_metres(before), after=newton_metres(after)),
         )
 
     return ConceptQuestion(qid, topic, pose)
@@ -153,9 +183,11 @@ def _link2_doubled(state: HallState) -> HallState:
 def coriolis_speeds_double(joint: int) -> ConceptQuestion:
     return _change_question(
         f"coriolis-speeds-double-joint{joint + 1}",
-        "Coriolis and centrifugal effects",
-        "Both joint speeds double (posture and accelerations kept). What happens to the Coriolis/"
-        "centrifugal torque on joint {j}?",
+        N_("Coriolis and centrifugal effects"),
+        N_(
+            "Both joint speeds double (posture and accelerations kept). What happens to the Coriolis/"
+            "centrifugal torque on joint {j}?"
+        ),
         "coriolis",
         joint,
         _speeds_doubled,
@@ -170,9 +202,11 @@ def coriolis_speeds_double(joint: int) -> ConceptQuestion:
 def friction_speeds_double(joint: int) -> ConceptQuestion:
     return _change_question(
         f"friction-speeds-double-joint{joint + 1}",
-        "friction",
-        "Both joint speeds double (posture and accelerations kept). What happens to the friction torque "
-        "on joint {j}?",
+        N_("friction"),
+        N_(
+            "Both joint speeds double (posture and accelerations kept). What happens to the friction torque "
+            "on joint {j}?"
+        ),
         "friction",
         joint,
         _speeds_doubled,
@@ -189,9 +223,11 @@ def friction_speeds_double(joint: int) -> ConceptQuestion:
 def gravity_link2_doubles(joint: int) -> ConceptQuestion:
     return _change_question(
         f"gravity-link2-doubles-joint{joint + 1}",
-        "gravity",
-        "Link 2 becomes twice as heavy, its mass spread the same way (m2, mx2 and zz2 all double). What "
-        "happens to the gravity torque on joint {j} at this posture?",
+        N_("gravity"),
+        N_(
+            "Link 2 becomes twice as heavy, its mass spread the same way (m2, mx2 and zz2 all double). What "
+            "happens to the gravity torque on joint {j} at this posture?"
+        ),
         "gravity",
         joint,
         _link2_doubled,
@@ -213,17 +249,19 @@ def inertial_coupling() -> ConceptQuestion:
     def pose(state: HallState) -> Posed:
         still = replace(state, qdd=(0.0, state.qdd[1]))
         value = float(still.parts()["inertial"][0])
-        yes, no = "yes, it vanishes", "no, joint 1 still needs an inertial torque"
+        yes, no = N_("yes, it vanishes"), N_("no, joint 1 still needs an inertial torque")
         return posed(
             qid,
-            "Joint 1 stops accelerating (θ̈1 = 0) while joint 2 keeps its acceleration θ̈2 and the arm its "
-            "posture. Does the inertial part of Γ1 vanish?",
+            N_(
+                "Joint 1 stops accelerating (θ̈1 = 0) while joint 2 keeps its acceleration θ̈2 and the arm "
+                "its posture. Does the inertial part of Γ1 vanish?"
+            ),
             [(yes, "joints_decoupled"), (no, "speed_for_acceleration")],
             yes if abs(value) <= ZERO_TORQUE else no,
-            f"the inertial part of Γ1 with θ̈1 = 0: H12 θ̈2 = {newton_metres(value)}",
+            Text("the inertial part of Γ1 with θ̈1 = 0: H12 θ̈2 = {value}", value=newton_metres(value)),
         )
 
-    return ConceptQuestion(qid, "the torque parts", pose)
+    return ConceptQuestion(qid, N_("the torque parts"), pose)
 
 
 def questions() -> tuple[ConceptQuestion, ...]:

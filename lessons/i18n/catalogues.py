@@ -73,7 +73,7 @@ DOMAINS: tuple[Domain, ...] = (
     Domain(
         "concepts",
         "lessons",
-        (Source("lessons/concepts/*.py"), Source("lessons/content/misconceptions.toml", TOML, "text,label")),
+        (Source("lessons/concepts/*.py"), Source("lessons/content/misconceptions.toml", TOML, "holds")),
     ),
     Domain(
         "inventory",
