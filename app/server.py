@@ -493,7 +493,7 @@ def start(
             app.lecture = Lecture(app, view, token or secrets.token_urlsafe(24), explorer)
             app.votes = Votes(
                 server, app.lecture.leads, lambda: hall_state(view.session.state),
-                lambda: str(view.lessons.gui_pick.value),
+                lambda: str(view.lessons.gui_pick.value), language_of=app.language_of,
             )  # fmt: skip
         return app
 

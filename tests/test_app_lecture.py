@@ -8,6 +8,7 @@ import asyncio
 import gc
 import math
 import threading
+from dataclasses import replace
 
 import pytest
 
@@ -326,6 +327,21 @@ def test_tally_counts_attempts_not_typos():
         t.record(lessons.check(ex.id, text))
     n, share, mistake, times = t.row(ex.id)
     assert (n, share, times) == (3, 2 / 3, 1) and mistake == lessons.check(ex.id, "m2/c2").message
+
+
+def test_tally_counts_one_mistake_made_in_two_languages_as_one():
+    """A hall of French and English pages: the same typical mistake, its hint in two languages, is one
+    mistake twice (counted by its name), and the teacher is shown its first hint."""
+    t = Tally()
+    ex = lessons.catalog()[0].exercises[1]
+    english = lessons.check(ex.id, ex.wrong[0].text)
+    assert english.kind == "mistake" and english.mistake
+    french = replace(english, message="(le même indice, en français)")
+    other = lessons.check(ex.id, lessons.solution(ex.id).text)
+    for verdict in (english, french, other):
+        t.record(verdict)
+    n, share, mistake, times = t.row(ex.id)
+    assert (n, times, mistake) == (3, 2, english.message) and math.isclose(share, 1 / 3)
 
 
 @pytest.mark.parametrize(

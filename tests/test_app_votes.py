@@ -14,7 +14,7 @@ import re
 import pytest
 
 from app.votes.hall import ASK_SHOWN
-from app.votes.inventory_run import InventoryRun
+from app.votes.inventory_run import PHASE_NAMES, InventoryRun
 from app.votes.rounds import LETTERS, Phase
 from lessons import inventory
 from tests.benchmarks.load import ready_client
@@ -202,6 +202,8 @@ def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
         lead.on_message = lambda m: downloads.append(m) if "FileTransfer" in m.get("type", "") else None
         students = [await ready_client(base(served)) for _ in range(2)]
         port = served.server.get_port()
+        # The teacher's own panel may arrive after the hall's page (on a busy machine, well after).
+        await lead.wait_for(lambda: any("data-students-qr" in e.text for e in lead.elements.values()), 20)
         qr = lead.elements[lead.find("GuiHtmlMessage", contains="data-students-qr")].text
         assert f"http://127.0.0.1:{port}/" in qr and "<svg" in qr  # the address the teacher's page came from
         for s in students:  # a student cannot open the test
@@ -211,8 +213,8 @@ def test_the_inventory_pre_and_post_in_the_hall(served, monkeypatch):
         phase = lead.find("GuiDropdownMessage", "Test")
         (mine,) = [t for t in served.votes.tabs(teacher=True) if t.ui["phase"]._impl.uuid == phase]
         for name, rights in (("pre", (True, False)), ("post", (True, True))):
-            await lead.send(phase, name)
-            await eventually(lambda name=name: mine.ui["phase"].value == name)
+            await lead.send(phase, PHASE_NAMES[name])  # the teacher's dropdown shows the phase's name
+            await eventually(lambda name=name: mine.ui["phase"].value == PHASE_NAMES[name])
             await lead.send(lead.find("GuiButtonMessage", "Open the test"), True)
             await asyncio.gather(*(take(s, name, r) for s, r in zip(students, rights, strict=True)))
             await lead.send(lead.find("GuiButtonMessage", "Close the test"), True)

@@ -124,3 +124,25 @@ def test_the_boxes_show_text_as_text():
     assert concepts.MISCONCEPTIONS["friction_negligible"] not in views.voter_html(rnd, 1)
     assert views.safe_host("10.0.0.5:8080") and views.safe_host("[::1]:8080")
     assert views.safe_host('x"><script>') is None and views.safe_host(None) is None
+
+
+def test_ask_about_what_is_shown_finds_the_same_question_whatever_the_halls_language():
+    """The lesson open is named in the hall's language: "Ask about what is shown" reads each topic in
+    every language, so a French or German hall is asked what an English one would be."""
+    import app.i18n  # noqa: F401  (the app's catalogues beside the lessons')
+    from app.votes.shown import about_shown
+    from lessons import catalog
+    from lessons.i18n import LANGUAGES, translator
+
+    bank, everyone = concepts.bank(), [translator(lang) for lang in LANGUAGES]
+    english = catalog()
+    for index in (0, 8):  # the robot and its parameters; the model linear in its parameters
+        asked = about_shown(english[index].title, bank)
+        assert asked is not bank[0]  # a topic found, not the first on a tie
+        for lang in ("fr", "de"):
+            title = catalog(lang)[index].title
+            assert title != english[index].title
+            assert about_shown(title, bank, everyone).topic == asked.topic, (lang, title)
+    for lang in ("fr", "de"):  # the potential energy, friction: by the topic's own words in French, German
+        assert about_shown(catalog(lang)[1].title, bank, everyone).topic == "energies and H"
+        assert "friction" in about_shown(catalog(lang)[7].title, bank, everyone).id

@@ -3,7 +3,10 @@
 Only the arm is shared: the lesson's boxes on the hall's GUI are the teacher's (read-only for the
 hall), so each follower gets the open lesson's exercises again on their own GUI (``client.gui``),
 checked against their own progress, kept in their browser under the same key as the lessons panel's
-(an explorer's own view reads and writes the same record). Each verdict goes to the lecture's counts."""
+(an explorer's own view reads and writes the same record). Each verdict goes to the lecture's counts.
+
+The boxes are in the follower's own page's language (``tr``): the open lesson's exercises of that
+language's edition (``lessons.catalog(lang)``), the same ids and answers in every language."""
 
 from __future__ import annotations
 
@@ -16,6 +19,7 @@ from typing import Any
 import viser
 
 import lessons
+from lessons.i18n import ENGLISH, Translator
 
 from ..panels.course.lessons import STORAGE_KEY, add_exercise, progress_from_text
 
@@ -31,11 +35,13 @@ class Answers:
         storage: viser.LocalStorageHandle | None,
         on_checked: Callable[[lessons.Result], None],
         order: float,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
-        self.gui, self._storage, self._on_checked = gui, storage, on_checked
+        self.gui, self._storage, self._on_checked, self.tr = gui, storage, on_checked, tr
         self.progress = lessons.Progress()
-        self.course = lessons.catalog()
-        self.folder = gui.add_folder("Your answers", order=order, expand_by_default=True)
+        self.course = lessons.catalog(tr.language)  # the student's edition: the same exercises, in order
+        self.folder = gui.add_folder(tr._("Your answers"), order=order, expand_by_default=True)
         self._handles: list[Any] = []
         self._lock = threading.Lock()  # one refill at a time
         self.index = -1
@@ -50,13 +56,16 @@ class Answers:
             self.index = index
             with self.folder:
                 add = self._handles.append
+                tr = self.tr
                 if not lesson.exercises:
-                    add(self.gui.add_markdown(f"*Lesson {lesson.number} has no exercises.*"))
+                    add(self.gui.add_markdown(tr._("*Lesson {n} has no exercises.*", n=lesson.number)))
                 else:
                     add(
                         self.gui.add_markdown(
-                            f"Lesson {lesson.number}'s exercises: your answers are yours, "
-                            "only the arm is shared."
+                            tr._(
+                                "Lesson {n}'s exercises: your answers are yours, only the arm is shared.",
+                                n=lesson.number,
+                            )
                         )
                     )
                 for ex in lesson.exercises:

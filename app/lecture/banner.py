@@ -7,29 +7,50 @@ from collections.abc import Callable
 
 import viser
 
+from lessons.i18n import ENGLISH, N_, Translator
+
 from ..panels.presentation import Presentation
+from ..safe_text import text_html
 from ..serving import viser_private as vp
 
-FOLLOWING = (
-    '<div data-lecture="following" style="background:#e7f5ff;border-left:4px solid #1c7ed6;'
-    'padding:6px 8px;font-weight:600">Following the lecture</div>'
-)
-EXPLORING = (
-    '<div data-lecture="exploring" style="background:#fff9db;border-left:4px solid #f08c00;'
-    'padding:6px 8px;font-weight:600">Exploring on my own (the lecture goes on)</div>'
-)
+FOLLOWING = N_("Following the lecture")
+EXPLORING = N_("Exploring on my own (the lecture goes on)")
+_STYLE = {
+    "following": "background:#e7f5ff;border-left:4px solid #1c7ed6",
+    "exploring": "background:#fff9db;border-left:4px solid #f08c00",
+}
+
+
+def banner_html(following: bool, tr: Translator = ENGLISH) -> str:
+    """What the banner says, in the page's language (``data-lecture`` stays English: the tests' hook)."""
+    state = "following" if following else "exploring"
+    said = text_html(tr._(FOLLOWING if following else EXPLORING))
+    return (
+        f'<div data-lecture="{state}" lang="{text_html(tr.language)}" '
+        f'style="{_STYLE[state]};padding:6px 8px;font-weight:600">{said}</div>'
+    )
 
 
 class Banner:
-    """One follower's banner, on its own GUI (``client.gui``), at the top of the right panel."""
+    """One follower's banner, on its own GUI (``client.gui``), at the top of the right panel, in that
+    follower's page's language (``tr``)."""
 
-    def __init__(self, gui: viser.GuiApi, explore: Callable[[], object], back: Callable[[], object]) -> None:
-        self.gui_banner = gui.add_html(FOLLOWING, order=-1e8)
-        self.gui_explore = gui.add_button("Explore on my own", icon=viser.Icon.COMPASS, order=-1e8 + 1)
+    def __init__(
+        self,
+        gui: viser.GuiApi,
+        explore: Callable[[], object],
+        back: Callable[[], object],
+        *,
+        tr: Translator = ENGLISH,
+    ) -> None:
+        self.tr = tr
+        self.gui_banner = gui.add_html(banner_html(True, tr), order=-1e8)
+        self.gui_explore = gui.add_button(tr._("Explore on my own"), icon=viser.Icon.COMPASS, order=-1e8 + 1)
         self.gui_back = gui.add_button(
-            "Back to the lecture", icon=viser.Icon.ARROW_BACK_UP, order=-1e8 + 2, visible=False
+            tr._("Back to the lecture"), icon=viser.Icon.ARROW_BACK_UP, order=-1e8 + 2, visible=False
         )
-        self.presentation = Presentation(gui, order=-1e8 + 3)  # this page's own, following or exploring
+        # this page's own, following or exploring
+        self.presentation = Presentation(gui, order=-1e8 + 3, tr=tr)
 
         @self.gui_explore.on_click
         def _(_: viser.GuiEvent) -> None:
@@ -41,7 +62,7 @@ class Banner:
 
     def show(self, following: bool) -> None:
         """Say what the page shows now, and offer the other one."""
-        self.gui_banner.content = FOLLOWING if following else EXPLORING
+        self.gui_banner.content = banner_html(following, self.tr)
         self.gui_explore.visible = following
         self.gui_back.visible = not following
 

@@ -12,7 +12,9 @@ from typing import Any, Generic
 import viser
 
 import lessons
+from lessons.i18n import ENGLISH, N_, Translator
 
+from ..i18n import translator
 from ..safe_text import Notice
 from ..serving import viser_private as vp
 from ..serving.broadcast import share_encodings
@@ -27,8 +29,8 @@ from .teacher import TeacherPanel, counts_html
 from .tokens import teacher_path
 
 log = logging.getLogger(__name__)
-NOT_STARTED = "The lecture has not started (the teacher is not connected)."
-PAUSED = "The lecture is paused (the teacher is not connected)."
+NOT_STARTED = N_("The lecture has not started (the teacher is not connected).")
+PAUSED = N_("The lecture is paused (the teacher is not connected).")
 EXPLORE_AGAIN = 5.0  # s after "Back to the lecture" before "Explore on my own" is enabled again
 TAB_FALLBACK = 0.4  # s between the tab group sent with one tab and whole again (pages render between)
 
@@ -51,7 +53,10 @@ class Lecture(Generic[View]):
         self.opened: list[int] = [view.lessons._current]  # lessons opened in the lecture, in order
         self.relay = Relay(app.server)
         server = app.server
-        self.status = Notice(server.gui, NOT_STARTED, style="font-weight:600;color:#c92a2a", order=-1e9)
+        self.tr = translator(app.language)  # the hall's shared view's: its line is one for every page
+        self.status = Notice(
+            server.gui, self.tr._(NOT_STARTED), style="font-weight:600;color:#c92a2a", order=-1e9
+        )
         view.lessons.gui_pick.on_update(lambda _: self._lesson_opened())
         keep_disabled(server, self.relay, lambda: [m.client for m in self.members.all() if not m.teacher])
         # One encoding of each change for the whole hall; the teacher's page is sent it first.
@@ -90,14 +95,15 @@ class Lecture(Generic[View]):
         member = Member(client, self.presents_token(cid))
         if not self.members.join(member):
             return
+        tr = translator(self.app.language_of(cid))  # this page's own elements are in its own language
         try:
             if member.teacher:
                 member.panel = TeacherPanel(
-                    client.gui, self.tab_labels(), self.bring_everyone_back, self.show_tab
+                    client.gui, self.tab_labels(), self.bring_everyone_back, self.show_tab, tr=tr
                 )
             else:
-                member.banner = Banner(client.gui, lambda: self.explore(cid), lambda: self.back(cid))
-                member.answers = Answers(client.gui, client.local_storage, self.record, order=-1e8 + 4)
+                member.banner = Banner(client.gui, lambda: self.explore(cid), lambda: self.back(cid), tr=tr)
+                member.answers = Answers(client.gui, client.local_storage, self.record, order=-1e8 + 4, tr=tr)
                 member.answers.show(self._open_lesson())
                 member.answers.restore()
                 self.relay.send(client, disable(input_uuids(self.app.server.gui)))
@@ -123,19 +129,18 @@ class Lecture(Generic[View]):
         """Membership, exercise counts or opened lessons changed: update the line and teachers' panels."""
         teachers, followers, explorers = self.counts()
         members = self.members.all()
-        self.status.text = "" if teachers else (PAUSED if self.members.taught else NOT_STARTED)
+        self.status.text = "" if teachers else self.tr._(PAUSED if self.members.taught else NOT_STARTED)
         panels = [m.panel for m in members if m.panel is not None]
         if not panels:
             return
-        counts, table = counts_html(followers, explorers), self.exercises_html()
-        for panel in panels:
-            panel.show(counts, table)
+        for panel in panels:  # each teacher's in their page's language
+            panel.show(counts_html(followers, explorers, panel.tr), self.exercises_html(panel.tr))
 
-    def exercises_html(self) -> str:
+    def exercises_html(self, tr: Translator = ENGLISH) -> str:
         """The counts per exercise of the lessons opened in the lecture, as an HTML table."""
         with self.members.lock:
             opened = list(self.opened)
-        return exercises_html(self.tally, opened)
+        return exercises_html(self.tally, opened, tr)
 
     def _open_lesson(self) -> int:
         pick = self.view.lessons.gui_pick

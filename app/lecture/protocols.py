@@ -28,12 +28,17 @@ class HallView(Protocol):
 
 
 class Hall(Protocol):
-    """What the lecture uses of the running server (the server's ``App``): its viser server and gate."""
+    """What the lecture uses of the running server (the server's ``App``): its viser server and gate,
+    and the languages: the hall's shared view's (``language``), each client's own page's
+    (``language_of``: its path's ``/fr/``, else its browser's)."""
 
     @property
     def server(self) -> viser.ViserServer: ...
     @property
     def gate(self) -> Gate: ...
+    @property
+    def language(self) -> str: ...
+    def language_of(self, client_id: int) -> str: ...
 
 
 View = TypeVar("View", bound=HallView)

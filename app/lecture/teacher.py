@@ -7,18 +7,23 @@ from collections.abc import Callable
 
 import viser
 
+from lessons.i18n import ENGLISH, Translator
+
 from ..panels.presentation import Presentation
 
 
-def counts_html(followers: int, explorers: int) -> str:
-    return (
-        f'<div data-lecture-counts style="font-size:0.9em"><b>{followers}</b> following, '
-        f"<b>{explorers}</b> exploring on their own</div>"
+def counts_html(followers: int, explorers: int, tr: Translator = ENGLISH) -> str:
+    said = tr._(
+        "<b>{followers}</b> following, <b>{explorers}</b> exploring on their own",
+        followers=followers,
+        explorers=explorers,
     )
+    return f'<div data-lecture-counts style="font-size:0.9em">{said}</div>'
 
 
 class TeacherPanel:
-    """The panel on one teacher's own GUI (``client.gui``), at the top of the right panel."""
+    """The panel on one teacher's own GUI (``client.gui``), at the top of the right panel, in the
+    teacher's page's language (``tr``); ``tabs``: the hall's tabs, as the hall's view labels them."""
 
     def __init__(
         self,
@@ -26,15 +31,18 @@ class TeacherPanel:
         tabs: tuple[str, ...],
         bring: Callable[[], object],
         show_tab: Callable[[str], object],
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
-        self.gui = gui
-        self.folder = gui.add_folder("Lecture: the hall", order=-1e8)
+        self.gui, self.tr = gui, tr
+        self.folder = gui.add_folder(tr._("Lecture: the hall"), order=-1e8)
         with self.folder:
-            self.presentation = Presentation(gui)  # the teacher's page's own (the hall chooses its own)
+            # the teacher's page's own (the hall chooses its own)
+            self.presentation = Presentation(gui, tr=tr)
             self.gui_counts = gui.add_html("")
-            self.gui_bring = gui.add_button("Bring everyone back", icon=viser.Icon.USERS_GROUP)
+            self.gui_bring = gui.add_button(tr._("Bring everyone back"), icon=viser.Icon.USERS_GROUP)
             self.gui_exercises = gui.add_html("")
-            self.gui_tab = gui.add_dropdown("Show the hall this tab", tabs, initial_value=tabs[0])
+            self.gui_tab = gui.add_dropdown(tr._("Show the hall this tab"), tabs, initial_value=tabs[0])
 
         @self.gui_bring.on_click
         def _(_: viser.GuiEvent) -> None:

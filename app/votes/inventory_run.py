@@ -20,8 +20,11 @@ import threading
 from collections.abc import Sequence
 
 from lessons import inventory
+from lessons.i18n import N_
 
 PHASES = ("pre", "post")
+# Each phase's name as the pages show it (the phases themselves are the CSV's data: never translated).
+PHASE_NAMES = {"pre": N_("pre-test"), "post": N_("post-test")}
 
 
 class InventoryRun:
@@ -57,15 +60,16 @@ class InventoryRun:
             self._answers.clear()
 
     def answer(self, student: str, item_id: str, choice: int) -> str | None:
-        """Record ``student``'s answer to an item of the open phase; why not (None: recorded)."""
+        """Record ``student``'s answer to an item of the open phase; why not, in English for the student's
+        page to translate (None: recorded)."""
         with self._lock:
             if self._phase is None:
-                return "the inventory is closed"
+                return N_("the inventory is closed")
             i = self._index.get(item_id)
             if i is None:
-                return "no such item"
+                return N_("no such item")
             if not 0 <= choice < len(self.items[i].choices):
-                return "that choice is not one of this item's"
+                return N_("that choice is not one of this item's")
             self._answers[student, self._phase, item_id] = choice
             return None
 

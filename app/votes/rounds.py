@@ -26,6 +26,7 @@ from dataclasses import dataclass, field, replace
 from enum import Enum
 
 from lessons.concepts import Posed
+from lessons.i18n import N_
 
 LETTERS = "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
 
@@ -152,11 +153,11 @@ class Rounds:
 
     def close(self) -> Phase:
         """Close the vote that is open (the first or the revote)."""
-        return self._move({Phase.VOTING: Phase.CLOSED, Phase.REVOTING: Phase.DONE}, "no vote is open")
+        return self._move({Phase.VOTING: Phase.CLOSED, Phase.REVOTING: Phase.DONE}, N_("no vote is open"))
 
     def revote(self) -> Phase:
         """After "discuss with your neighbour": the second vote opens (the hall's histogram hides again)."""
-        phase = self._move({Phase.CLOSED: Phase.REVOTING}, "close the first vote before the revote")
+        phase = self._move({Phase.CLOSED: Phase.REVOTING}, N_("close the first vote before the revote"))
         with self._lock:
             assert self._round is not None
             self._round.revealed = False
@@ -164,11 +165,11 @@ class Rounds:
 
     def reveal(self) -> None:
         """The hall sees the histogram of the vote just closed."""
-        self._flag("revealed", "close the vote before showing its histogram")
+        self._flag("revealed", N_("close the vote before showing its histogram"))
 
     def show_answer(self) -> None:
         """The hall sees the right choice and the arm's numbers that decide it."""
-        self._flag("answer_shown", "close the vote before showing the answer")
+        self._flag("answer_shown", N_("close the vote before showing the answer"))
 
     def reset(self) -> None:
         """No round: the hall's voting box goes away, its votes are forgotten."""
@@ -176,15 +177,16 @@ class Rounds:
             self._round = None
 
     def vote(self, voter: str, number: int, choice: int) -> str | None:
-        """Count ``voter``'s choice in round ``number``; why not, in a student's words (None: counted)."""
+        """Count ``voter``'s choice in round ``number``; why not, in a student's words (None: counted),
+        in English: the voter's page translates it (``tr.text``)."""
         with self._lock:
             r = self._round
             if r is None or r.number != number:
-                return "this vote has ended: vote in the one open now"
+                return N_("this vote has ended: vote in the one open now")
             if r.phase not in (Phase.VOTING, Phase.REVOTING):
-                return "the vote is closed"
+                return N_("the vote is closed")
             if not 0 <= choice < len(r.posed.choices):
-                return "that choice is not one of this question's"
+                return N_("that choice is not one of this question's")
             r.votes()[voter] = choice
             return None
 
