@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from app.votes.inventory_run import InventoryRun
+from app.votes.inventory_run import PHASE_NAMES, InventoryRun
 from app.votes.rounds import LETTERS
 from lessons import inventory
 
@@ -83,7 +83,7 @@ def test_a_round_and_the_inventory_with_a_teacher_and_three_followers(browser, h
     teacher.get_by_text("Concept inventory (v0, not yet validated)").first.click()
     for phase, rights in (("pre", (True, False, False)), ("post", (True, True, True))):
         if phase == "post":
-            choose(teacher, "Test", "post")
+            choose(teacher, "Test", PHASE_NAMES["post"])  # the phase's name, as the dropdown shows it
         click(teacher, "Open the test")
         for s, ok in zip(students, rights, strict=True):
             for item in items:
