@@ -19,6 +19,8 @@ import viser
 import lessons
 from dynamics import GLOSSARY
 from dynamics.model.printing import mathml
+from lessons.i18n import DEFAULT, ENGLISH, Translator
+from lessons.speech import speak
 
 from ...readout import Readout
 from ...safe_text import Notice, text_html
@@ -46,8 +48,9 @@ def control_label(name: str) -> str:
     return f"{name} [{GLOSSARY[name].unit}] (Parameters)"
 
 
-def block_html(block: lessons.Block) -> str:
-    """A math or remark block as HTML (text blocks go to viser's Markdown)."""
+def block_html(block: lessons.Block, language: str = DEFAULT) -> str:
+    """A math or remark block as HTML (text blocks go to viser's Markdown), its equations spoken in
+    ``language`` (``lessons.speech``)."""
     if block.kind == "math":  # the formula scrolls in its own box, its number in a column beside it
         label = (
             f'<span class="idm-eq-label" style="flex:none;color:#666">{html.escape(block.label)}</span>'
@@ -55,15 +58,17 @@ def block_html(block: lessons.Block) -> str:
             else ""
         )
         box = 'class="idm-eq-formula" style="flex:1;min-width:0;overflow-x:auto"'
-        formula = f"<div {box}>{block.mathml()}</div>"
+        formula = f"<div {box}>{speak(block.mathml(), language)}</div>"
         return f'<div class="idm-eq" style="display:flex;align-items:center;gap:6px">{formula}{label}</div>'
     style = _VERDICT_STYLE.get(block.verdict, "#f1f3f5;border-left:4px solid #868e96")
     title = {"slip": "The note slips here", "extraction": "Our copy of the note"}.get(block.verdict, "Note")
     printed = derived = ""
     if block.latex:
-        printed = f'<div>printed in the note:</div><div class="idm-eq">{block.mathml()}</div>'
+        formula = speak(block.mathml(), language)
+        printed = f'<div>printed in the note:</div><div class="idm-eq">{formula}</div>'
     if block.derived:
-        derived = f'<div>derived:</div><div class="idm-eq">{block.derived_mathml()}</div>'
+        formula = speak(block.derived_mathml(), language)
+        derived = f'<div>derived:</div><div class="idm-eq">{formula}</div>'
     where = f" ({html.escape(block.label)})" if block.label else ""
     return (
         f'<div style="background:{style};padding:6px 8px;margin:4px 0;font-size:0.9em">'
@@ -71,9 +76,10 @@ def block_html(block: lessons.Block) -> str:
     )
 
 
-def result_html(r: lessons.Result) -> str:
+def result_html(r: lessons.Result, language: str = DEFAULT) -> str:
     color = _KIND_COLOR.get(r.kind, "#495057")
-    read = f'<div style="color:#666">read as: {mathml(r.latex, display=False)}</div>' if r.latex else ""
+    formula = speak(mathml(r.latex, display=False), language) if r.latex else ""
+    read = f'<div style="color:#666">read as: {formula}</div>' if r.latex else ""
     return f'<div data-result="{r.kind}" style="color:{color}">{text_html(r.message)}</div>{read}'
 
 
@@ -83,6 +89,7 @@ def add_exercise(
     progress: Callable[[], lessons.Progress],
     answered: Callable[[lessons.Result | None], None],
     inline: bool = False,
+    language: str = DEFAULT,
 ) -> list[viser.GuiMarkdownHandle | viser.GuiTextHandle | viser.GuiButtonGroupHandle | viser.GuiHtmlHandle]:
     """One exercise's prompt, answer box, Check / Hint / Solution and verdict, on ``gui``; its handles.
 
@@ -97,14 +104,14 @@ def add_exercise(
         result = None
         if buttons.value == "Check":
             result = progress().check(ex.id, box.value)
-            out.content = result_html(result)
+            out.content = result_html(result, language)
         elif buttons.value == "Hint":
             out.content = f'<div style="color:#495057">Hint: {html.escape(ex.hint)}</div>'
         else:
             progress().reveal(ex.id)
             sol = lessons.solution(ex.id)
             out.content = (
-                f'<div data-result="solution">Solution: {mathml(sol.latex, display=False)}'
+                f'<div data-result="solution">Solution: {speak(mathml(sol.latex, display=False), language)}'
                 f"<br><small>typed: <code>{text_html(sol.text)}</code></small></div>"
             )
         answered(result)
@@ -143,8 +150,11 @@ class LessonPanel:
         storage: viser.LocalStorageHandle | None = None,
         setup_control: Callable[[lessons.ControlSetup], None] | None = None,
         on_checked: Callable[[lessons.Result], None] | None = None,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
         self.gui, self._apply, self._storage = gui, apply, storage
+        self.tr = tr
         self._on_checked = on_checked  # e.g. the lecture's anonymous counts
         self._setup_control = setup_control  # a lesson's set-up of the Control tab
         self.progress = lessons.Progress()
@@ -236,7 +246,7 @@ class LessonPanel:
                 elif block.kind == "text":
                     add(gui.add_markdown(block.text))
                 else:
-                    add(gui.add_html(block_html(block)))
+                    add(gui.add_html(block_html(block, self.tr.language)))
             if lesson.asked_after:
                 add(gui.add_markdown("---\n#### Exercises"))
             for ex in lesson.asked_after:
@@ -254,7 +264,9 @@ class LessonPanel:
             self._update_progress()
             self._save()
 
-        self._handles.extend(add_exercise(self.gui, ex, lambda: self.progress, answered, inline))
+        self._handles.extend(
+            add_exercise(self.gui, ex, lambda: self.progress, answered, inline, language=self.tr.language)
+        )
 
     def _update_progress(self) -> None:
         rows = self.progress.summary()

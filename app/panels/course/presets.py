@@ -12,6 +12,8 @@ from collections.abc import Callable
 import viser
 
 import lessons
+from lessons.i18n import ENGLISH, Translator
+from lessons.speech import speak
 
 from ...state import ArmState
 
@@ -19,8 +21,10 @@ from ...state import ArmState
 class PresetPanel:
     """The preset buttons of one session and the explanation of the last one pressed."""
 
-    def __init__(self, gui: viser.GuiApi, apply: Callable[[ArmState], None]) -> None:
-        self.gui, self._apply = gui, apply
+    def __init__(
+        self, gui: viser.GuiApi, apply: Callable[[ArmState], None], *, tr: Translator = ENGLISH
+    ) -> None:
+        self.gui, self._apply, self.tr = gui, apply, tr
         self._lock = threading.Lock()  # two quick presses must not refill the explanation at once
         self._handles: list = []
         self.presets = lessons.presets()
@@ -42,7 +46,8 @@ class PresetPanel:
                     if block.kind == "text":
                         self._handles.append(self.gui.add_markdown(block.text))
                     else:  # the narrow right panel: a smaller formula, no equation number beside it
-                        html = f'<div class="idm-eq" style="font-size:0.85em">{block.mathml()}</div>'
+                        formula = speak(block.mathml(), self.tr.language)
+                        html = f'<div class="idm-eq" style="font-size:0.85em">{formula}</div>'
                         self._handles.append(self.gui.add_html(html))
 
     @property

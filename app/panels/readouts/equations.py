@@ -17,10 +17,13 @@ import sympy as sp
 import viser
 
 from dynamics.model import symbols as s
+from dynamics.model.arrays import Array
 from dynamics.model.cache import stored
 from dynamics.model.derivation import derive
 from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.model.printing import mathml, note_latex
+from lessons.i18n import DEFAULT, ENGLISH, Translator
+from lessons.speech import speak, speak_all, spoken_number, spoken_value
 from lessons.wrap import lines, wrapped
 
 from ...readout import PARTS, Readout
@@ -73,17 +76,18 @@ def shown_parts(gravity: bool, friction: bool) -> tuple[str, ...]:
     return tuple(p for p in PARTS if (gravity or p != "gravity") and (friction or p != "friction"))
 
 
-def formulas_html(joint: int, gravity: bool, friction: bool) -> str:
-    """Γ_joint, one row a part in its colour, and an empty last column where the values go."""
+def formulas_html(joint: int, gravity: bool, friction: bool, language: str = DEFAULT) -> str:
+    """Γ_joint, one row a part in its colour, and an empty last column where the values go; each
+    formula spoken in ``language`` (``lessons.speech``)."""
     rows = []
     for k, part in enumerate(shown_parts(gravity, friction)):
         sign, formula, n_lines = part_mathml(part, joint)
-        lead = gamma_mathml(joint) if k == 0 else ""
+        lead = speak(gamma_mathml(joint), language) if k == 0 else ""
         op = "" if k == 0 and sign == "+" else sign
         rows.append(
             f'<tr style="color:{PART_COLORS[part]};{row_height(n_lines)}"><td style="color:#222">{lead}</td>'
             f"<td>{op}</td>"
-            f'<td class="idm-eq">{formula}</td><td class="idm-slot"></td></tr>'
+            f'<td class="idm-eq">{speak(formula, language)}</td><td class="idm-slot"></td></tr>'
         )
     rows.append(
         f'<tr><td></td><td>=</td><td style="font-size:0.85em">Γ{joint + 1}, N·m</td>'
@@ -92,17 +96,21 @@ def formulas_html(joint: int, gravity: bool, friction: bool) -> str:
     return f'<table class="idm-rows">{"".join(rows)}</table>'
 
 
-def values_html(r: Readout, joint: int) -> str:
-    """The values of ``formulas_html``'s rows, in a table laid over its last column."""
+def values_html(r: Readout, joint: int, language: str = DEFAULT) -> str:
+    """The values of ``formulas_html``'s rows, in a table laid over its last column; each said with its
+    unit in ``language`` (``aria-label``)."""
     parts = shown_parts(r.state.gravity, r.state.friction)
     heights = [part_mathml(part, joint)[2] for part in parts]
     rows = ["<tr>" if n == 1 else f'<tr style="{row_height(n)}">' for n in heights]
+    shown = [torque(float(r.parts[part][joint])) for part in parts]
     cells = [
-        f'{row}<td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="color:{PART_COLORS[part]}">'
-        f"{torque(float(r.parts[part][joint]))}</td></tr>"
-        for part, row in zip(parts, rows, strict=True)
+        f'{row}<td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="color:{PART_COLORS[part]}" '
+        f'aria-label="{html.escape(spoken_number(value, "N·m", language))}">{value}</td></tr>'
+        for part, row, value in zip(parts, rows, shown, strict=True)
     ]
-    cells.append(f'<tr><td class="idm-values"><b>{torque(float(r.total[joint]))}</b></td></tr>')
+    total = torque(float(r.total[joint]))
+    said = html.escape(spoken_number(total, "N·m", language))
+    cells.append(f'<tr><td class="idm-values" aria-label="{said}"><b>{total}</b></td></tr>')
     n = sum(heights) + 1  # the rows' height in lines: the overlay is pulled up by all of it
     return f'<table class="idm-rows idm-overlay" style="--idm-n:{n}">{"".join(cells)}</table>'
 
@@ -135,10 +143,19 @@ def note_comparison_html() -> str:
     )
 
 
+def inertia_values_html(H: Array, language: str = DEFAULT) -> str:
+    """H11, H12, H22 now, said with their unit in ``language`` (one ``role="math"`` element)."""
+    shown = [(f"H{i + 1}{j + 1}", f"{H[i, j]:.5f}") for i, j in ((0, 0), (0, 1), (1, 1))]
+    said = html.escape(", ".join(spoken_value(name, value, "kg·m²", language) for name, value in shown))
+    text = ", ".join(f"{name} = {value}" for name, value in shown)
+    return f'<div class="idm-values" data-quantity="H" role="math" aria-label="{said}">{text}</div>'
+
+
 class EquationPanel:
     """The equations of one session and the values under them."""
 
-    def __init__(self, gui: viser.GuiApi) -> None:
+    def __init__(self, gui: viser.GuiApi, *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         self._switches: tuple[bool, bool] | None = None
         with gui.add_folder("Equations"):
             self.gui_title = gui.add_markdown("")
@@ -148,11 +165,12 @@ class EquationPanel:
                 self.gui_values.append(gui.add_html(""))
             gui.add_markdown("**Inertia matrix H(θ2)**, eq. (17), kg·m²:")
             self.gui_H = {
-                name: gui.add_html(f'<div class="idm-eq">{m}</div>') for name, m in inertia_mathml().items()
+                name: gui.add_html(f'<div class="idm-eq">{speak(m, tr.language)}</div>')
+                for name, m in inertia_mathml().items()
             }
             self.gui_H_values = gui.add_html("")
             with gui.add_folder("The course note vs the derivation", expand_by_default=False):
-                gui.add_html(note_comparison_html())
+                gui.add_html(speak_all(note_comparison_html(), tr.language))
 
     def render(self, r: Readout) -> None:
         st = r.state
@@ -162,12 +180,8 @@ class EquationPanel:
                 f"**Joint torques**, eq. {EQ_NUMBER[switches]}, with their values now (N·m):"
             )
             for j in (0, 1):
-                self.gui_formulas[j].content = formulas_html(j, *switches)
+                self.gui_formulas[j].content = formulas_html(j, *switches, self.tr.language)
             self._switches = switches
         for j in (0, 1):
-            self.gui_values[j].content = values_html(r, j)
-        H = r.H
-        self.gui_H_values.content = (
-            f'<div class="idm-values" data-quantity="H">H11 = {H[0, 0]:.5f}, H12 = {H[0, 1]:.5f}, '
-            f"H22 = {H[1, 1]:.5f}</div>"
-        )
+            self.gui_values[j].content = values_html(r, j, self.tr.language)
+        self.gui_H_values.content = inertia_values_html(r.H, self.tr.language)

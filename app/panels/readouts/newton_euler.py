@@ -20,6 +20,8 @@ from dynamics.model.cache import stored
 from dynamics.model.newton_euler import STEPS, derive, recursion
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.symbols import Sym
+from lessons.i18n import ENGLISH, Translator
+from lessons.speech import speak
 from lessons.wrap import wrapped
 
 from ...readout import Readout
@@ -86,9 +88,14 @@ class NewtonEulerPanel:
     """The recursion of one session: static formulas, live values."""
 
     def __init__(
-        self, gui: viser.GuiApi, atomic: Callable[[], AbstractContextManager[None]] = nullcontext
+        self,
+        gui: viser.GuiApi,
+        atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
         self._atomic = atomic  # one wake-up of the websocket for all of a render's updates
+        self.tr = tr
         gui.add_markdown(
             "The same torques by a second route: the **recursive Newton–Euler algorithm**, with the "
             "note's frames and parameters. Vectors are in their link's frame (a leading superscript); "
@@ -101,7 +108,8 @@ class NewtonEulerPanel:
         for phase, title in PHASES.items():
             with gui.add_folder(title):
                 for st in (s for s in STEPS if s.phase == phase):
-                    gui.add_html(f'<div class="idm-eq" title="{st.title}">{formulas[st.key]}</div>')
+                    formula = speak(formulas[st.key], tr.language)
+                    gui.add_html(f'<div class="idm-eq" title="{st.title}">{formula}</div>')
                     self.gui_values[st.key] = gui.add_html("")
 
     def render(self, r: Readout) -> None:

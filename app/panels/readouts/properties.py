@@ -26,6 +26,8 @@ from dynamics.model.cache import stored
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.properties import coriolis_matrix_alt, coriolis_powers, power_balance
 from dynamics.model.properties_form import LATEX, properties
+from lessons.i18n import DEFAULT, ENGLISH, Translator
+from lessons.speech import speak
 from lessons.wrap import matrix_rows, wrapped
 
 from ...readout import Readout
@@ -81,11 +83,12 @@ def coriolis_power_mathml() -> dict[str, str]:
     return out
 
 
-def coriolis_power_html(w: dict[str, np.ndarray]) -> str:
-    """The three powers now, in W: the first two equal and not zero, the third zero to rounding."""
+def coriolis_power_html(w: dict[str, np.ndarray], language: str = DEFAULT) -> str:
+    """The three powers now, in W: the first two equal and not zero, the third zero to rounding (each
+    formula spoken in ``language``)."""
     m = coriolis_power_mathml()
     rows = "".join(
-        f'<tr><td class="idm-eq">{m[key]}</td>'
+        f'<tr><td class="idm-eq">{speak(m[key], language)}</td>'
         f'<td data-quantity="power-{key}" style="text-align:right;padding-left:8px">'
         f"{float(w[key]):+.3e}</td></tr>"
         for key, _ in CORIOLIS_POWERS
@@ -151,10 +154,15 @@ class PropertiesPanel:
     """The properties of one session's model, at its state."""
 
     def __init__(
-        self, gui: viser.GuiApi, atomic: Callable[[], AbstractContextManager[None]] = nullcontext
+        self,
+        gui: viser.GuiApi,
+        atomic: Callable[[], AbstractContextManager[None]] = nullcontext,
+        *,
+        tr: Translator = ENGLISH,
     ) -> None:
         self._atomic = atomic  # one wake-up of the websocket for all of a render's updates
-        m = formula_mathml()
+        self.tr = tr
+        m = {key: speak(formula, tr.language) for key, formula in formula_mathml().items()}
         with gui.add_folder("Ḣ − 2C is skew-symmetric"):
             gui.add_markdown("With the C of the breakdown, from the Christoffel symbols of H:")
             for key in ("C", "Hdot", "N"):
@@ -179,7 +187,7 @@ class PropertiesPanel:
             )
             self.gui_coriolis_power = gui.add_html("")
         with gui.add_folder("Power balance"):
-            gui.add_html(f'<div class="idm-eq">{balance_mathml()}</div>')
+            gui.add_html(f'<div class="idm-eq">{speak(balance_mathml(), tr.language)}</div>')
             gui.add_markdown("At this state; play a motion in the Motion tab and watch it hold:")
             self.gui_balance = gui.add_html("")
             series = (
@@ -216,7 +224,7 @@ class PropertiesPanel:
             f'<div class="idm-values">C q̇ = [{torque(Cqd[0])}, {torque(Cqd[1])}], C\' q̇ = '
             f'[<span data-quantity="Cqd-alt">{torque(Cqd_alt[0])}, {torque(Cqd_alt[1])}</span>] N·m</div>'
         )
-        self.gui_coriolis_power.content = coriolis_power_html(coriolis_powers(q, qd, p))
+        self.gui_coriolis_power.content = coriolis_power_html(coriolis_powers(q, qd, p), self.tr.language)
         b = power_balance(q, qd, qdd, p, st.gravity, st.friction)
         self.gui_balance.content = balance_html(b)
         now = time.monotonic()

@@ -6,7 +6,12 @@ tests (and curious students with the browser's inspector) can find each number.
 
 from __future__ import annotations
 
+import html
+
 import viser
+
+from lessons.i18n import DEFAULT, ENGLISH, Translator
+from lessons.speech import spoken_number
 
 from ...readout import PARTS, Readout
 from ...safe_text import Notice
@@ -34,21 +39,31 @@ def _bar(value: float, scale: float, color: str) -> str:
     return f'<div class="idm-bar" style="width:{2 * BAR_PX}px;height:10px;background:{zero},{fill}"></div>'
 
 
-def table_html(r: Readout) -> str:
-    """The breakdown table for one readout (pure function: the browser test compares its numbers)."""
+def _said(shown: str, language: str) -> str:
+    """The ``aria-label`` of a torque cell: its number and unit in ``language`` (``lessons.speech``)."""
+    return html.escape(spoken_number(shown, "N·m", language))
+
+
+def table_html(r: Readout, language: str = DEFAULT) -> str:
+    """The breakdown table for one readout (pure function: the browser test compares its numbers); each
+    number said with its unit in ``language``."""
     scale = max(0.5, max(abs(float(v)) for values in (*r.parts.values(), r.total) for v in values))
     rows = []
     for name in PARTS:
         values = [float(v) for v in r.parts[name]]
+        shown = [torque(v) for v in values]
         cells = "".join(
-            f'<td data-quantity="{name}{j + 1}" style="text-align:right">{torque(values[j])}</td>'
+            f'<td data-quantity="{name}{j + 1}" style="text-align:right" '
+            f'aria-label="{_said(shown[j], language)}">{shown[j]}</td>'
             f"<td>{_bar(values[j], scale, PART_COLORS[name])}</td>"
             for j in range(2)
         )
         label = f'<td style="color:{PART_COLORS[name]};white-space:nowrap">■ {PART_LABELS[name]}</td>'
         rows.append(f"<tr>{label}{cells}</tr>")
+    totals = [torque(float(r.total[j])) for j in range(2)]
     total = "".join(
-        f'<td data-quantity="Gamma{j + 1}" style="text-align:right"><b>{torque(float(r.total[j]))}</b></td>'
+        f'<td data-quantity="Gamma{j + 1}" style="text-align:right" '
+        f'aria-label="{_said(totals[j], language)}"><b>{totals[j]}</b></td>'
         f"<td>{_bar(float(r.total[j]), scale, TOTAL_COLOR)}</td>"
         for j in range(2)
     )
@@ -65,7 +80,8 @@ def table_html(r: Readout) -> str:
 class TorquePanel:
     """Owns the breakdown's HTML element of one session, and the line that says when a state was refused."""
 
-    def __init__(self, gui: viser.GuiApi) -> None:
+    def __init__(self, gui: viser.GuiApi, *, tr: Translator = ENGLISH) -> None:
+        self.tr = tr
         with gui.add_folder("Torque breakdown"):
             self.notice = Notice(gui, style="font-size:0.85em;color:#c92a2a")
             self.gui_table = gui.add_html("")
@@ -79,4 +95,4 @@ class TorquePanel:
     def render(self, r: Readout) -> None:
         if self._warned is not None and r.state != self._warned:
             self._warned, self.notice.text = None, ""
-        self.gui_table.content = table_html(r)
+        self.gui_table.content = table_html(r, self.tr.language)
