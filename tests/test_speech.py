@@ -121,6 +121,18 @@ def test_numbers_are_said_with_their_unit_and_sign():
     assert speech.spoken_number("-3.1416", "N·m", PSEUDO).startswith(OPEN)
 
 
+def test_a_cell_label_is_the_escaped_spoken_number(rng):
+    """The readouts' fast path says what the full reading says, for every form the page writes."""
+    values = rng.normal(scale=10.0, size=50) * 10.0 ** rng.integers(-6, 4, size=50)
+    shown = [f"{v:+.4f}" for v in values] + [f"{v:+.1e}" for v in values] + ["0", "+0.0000", "1.", "nan"]
+    for language in (*LANGUAGES, PSEUDO):
+        for unit in ("N·m", "W", "<b>"):
+            for s in shown:
+                assert speech.number_label(s, unit, language) == html.escape(
+                    speech.spoken_number(s, unit, language)
+                )
+
+
 @pytest.fixture(scope="module")
 def gui():
     server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)

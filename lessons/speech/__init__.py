@@ -154,6 +154,43 @@ def spoken_number(shown: str, unit: str, language: str) -> str:
     return " ".join(w for w in said if w)
 
 
+@cache
+def _label_parts(unit: str, language: str) -> tuple[dict[str, str], str]:
+    """The escaped words of :func:`number_label`: sign -> "minus ", and " newton metres"."""
+    if language == PSEUDO:
+        return {}, ""
+    words = _NUMBER_WORDS.get(language, _NUMBER_WORDS[DEFAULT])
+    signs = {s: html.escape(words[w]) + " " for s, w in (("−", "−"), ("-", "−"), ("+", "+"))}
+    return signs, " " + html.escape(words.get(unit, unit), quote=True)
+
+
+def number_label(shown: str, unit: str, language: str) -> str:
+    """:func:`spoken_number`, escaped for an ``aria-label``: what a readout's cell carries at every
+    render, so a number as the readouts write it (``+3.1416``) is said without a regular expression.
+
+    >>> number_label("-0.5000", "N·m", "de")
+    'minus 0.5000 Newtonmeter'
+    """
+    signs, unit_words = _label_parts(unit, language)
+    prefix = signs.get(shown[:1])
+    digits = shown if prefix is None else shown[1:]
+    if not (digits.replace(".", "", 1).isdigit() and (prefix is not None or language != PSEUDO)):
+        return html.escape(spoken_number(shown, unit, language), quote=True)  # the full reading
+    return (prefix or "") + digits + unit_words
+
+
+def value_label(name: str, shown: str, unit: str, language: str) -> str:
+    """:func:`spoken_value`, escaped for an ``aria-label`` (the fast path of :func:`number_label`).
+
+    >>> value_label("H11", "0.12345", "kg·m²", "de")
+    'H11 ist gleich 0.12345 Kilogrammquadratmeter'
+    """
+    if language == PSEUDO:
+        return html.escape(spoken_value(name, shown, unit, language), quote=True)
+    equals = _NUMBER_WORDS.get(language, _NUMBER_WORDS[DEFAULT])["="]
+    return f"{html.escape(name, quote=True)} {equals} {number_label(shown, unit, language)}"
+
+
 def spoken_value(name: str, shown: str, unit: str, language: str) -> str:
     """``name = number unit`` said in ``language`` (``name``: a symbol such as H11, said as written).
 
@@ -167,6 +204,16 @@ def spoken_value(name: str, shown: str, unit: str, language: str) -> str:
 
 
 __all__ = [
-    "ENGINE", "MATH", "data", "key", "mathml", "speak", "speak_all", "spoken", "spoken_number",
+    "ENGINE",
+    "MATH",
+    "data",
+    "key",
+    "mathml",
+    "number_label",
+    "speak",
+    "speak_all",
+    "spoken",
+    "spoken_number",
     "spoken_value",
+    "value_label",
 ]  # fmt: skip

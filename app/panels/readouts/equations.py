@@ -23,7 +23,7 @@ from dynamics.model.derivation import derive
 from dynamics.model.note_forms import PRINTED, TEXT_SLIPS
 from dynamics.model.printing import mathml, note_latex
 from lessons.i18n import DEFAULT, ENGLISH, Translator
-from lessons.speech import speak, speak_all, spoken_number, spoken_value
+from lessons.speech import number_label, speak, speak_all, value_label
 from lessons.wrap import lines, wrapped
 
 from ...readout import PARTS, Readout
@@ -105,11 +105,11 @@ def values_html(r: Readout, joint: int, language: str = DEFAULT) -> str:
     shown = [torque(float(r.parts[part][joint])) for part in parts]
     cells = [
         f'{row}<td class="idm-values" data-quantity="eq-{part}{joint + 1}" style="color:{PART_COLORS[part]}" '
-        f'aria-label="{html.escape(spoken_number(value, "N·m", language))}">{value}</td></tr>'
+        f'aria-label="{number_label(value, "N·m", language)}">{value}</td></tr>'
         for part, row, value in zip(parts, rows, shown, strict=True)
     ]
     total = torque(float(r.total[joint]))
-    said = html.escape(spoken_number(total, "N·m", language))
+    said = number_label(total, "N·m", language)
     cells.append(f'<tr><td class="idm-values" aria-label="{said}"><b>{total}</b></td></tr>')
     n = sum(heights) + 1  # the rows' height in lines: the overlay is pulled up by all of it
     return f'<table class="idm-rows idm-overlay" style="--idm-n:{n}">{"".join(cells)}</table>'
@@ -146,7 +146,7 @@ def note_comparison_html() -> str:
 def inertia_values_html(H: Array, language: str = DEFAULT) -> str:
     """H11, H12, H22 now, said with their unit in ``language`` (one ``role="math"`` element)."""
     shown = [(f"H{i + 1}{j + 1}", f"{H[i, j]:.5f}") for i, j in ((0, 0), (0, 1), (1, 1))]
-    said = html.escape(", ".join(spoken_value(name, value, "kg·m²", language) for name, value in shown))
+    said = ", ".join(value_label(name, value, "kg·m²", language) for name, value in shown)
     text = ", ".join(f"{name} = {value}" for name, value in shown)
     return f'<div class="idm-values" data-quantity="H" role="math" aria-label="{said}">{text}</div>'
 

@@ -6,12 +6,10 @@ tests (and curious students with the browser's inspector) can find each number.
 
 from __future__ import annotations
 
-import html
-
 import viser
 
 from lessons.i18n import DEFAULT, ENGLISH, Translator
-from lessons.speech import spoken_number
+from lessons.speech import number_label
 
 from ...readout import PARTS, Readout
 from ...safe_text import Notice
@@ -41,7 +39,7 @@ def _bar(value: float, scale: float, color: str) -> str:
 
 def _said(shown: str, language: str) -> str:
     """The ``aria-label`` of a torque cell: its number and unit in ``language`` (``lessons.speech``)."""
-    return html.escape(spoken_number(shown, "N·m", language))
+    return number_label(shown, "N·m", language)
 
 
 def table_html(r: Readout, language: str = DEFAULT) -> str:
