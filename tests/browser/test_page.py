@@ -11,9 +11,11 @@ import time
 import numpy as np
 
 from app.panels.arm.scene import DIAL_SWEEP, FULL_SCALE, marker_node
+from app.panels.readouts.equations import part_mathml
 from app.readout import PARTS
 from app.theme import torque
 from dynamics import Params, idm
+from lessons import speech
 from lessons.content import exercises
 from tests.support.waiting import until
 
@@ -207,3 +209,9 @@ def test_each_value_sits_on_the_row_of_its_formula(open_page):
     input_labelled(page, "Friction").click()
     page.wait_for_function("() => !document.querySelector('[data-quantity=\"eq-friction1\"]')")
     assert misplaced() == []
+    # Issue 26: the browser names each formula by its speech (here the page's English), each value by its
+    # number and unit.
+    said = speech.spoken(part_mathml("gravity", 0)[1], "en")
+    assert page.get_by_role("math", name=said, exact=True).count() == 1
+    gravity1 = page.locator('[data-quantity="eq-gravity1"]')
+    assert gravity1.get_attribute("aria-label") == speech.spoken_number(gravity1.inner_text(), "N·m", "en")
