@@ -47,7 +47,8 @@ def math_tags(fragment: str) -> list[dict[str, str | None]]:
 
 def test_every_equation_the_page_can_show_has_speech_in_every_language():
     """``python -m lessons.speech --check``: no equation without speech, no stale entry."""
-    assert build.problems() == []
+    found = build.problems()
+    assert not found, "run python -m lessons.speech --write (needs node and npm):\n" + "\n".join(found[:20])
 
 
 def test_the_enumeration_holds_what_the_producers_make():

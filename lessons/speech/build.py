@@ -21,7 +21,7 @@ from importlib import metadata
 from pathlib import Path
 
 from ..i18n import LANGUAGES
-from . import ENGINE, MATH, data, key
+from . import ENGINE, MATH, data, key, speak
 
 HERE = Path(__file__).resolve().parent
 GROUP = "idm2r.equations"  # entry points: (language) -> iterable of (where, MathML or HTML with MathML)
@@ -175,4 +175,5 @@ def write(languages: Iterable[str] = LANGUAGES) -> dict[str, tuple[int, int]]:
         path.write_text(text, encoding="utf-8")
         out[language] = (len(spoken), path.stat().st_size)
     data.cache_clear()
+    speak.cache_clear()
     return out
