@@ -8,8 +8,10 @@ the MathML the panels send carries it, escaped, and that a few spoken forms read
 from __future__ import annotations
 
 import html
+import json
 import re
 from html.parser import HTMLParser
+from pathlib import Path
 
 import pytest
 import viser
@@ -72,6 +74,18 @@ def test_the_enumeration_holds_what_the_producers_make():
         assert all(have[speech.key(m)].strip() for m in shown)
 
 
+def test_the_data_comes_from_the_pinned_engine():
+    """package.json pins SRE, package-lock.json locks that version, and each data file says it was made
+    by it (a data file written by another version would read differently)."""
+    here = Path(build.HERE)
+    pinned = json.loads((here / "package.json").read_text())["dependencies"]["speech-rule-engine"]
+    locked = json.loads((here / "package-lock.json").read_text())["packages"]
+    assert locked["node_modules/speech-rule-engine"]["version"] == pinned
+    assert f"speech-rule-engine {pinned}," in speech.ENGINE
+    for language in LANGUAGES:
+        assert json.loads((here / f"{language}.json").read_text("utf-8"))["engine"] == speech.ENGINE
+
+
 def test_the_key_ignores_display_mode_and_speech_already_there():
     tex = r"H_{12} = \mathit{zz}_{2}"
     block, inline = mathml(tex), mathml(tex, display=False)
@@ -110,6 +124,14 @@ def test_a_formula_never_seen_at_build_time_is_read_in_the_page_language():
     assert speech.key(m) not in speech.data("fr")
     assert "moins" in speech.spoken(m, "fr") and "thêta" in speech.spoken(m, "fr")
     assert "minus" in speech.spoken(m, "de") and "mal" in speech.spoken(m, "de")
+    power = mathml(r"{\dot{\theta}_{2}}^{2} + \frac{l_{1}}{2}", display=False)
+    for language, squared, over in (
+        ("en", "squared", "over"),
+        ("fr", "au carré", "sur"),
+        ("de", "Quadrat", "durch"),
+    ):
+        said = speech.spoken(power, language)
+        assert said.index(squared) > said.index("2") and over in said, said  # θ̇2², not θ̇ 2 2
     result = lessons.check("potential.zG2", "l1*sin(q1) - c2")
     (tag,) = math_tags(result_html(result, "de"))
     assert "minus" in (tag["aria-label"] or "") and tag["aria-label"] == tag["alttext"]
