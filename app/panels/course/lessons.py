@@ -21,6 +21,7 @@ from dynamics import GLOSSARY
 from dynamics.model.printing import mathml
 from lessons.editions import exercise_in
 from lessons.i18n import ENGLISH, N_, Translator
+from lessons.speech import speak
 
 from ...readout import Readout
 from ...safe_text import Notice, text_html
@@ -66,7 +67,9 @@ def names_help(ex: lessons.Exercise, tr: Translator = ENGLISH) -> str:
 
 
 def block_html(block: lessons.Block, tr: Translator = ENGLISH) -> str:
-    """A math or remark block as HTML (text blocks go to viser's Markdown)."""
+    """A math or remark block as HTML (text blocks go to viser's Markdown), in ``tr``'s language, its
+    equations spoken (``lessons.speech``)."""
+    language = tr.language
     if block.kind == "math":  # the formula scrolls in its own box, its number in a column beside it
         label = (
             f'<span class="idm-eq-label" style="flex:none;color:#666">{html.escape(block.label)}</span>'
@@ -74,17 +77,17 @@ def block_html(block: lessons.Block, tr: Translator = ENGLISH) -> str:
             else ""
         )
         box = 'class="idm-eq-formula" style="flex:1;min-width:0;overflow-x:auto"'
-        formula = f"<div {box}>{block.mathml()}</div>"
+        formula = f"<div {box}>{speak(block.mathml(), language)}</div>"
         return f'<div class="idm-eq" style="display:flex;align-items:center;gap:6px">{formula}{label}</div>'
     style = _VERDICT_STYLE.get(block.verdict, "#f1f3f5;border-left:4px solid #868e96")
     title = html.escape(tr._(_REMARK_TITLE.get(block.verdict, _NOTE)))
     printed = derived = ""
     if block.latex:
         said = html.escape(tr._("printed in the note:"))
-        printed = f'<div>{said}</div><div class="idm-eq">{block.mathml()}</div>'
+        printed = f'<div>{said}</div><div class="idm-eq">{speak(block.mathml(), language)}</div>'
     if block.derived:
         said = html.escape(tr._("derived:"))
-        derived = f'<div>{said}</div><div class="idm-eq">{block.derived_mathml()}</div>'
+        derived = f'<div>{said}</div><div class="idm-eq">{speak(block.derived_mathml(), language)}</div>'
     where = f" ({html.escape(block.label)})" if block.label else ""
     return (
         f'<div style="background:{style};padding:6px 8px;margin:4px 0;font-size:0.9em">'
@@ -95,7 +98,8 @@ def block_html(block: lessons.Block, tr: Translator = ENGLISH) -> str:
 def result_html(r: lessons.Result, tr: Translator = ENGLISH) -> str:
     color = _KIND_COLOR.get(r.kind, "#495057")
     said = html.escape(tr._("read as:"))
-    read = f'<div style="color:#666">{said} {mathml(r.latex, display=False)}</div>' if r.latex else ""
+    formula = speak(mathml(r.latex, display=False), tr.language) if r.latex else ""
+    read = f'<div style="color:#666">{said} {formula}</div>' if r.latex else ""
     return f'<div data-result="{r.kind}" style="color:{color}">{text_html(r.message)}</div>{read}'
 
 
@@ -133,7 +137,7 @@ def add_exercise(
             sol = lessons.solution(ex.id)
             said, typed = html.escape(tr._("Solution:")), html.escape(tr._("typed:"))
             out.content = (
-                f'<div data-result="solution">{said} {mathml(sol.latex, display=False)}'
+                f'<div data-result="solution">{said} {speak(mathml(sol.latex, display=False), tr.language)}'
                 f"<br><small>{typed} <code>{text_html(sol.text)}</code></small></div>"
             )
         else:

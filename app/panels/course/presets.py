@@ -14,6 +14,7 @@ import viser
 
 import lessons
 from lessons.i18n import ENGLISH, Translator
+from lessons.speech import speak
 
 from ...state import ArmState
 
@@ -24,8 +25,7 @@ class PresetPanel:
     def __init__(
         self, gui: viser.GuiApi, apply: Callable[[ArmState], None], *, tr: Translator = ENGLISH
     ) -> None:
-        self.tr = tr
-        self.gui, self._apply = gui, apply
+        self.gui, self._apply, self.tr = gui, apply, tr
         self._lock = threading.Lock()  # two quick presses must not refill the explanation at once
         self._handles: list = []
         self.presets = lessons.presets(tr.language)
@@ -47,7 +47,8 @@ class PresetPanel:
                     if block.kind == "text":
                         self._handles.append(self.gui.add_markdown(block.text))
                     else:  # the narrow right panel: a smaller formula, no equation number beside it
-                        html = f'<div class="idm-eq" style="font-size:0.85em">{block.mathml()}</div>'
+                        formula = speak(block.mathml(), self.tr.language)
+                        html = f'<div class="idm-eq" style="font-size:0.85em">{formula}</div>'
                         self._handles.append(self.gui.add_html(html))
 
     @property

@@ -22,6 +22,7 @@ from dynamics.model.newton_euler import STEPS, derive, recursion
 from dynamics.model.printing import mathml, note_latex
 from dynamics.model.symbols import Sym
 from lessons.i18n import ENGLISH, N_, Translator
+from lessons.speech import speak
 from lessons.wrap import wrapped
 
 from ...readout import Readout
@@ -113,7 +114,8 @@ class NewtonEulerPanel:
                     said = html.escape(
                         tr._(st.title), quote=True
                     )  # the step's words: the checker's catalogue
-                    gui.add_html(f'<div class="idm-eq" title="{said}">{formulas[st.key]}</div>')
+                    formula = speak(formulas[st.key], tr.language)
+                    gui.add_html(f'<div class="idm-eq" title="{said}">{formula}</div>')
                     self.gui_values[st.key] = gui.add_html("")
 
     def render(self, r: Readout) -> None:

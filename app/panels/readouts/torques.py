@@ -12,6 +12,7 @@ from __future__ import annotations
 import viser
 
 from lessons.i18n import ENGLISH, Translator
+from lessons.speech import number_label
 
 from ...readout import PARTS, Readout
 from ...safe_text import Notice
@@ -41,22 +42,33 @@ def _bar(value: float, scale: float, color: str) -> str:
     return f'<div class="idm-bar" style="width:{2 * BAR_PX}px;height:10px;background:{zero},{fill}"></div>'
 
 
+def _said(shown: str, language: str) -> str:
+    """The ``aria-label`` of a torque cell: its number and unit in ``language`` (``lessons.speech``)."""
+    return number_label(shown, "N·m", language)
+
+
 def table_html(r: Readout, tr: Translator = ENGLISH) -> str:
-    """The breakdown table for one readout (pure function: the browser test compares its numbers)."""
+    """The breakdown table for one readout (pure function: the browser test compares its numbers), in
+    ``tr``'s language; each number said with its unit."""
+    language = tr.language
     scale = max(0.5, max(abs(float(v)) for values in (*r.parts.values(), r.total) for v in values))
     rows = []
     for name in PARTS:
         values = [float(v) for v in r.parts[name]]
+        shown = [torque(v) for v in values]
         cells = "".join(
-            f'<td data-quantity="{name}{j + 1}" style="text-align:right">{torque(values[j])}</td>'
+            f'<td data-quantity="{name}{j + 1}" style="text-align:right" '
+            f'aria-label="{_said(shown[j], language)}">{shown[j]}</td>'
             f"<td>{_bar(values[j], scale, PART_COLORS[name])}</td>"
             for j in range(2)
         )
         shown = tr._(TABLE_LABELS[name])
         label = f'<td style="color:{PART_COLORS[name]};white-space:nowrap">■ {shown}</td>'
         rows.append(f"<tr>{label}{cells}</tr>")
+    totals = [torque(float(r.total[j])) for j in range(2)]
     total = "".join(
-        f'<td data-quantity="Gamma{j + 1}" style="text-align:right"><b>{torque(float(r.total[j]))}</b></td>'
+        f'<td data-quantity="Gamma{j + 1}" style="text-align:right" '
+        f'aria-label="{_said(totals[j], language)}"><b>{totals[j]}</b></td>'
         f"<td>{_bar(float(r.total[j]), scale, TOTAL_COLOR)}</td>"
         for j in range(2)
     )
