@@ -27,7 +27,7 @@ import viser
 
 import lessons
 
-from . import mathfont
+from . import mathfont, theme
 from .lecture import Lecture, token_refusal
 from .panels.arm.export import ExportFolder
 from .panels.arm.joints import JointControls
@@ -428,7 +428,9 @@ def start(
         server.stop()
         jobs.close()
         raise OSError(f"port {port} was taken while starting; choose another with --port")
-    server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
+    server.gui.configure_theme(
+        show_share_button=False, control_width="large", show_logo=False, brand_color=theme.BRAND_COLOR
+    )
     app = App(server, shared, jobs, gate, callbacks, warming)
     app.busy.start()
     warming.start()

@@ -34,6 +34,7 @@ from __future__ import annotations
 import base64
 import dataclasses
 import functools
+import gzip
 import hashlib
 import http
 import re
@@ -49,6 +50,7 @@ import zstandard
 from websockets.datastructures import Headers
 from websockets.http11 import Request, Response
 
+from . import client_patch
 from . import viser_private as vp
 
 HOMEWORK_PATH = "/homework/"  # homework links: /homework/<code>/<student id> (app.panels.course.homework)
@@ -123,7 +125,7 @@ def policy(script_hashes: list[str]) -> str:
 def headers() -> tuple[tuple[str, str], ...]:
     """The headers every response carries (the policy from the installed client's scripts)."""
     return (
-        ("Content-Security-Policy", policy(client_script_hashes(CLIENT_INDEX.read_text("utf-8")))),
+        ("Content-Security-Policy", policy(client_script_hashes(page_html("en")))),
         ("X-Frame-Options", "DENY"),
         ("X-Content-Type-Options", "nosniff"),
         ("Referrer-Policy", "no-referrer"),  # the teacher's address (its token) goes nowhere
@@ -166,13 +168,39 @@ def page_answer(request: Request) -> Request | Response:
 
 
 def serving_page(viser_files: ProcessRequest) -> ProcessRequest:
-    """viser's ``process_request`` behind :func:`page_answer`."""
+    """viser's ``process_request`` behind :func:`page_answer`, its page patched (:func:`patched`)."""
 
     def process_request(connection: Any, request: Request) -> Response | Awaitable[Response | None] | None:
         answer = page_answer(request)
-        return answer if isinstance(answer, Response) else viser_files(connection, answer)
+        if isinstance(answer, Response):
+            return answer
+        response = viser_files(connection, answer)
+        return patched(response, "en") if isinstance(response, Response) else response
 
     return process_request
+
+
+@functools.cache
+def page_html(lang: str) -> str:
+    """viser's page with the accessibility patch, in ``lang`` (``app.serving.client_patch``)."""
+    return client_patch.patched_page(CLIENT_INDEX.read_text("utf-8"), lang)
+
+
+@functools.cache
+def _page_bytes(lang: str, gzipped: bool) -> bytes:
+    raw = page_html(lang).encode()
+    return gzip.compress(raw) if gzipped else raw
+
+
+def patched(response: Response, lang: str) -> Response:
+    """viser's answer, its page (the one HTML file it serves) replaced by :func:`page_html`."""
+    if response.status_code != 200 or not response.headers.get("Content-Type", "").startswith("text/html"):
+        return response
+    body = _page_bytes(lang, response.headers.get("Content-Encoding") == "gzip")
+    given = response.headers.copy()
+    del given["Content-Length"]  # websockets' Headers keep every value set: one length, the new one
+    given["Content-Length"] = str(len(body))
+    return dataclasses.replace(response, headers=given, body=body)
 
 
 def with_headers(connection: Any, request: Request, response: Response) -> Response:

@@ -1,0 +1,174 @@
+/* idm2r's accessibility patch of viser 1.1.1's page (issue 26): what viser's components get wrong for a
+   keyboard, a screen reader or low vision, and that no public API of viser reaches. Served inline as the
+   page's first script, its SHA-256 in the page's Content-Security-Policy (app/serving/client_patch.py).
+   Each fix names the defect of viser's client and, after "Upstream:", the change in viser that would let
+   it go. It adds no English of its own: names come from the labels the server sent, or from the page's
+   marker (<span hidden data-page-lang="fr" data-close="Fermer" ...>, client_patch.page_marker). */
+(() => {
+  "use strict";
+  let ids = 0; // ids given to the labels that controls are pointed at
+
+  // The newest marker the server sent in the GUI (a language switch), else the one served with the page.
+  const marker = () => {
+    const sent = document.querySelectorAll("#root [data-page-lang]");
+    return sent.length ? sent[sent.length - 1] : document.querySelector("[data-page-lang]");
+  };
+  const idOf = (el) => el.id || (el.id = `idm-name-${++ids}`);
+  const named = (el) =>
+    (el.getAttribute("aria-label") || "").trim() !== "" ||
+    el.hasAttribute("aria-labelledby") ||
+    (el.labels && el.labels.length > 0) ||
+    (el.getAttribute("title") || "").trim() !== "";
+
+  // 1. The page's language, for a page that switches language without reloading: <html lang> follows the
+  //    marker. (Upstream: a `lang` option of configure_theme, set on <html> by the client.)
+  function language(m) {
+    const lang = m && m.dataset.pageLang;
+    if (lang && document.documentElement.lang !== lang) document.documentElement.lang = lang;
+  }
+
+  // 2. Controls of a labelled row without a name. viser's LabeledInput (components/common.tsx) writes
+  //    <label for={uuid}>, but Slider.tsx gives that uuid to Mantine's root <div> (not labelable): its thumb
+  //    (role=slider, aria-label "") is nameless, and so is the number box beside it, which has no id; the
+  //    boxes of Vector2/3 after the first likewise. Each is named by its row's visible label (the server's
+  //    text, in the page's language). (Upstream: Slider.tsx passes thumbLabel={label} to Mantine's Slider
+  //    and aria-label={label} to its NumberInput, common.tsx's VectorInput an aria-label per box.)
+  const CONTROLS = "input:not([type=hidden]), textarea, select, [role=slider]";
+  function nameControls() {
+    for (const el of document.querySelectorAll(CONTROLS)) {
+      if (named(el)) continue;
+      let row = el.parentElement;
+      for (let depth = 0; row && depth < 8; depth++, row = row.parentElement) {
+        const labels = row.querySelectorAll("label");
+        if (labels.length === 1) el.setAttribute("aria-labelledby", idOf(labels[0]));
+        if (labels.length > 0) break; // several: a folder of rows, not this control's own
+      }
+    }
+  }
+
+  // 3. viser's progress bar (components/ProgressBar.tsx) has no label at all: Mantine's role=progressbar
+  //    is nameless. It is named by the button before it, the action whose progress it shows. (Upstream:
+  //    a `label` argument of add_progress_bar, passed as Progress.Section's aria-label.)
+  function nameProgressBars() {
+    for (const bar of document.querySelectorAll("[role=progressbar]")) {
+      if (named(bar)) continue;
+      let before = null;
+      for (const button of document.querySelectorAll("#root button")) {
+        if (button.compareDocumentPosition(bar) & Node.DOCUMENT_POSITION_FOLLOWING) before = button;
+        else break;
+      }
+      const label = before && before.querySelector(".mantine-Button-label");
+      if (label) bar.setAttribute("aria-labelledby", idOf(label));
+    }
+  }
+
+  // 4. Buttons that are an icon only, with the words from the marker: the notification's close button
+  //    (MessageHandler.tsx's notifications.show(), no closeButtonProps), the control panel's settings
+  //    toggle (ControlPanel.tsx: its name is a Tooltip's label, in the DOM only while hovered) and the
+  //    share button. (Upstream: closeButtonProps={{"aria-label": ...}}; aria-label on both ActionIcons.)
+  const ICON_BUTTONS = [
+    [".mantine-Notification-closeButton", "close"],
+    ["button:has(svg.tabler-icon-adjustments), button:has(svg.tabler-icon-arrow-back)", "settings"],
+    ["button:has(svg.tabler-icon-share)", "share"],
+  ];
+  function nameIconButtons(m) {
+    for (const [selector, key] of ICON_BUTTONS) {
+      const name = m && m.dataset[key];
+      if (!name) continue;
+      for (const el of document.querySelectorAll(selector)) {
+        if (!el.hasAttribute("aria-label") || el.dataset.idmNamed) {
+          el.setAttribute("aria-label", name); // again after a language switch
+          el.dataset.idmNamed = "1";
+        }
+      }
+    }
+  }
+
+  // 5. Scrolled regions a keyboard cannot reach: a panel (Mantine's ScrollArea viewport) or a wide
+  //    equation whose content has nothing focusable cannot be scrolled without a mouse. Each becomes a
+  //    tab stop (its arrow keys then scroll it, fix 6). Looked for at most every 300 ms: it reads the
+  //    layout. (Upstream: viser's panels give their ScrollArea viewport tabIndex={0}.)
+  const FOCUSABLE = "a[href], button, input, select, textarea, [tabindex]:not([tabindex='-1'])";
+  function reachScrolled() {
+    for (const el of document.querySelectorAll("#root div")) {
+      if (el.scrollHeight <= el.clientHeight + 1 && el.scrollWidth <= el.clientWidth + 1) continue;
+      if (el.hasAttribute("tabindex") || el.querySelector(FOCUSABLE)) continue;
+      const style = getComputedStyle(el);
+      if (/auto|scroll/.test(style.overflowX + style.overflowY)) el.tabIndex = 0;
+    }
+  }
+
+  // While a pass is due, <html data-a11y-pending>: what the browser tests wait on before they read the page.
+  let queued = false;
+  let scanned = -Infinity;
+  let scan = null;
+  const pending = () => document.documentElement.toggleAttribute("data-a11y-pending", queued || scan !== null);
+  function scrolled() {
+    scan = null;
+    scanned = performance.now();
+    reachScrolled();
+    pending();
+  }
+  function fix() {
+    queued = false;
+    const m = marker();
+    language(m);
+    nameControls();
+    nameProgressBars();
+    nameIconButtons(m);
+    const wait = scanned + 300 - performance.now();
+    if (wait <= 0) scrolled();
+    else scan = scan || setTimeout(scrolled, wait); // and once more after the last change
+    pending();
+  }
+  const queue = () => {
+    if (!queued) requestAnimationFrame(fix); // once a frame at most, however many nodes React inserted
+    queued = true;
+    pending();
+  };
+  // A font that arrives (the math font, first used when a lesson opens) widens what it draws: no mutation.
+  document.fonts.addEventListener("loadingdone", queue);
+  window.addEventListener("resize", queue);
+  new MutationObserver(queue).observe(document.documentElement, {
+    subtree: true,
+    childList: true,
+    attributes: true,
+    attributeFilter: ["aria-selected", "hidden", "data-page-lang"], // a tab opened, a marker changed
+  });
+
+  // 6. Keys typed into a control stay in it. viser's CameraControls.tsx listens for the arrow keys on
+  //    document and skips only INPUT/TEXTAREA/SELECT/contentEditable targets: the arrows of Mantine's
+  //    slider (a <div role=slider>), of a tab list or of a scrolled panel also turned the camera. This
+  //    listener, on <html> in the bubble phase, runs after React's (on #root) and before the camera's.
+  //    (Upstream: CameraControls.tsx ignores a keydown whose target is neither the body nor the canvas.)
+  const KEYS = new Set(["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight", "PageUp", "PageDown", "Home", "End"]);
+  document.documentElement.addEventListener("keydown", (event) => {
+    const t = event.target;
+    if (KEYS.has(event.key) && t instanceof Element && t !== document.body && t.tagName !== "CANVAS") {
+      event.stopPropagation();
+    }
+  });
+
+  // 7. Styles (light scheme: the app's; dark keeps Mantine's, which pass).
+  const style = document.createElement("style");
+  style.textContent = `
+/* Focus always visible (WCAG 2.4.7): viser's dock tabs, panel buttons and scrolled regions draw none. */
+:focus-visible { outline: 2px solid #1864ab !important; outline-offset: 1px !important; }
+[data-mantine-color-scheme="dark"] :focus-visible { outline-color: #74c0fc !important; }
+/* Contrast (1.4.3): viser's labels are Mantine's "dimmed" grey (3.3:1 on white) and a gray button's
+   white text sits on gray-6 (3.3:1). (Upstream: LabeledInput's c="dimmed" -> a 4.5:1 grey.) */
+:root[data-mantine-color-scheme="light"] {
+  --mantine-color-dimmed: var(--mantine-color-gray-7) !important;
+  --mantine-color-gray-filled: var(--mantine-color-gray-7) !important;
+  --mantine-color-gray-filled-hover: var(--mantine-color-gray-8) !important;
+}
+/* Targets of 24 x 24 px at least (2.5.8): the slider's thumb (0.5 x 0.75 rem) grows by a transparent
+   border, so it looks the same; checkboxes and the panels' minimise handle grow. (Upstream: Slider.tsx's
+   thumb styles; Checkbox size; the dock's handle width.) */
+.mantine-Slider-thumb { border: solid transparent !important; border-width: 7px 9px !important;
+  background-clip: padding-box !important; box-sizing: content-box !important; }
+.mantine-Checkbox-input, .mantine-Checkbox-inner { min-width: 24px; min-height: 24px; }
+[data-dock-minimize] { min-width: 24px; }
+`;
+  document.head.appendChild(style);
+})();
