@@ -91,7 +91,7 @@
   const FOCUSABLE = "a[href], button, input, select, textarea, [tabindex]:not([tabindex='-1'])";
   function reachScrolled() {
     for (const el of document.querySelectorAll("#root div")) {
-      if (el.scrollHeight <= el.clientHeight + 1 && el.scrollWidth <= el.clientWidth + 1) continue;
+      if (el.scrollHeight <= el.clientHeight && el.scrollWidth <= el.clientWidth) continue; // as axe counts
       if (el.hasAttribute("tabindex") || el.querySelector(FOCUSABLE)) continue;
       const style = getComputedStyle(el);
       if (/auto|scroll/.test(style.overflowX + style.overflowY)) el.tabIndex = 0;
