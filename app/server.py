@@ -28,7 +28,7 @@ import viser
 import lessons
 from lessons.i18n import DEFAULT, ENGLISH, LANGUAGES, PSEUDO, Translator
 
-from . import mathfont
+from . import mathfont, theme
 from .i18n import translator
 from .lecture import Lecture, token_refusal
 from .panels.arm.camera import CameraButtons, prefers_reduced_motion
@@ -460,7 +460,9 @@ def start(
         server.stop()
         jobs.close()
         raise OSError(f"port {port} was taken while starting; choose another with --port")
-    server.gui.configure_theme(show_share_button=False, control_width="large", show_logo=False)
+    server.gui.configure_theme(
+        show_share_button=False, control_width="large", show_logo=False, brand_color=theme.BRAND_COLOR
+    )
     app = App(server, shared, jobs, gate, callbacks, warming, language=language)
     app.busy.start()
     warming.start()

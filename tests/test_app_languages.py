@@ -126,7 +126,11 @@ def test_the_selector_rebuilds_the_page_in_its_language_with_the_arm_and_the_les
             )
             assert not any(el.props.get("label") == "Language" for el in client.elements.values())
             marker = [el.text for el in client.elements.values() if "data-page-lang" in el.text]
-            assert marker == ['<span hidden data-page-lang="de"></span>']
+            assert (
+                len(marker) == 1
+                and 'data-page-lang="de"' in marker[0]
+                and 'data-close="Schließen"' in marker[0]
+            )
         finally:
             await client.close()
 

@@ -8,17 +8,13 @@ marker (a hidden element) tells the page's own script which language the page is
 
 from __future__ import annotations
 
-import html
 from collections.abc import Callable
 
 import viser
 
 from lessons.i18n import ENGLISH, LANGUAGES, NAMES, Translator
 
-
-def marker(tr: Translator) -> str:
-    """The hidden element that names the page's language."""
-    return f'<span hidden data-page-lang="{html.escape(tr.language)}"></span>'
+from ..serving.client_patch import page_marker
 
 
 class LanguagePicker:
@@ -28,7 +24,7 @@ class LanguagePicker:
         self.tr = tr
         names = tuple(NAMES[code] for code in LANGUAGES)
         current = NAMES.get(tr.language, NAMES["en"])
-        self.gui_marker = gui.add_html(marker(tr))
+        self.gui_marker = gui.add_html(page_marker(tr))  # the page's script reads it (client_patch)
         self.gui_language = gui.add_dropdown(
             tr._("Language"), names, initial_value=current,
             hint=tr._("the page's language; the arm, the open lesson and your progress are kept"),
