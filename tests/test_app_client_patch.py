@@ -40,7 +40,7 @@ def get(server, path: str, encoding: str) -> http.client.HTTPResponse:
 
 @pytest.mark.parametrize("encoding", ["gzip", "identity"])
 def test_the_served_page_runs_the_patch_first_and_its_policy_allows_it_by_hash(server, encoding):
-    response = get(server, "/?lang=en", encoding)
+    response = get(server, "/de/", encoding)
     body = response.body  # type: ignore[attr-defined]
     assert int(response.headers["Content-Length"]) == len(body)
     page = (gzip.decompress(body) if encoding == "gzip" else body).decode()
@@ -55,8 +55,9 @@ def test_the_served_page_runs_the_patch_first_and_its_policy_allows_it_by_hash(s
     # Every inline script of the page has its hash there, and no other ran (viser's loader's module aside).
     for script in scripts:
         assert http_headers.sha256_source(script.encode()) in script_src
-    assert re.match(r'<!doctype html>\s*<html lang="en">', page, re.I)
-    assert client_patch.page_marker() in page
+    assert re.match(r'<!doctype html>\s*<html lang="de">', page, re.I)  # the page's language from its path
+    assert client_patch.page_marker(translator("de")) in page  # its words in German: "Schließen"
+    assert "Schließen" in page
 
 
 def test_the_other_files_are_viser_own(server):

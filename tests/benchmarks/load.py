@@ -190,7 +190,10 @@ async def ready_client(url: str, timeout: float = 60.0, local_address: str | Non
     client = ViserClient(url, local_address=local_address)
     await client.connect()
     await client.wait_for(lambda: _has(client, "GuiHtmlMessage", contains=TORQUE_TABLE), timeout)
-    await client.wait_for(lambda: _has(client, "GuiButtonMessage", label=HEAVY_BUTTONS["run"]), timeout)
+    run = HEAVY_BUTTONS["run"]  # in English, or as the tests' pseudo-language shows it (lessons.i18n)
+    await client.wait_for(
+        lambda: any(_has(client, "GuiButtonMessage", label=label) for label in (run, f"⟦{run}⟧")), timeout
+    )
     await asyncio.sleep(0.5)  # the lab's callbacks are attached just after its last button is sent
     return client
 
