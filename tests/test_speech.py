@@ -54,20 +54,26 @@ def test_every_equation_the_page_can_show_has_speech_in_every_language():
 
 
 def test_the_enumeration_holds_what_the_producers_make():
-    """Taken from the producers themselves (not from the build's list): each one's MathML has a key of
-    the committed data in every language, so a producer the build forgets fails here."""
-    shown = [m for part in equations.PARTS for j in (0, 1) for m in [equations.part_mathml(part, j)[1]]]
-    shown += [equations.gamma_mathml(0), *equations.inertia_mathml().values(), properties.balance_mathml()]
-    shown += speech.MATH.findall(equations.note_comparison_html())
-    shown += [*newton_euler.step_mathml().values(), *properties.formula_mathml().values()]
-    shown += list(properties.coriolis_power_mathml().values())
-    for lesson in lessons.catalog():
-        shown += [b.mathml() for b in lesson.blocks if b.latex]
-        shown += [b.derived_mathml() for b in lesson.blocks if b.derived]
-        shown += [mathml(lessons.solution(ex.id).latex, display=False) for ex in lesson.exercises]
-    shown += [b.mathml() for p in lessons.presets() for b in p.blocks if b.latex]
-    assert len(shown) > 150
+    """Taken from the producers themselves (not from the build's list), in each language (a lesson's
+    tables carry its words): each one's MathML has a key of that language's committed data, so a producer
+    the build forgets fails here."""
     for language in LANGUAGES:
+        tr = translator(language)
+        shown = [m for part in equations.PARTS for j in (0, 1) for m in [equations.part_mathml(part, j)[1]]]
+        shown += [
+            equations.gamma_mathml(0),
+            *equations.inertia_mathml().values(),
+            properties.balance_mathml(),
+        ]
+        shown += speech.MATH.findall(equations.note_comparison_html(tr))
+        shown += [*newton_euler.step_mathml().values(), *properties.formula_mathml().values()]
+        shown += list(properties.coriolis_power_mathml().values())
+        for lesson in lessons.catalog(language):
+            shown += [b.mathml() for b in lesson.blocks if b.latex]
+            shown += [b.derived_mathml() for b in lesson.blocks if b.derived]
+            shown += [mathml(lessons.solution(ex.id).latex, display=False) for ex in lesson.exercises]
+        shown += [b.mathml() for p in lessons.presets(language) for b in p.blocks if b.latex]
+        assert len(shown) > 150
         have = speech.data(language)
         missing = [m[:120] for m in shown if speech.key(m) not in have]
         assert not missing, (language, missing[:3])

@@ -109,10 +109,42 @@
     reachScrolled();
     pending();
   }
+  // 8. The torques in words (app/panels/readouts/live.py): viser replaces an HTML element's content at each
+  //    update, and a live region made anew is not reliably announced; so one persistent region, outside
+  //    React's root, takes the text of the server's [data-live-source]. (Upstream: a `live=` option of
+  //    add_html that keeps its container and gives it aria-live.)
+  const region = document.createElement("div");
+  region.setAttribute("role", "status");
+  region.setAttribute("aria-live", "polite");
+  region.setAttribute("data-live-region", "");
+  region.style.cssText = "position:absolute;width:1px;height:1px;overflow:hidden;clip-path:inset(50%);white-space:nowrap";
+  function live() {
+    if (!region.isConnected && document.body) document.body.appendChild(region);
+    const source = document.querySelector("#root [data-live-source]");
+    const text = source ? source.textContent.trim() : "";
+    if (text && region.textContent !== text) region.textContent = text;
+  }
+
+  // 9. Reduced motion (WCAG 2.3.3): the server learns the page's preference from localStorage
+  //    ("idm2r-reduced-motion", app/panels/arm/camera.py: the control lab then shows a run still), and the
+  //    page's own transitions stop (CSS below). (Upstream: viser's client passes prefers-reduced-motion
+  //    to its camera controls' smoothTime and to the client's messages.)
+  const reduce = matchMedia("(prefers-reduced-motion: reduce)");
+  const remember = () => {
+    try {
+      localStorage.setItem("idm2r-reduced-motion", reduce.matches ? "1" : "0");
+    } catch (e) {
+      /* storage refused (a private window): the server then animates as by default */
+    }
+  };
+  remember();
+  reduce.addEventListener("change", remember);
+
   function fix() {
     queued = false;
     const m = marker();
     language(m);
+    live();
     nameControls();
     nameProgressBars();
     nameIconButtons(m);
@@ -169,6 +201,11 @@
   background-clip: padding-box !important; box-sizing: content-box !important; }
 .mantine-Checkbox-input, .mantine-Checkbox-inner { min-width: 24px; min-height: 24px; }
 [data-dock-minimize] { min-width: 24px; }
+/* Reduced motion (2.3.3): no transition or animation of the page's own elements. */
+@media (prefers-reduced-motion: reduce) {
+  *, *::before, *::after { transition-duration: 0s !important; animation-duration: 0s !important;
+    scroll-behavior: auto !important; }
+}
 `;
   document.head.appendChild(style);
 })();

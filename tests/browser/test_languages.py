@@ -17,7 +17,7 @@ def _page(browser, served, path: str = "/", locale: str = "en-US"):
 
 
 def _lang(page) -> str:
-    return page.evaluate("document.querySelector('[data-page-lang]')?.dataset.pageLang")
+    return page.evaluate("document.documentElement.lang")  # set when served, then by the client patch
 
 
 def test_the_page_follows_the_browsers_language_and_the_address_wins(browser, served):
@@ -52,7 +52,7 @@ def test_the_selector_switches_the_language_and_keeps_the_arm(browser, served):
         page.get_by_label("Langue").first.click()
         page.get_by_role("option", name="English").click()
         page.wait_for_function(
-            "document.querySelector('[data-page-lang]')?.dataset.pageLang === 'en'", timeout=60_000
+            "document.documentElement.lang === 'en'", timeout=60_000
         )
         page.wait_for_selector('[data-quantity="Gamma1"]', timeout=60_000)
         page.wait_for_function(
