@@ -51,9 +51,7 @@ def test_the_selector_switches_the_language_and_keeps_the_arm(browser, served):
         torque = page.locator('[data-quantity="Gamma1"]').first.inner_text()
         page.get_by_label("Langue").first.click()
         page.get_by_role("option", name="English").click()
-        page.wait_for_function(
-            "document.documentElement.lang === 'en'", timeout=60_000
-        )
+        page.wait_for_function("document.documentElement.lang === 'en'", timeout=60_000)
         page.wait_for_selector('[data-quantity="Gamma1"]', timeout=60_000)
         page.wait_for_function(
             "v => Number(document.querySelector('[role=slider]').getAttribute('aria-valuenow')) === v",
