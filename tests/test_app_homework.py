@@ -216,6 +216,8 @@ def test_the_teachers_link_in_another_language_shows_the_set_in_it_and_marks_as_
             assert client.elements[group].props["options"][0] == _course_po(language)["Check"]
             await client.send(box, f"{H22.answer:.6g}")
             order = list(client.elements).index(group)
+            # the verdict's element is sent right after the buttons: it may still be on its way
+            await client.wait_for(lambda: len(client.elements) > order + 1, 30)
             out = list(client.elements)[order + 1]
             await client.send(group, client.elements[group].props["options"][0])
             await client.wait_for(lambda: 'data-result="right"' in client.elements[out].text, 30)
