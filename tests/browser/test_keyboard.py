@@ -165,6 +165,10 @@ def test_a_number_box_a_checkbox_buttons_and_a_dropdown(page, served):
     page.keyboard.press("ArrowDown")  # opens the list
     page.wait_for_function("(d) => d.getAttribute('aria-expanded') === 'true'", arg=dropdown.element_handle())
     page.keyboard.press("ArrowDown")
+    # Enter picks the option the arrow highlighted: wait until one is (a loaded page renders it late)
+    page.wait_for_function(
+        "() => document.querySelector('[data-combobox-selected]') !== null", timeout=20_000
+    )
     page.keyboard.press("Enter")
     assert until(lambda: v.motion.gui_kind.value != first, 10), v.motion.gui_kind.value
     page.get_by_role("button", name="Play from the current state").focus()
