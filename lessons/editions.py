@@ -95,9 +95,8 @@ def _exercise(ex: Exercise, table: object, where: str) -> Exercise:
         raise ContentError(
             f"{where}.wrong: give the {len(ex.wrong)} hint(s) of the English [[exercise.wrong]], in order"
         )
-    for key, value in hints.items():
+    for key in hints:
         _text(hints, key, f"{where}.hints")
-        del value
     return replace(
         ex,
         prompt=_text(table, "prompt", where) or ex.prompt,
