@@ -13,6 +13,7 @@ from __future__ import annotations
 import pytest
 
 from tests.support import axe
+from tests.support.waiting import page_built
 
 CELL = '[data-quantity="Gamma1"]'
 SETTLED = "() => !document.documentElement.hasAttribute('data-a11y-pending')"  # the patch's pass is done
@@ -34,6 +35,7 @@ def test_every_tab_has_no_critical_or_serious_violation(browser, served, lang):
         page.goto(f"http://127.0.0.1:{served.server.get_port()}/?lang={lang}")
         page.wait_for_selector(CELL, timeout=60_000)
         page.wait_for_selector(".mantine-Notification-root", timeout=30_000)  # the "Software WebGL" notice
+        page_built(page, served)
         counts = axe.tab_count(page)
         assert len(counts) == 2 and counts[0] >= 6 and counts[1] == 3, f"tab lists: {counts}"
         failures, seen = [], []

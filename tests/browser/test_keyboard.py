@@ -11,7 +11,7 @@ import pytest
 
 from app.panels.arm.joints import JOINT_SLIDERS
 from tests.support import axe
-from tests.support.waiting import until
+from tests.support.waiting import page_built, until
 
 CELL = '[data-quantity="Gamma1"]'
 SETTLED = "() => !document.documentElement.hasAttribute('data-a11y-pending')"
@@ -41,6 +41,14 @@ REACHABLE = """([group, focusable]) => {
   return all.map(el => el.dataset.idmKey);
 }"""
 
+# The option an open dropdown highlights (Mantine marks it data-combobox-selected), in the dropdown's own
+# list: its text, or null while the list has not rendered a highlight.
+HIGHLIGHT = """(d) => {
+  const list = document.getElementById(d.getAttribute('aria-controls'));
+  const on = list && list.querySelector('[data-combobox-selected]');
+  return on ? on.textContent.trim() : null;
+}"""
+
 # The camera's position (three.js, in viser's client).
 CAMERA = "() => { const p = window.__viserMutable.camera.position; return [p.x, p.y, p.z]; }"
 FRAMES = "(n) => new Promise(done => { const f = () => (n-- > 0 ? requestAnimationFrame(f) : done()); f(); })"
@@ -53,14 +61,16 @@ def page(browser, served):
     page.goto(f"http://127.0.0.1:{served.server.get_port()}/")
     page.wait_for_selector(CELL, timeout=60_000)
     page.wait_for_function("() => window.__viserMutable && window.__viserMutable.camera", timeout=30_000)
+    page_built(page, served)
     yield page
     context.close()
 
 
 def view(served):
-    views = list(served.views.all().values())
-    assert len(views) == 1, "one page open on this module's server"
-    return views[0]
+    """The page's view. Its first cells are on the page before the server has finished building the rest of
+    it (and registered it): wait for that."""
+    assert until(lambda: len(served.views) == 1, 60), "one page open on this module's server"
+    return next(iter(served.views.all().values()))
 
 
 def open_with_keyboard(page, strip: int, index: int) -> None:
@@ -164,11 +174,16 @@ def test_a_number_box_a_checkbox_buttons_and_a_dropdown(page, served):
     dropdown.focus()
     page.keyboard.press("ArrowDown")  # opens the list
     page.wait_for_function("(d) => d.getAttribute('aria-expanded') === 'true'", arg=dropdown.element_handle())
-    page.keyboard.press("ArrowDown")
-    # Enter picks the option the arrow highlighted: wait until one is (a loaded page renders it late)
-    page.wait_for_function(
-        "() => document.querySelector('[data-combobox-selected]') !== null", timeout=20_000
-    )
+    # The open list highlights an option once it has rendered: the current one, or under load already the
+    # next (the opening arrow moved it). A person looks, then presses the arrow until another is lit.
+    handle = dropdown.element_handle()
+    page.wait_for_function(f"(d) => ({HIGHLIGHT})(d) !== null", arg=handle, timeout=20_000)
+    for _ in range(3):
+        if page.evaluate(HIGHLIGHT, handle) != dropdown.input_value():
+            break
+        page.keyboard.press("ArrowDown")
+        until(lambda: page.evaluate(HIGHLIGHT, handle) != dropdown.input_value(), 5)
+    assert page.evaluate(HIGHLIGHT, handle) != dropdown.input_value(), "the arrows never lit another option"
     page.keyboard.press("Enter")
     assert until(lambda: v.motion.gui_kind.value != first, 10), v.motion.gui_kind.value
     page.get_by_role("button", name="Play from the current state").focus()
