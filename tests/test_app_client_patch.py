@@ -10,8 +10,11 @@ from __future__ import annotations
 import base64
 import gzip
 import hashlib
+import html
 import http.client
+import json
 import re
+from pathlib import Path
 
 import pytest
 import viser
@@ -67,11 +70,25 @@ def test_the_other_files_are_viser_own(server):
 def test_the_marker_is_in_the_pages_language_and_escaped():
     marker = client_patch.page_marker(translator(PSEUDO))
     assert 'data-page-lang="qps"' in marker
-    words = re.findall(r'data-(\w+)="([^"]*)"', marker)
-    assert {k for k, _ in words} == {"close", "settings", "share"}  # the words client_patch.js reads
-    assert all(v.startswith("⟦") and v.endswith("⟧") for _, v in words)  # each through the translator
+    words = dict(re.findall(r'data-(\w+)="([^"]*)"', marker))
+    viser = json.loads(html.unescape(words.pop("viser")))  # viser's own words: English -> the page's
+    assert set(words) == {"close", "settings", "share"}  # the words client_patch.js reads
+    assert all(v.startswith("⟦") and v.endswith("⟧") for v in words.values())  # each through the translator
+    assert list(viser) == list(client_patch.VISER_WORDS)
+    assert all(v == f"⟦{k}⟧" for k, v in viser.items())
     js = client_patch.PATCH_JS.read_text("utf-8")
-    assert all(f'"{k}"]' in js for k, _ in words)
+    assert all(f'"{k}"]' in js for k in words) and "m.dataset.viser" in js
+
+
+def test_viser_words_are_the_literals_of_its_client():
+    """Each English word the patch translates is one viser's client writes (a new viser that renames one
+    would leave it English: this fails, naming it)."""
+    source = Path(viser.__file__).with_name("client") / "src"
+    if not source.is_dir():
+        pytest.skip("viser's client sources are not installed with it")
+    text = "\n".join(p.read_text("utf-8") for p in source.rglob("*.tsx"))
+    missing = [w for w in client_patch.VISER_WORDS if f'"{w}"' not in text]
+    assert not missing, f"not in viser's client any more: {missing}"
 
 
 def test_a_page_in_an_unknown_language_is_refused():

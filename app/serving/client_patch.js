@@ -77,7 +77,8 @@
       if (!name) continue;
       for (const el of document.querySelectorAll(selector)) {
         if (!el.hasAttribute("aria-label") || el.dataset.idmNamed) {
-          el.setAttribute("aria-label", name); // again after a language switch
+          // again after a language switch; only when it changes (a name set is a mutation: another pass)
+          if (el.getAttribute("aria-label") !== name) el.setAttribute("aria-label", name);
           el.dataset.idmNamed = "1";
         }
       }
@@ -95,6 +96,40 @@
       if (el.hasAttribute("tabindex") || el.querySelector(FOCUSABLE)) continue;
       const style = getComputedStyle(el);
       if (/auto|scroll/.test(style.overflowX + style.overflowY)) el.tabIndex = 0;
+    }
+  }
+
+  // 10. viser's own words: the names and tooltips of its dock's controls (dock/handles.tsx, TabGroupFrame.tsx,
+  //     MinimizedBar.tsx, VerticalMinimizedColumn.tsx) and of a plot's expand button (UplotComponent.tsx)
+  //     are English literals. Each is shown in the page's language, from the marker's data-viser (English
+  //     -> this language, client_patch.VISER_WORDS). The English is kept beside what was set, so that a
+  //     later switch finds it again, and a name React sets anew is translated anew. (Upstream: the client
+  //     takes these strings from a `messages` option of configure_theme.)
+  const WORDED = "button[aria-label], [role=button][aria-label], .mantine-Tooltip-tooltip";
+  let wordsOf = null;
+  let words = {};
+  function viserWords(m) {
+    const source = (m && m.dataset.viser) || "{}";
+    if (source !== wordsOf) {
+      wordsOf = source;
+      try {
+        words = JSON.parse(source);
+      } catch (e) {
+        words = {};
+      }
+    }
+    for (const el of document.querySelectorAll(WORDED)) {
+      const tip = el.classList.contains("mantine-Tooltip-tooltip");
+      const text = tip ? el.firstChild : null; // a tooltip's label: its first text node
+      if (tip && !(text && text.nodeType === Node.TEXT_NODE)) continue;
+      const shown = tip ? text.nodeValue : el.getAttribute("aria-label");
+      const english = shown === el.dataset.idmShown ? el.dataset.idmEn : shown;
+      const word = Object.prototype.hasOwnProperty.call(words, english) ? words[english] : null;
+      if (word === null || word === shown) continue;
+      if (tip) text.nodeValue = word;
+      else el.setAttribute("aria-label", word);
+      el.dataset.idmEn = english;
+      el.dataset.idmShown = word;
     }
   }
 
@@ -148,6 +183,7 @@
     nameControls();
     nameProgressBars();
     nameIconButtons(m);
+    viserWords(m);
     const wait = scanned + 300 - performance.now();
     if (wait <= 0) scrolled();
     else scan = scan || setTimeout(scrolled, wait); // and once more after the last change
@@ -165,7 +201,8 @@
     subtree: true,
     childList: true,
     attributes: true,
-    attributeFilter: ["aria-selected", "hidden", "data-page-lang"], // a tab opened, a marker changed
+    attributeFilter: ["aria-selected", "hidden", "data-page-lang", "aria-label"], // a tab opened, a marker
+    // changed, a name React set anew
   });
 
   // 6. Keys typed into a control stay in it. viser's CameraControls.tsx listens for the arrow keys on

@@ -17,14 +17,32 @@ marker (``gui.add_html(page_marker(tr))``); the patch reads the newest one.
 from __future__ import annotations
 
 import html
+import json
 import re
 from functools import cache
 from pathlib import Path
 
-from lessons.i18n import ENGLISH, LANGUAGES, Translator, translator
+from lessons.i18n import ENGLISH, LANGUAGES, N_, Translator, translator
 
 PATCH_JS = Path(__file__).with_name("client_patch.js")
 MARKER = "data-page-lang"  # the marker's attribute, read by client_patch.js
+
+# viser's own English names and tooltips of the controls of its docked panels and plots (its client's
+# dock/handles.tsx, TabGroupFrame.tsx, MinimizedBar.tsx, VerticalMinimizedColumn.tsx, UplotComponent.tsx):
+# client_patch.js (fix 10) shows each in the page's language.
+VISER_WORDS = (
+    N_("Minimize panel"),
+    N_("Expand panel"),
+    N_("Minimize panels"),
+    N_("Expand panels"),
+    N_("Collapse panel area"),
+    N_("Collapse column"),
+    N_("Expand column"),
+    N_("Minimize"),
+    N_("Expand"),
+    N_("Collapse"),
+    N_("Expand plot"),
+)
 
 
 @cache
@@ -36,18 +54,20 @@ def script() -> str:
 def page_marker(tr: Translator = ENGLISH) -> str:
     r"""The hidden element that tells the patch the page's language and the patch's words in it.
 
-    >>> print(page_marker().replace(" data-", "\n data-"))
+    >>> print(page_marker().replace(" data-", "\n data-")[:185])
     <span hidden
      data-page-lang="en"
      data-close="Close"
      data-settings="Settings and diagnostics"
-     data-share="Share"></span>
+     data-share="Share"
+     data-viser="{&quot;Minimize panel&quot;: &quot;Minimize panel&quot;,
     """
-    words = {  # the names of viser's buttons that are an icon only
+    words = {  # the names of viser's buttons that are an icon only, and (viser) its dock's English words
         "close": tr._("Close"),  # a notification's ×
         "settings": tr._("Settings and diagnostics"),  # the control panel's toggle of viser's own settings
         "share": tr._("Share"),  # viser's share button (hidden by the app, shown on a bare viser page)
     }
+    words["viser"] = json.dumps({w: tr._(w) for w in VISER_WORDS}, ensure_ascii=False)
     data = "".join(f' data-{key}="{html.escape(value, quote=True)}"' for key, value in words.items())
     return f'<span hidden {MARKER}="{html.escape(tr.language, quote=True)}"{data}></span>'
 

@@ -65,3 +65,44 @@ def test_the_selector_switches_the_language_and_keeps_the_arm(browser, served):
         )
     finally:
         context.close()
+
+
+# The names (aria-label) of viser's own controls on the page, and the text of its tooltip shown.
+VISER_NAMES = """() => [...document.querySelectorAll('button[aria-label], [role=button][aria-label]')]
+  .map(el => el.getAttribute('aria-label'))"""
+
+
+def test_viser_own_controls_are_named_in_the_pages_language(browser, served):
+    """viser's dock writes English names and tooltips (client_patch.VISER_WORDS): a French page shows
+    them in French, the ones that appear after a click too, and after a switch in German."""
+    from app.serving.client_patch import VISER_WORDS
+    from lessons.i18n import translator
+
+    fr, de = translator("fr"), translator("de")
+    named = 'n => document.querySelector(`[aria-label="${n}"]`) !== null'
+    tipped = "t => [...document.querySelectorAll('.mantine-Tooltip-tooltip')].some(e => e.textContent === t)"
+    context, page = _page(browser, served, "/fr/")
+    try:
+        page.wait_for_function(named, arg=fr._("Collapse panel area"), timeout=20_000)
+        english = set(page.evaluate(VISER_NAMES)) & set(VISER_WORDS)
+        assert not english, f"English on a French page: {english}"
+        chevron = page.locator('[data-dock-region-collapse="right"]')
+        chevron.hover()  # its tooltip, after viser's 300 ms
+        page.wait_for_function(tipped, arg=fr._("Collapse"), timeout=10_000)
+        chevron.click()  # the right panels fold into a rail, with a control of its own
+        rail = page.locator('[data-dock-region="right"] [data-dock-minimize-all]')
+        rail.wait_for(timeout=10_000)
+        page.wait_for_function(
+            "([el, words]) => words.includes(el.getAttribute('aria-label'))",
+            arg=[rail.element_handle(), [fr._(w) for w in VISER_WORDS if w.startswith("Expand")]],
+            timeout=10_000,
+        )
+        rail.click()
+        page.get_by_label(fr._("Language")).first.click()
+        page.get_by_role("option", name="Deutsch").click()
+        page.wait_for_function("document.documentElement.lang === 'de'", timeout=60_000)
+        page.wait_for_function(named, arg=de._("Collapse panel area"), timeout=20_000)
+        names = set(page.evaluate(VISER_NAMES))
+        assert not names & {fr._(w) for w in VISER_WORDS} and not names & set(VISER_WORDS), names
+    finally:
+        context.close()
