@@ -161,10 +161,19 @@
   }
 
   // 9. Reduced motion (WCAG 2.3.3): the server learns the page's preference from localStorage
-  //    ("idm2r-reduced-motion", app/panels/arm/camera.py: the control lab then shows a run still), and the
-  //    page's own transitions stop (CSS below). (Upstream: viser's client passes prefers-reduced-motion
-  //    to its camera controls' smoothTime and to the client's messages.)
+  //    ("idm2r-reduced-motion", app/panels/arm/camera.py: the control lab then shows a run still), the
+  //    page's own transitions stop (CSS below), and so does the camera's glide: CameraControls.tsx gives
+  //    drei's controls smoothTime={0.05}, with which the arrow keys' turns and the "Reset view" button
+  //    (an animated setLookAt) ease in over a few frames; with 0 each step lands at once. (Upstream:
+  //    viser's client passes prefers-reduced-motion to its camera controls' smoothTime and to the
+  //    client's messages.)
   const reduce = matchMedia("(prefers-reduced-motion: reduce)");
+  const SMOOTH_TIME = 0.05; // s, viser's
+  function stillCamera() {
+    const controls = window.__viserMutable && window.__viserMutable.cameraControl;
+    const want = reduce.matches ? 0 : SMOOTH_TIME;
+    if (controls && controls.smoothTime !== want) controls.smoothTime = want;
+  }
   const remember = () => {
     try {
       localStorage.setItem("idm2r-reduced-motion", reduce.matches ? "1" : "0");
@@ -173,7 +182,10 @@
     }
   };
   remember();
-  reduce.addEventListener("change", remember);
+  reduce.addEventListener("change", () => {
+    remember();
+    queue();
+  });
 
   function fix() {
     queued = false;
@@ -184,6 +196,7 @@
     nameProgressBars();
     nameIconButtons(m);
     viserWords(m);
+    stillCamera();
     const wait = scanned + 300 - performance.now();
     if (wait <= 0) scrolled();
     else scan = scan || setTimeout(scrolled, wait); // and once more after the last change
