@@ -29,6 +29,7 @@ from .model.arrays import Array
 from .model.base_params import BaseParameters, base_parameters, minimum_samples
 from .model.energy_model import energy_regressor, friction_power_regressor
 from .model.glossary import GLOSSARY, PARTS, Entry
+from .model.kinematics import elbow_position, tip_position
 from .model.linear_models import MODELS, Model, parameter_names
 from .model.newton_euler import recursion, rnea
 from .model.numeric import (
@@ -63,6 +64,7 @@ __all__ = [
     "coriolis_matrix_alt",
     "coriolis_powers",
     "ddm",
+    "elbow_position",
     "energy_regressor",
     "friction_power_regressor",
     "idm",
@@ -80,4 +82,5 @@ __all__ = [
     "rnea",
     "skew_test",
     "stack",
+    "tip_position",
 ]
