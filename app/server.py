@@ -32,8 +32,11 @@ from . import mathfont, theme
 from .i18n import translator
 from .lecture import Lecture, token_refusal
 from .panels.arm.camera import CameraButtons, prefers_reduced_motion
+from .panels.arm.description import EVERY as DESCRIPTION_EVERY
+from .panels.arm.description import SceneDescription
 from .panels.arm.export import ExportFolder
 from .panels.arm.joints import JointControls
+from .panels.arm.layout import PanelWidths
 from .panels.arm.motion import BROADCAST_FPS, FPS, MotionPanel
 from .panels.arm.parameters import ParameterControls
 from .panels.arm.scene import ArmScene
@@ -128,12 +131,15 @@ class ArmView:
         self.readouts = readouts
         # One student's own page chooses its language; a shared GUI shows the server's (app.i18n).
         self.language = LanguagePicker(gui, pick_language, tr=tr) if pick_language is not None else None
+        # The 3D view in words, for a screen reader (the client patch names the canvas from it).
+        self.description = SceneDescription(gui, session.state, ghost=self._ghost_shown, tr=tr)
         self.tabs = tabs = gui.add_tab_group()
         with tabs.add_tab(tr._("Arm"), viser.Icon.ROBOT):
             self.controls = JointControls(gui, session, on_user_input=self._user_input, tr=tr)
             self.gui_frames = gui.add_checkbox(tr._("Show frames R0, R1, R2"), initial_value=True)
             self.gui_reset = gui.add_button(tr._("Reset to defaults"), icon=viser.Icon.REFRESH)
             self.camera = CameraButtons(gui, lambda camera: frame_camera(camera, self._vertical), tr=tr)
+            self.panels = PanelWidths(gui, readouts, tr=tr)  # each page's own panels, without dragging
             with gui.add_folder(tr._("Lecture presets")):
                 # In lecture mode each page has its own (app.lecture): the hall's view has none.
                 self.presentation = Presentation(gui, tr=tr) if presentation else None
@@ -182,9 +188,11 @@ class ArmView:
             )  # fmt: skip
         self.motion.gui_play.on_click(lambda _: self.control.stop())  # one player at a time
         self.gui_frames.on_update(lambda _: self.scene.show_frames(self.gui_frames.value))
+        self.gui_frames.on_update(lambda _: self.description.show_frames(self.gui_frames.value))
         self.gui_reset.on_click(lambda _: self.apply(ArmState()))
         for panel in (self.scene, self.torques, self.equations, self.lessons):
             session.subscribe(panel.render)
+        session.subscribe(self.description.render, every=DESCRIPTION_EVERY)  # no work a frame of its own
         self._side = (self.newton_euler.render, self.properties.render)  # tabs beside the torques'
         for render in self._side:  # 2/3 of the work
             session.subscribe(render, every=SIDE_TAB_EVERY, sheds=True)
@@ -192,6 +200,10 @@ class ArmView:
             player.on_playing = self._pace
         session.subscribe(self._follow_plane)
         session.on_refused(self._refused)
+
+    def _ghost_shown(self) -> bool:
+        """Whether the control lab's ghost is in the scene now (the scene's description says so)."""
+        return hasattr(self, "control") and bool(self.control.ghost.root.visible)
 
     def _pace(self, _: bool) -> None:
         """A player started or stopped: the side tabs and the equations follow it more slowly."""
@@ -482,6 +494,7 @@ def start(
             warming.served()  # built before listening: served once viser has sent it to a first tab
 
         server.on_client_connect(mirrored)
+        server.on_client_disconnect(lambda client: view.panels.forget(client.client_id))
         if lecture:
 
             def explorer(client: viser.ClientHandle, lecture_view: ArmView) -> ArmView:

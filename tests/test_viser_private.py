@@ -60,6 +60,7 @@ SIGNATURES = {
         viser.GuiApi._resolve_container_handle,
         [("self", EMPTY), ("container_uuid", EMPTY)],
     ),
+    "_next_layout_counter": (viser.GuiApi._next_layout_counter, [("self", EMPTY)]),
 }
 # The other private names the door reads (attributes of real objects), each checked in
 # test_every_private_name_is_there_on_a_real_server.
@@ -67,7 +68,7 @@ ATTRIBUTES = {
     "_websock_server", "_live_connections", "_connected_clients", "_broadcast_buffer", "_incoming_handlers",
     "_thread_executor", "_websock_connection", "_gui_input_handle_from_uuid", "_container_handle_from_uuid",
     "_children", "_panel_handle_from_uuid", "_current_file_upload_states", "_websock_interface", "_impl",
-    "_parent", "_tab_labels", "_tab_icons_html", "_tab_container_ids",
+    "_parent", "_tab_labels", "_tab_icons_html", "_tab_container_ids", "_layout_run_id",
 }  # fmt: skip
 
 

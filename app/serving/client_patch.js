@@ -133,6 +133,29 @@
     }
   }
 
+  // 11. The 3D view in words (app/panels/arm/description.py, WCAG 1.1.1): viser's scene is a <canvas>
+  //     without a role or a name (App.tsx's <Canvas>), so a screen reader gets nothing of it. The canvas
+  //     gets role=img, its name the text of the server's [data-scene-description] (visually hidden, CSS
+  //     below) and that element as its description. No live region: it would chatter while a slider
+  //     moves. Each attribute is set only when it differs (a set is a mutation: another pass). (Upstream:
+  //     a `description=` of the scene API, rendered as the Canvas's role="img" and aria-label.)
+  const sceneCanvas = () => {
+    const engine = document.querySelector("#root canvas[data-engine]"); // three.js's, as react-three-fiber marks it
+    if (engine) return engine;
+    for (const c of document.querySelectorAll("#root canvas")) if (!c.closest(".uplot")) return c;
+    return null;
+  };
+  function describeScene() {
+    const source = document.querySelector("#root [data-scene-description]");
+    const canvas = source && sceneCanvas();
+    if (!canvas) return;
+    const text = source.textContent.trim();
+    const id = idOf(source);
+    if (canvas.getAttribute("role") !== "img") canvas.setAttribute("role", "img");
+    if (text && canvas.getAttribute("aria-label") !== text) canvas.setAttribute("aria-label", text);
+    if (canvas.getAttribute("aria-describedby") !== id) canvas.setAttribute("aria-describedby", id);
+  }
+
   // While a pass is due, <html data-a11y-pending>: what the browser tests wait on before they read the page.
   let queued = false;
   let scanned = -Infinity;
@@ -184,6 +207,7 @@
     nameProgressBars();
     nameIconButtons(m);
     viserWords(m);
+    describeScene();
     const wait = scanned + 300 - performance.now();
     if (wait <= 0) scrolled();
     else scan = scan || setTimeout(scrolled, wait); // and once more after the last change
@@ -238,6 +262,10 @@
   background-clip: padding-box !important; box-sizing: content-box !important; }
 .mantine-Checkbox-input, .mantine-Checkbox-inner { min-width: 24px; min-height: 24px; }
 [data-dock-minimize] { min-width: 24px; }
+/* Fix 11: the scene's description is read through the canvas, not shown (visually hidden, still in the
+   accessibility tree: not display:none). */
+[data-scene-description] { position: absolute !important; width: 1px; height: 1px; overflow: hidden;
+  clip-path: inset(50%); white-space: nowrap; }
 /* Reduced motion (2.3.3): no transition or animation of the page's own elements. */
 @media (prefers-reduced-motion: reduce) {
   *, *::before, *::after { transition-duration: 0s !important; animation-duration: 0s !important;

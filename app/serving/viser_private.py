@@ -237,3 +237,20 @@ def replace_cast_value(cast: Callable[[Any, Any, Any, str], Any]) -> None:
 def cast_value() -> Callable[..., Any]:
     """The cast installed now (viser's or a replacement)."""
     return _assignable_props_api.AssignablePropsBase._cast_value_recursive
+
+
+# -- a panel's width on one page ----------------------------------------------------------------------
+
+
+def panel_width_to(client: viser.ClientHandle, panel: viser.PanelHandle, width: float) -> None:
+    """Set ``panel``'s width (px) on this client's page only. viser's ``set_width`` goes to every page
+    of the GUI the panel is on (the shared one of ``--shared``); this is the same message, stamped by the
+    client's own GUI (its layout counter and run id: the page applies it as a fresh command, and each
+    later one, counted higher, after it)."""
+    api = client.gui
+    queue_to(
+        client,
+        _messages.GuiSetPanelWidthMessage(
+            panel._impl.uuid, float(width), counter=api._next_layout_counter(), run_id=api._layout_run_id
+        ),
+    )
