@@ -529,7 +529,12 @@ def start(
     def connect(client: viser.ClientHandle) -> None:
         app.builds.run(gate.addresses.get(client.client_id, "?"), lambda: build(client))
 
-    def build(client: viser.ClientHandle, state: ArmState | None = None, lesson: int = 0) -> None:
+    def build(
+        client: viser.ClientHandle,
+        state: ArmState | None = None,
+        lesson: int = 0,
+        widths: list[float] | None = None,
+    ) -> None:
         if not app.views.begin(client.client_id):
             return  # the tab closed before we started
         view = None
@@ -557,6 +562,8 @@ def start(
             if state is not None:
                 view.apply(state)
                 view.lessons.open(lesson)
+            if widths is not None:
+                view.panels.restore(client, widths)  # the panels as wide as the student made them
         except ClientGone:
             app.views.gone_while_built += 1
         finally:
@@ -571,12 +578,15 @@ def start(
         if view is None or chosen not in LANGUAGES:
             return
         state, lesson = view.session.state, view.lessons.current
+        widths = view.panels.widths.get(client.client_id)
         view.close()
         view.session.join()  # no render may touch the elements removed below
         gate.languages[client.client_id] = chosen
         client.gui.reset()
         client.scene.reset()
-        app.builds.run(gate.addresses.get(client.client_id, "?"), lambda: build(client, state, lesson))
+        app.builds.run(
+            gate.addresses.get(client.client_id, "?"), lambda: build(client, state, lesson, widths)
+        )
 
     def disconnect(client: viser.ClientHandle) -> None:
         view = app.views.leave(client.client_id)

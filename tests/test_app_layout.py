@@ -191,3 +191,26 @@ def test_a_press_resizes_the_pressing_tabs_panel_only_shared(app, view):
     check_presses(seen)
     assert seen["a"][0][0] == seen["b"][0][0] == vp.handle_state(view.readouts).uuid  # one panel, per tab
     assert until(lambda: len(view.panels.widths) == 0, 10)  # the tabs left: their widths forgotten
+
+
+def test_a_language_switch_keeps_the_widths_the_student_chose(served):
+    async def scenario() -> list[tuple[str, float]]:
+        page = Page(f"ws://127.0.0.1:{served.server.get_port()}")
+        await page.connect()
+        try:
+            await page.wait_for(lambda: _group(page, "Left panel") is not None, 60)
+            await eventually(lambda: len(served.views) == 1, timeout=60)
+            for label in ("Left panel", "Right panel"):
+                n = len(page.widths)
+                await page.send(_group(page, label) or "", "wider")
+                await page.wait_for(lambda n=n: len(page.widths) > n, 30)
+            n = len(page.widths)
+            await page.send(page.find("GuiDropdownMessage", label="Language"), "Français")
+            await page.wait_for(lambda: _group(page, "Panneau de gauche") is not None, 60)
+            await page.wait_for(lambda: (START[1] + STEP) in [w for _, w in page.widths[n:]], 30)
+            return page.widths[n:]
+        finally:
+            await page.close()
+
+    after = run_async(scenario())
+    assert after[-2][1] == START[0] + STEP and after[-1] == ("viser-control-panel", START[1] + STEP), after

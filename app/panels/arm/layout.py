@@ -87,13 +87,17 @@ class PanelWidths:
                 self._at_bound(client, side, wider, width)
                 return width
             widths[side] = width
-            if side == RIGHT:
-                client.gui.main_panel.set_width(width)
-            elif vp.handle_state(self._left).gui_api is client.gui:  # the panel is this page's own
-                self._left.set_width(width)
-            else:  # on a GUI every page shares: to this page only
-                vp.panel_width_to(client, self._left, width)
+            self._send(client, side, width)
             return width
+
+    def _send(self, client: viser.ClientHandle, side: int, width: float) -> None:
+        """Panel ``side`` of ``client``'s page to ``width`` px, on that page only."""
+        if side == RIGHT:
+            client.gui.main_panel.set_width(width)
+        elif vp.handle_state(self._left).gui_api is client.gui:  # the panel is this page's own
+            self._left.set_width(width)
+        else:  # on a GUI every page shares: to this page only
+            vp.panel_width_to(client, self._left, width)
 
     def _at_bound(self, client: viser.ClientHandle, side: int, wider: bool, width: float) -> None:
         """Nothing changed: say why, on that page only."""
@@ -111,6 +115,15 @@ class PanelWidths:
                 else tr._("The right panel is at its narrowest: {width} px.", width=shown)
             )
         client.add_notification(tr._("Panels"), text, auto_close_seconds=4.0)
+
+    def restore(self, client: viser.ClientHandle, widths: list[float]) -> None:
+        """Set ``client``'s panels to ``widths`` (px: left, right), kept within WIDTHS: its page was built
+        again (a language switch) and keeps the widths its student chose."""
+        with self._lock:
+            kept = [float(min(max(w, WIDTHS[0]), WIDTHS[1])) for w in widths[:2]]
+            self.widths[client.client_id] = kept
+            for side, width in enumerate(kept):
+                self._send(client, side, width)
 
     def forget(self, client_id: int) -> None:
         """The page left: its widths are forgotten."""
