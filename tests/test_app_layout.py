@@ -24,7 +24,9 @@ from app.panels.arm.layout import START, STEP, WIDTHS
 from app.serving import viser_private as vp
 from app.state import ArmState
 from dynamics import Params, tip_position
+from tests.benchmarks.load import THETA1, ready_client
 from tests.support.aio import run_async
+from tests.support.hall import base, lecture
 from tests.support.viser_client import ViserClient
 from tests.support.waiting import eventually, until
 
@@ -214,3 +216,48 @@ def test_a_language_switch_keeps_the_widths_the_student_chose(served):
 
     after = run_async(scenario())
     assert after[-2][1] == START[0] + STEP and after[-1] == ("viser-control-panel", START[1] + STEP), after
+
+
+TOKEN = "layout-test-token-Qw83zPx"
+
+
+@pytest.fixture(scope="module")
+def lectured():
+    yield from lecture(TOKEN)
+
+
+def test_in_a_lecture_the_teachers_press_resizes_the_teachers_page_only(lectured):
+    """The hall's view is on the shared GUI: the teacher's press goes to the teacher's page alone; a
+    follower's buttons are disabled, as every lecture control is, and the gate refuses a crafted press."""
+
+    async def scenario() -> dict[str, list[tuple[str, float]]]:
+        follower = await ready_client(base(lectured))
+        lead = await ready_client(f"{base(lectured)}/teach/{TOKEN}")
+        seen: dict[str, list[tuple[str, float]]] = {"lead": [], "follower": []}
+        for name, page in (("lead", lead), ("follower", follower)):
+            page.on_message = lambda m, name=name: (
+                seen[name].append((m["uuid"], m["width"]))
+                if m.get("type") == "GuiSetPanelWidthMessage"
+                else None
+            )
+        try:
+            left = lead.find("GuiButtonGroupMessage", label="Left panel")
+            await follower.wait_for(lambda: follower.elements[left].props.get("disabled") is True, 10)
+            refusals = lambda: sum(1 for _, _, why in lectured.gate.recent if "teacher" in why)  # noqa: E731
+            before = refusals()
+            await follower.send(left, "wider")  # a crafted message: the page would not send it
+            await eventually(lambda: refusals() == before + 1, timeout=10)
+            await lead.send(left, "wider")
+            await lead.wait_for(lambda: bool(seen["lead"]), 10)
+            # what reached the follower before the teacher's next move has reached it
+            slider = lead.find("GuiSliderMessage", THETA1)
+            await lead.send(slider, 12.0)
+            await follower.wait_for(lambda: follower.elements[slider].value == 12.0, 10)
+            return seen
+        finally:
+            await lead.close()
+            await follower.close()
+
+    seen = run_async(scenario())
+    assert seen["lead"] == [(vp.handle_state(lectured.lecture.view.readouts).uuid, START[0] + STEP)]
+    assert seen["follower"] == []
