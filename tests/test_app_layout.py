@@ -261,3 +261,20 @@ def test_in_a_lecture_the_teachers_press_resizes_the_teachers_page_only(lectured
     seen = run_async(scenario())
     assert seen["lead"] == [(vp.handle_state(lectured.lecture.view.readouts).uuid, START[0] + STEP)]
     assert seen["follower"] == []
+
+
+def test_the_words_say_the_frames_and_the_control_labs_ghost_as_the_view_shows_them(view):
+    ghost = "A translucent ghost shows the reference motion of the control lab."
+    assert FRAMES["en"] in view.description.text and ghost not in view.description.text
+    view.gui_frames.value = False  # the checkbox, as a click sets it (its callbacks run)
+    assert until(lambda: FRAMES["en"] not in view.description.text)
+    view.control.ghost.show((0.3, 0.2))
+    try:
+        view.session.update(lambda s: replace(s, q=(0.31, 0.2)))
+        assert until(lambda: ghost in view.description.text, 5)
+    finally:
+        view.control.ghost.hide()
+        view.gui_frames.value = True
+    assert until(lambda: FRAMES["en"] in view.description.text)
+    assert "translucent ghost" in words(translator("en"), ArmState(), ghost=True)
+    assert "fantôme" in words(translator("fr"), ArmState(), ghost=True)
