@@ -133,6 +133,30 @@
     }
   }
 
+  // 11. Charts (WCAG 1.1.1): a uPlot chart (UplotComponent.tsx) is canvases, nothing a screen reader
+  //     reads. The server sends, right after each chart, a visually hidden [data-chart-description]
+  //     (aria-hidden: read through the chart only): its title and its data in words (app/panels/charts.py).
+  //     The chart's plot area (uPlot's .u-wrap; its title and legend stay text) becomes a role=img named
+  //     by the title and described by the words. Set only when it differs: the observer sees attributes.
+  //     (Upstream: a `description` option of add_uplot, an aria-label/aria-description on its container.)
+  const setOnce = (el, key, value) => {
+    if (el.getAttribute(key) !== value) el.setAttribute(key, value);
+  };
+  function describeCharts() {
+    for (const d of document.querySelectorAll("#root [data-chart-description]")) {
+      let el = d;
+      while (el && !el.previousElementSibling && el.id !== "root") el = el.parentElement;
+      const before = el && el.previousElementSibling; // the element just before the description's
+      const plot = before && before.querySelector(".uplot-container .u-wrap");
+      const name = d.querySelector("[data-chart-name]");
+      const details = d.querySelector("[data-chart-details]");
+      if (!plot || !name || !details) continue; // the chart is hidden, or not yet drawn
+      setOnce(plot, "role", "img");
+      setOnce(plot, "aria-labelledby", idOf(name));
+      setOnce(plot, "aria-describedby", idOf(details));
+    }
+  }
+
   // While a pass is due, <html data-a11y-pending>: what the browser tests wait on before they read the page.
   let queued = false;
   let scanned = -Infinity;
@@ -184,6 +208,7 @@
     nameProgressBars();
     nameIconButtons(m);
     viserWords(m);
+    describeCharts();
     const wait = scanned + 300 - performance.now();
     if (wait <= 0) scrolled();
     else scan = scan || setTimeout(scrolled, wait); // and once more after the last change
@@ -238,6 +263,9 @@
   background-clip: padding-box !important; box-sizing: content-box !important; }
 .mantine-Checkbox-input, .mantine-Checkbox-inner { min-width: 24px; min-height: 24px; }
 [data-dock-minimize] { min-width: 24px; }
+/* Fix 11: a chart's words, for a screen reader only (display:none would hide them from it too). */
+.idm-visually-hidden { position: absolute !important; width: 1px !important; height: 1px !important;
+  overflow: hidden !important; clip-path: inset(50%) !important; white-space: nowrap !important; }
 /* Reduced motion (2.3.3): no transition or animation of the page's own elements. */
 @media (prefers-reduced-motion: reduce) {
   *, *::before, *::after { transition-duration: 0s !important; animation-duration: 0s !important;

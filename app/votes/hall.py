@@ -33,6 +33,7 @@ from lessons import concepts, inventory
 from lessons.i18n import N_, Translator
 
 from ..i18n import LANGUAGES, translator
+from ..panels.charts import Chart
 from ..safe_text import Notice, text_html
 from ..serving import viser_private as vp
 from ..state import ArmState
@@ -255,7 +256,8 @@ class Votes:
             ui["inv_reset"] = gui.add_button(tr._("Forget every answer (a new class)"), icon=viser.Icon.TRASH)
             ui["inv_counts"] = gui.add_html("")
             n = max(1, len(self.inventory.items))
-            ui["inv_plot"] = gui.add_uplot(
+            ui["inv_plot"] = Chart(  # per item: nothing to zoom into, no drag (WCAG 2.5.7)
+                gui,
                 (np.arange(1.0, n + 2), np.zeros(n + 1), np.zeros(n + 1)),
                 (
                     viser.uplot.Series(label=tr._("item (the last: overall)")),
@@ -268,6 +270,9 @@ class Votes:
                     "y": viser.uplot.Scale(range=(0, 100)),
                 },
                 aspect=1.8,
+                tr=tr,
+                unit="%",
+                zoom=False,
             )
         with gui.add_folder(tr._("Students' address"), order=-1e8 + 3, expand_by_default=False):
             ui["qr"] = gui.add_html(self._qr(tab.client, tr))

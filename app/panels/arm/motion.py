@@ -30,6 +30,7 @@ from ...safe_text import Notice
 from ...session import Session
 from ...state import ArmState
 from ...theme import PART_COLORS, TOTAL_COLOR
+from ..charts import Chart, TimeWindow
 from ..readouts.parts import series_labels
 from .joints import FOLLOW_EVERY
 from .words import failure_words
@@ -94,9 +95,12 @@ class MotionPanel:
                     tab=tr._("Arm"),
                 ),
             )
-        self.gui_plot = [self._chart(gui, tr._("Γ{j} and its parts [N·m]", j=j + 1), tr) for j in (0, 1)]
-        self.gui_energy = gui.add_uplot(
-            (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
+        self.window = TimeWindow(gui, tr=tr)  # the charts' zoom without a drag
+        self.gui_plot = [
+            self._chart(gui, tr._("Γ{j} and its parts [N·m]", j=j + 1), tr, self.window) for j in (0, 1)
+        ]
+        self.gui_energy = Chart(
+            gui, (np.zeros(2), np.zeros(2), np.zeros(2), np.zeros(2)),
             (
                 viser.uplot.Series(label="t [s]"),
                 viser.uplot.Series(label="E", stroke="#1f77b4", width=1.5),
@@ -104,7 +108,7 @@ class MotionPanel:
                 viser.uplot.Series(label="E+U", stroke=TOTAL_COLOR, width=2),
             ),
             title=tr._("energy [J] (release)"), scales={"x": viser.uplot.Scale(time=False, auto=True)},
-            aspect=2.0, visible=False,
+            aspect=2.0, visible=False, tr=tr, window=self.window,
         )  # fmt: skip
         self.gui_kind.on_update(lambda _: self._show_knobs())
         self.gui_play.on_click(lambda _: self.play())
@@ -117,7 +121,7 @@ class MotionPanel:
         )  # fmt: skip
 
     @staticmethod
-    def _chart(gui: viser.GuiApi, title: str, tr: Translator) -> viser.GuiUplotHandle:
+    def _chart(gui: viser.GuiApi, title: str, tr: Translator, window: TimeWindow) -> Chart:
         series = [viser.uplot.Series(label="t [s]")]
         series += [
             viser.uplot.Series(label=label, stroke=PART_COLORS[p], width=1.5)
@@ -132,7 +136,7 @@ class MotionPanel:
             "x": viser.uplot.Scale(time=False, auto=True),
             "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0)),
         }
-        return gui.add_uplot(empty, tuple(series), title=title, scales=scales, aspect=2.0)
+        return Chart(gui, empty, tuple(series), title=title, scales=scales, aspect=2.0, tr=tr, window=window)
 
     def _show_knobs(self) -> None:
         sinus = self.gui_kind.value == self._sinusoid

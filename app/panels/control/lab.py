@@ -50,6 +50,7 @@ from ...theme import PART_COLORS, TOTAL_COLOR
 from ..arm.joints import FOLLOW_EVERY
 from ..arm.motion import with_cursor
 from ..arm.words import failure_words
+from ..charts import Chart, TimeWindow
 from ..readouts.parts import series_labels
 from .ghost import Ghost
 
@@ -297,14 +298,16 @@ class ControlPanel:
             self.gui_replay = gui.add_button(
                 tr._("Play the run again"), icon=viser.Icon.REPEAT, disabled=True
             )
-            self.gui_error = gui.add_uplot(
-                (np.zeros(2),) * 4,
+            self.window = TimeWindow(gui, tr=tr)  # the run's charts' zoom without a drag
+            self.gui_error = Chart(
+                gui, (np.zeros(2),) * 4,
                 (*_series(("e1", "#1f77b4"), ("e2", "#ff7f0e")),
                  viser.uplot.Series(label=tr._("now"), stroke="#666666", width=1.5, scale="cursor")),
                 title=tr._("tracking error e = θr − θ [mrad]"), aspect=2.2,
-                scales={**_X, "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0))},
+                scales={**_X, "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0))}, tr=tr,
+                window=self.window,
             )  # fmt: skip
-            self.gui_torque = [self._torque_chart(gui, j, tr) for j in (0, 1)]
+            self.gui_torque = [self._torque_chart(gui, j, tr, self.window) for j in (0, 1)]
         with gui.add_folder(tr._("The last runs, side by side")):
             self.gui_history = gui.add_html(history_html([], tr))
             self.gui_clear = gui.add_button(tr._("Clear the table"), color="gray")
@@ -320,7 +323,7 @@ class ControlPanel:
         )  # fmt: skip
 
     @staticmethod
-    def _torque_chart(gui: viser.GuiApi, j: int, tr: Translator) -> viser.GuiUplotHandle:
+    def _torque_chart(gui: viser.GuiApi, j: int, tr: Translator, window: TimeWindow) -> Chart:
         series = [viser.uplot.Series(label="t [s]")]
         series += [
             viser.uplot.Series(label=label, stroke=PART_COLORS[p], width=1.5)
@@ -331,9 +334,10 @@ class ControlPanel:
             viser.uplot.Series(label=tr._("now"), stroke="#666666", width=1.5, scale="cursor"),
         ]
         scales = {**_X, "cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0))}
-        return gui.add_uplot(
-            tuple(np.zeros(2) for _ in series), tuple(series),
-            title=tr._("Γ{j} applied and its parts [N·m]", j=j + 1), scales=scales, aspect=2.2,
+        return Chart(
+            gui, tuple(np.zeros(2) for _ in series), tuple(series),
+            title=tr._("Γ{j} applied and its parts [N·m]", j=j + 1), scales=scales, aspect=2.2, tr=tr,
+            window=window,
         )  # fmt: skip
 
     def _show_gain_boxes(self) -> None:

@@ -55,6 +55,7 @@ from ...theme import (
     TRUE_COLOR,
     WARNING_COLOR,
 )
+from ..charts import Chart, TimeWindow
 from ..failures import failure_message
 from .closed_loop import ClosedLoopSection
 from .lab_work import FourierTrajectory, LabJob, LabOutcome, TrajectoryView, design_key, lab_job, thin
@@ -273,9 +274,11 @@ class IdentificationPanel:
             self.gui_design = gui.add_button(_("Design the trajectory"), icon=viser.Icon.WAVE_SINE)
             self.gui_excitation = gui.add_markdown("")
             angles = _series(("θ1 [deg]", JOINT_COLORS[0]), ("θ2 [deg]", JOINT_COLORS[1]))
-            self.gui_traj_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, angles, title=_("reference trajectory"), scales=_X, aspect=2.2
-            )
+            self.design_window = TimeWindow(gui, tr=tr)  # the trajectory's charts' zoom without a drag
+            self.gui_traj_plot = Chart(
+                gui, (np.zeros(2),) * 3, angles, title=_("reference trajectory"), scales=_X, aspect=2.2,
+                tr=tr, window=self.design_window,
+            )  # fmt: skip
             torques = _series(
                 ("Γ1 [N·m]", JOINT_COLORS[0]), ("Γ2 [N·m]", JOINT_COLORS[1]),
                 (_("+limit Γ1"), JOINT_COLORS[0]), (_("−limit Γ1"), JOINT_COLORS[0]),
@@ -283,9 +286,9 @@ class IdentificationPanel:
             )  # fmt: skip
             for limit_series in torques[3:]:
                 limit_series["dash"] = (6.0, 4.0)
-            self.gui_torque_plot = gui.add_uplot(
-                (np.zeros(2),) * 7, torques, title=_("nominal robot's torque along it [N·m]"), scales=_X,
-                aspect=2.2,
+            self.gui_torque_plot = Chart(
+                gui, (np.zeros(2),) * 7, torques, title=_("nominal robot's torque along it [N·m]"), scales=_X,
+                aspect=2.2, tr=tr, window=self.design_window,
             )  # fmt: skip
         with gui.add_folder(_("2. True robot and measurements"), expand_by_default=False):
             self.gui_truth = gui.add_dropdown(_("true robot"), self.truths.options)
@@ -347,21 +350,29 @@ class IdentificationPanel:
             self.gui_essential = gui.add_html("")
             self.gui_base_params = gui.add_markdown("")
             self.gui_joint = gui.add_dropdown(_("derivatives of joint"), ("1", "2"), initial_value="1")
-            self.gui_qd_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, _series((_("true θ̇"), TRUE_COLOR), (_("estimated θ̇"), ESTIMATE_COLOR)),
-                title=_("θ̇ [rad/s]: true vs estimated"), scales=_X, aspect=2.2,
+            self.results_window = TimeWindow(gui, tr=tr)  # the results' charts' zoom without a drag
+            self.gui_qd_plot = Chart(
+                gui, (np.zeros(2),) * 3,
+                _series((_("true θ̇"), TRUE_COLOR), (_("estimated θ̇"), ESTIMATE_COLOR)),
+                title=_("θ̇ [rad/s]: true vs estimated"), scales=_X, aspect=2.2, tr=tr,
+                window=self.results_window,
             )  # fmt: skip
-            self.gui_qdd_plot = gui.add_uplot(
-                (np.zeros(2),) * 3, _series((_("true θ̈"), TRUE_COLOR), (_("estimated θ̈"), ESTIMATE_COLOR)),
-                title=_("θ̈ [rad/s²]: true vs estimated"), scales=_X, aspect=2.2,
+            self.gui_qdd_plot = Chart(
+                gui, (np.zeros(2),) * 3,
+                _series((_("true θ̈"), TRUE_COLOR), (_("estimated θ̈"), ESTIMATE_COLOR)),
+                title=_("θ̈ [rad/s²]: true vs estimated"), scales=_X, aspect=2.2, tr=tr,
+                window=self.results_window,
             )  # fmt: skip
             self.gui_val_plot = [
-                gui.add_uplot(
+                Chart(
+                    gui,
                     (np.zeros(2),) * 3,
                     _series((_("measured"), MEASURED_COLOR), (_("predicted with K̂"), PREDICTED_COLOR)),
                     title=_("validation Γ{j} [N·m]", j=j + 1),
                     scales=_X,
                     aspect=2.2,
+                    tr=tr,
+                    window=self.results_window,
                 )
                 for j in (0, 1)
             ]

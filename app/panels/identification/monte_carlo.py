@@ -22,6 +22,7 @@ from lessons.i18n import ENGLISH, N_, Translator
 from ...inputs import parse_number
 from ...safe_text import text_html
 from ...theme import ESTIMATE_COLOR, TRUE_COLOR, WARNING_COLOR
+from ..charts import Chart
 
 _X = {"x": viser.uplot.Scale(time=False, auto=True)}
 HEADS = (N_("bias %"), N_("spread / σ"), N_("≤ 3σ %"), N_("AR(1) ×σ"), N_("honest"))
@@ -84,9 +85,10 @@ class MonteCarloSection:
             viser.uplot.Series(label=_("runs"), stroke=ESTIMATE_COLOR, width=1.5),
             viser.uplot.Series(label="N(0, 1)", stroke=TRUE_COLOR, width=1.0, dash=(5.0, 3.0)),
         )
-        self.gui_histogram = gui.add_uplot(
-            (np.zeros(2),) * 3, series, title=_("normalised errors: density"), scales=_X, aspect=2.2
-        )
+        self.gui_histogram = Chart(  # a histogram: nothing to zoom into, no drag (WCAG 2.5.7)
+            gui, (np.zeros(2),) * 3, series, title=_("normalised errors: density"), scales=_X, aspect=2.2,
+            tr=tr, zoom=False,
+        )  # fmt: skip
         self.gui_run.on_click(lambda _: self._start())
 
     def repetitions(self) -> int:

@@ -29,6 +29,7 @@ from ...inputs import parse_number
 from ...safe_text import Notice, text_html
 from ...serving.uploads import limit_upload
 from ...theme import MEASURED_COLOR, PREDICTED_COLOR, WARNING_COLOR
+from ..charts import Chart, TimeWindow
 from .lab_work import RecordingOutcome, RecordingSource, recording_job
 from .options import Options
 
@@ -151,8 +152,10 @@ class RecordingSection:
         self.gui_identify = gui.add_button(_("Identify the recording"), icon=viser.Icon.PLAYER_PLAY)
         self.notice = Notice(gui)  # may quote a file's name: plain text
         self.gui_results = gui.add_html("")
+        self.window = TimeWindow(gui, tr=tr)  # the held-out charts' zoom without a drag
         self.gui_plots = [
-            gui.add_uplot(
+            Chart(
+                gui,
                 (np.zeros(2),) * 3,
                 (
                     viser.uplot.Series(label="t [s]"),
@@ -162,6 +165,8 @@ class RecordingSection:
                 title=_("held-out Γ{j} [N·m]", j=j + 1),
                 scales=_X,
                 aspect=2.2,
+                tr=tr,
+                window=self.window,
             )
             for j in (0, 1)
         ]

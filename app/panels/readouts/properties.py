@@ -32,6 +32,7 @@ from lessons.wrap import matrix_rows, wrapped
 
 from ...readout import Readout
 from ...theme import TOTAL_COLOR, torque
+from ..charts import Chart
 
 APP = ("app", "lessons", "dynamics")  # the code its MathML is computed from (dynamics.model.cache)
 
@@ -208,9 +209,10 @@ class PropertiesPanel:
                 viser.uplot.Series(label="dU/dt", stroke="#2ca02c", width=1),
                 viser.uplot.Series(label="q̇ᵀF", stroke="#d62728", width=1),
             )
-            self.gui_chart = gui.add_uplot(
-                tuple(np.zeros(2) for _ in series), series, title=tr._("power [W], the last renders"),
-                scales={"x": viser.uplot.Scale(time=False, auto=True)}, aspect=2.0,
+            # Live: its x slides with every render (the last HISTORY), so no zoom, and no drag (WCAG 2.5.7).
+            self.gui_chart = Chart(
+                gui, tuple(np.zeros(2) for _ in series), series, title=tr._("power [W], the last renders"),
+                scales={"x": viser.uplot.Scale(time=False, auto=True)}, aspect=2.0, tr=tr, zoom=False,
             )  # fmt: skip
         self._start = time.monotonic()
         self._history: deque[tuple[float, ...]] = deque(maxlen=HISTORY)
