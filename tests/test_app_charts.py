@@ -18,7 +18,7 @@ from tests.benchmarks.load import ready_client
 from tests.support.aio import run_async
 from tests.support.chromium import free_port
 from tests.support.shown_text import untranslated
-from tests.support.waiting import eventually
+from tests.support.waiting import eventually, until
 
 LABELS = ("t [s]", "Γ1 [N·m]", "E")  # a unit in a label; the other's comes from the chart (J)
 # One sentence per series, as each language words it: name, smallest, where, largest, where.
@@ -74,7 +74,7 @@ def server():
     s.stop()
 
 
-def chart(gui: viser.GuiApi, tr=None, window: TimeWindow | None = None) -> Chart:
+def chart(gui: viser.GuiApi, tr=None, window: TimeWindow | None = None, every: float = 0.0) -> Chart:
     tr = tr or translator("en")
     series = (
         viser.uplot.Series(label="t [s]"),
@@ -83,6 +83,7 @@ def chart(gui: viser.GuiApi, tr=None, window: TimeWindow | None = None) -> Chart
     )
     return Chart(
         gui, (np.zeros(2),) * 3, series, title=tr._("energy [J] (release)"), tr=tr, window=window,
+        every=every,
         scales={"cursor": viser.uplot.Scale(auto=False, range=(0.0, 1.0))},
     )  # fmt: skip
 
@@ -115,6 +116,18 @@ def test_a_chart_keeps_its_words_and_the_window_its_bounds_as_the_data_change(se
     assert c.scales["x"]["auto"] is True and "t from 0 s to 4 s." in c.description and not window.notice.text
     c.visible = False
     assert not c.gui_description.visible
+
+
+def test_a_live_chart_is_described_at_most_every_so_often_and_its_last_data_always(server):
+    c = chart(server.gui, every=0.3)
+    t = np.linspace(0.0, 1.0, 11)
+    c.data = (t, 1.0 * t, np.zeros_like(t))  # the first: at once
+    assert "largest 1 J" in c.description
+    for k in range(2, 6):  # four more within the period: one description, a moment later, of the last
+        c.data = (t, k * t, np.zeros_like(t))
+    assert "largest 1 J" in c.description  # not yet
+    assert until(lambda: "largest 5 J" in c.description, 5), c.description
+    assert "largest 5 J at t = 1 s" in c.gui_description.content
 
 
 def test_the_words_go_through_the_translator(server):

@@ -17,6 +17,7 @@ import html
 import math
 import re
 import threading
+import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -30,6 +31,7 @@ from ..safe_text import Notice
 
 DESCRIPTION = "data-chart-description"  # the attribute client_patch.js (fix 11) looks for
 _UNIT = re.compile(r"\s*\[([^\]]+)\]")
+DESCRIBE_EVERY = 1.0  # s, at most, between two descriptions of a chart's new data
 NO_DRAG = viser.uplot.Cursor(drag=viser.uplot.Cursor_Drag(x=False, y=False, setScale=False))
 
 
@@ -122,10 +124,11 @@ def description_html(title: str, text: str) -> str:
 class Chart:
     """viser's uPlot chart with its description, kept up to date with its data.
 
-    Reads and writes like viser's handle (``data``, ``series``, ``scales``, ``visible``). Setting
-    ``data`` recomputes the description (a min/max per series: less work than sending the chart,
-    ``python -m tests.benchmarks.charts``) and sends it only when its words changed: a cursor moving
-    along a run's chart costs nothing more.
+    Reads and writes like viser's handle (``data``, ``series``, ``scales``, ``visible``). New ``data``
+    is described at most every ``every`` seconds (the last data always, a moment later): the words
+    cost about what sending the chart does (``python -m tests.benchmarks.charts``), and a chart that
+    updates live (a run's cursor, 4 a second; the live power chart) would double its server's work.
+    The words are sent only when they changed: a cursor moving along a run's chart changes none.
     """
 
     def __init__(
@@ -139,6 +142,7 @@ class Chart:
         unit: str | None = None,
         zoom: bool = True,
         window: TimeWindow | None = None,
+        every: float = DESCRIBE_EVERY,
         **kwargs: Any,
     ) -> None:
         """``unit``: the series' unit where their labels have none (default: the title's, in brackets).
@@ -148,6 +152,9 @@ class Chart:
         self.unit = name_and_unit(title)[1] if unit is None else unit
         self._lock = threading.Lock()
         self._text = ""
+        self.every = every
+        self._described = -math.inf  # time.monotonic() of the last description
+        self._due: threading.Timer | None = None  # the description of the latest data, on its way
         self._shown: tuple[float, float] | None = None
         cursor = None if zoom else NO_DRAG
         self.handle = gui.add_uplot(data, series, title=title, cursor=cursor, **kwargs)
@@ -157,6 +164,7 @@ class Chart:
         if window is not None:
             window.charts.append(self)
         self._describe()
+        self._described = -math.inf  # the first data are described at once
 
     @property
     def data(self) -> tuple[np.ndarray, ...]:
@@ -167,7 +175,7 @@ class Chart:
         self.handle.data = value
         if self.window is not None:
             self.window.fit()
-        self._describe()
+        self._throttled()
 
     @property
     def series(self) -> tuple[viser.uplot.Series, ...]:
@@ -206,12 +214,25 @@ class Chart:
         self.handle.scales = {**self.base_scales, "x": x}
         self._describe()
 
+    def _throttled(self) -> None:
+        with self._lock:
+            if self._due is not None:  # the latest data will be described when it fires
+                return
+            wait = self._described + self.every - time.monotonic()
+            if wait > 0:
+                self._due = threading.Timer(wait, self._describe)
+                self._due.daemon = True
+                self._due.start()
+                return
+        self._describe()
+
     def _describe(self) -> None:
         series = self.handle.series
         labels = [str(s.get("label", "")) for s in series]
         # what the chart shows: not a hidden series, nor one on a scale of its own (a run's cursor line)
         shown = [i for i, s in enumerate(series) if i and s.get("show", True) and s.get("scale", "y") == "y"]
         with self._lock:
+            self._due, self._described = None, time.monotonic()
             text = describe(
                 self.handle.data, labels, self.tr, unit=self.unit, shown=shown, window=self._shown
             )
