@@ -14,6 +14,7 @@ import pytest
 
 import lessons
 from app.lecture.banner import FOLLOWING
+from app.panels.charts import Chart
 from app.safe_text import Notice, text_html
 from app.server import App, start
 from app.serving import viser_private as vp
@@ -76,7 +77,14 @@ def own_uuids(app: App, cid: int) -> set[str]:
     panel."""
     member = app.lecture.members.get(cid)
     tab = next(t for t in app.votes.tabs(member.teacher) if t.client.client_id == cid)
-    handles = [h.handle if isinstance(h, Notice) else h for h in tab.ui.values()]
+    handles = []
+    for h in tab.ui.values():  # a Notice is an HTML element, a Chart a chart and its words
+        if isinstance(h, Notice):
+            handles.append(h.handle)
+        elif isinstance(h, Chart):
+            handles += [h.handle, h.gui_description]
+        else:
+            handles.append(h)
     if member.banner is not None:
         handles += [member.banner.gui_banner, member.banner.gui_explore, member.banner.gui_back]
     if member.answers is not None:
