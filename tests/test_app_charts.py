@@ -1,10 +1,11 @@
 """The charts' words and their zoom without a drag (app/panels/charts.py): the description against the
 data's own extremes found here with numpy, in English and in French; a chart on a real viser server
 that keeps its words up to date; the shown-time control over a real websocket, a value outside the
-bounds the page shows refused."""
+bounds the page shows refused; in a lecture, only the teacher's reaches the hall's charts."""
 
 from __future__ import annotations
 
+import asyncio
 import re
 
 import numpy as np
@@ -17,6 +18,7 @@ from app.panels.charts import Chart, TimeWindow, describe
 from tests.benchmarks.load import ready_client
 from tests.support.aio import run_async
 from tests.support.chromium import free_port
+from tests.support.hall import base, lecture
 from tests.support.shown_text import untranslated
 from tests.support.waiting import eventually, until
 
@@ -169,5 +171,33 @@ def test_the_shown_time_takes_only_values_within_the_bounds_the_page_shows(serve
             assert "t from 2 s to 5 s." in plot.description
         finally:
             await client.close()
+
+    run_async(main())
+
+
+@pytest.fixture(scope="module")
+def hall():
+    yield from lecture("charts-test-token-Yb42kQ")
+
+
+def test_in_a_lecture_only_the_teacher_zooms_the_halls_charts(hall):
+    async def main():
+        follower = await ready_client(base(hall))
+        lead = await ready_client(f"{base(hall)}/teach/charts-test-token-Yb42kQ")
+        try:
+            motion = hall.lecture.view.motion
+            motion.compute()
+            motion._show(2.0, frozenset({"charts"}))
+            end = lead.find("GuiSliderMessage", "shown to [s]")
+            await eventually(lambda: lead.elements[end].props.get("max") == 10.0, timeout=10)
+            await follower.send(end, 4.0)  # a crafted message: the follower's page has it disabled
+            refused = "only the teacher changes the lecture"
+            await eventually(lambda: any(w == refused for _, _, w in hall.gate.recent), timeout=10)
+            assert motion.window.value == (0.0, 10.0)
+            await lead.send(end, 6.0)
+            await eventually(lambda: motion.window.value == (0.0, 6.0), timeout=10)
+            assert motion.gui_plot[0].scales["x"]["range"] == (0.0, 6.0)  # the teacher's, never 4 s
+        finally:
+            await asyncio.gather(follower.close(), lead.close())
 
     run_async(main())
