@@ -195,8 +195,9 @@ def test_in_a_lecture_only_the_teacher_zooms_the_halls_charts(hall):
             await eventually(lambda: any(w == refused for _, _, w in hall.gate.recent), timeout=10)
             assert motion.window.value == (0.0, 10.0)
             await lead.send(end, 6.0)
-            await eventually(lambda: motion.window.value == (0.0, 6.0), timeout=10)
-            assert motion.gui_plot[0].scales["x"]["range"] == (0.0, 6.0)  # the teacher's, never 4 s
+            x = lambda: (motion.gui_plot[0].scales or {}).get("x", {})  # noqa: E731
+            await eventually(lambda: x().get("range") == (0.0, 6.0), timeout=10)  # the teacher's, never 4 s
+            assert motion.window.value == (0.0, 6.0)
         finally:
             await asyncio.gather(follower.close(), lead.close())
 

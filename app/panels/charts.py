@@ -270,8 +270,8 @@ class TimeWindow:
             tr._("shown to [s]"), min=0.0, max=1.0, step=0.01, initial_value=1.0, hint=hint
         )
         self.notice = Notice(gui)
-        self.gui_from.on_update(lambda _: self._shown())
-        self.gui_to.on_update(lambda _: self._shown())
+        for handle in (self.gui_from, self.gui_to):
+            handle.on_update(self._moved)
 
     @property
     def extent(self) -> tuple[float, float]:
@@ -286,7 +286,9 @@ class TimeWindow:
         """The charts' data changed: the sliders span their instants; a new extent shows it whole."""
         ends = [(float(c.data[0][0]), float(c.data[0][-1])) for c in self.charts if len(c.data[0]) >= 2]
         ends = [(a, b) for a, b in ends if math.isfinite(a) and math.isfinite(b) and b > a]
-        if not ends:
+        if not ends:  # emptied (a new recording on its way): nothing to zoom into
+            for chart in self.charts:
+                chart.show_x(None)
             return
         extent = (min(a for a, _ in ends), max(b for _, b in ends))
         with self._lock:
@@ -300,6 +302,10 @@ class TimeWindow:
         self.notice.text = ""
         for chart in self.charts:
             chart.show_x(None)
+
+    def _moved(self, event: viser.GuiEvent) -> None:
+        if event.client is not None:  # a person's; the server's own (fit) shows the whole run itself
+            self._shown()
 
     def _shown(self) -> None:
         t0, t1 = self.value
