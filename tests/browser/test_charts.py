@@ -27,6 +27,7 @@ def shows(page, uuid: str, t0: float, t1: float) -> None:
     )
 
 
+@pytest.mark.slow  # a page, a motion played and two zooms redrawn: 8-15 s on 2 busy cores
 def test_a_chart_is_described_by_its_data_and_zoomed_by_a_click_or_a_key(open_page, served):
     page = open_page()
     view = page_built(page, served)
