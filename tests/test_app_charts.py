@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import asyncio
 import re
+import threading
 
 import numpy as np
 import pytest
@@ -130,6 +131,27 @@ def test_a_live_chart_is_described_at_most_every_so_often_and_its_last_data_alwa
     assert "largest 1 J" in c.description  # not yet
     assert until(lambda: "largest 5 J" in c.description, 5), c.description
     assert "largest 5 J at t = 1 s" in c.gui_description.content
+
+
+def test_a_description_on_its_way_when_the_page_is_rebuilt_is_dropped(server):
+    """A language switch removes the page's elements while the latest data's words may still be due (the
+    timer's thread): they are dropped, not written to a removed element (which raises in that thread)."""
+    errors = []
+    hook, threading.excepthook = threading.excepthook, errors.append
+    try:
+        c = chart(server.gui, every=0.3)
+        t = np.linspace(0.0, 1.0, 11)
+        c.data = (t, t, np.zeros_like(t))
+        c.data = (t, 2 * t, np.zeros_like(t))  # due in 0.3 s
+        due = c._due
+        assert due is not None
+        c.handle.remove()
+        c.gui_description.remove()
+        due.join(5)
+        assert not due.is_alive() and not errors, errors
+        assert "largest 1 J" in c.description  # the words of what was drawn last
+    finally:
+        threading.excepthook = hook
 
 
 def test_the_words_go_through_the_translator(server):

@@ -61,8 +61,9 @@ def test_quick_connect_and_close_cycles_leave_nothing_behind(served):
     assert sorted(our_threads()) == baseline["threads"]
     # The last callback may still hold its view in a local for a moment after the bookkeeping said
     # done (it is closing it): give the views a few seconds to go, then they must be gone.
+    # (The baseline may count another test's view on its way out: fewer than it is no leak.)
     until(lambda: alive(ArmView) <= baseline["views"], timeout=10.0)
-    assert alive(ArmView) == baseline["views"] and alive(Session) == baseline["sessions"]
+    assert alive(ArmView) <= baseline["views"] and alive(Session) <= baseline["sessions"]
     assert alive(viser.ClientHandle) <= baseline["clients"]
 
 

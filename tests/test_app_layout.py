@@ -84,7 +84,7 @@ def test_the_description_follows_the_arm_at_most_every_half_second_and_ends_on_i
             start = time.monotonic()
             for k in range(30):
                 view.session.update(lambda s, k=k: replace(s, q=(np.deg2rad(k), 0.0)))
-                await asyncio.sleep(0.02)  # the input's pace (a slider dragged at 50 moves a second)
+                await asyncio.sleep(0.02)  # pause: the input's pace (a slider dragged at 50 moves a second)
             last = words(view.tr, replace(view.session.state, q=(np.deg2rad(29), 0.0)))
             await page.wait_for(lambda: last in page.elements[uuid].text, 10)
             return (

@@ -28,6 +28,7 @@ import viser.uplot
 from lessons.i18n import ENGLISH, Translator
 
 from ..safe_text import Notice
+from ..serving import viser_private as vp
 
 DESCRIPTION = "data-chart-description"  # the attribute client_patch.js (fix 11) looks for
 _UNIT = re.compile(r"\s*\[([^\]]+)\]")
@@ -220,11 +221,21 @@ class Chart:
                 return
             wait = self._described + self.every - time.monotonic()
             if wait > 0:
-                self._due = threading.Timer(wait, self._describe)
+                self._due = threading.Timer(wait, self._describe_later)
                 self._due.daemon = True
                 self._due.start()
                 return
         self._describe()
+
+    def _describe_later(self) -> None:
+        """The timer's: the page may have been rebuilt meanwhile (a language switch removes its elements)."""
+        if vp.handle_state(self.gui_description).removed:
+            return
+        try:
+            self._describe()
+        except RuntimeError:  # removed between the check and the write: nothing left to describe
+            if not vp.handle_state(self.gui_description).removed:
+                raise
 
     def _describe(self) -> None:
         series = self.handle.series

@@ -3,7 +3,12 @@ switches a page's language with its arm and its lesson progress kept (a real cli
 
 from __future__ import annotations
 
+import re
+
 import pytest
+
+from app.panels.arm.joints import JOINT_SLIDERS
+from tests.support.waiting import page_built, until
 
 pytestmark = pytest.mark.browser
 
@@ -14,6 +19,16 @@ def _page(browser, served, path: str = "/", locale: str = "en-US"):
     page.goto(f"http://127.0.0.1:{served.server.get_port()}{path}")
     page.wait_for_selector('[data-quantity="Gamma1"]', timeout=60_000)
     return context, page
+
+
+def served_torque(view) -> str | None:
+    """Γ1 as the server last sent it to the page (the torque table's cell)."""
+    found = re.search(r'data-quantity="Gamma1"[^>]*><b>([^<]*)</b>', view.torques.gui_table.content)
+    return found.group(1) if found else None
+
+
+def page_torque(page) -> str:
+    return page.locator('[data-quantity="Gamma1"]').first.inner_text().strip()
 
 
 def _lang(page) -> str:
@@ -48,7 +63,13 @@ def test_the_selector_switches_the_language_and_keeps_the_arm(browser, served):
             "v => Number(document.querySelector('[role=slider]').getAttribute('aria-valuenow')) === v",
             arg=before + 5, timeout=20_000,
         )  # fmt: skip
-        torque = page.locator('[data-quantity="Gamma1"]').first.inner_text()
+        # Γ1 at that state, as the server computed it: the page shows it once its update has arrived
+        # (the slider's value moves on the page first)
+        step = JOINT_SLIDERS["q"][4]
+        view = page_built(page, served)
+        assert until(lambda: view.controls.sliders["q", 0].value == before + 5 * step, 20)
+        assert until(lambda: (torque := served_torque(view)) is not None and page_torque(page) == torque, 20)
+        torque = served_torque(view)
         page.get_by_label("Langue").first.click()
         page.get_by_role("option", name="English").click()
         page.wait_for_function("document.documentElement.lang === 'en'", timeout=60_000)
