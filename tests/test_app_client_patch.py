@@ -87,6 +87,7 @@ def test_viser_words_are_the_literals_of_its_client():
     if not source.is_dir():
         pytest.skip("viser's client sources are not installed with it")
     text = "\n".join(p.read_text("utf-8") for p in source.rglob("*.tsx"))
+    text = re.sub(r'"\s*\+\s*"', "", text)  # "a " + "b": one literal "a b"
     missing = [w for w in client_patch.VISER_WORDS if f'"{w}"' not in text]
     assert not missing, f"not in viser's client any more: {missing}"
 

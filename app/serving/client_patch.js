@@ -100,12 +100,15 @@
   }
 
   // 10. viser's own words: the names and tooltips of its dock's controls (dock/handles.tsx, TabGroupFrame.tsx,
-  //     MinimizedBar.tsx, VerticalMinimizedColumn.tsx) and of a plot's expand button (UplotComponent.tsx)
-  //     are English literals. Each is shown in the page's language, from the marker's data-viser (English
-  //     -> this language, client_patch.VISER_WORDS). The English is kept beside what was set, so that a
-  //     later switch finds it again, and a name React sets anew is translated anew. (Upstream: the client
-  //     takes these strings from a `messages` option of configure_theme.)
-  const WORDED = "button[aria-label], [role=button][aria-label], .mantine-Tooltip-tooltip";
+  //     MinimizedBar.tsx, VerticalMinimizedColumn.tsx), of a plot's expand button (UplotComponent.tsx)
+  //     and its browser warnings (BrowserWarning.tsx) are English literals. Each is shown in the page's
+  //     language, from the marker's data-viser (English -> this language, client_patch.VISER_WORDS). The
+  //     English is kept beside what was set, so that a later switch finds it again, and a name React sets
+  //     anew is translated anew. (Upstream: the client takes these strings from a `messages` option of
+  //     configure_theme.)
+  //     Elements whose words are their first text node: a tooltip, a notification's title and message.
+  const TEXTED = ".mantine-Tooltip-tooltip, .mantine-Notification-title, .mantine-Notification-description";
+  const WORDED = "button[aria-label], [role=button][aria-label], " + TEXTED;
   let wordsOf = null;
   let words = {};
   function viserWords(m) {
@@ -119,14 +122,14 @@
       }
     }
     for (const el of document.querySelectorAll(WORDED)) {
-      const tip = el.classList.contains("mantine-Tooltip-tooltip");
-      const text = tip ? el.firstChild : null; // a tooltip's label: its first text node
-      if (tip && !(text && text.nodeType === Node.TEXT_NODE)) continue;
-      const shown = tip ? text.nodeValue : el.getAttribute("aria-label");
+      const texted = el.matches(TEXTED);
+      const text = texted ? el.firstChild : null; // its words: its first text node
+      if (texted && !(text && text.nodeType === Node.TEXT_NODE)) continue;
+      const shown = texted ? text.nodeValue : el.getAttribute("aria-label");
       const english = shown === el.dataset.idmShown ? el.dataset.idmEn : shown;
       const word = Object.prototype.hasOwnProperty.call(words, english) ? words[english] : null;
       if (word === null || word === shown) continue;
-      if (tip) text.nodeValue = word;
+      if (texted) text.nodeValue = word;
       else el.setAttribute("aria-label", word);
       el.dataset.idmEn = english;
       el.dataset.idmShown = word;

@@ -27,9 +27,10 @@ from lessons.i18n import ENGLISH, LANGUAGES, N_, Translator, translator
 PATCH_JS = Path(__file__).with_name("client_patch.js")
 MARKER = "data-page-lang"  # the marker's attribute, read by client_patch.js
 
-# viser's own English names and tooltips of the controls of its docked panels and plots (its client's
-# dock/handles.tsx, TabGroupFrame.tsx, MinimizedBar.tsx, VerticalMinimizedColumn.tsx, UplotComponent.tsx):
-# client_patch.js (fix 10) shows each in the page's language.
+# viser's own English words: the names and tooltips of the controls of its docked panels and plots, and
+# its browser warnings (its client's dock/handles.tsx, TabGroupFrame.tsx, MinimizedBar.tsx,
+# VerticalMinimizedColumn.tsx, UplotComponent.tsx, BrowserWarning.tsx): client_patch.js (fix 10) shows each
+# in the page's language.
 VISER_WORDS = (
     N_("Minimize panel"),
     N_("Expand panel"),
@@ -42,6 +43,19 @@ VISER_WORDS = (
     N_("Expand"),
     N_("Collapse"),
     N_("Expand plot"),
+    # its browser warnings (BrowserWarning.tsx): a notification's title and message
+    N_("Software WebGL rendering detected"),
+    N_(
+        "WebGL is running in software mode, not on your GPU. Performance may be degraded. "
+        "If this is unexpected, check that hardware acceleration is enabled in your browser settings."
+    ),
+    N_("WebGL unavailable"),
+    N_(
+        "WebGL is unavailable. This may be caused by hardware acceleration being disabled — "
+        "check your browser settings."
+    ),
+    N_("Could not detect browser version"),
+    N_("Your browser version could not be detected. It may not be supported."),
 )
 
 

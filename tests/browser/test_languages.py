@@ -88,6 +88,10 @@ def test_the_selector_switches_the_language_and_keeps_the_arm(browser, served):
         context.close()
 
 
+NOTICE_TITLED = (
+    "t => [...document.querySelectorAll('.mantine-Notification-title')].some(e => e.textContent === t)"
+)
+
 # The names (aria-label) of viser's own controls on the page, and the text of its tooltip shown.
 VISER_NAMES = """() => [...document.querySelectorAll('button[aria-label], [role=button][aria-label]')]
   .map(el => el.getAttribute('aria-label'))"""
@@ -107,6 +111,9 @@ def test_viser_own_controls_are_named_in_the_pages_language(browser, served):
         page.wait_for_function(named, arg=fr._("Collapse panel area"), timeout=20_000)
         english = set(page.evaluate(VISER_NAMES)) & set(VISER_WORDS)
         assert not english, f"English on a French page: {english}"
+        # viser's own notice of a software renderer (Chromium here draws without a GPU), in French
+        title = fr._("Software WebGL rendering detected")
+        page.wait_for_function(NOTICE_TITLED, arg=title, timeout=20_000)
         chevron = page.locator('[data-dock-region-collapse="right"]')
         chevron.hover()  # its tooltip, after viser's 300 ms
         page.wait_for_function(tipped, arg=fr._("Collapse"), timeout=10_000)
