@@ -31,11 +31,21 @@ def _item_on_page(client: ViserClient) -> str | None:
     return None
 
 
+def _buttons(client: ViserClient) -> bool:
+    """Whether the page has the item's answer buttons."""
+    try:
+        client.find("GuiButtonGroupMessage", "Your answer")
+    except KeyError:
+        return False
+    return True
+
+
 async def take(client: ViserClient, label: str, letters: list[str]) -> None:
     """Start a test and answer every item with the letter given for it, as a page's clicks."""
     await client.send(client.find("GuiButtonGroupMessage", "Take the"), label)
     for item, letter in zip(ITEMS, letters, strict=True):
-        await client.wait_for(lambda item=item: _item_on_page(client) == item.id, 10)
+        # the item's text comes first, its buttons right after (the last item's are removed before it)
+        await client.wait_for(lambda item=item: _item_on_page(client) == item.id and _buttons(client), 10)
         await client.send(client.find("GuiButtonGroupMessage", "Your answer"), letter)
     await client.wait_for(lambda: _item_on_page(client) is None, 10)
 
