@@ -537,10 +537,14 @@ def test_a_follower_answers_in_the_lecture_their_answers_their_own(served):
         pick = lead.find("GuiDropdownMessage", "Lesson")
         await lead.send(pick, served.lecture.view.lessons.gui_pick.options[1])
         second = course[1].exercises[0]
+        # lesson 2's boxes, and lesson 1's gone (the page may hold both for a moment, as they arrive)
         await student.wait_for(
-            lambda: _own(student, hall, "GuiTextMessage", f"{second.quantity} =") is not None, 20
+            lambda: (
+                _own(student, hall, "GuiTextMessage", f"{second.quantity} =") is not None
+                and (_own(student, hall, "GuiTextMessage", label) is None or ex.quantity == second.quantity)
+            ),
+            20,
         )
-        assert _own(student, hall, "GuiTextMessage", label) is None or ex.quantity == second.quantity
         await lead.send(pick, served.lecture.view.lessons.gui_pick.options[0])
         await asyncio.gather(student.close(), neighbour.close(), lead.close())
         await quiet(served)

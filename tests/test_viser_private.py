@@ -173,6 +173,15 @@ def test_every_private_name_is_there_on_a_real_server(hall):
     whole, only = vp.tab_group_update(tabs), vp.tab_group_update(tabs, only=1)  # _tab_icons_html, ...
     assert set(whole.updates) == set(vp.TAB_GROUP_PROPS) and only.updates["_tab_labels"] == ("Second",)
     assert only.updates["_tab_container_ids"] == (tuple(tabs._tab_container_ids)[1],)
+    # viser's buffers keep only the newest of two updates with one key: the one-tab update must survive
+    # the whole one queued after it, or a late page never opens the tab (app.lecture.hall.show_tab)
+    assert only.redundancy_key() != whole.redundancy_key()
+    buffer = vp.broadcast_buffer(server)
+    start = buffer.message_counter
+    for message in (only, whole, vp.tab_group_update(tabs, only=0), vp.tab_group_update(tabs)):
+        buffer.push(message)
+    kept = [m for i, m in buffer.message_from_id.items() if i >= start]
+    assert [m.updates["_tab_labels"] for m in kept] == [("First",), ("First", "Second")]  # the newest of each
     assert vp.upload_states(gui) == {}  # _current_file_upload_states
     raw = msgspec.msgpack.encode({"type": "GuiUpdateMessage", "uuid": state.uuid, "updates": {"value": 0.5}})
     assert vp.decode(raw) == vp.GuiUpdateMessage(state.uuid, {"value": 0.5})  # what the page sends

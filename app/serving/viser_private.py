@@ -214,11 +214,20 @@ def tab_labels(tabs: Tabbed) -> tuple[str, ...]:
     return tuple(tabs._tab_labels)
 
 
+ONLY_MARK = "idm-one-tab"  # a prop no component reads: see tab_group_update
+
+
 def tab_group_update(tabs: Tabbed, only: int | None = None) -> Any:
-    """The message that sends a page ``tabs`` with its tab ``only`` (all of them when None)."""
-    props = {k: tuple(getattr(tabs, k)) for k in TAB_GROUP_PROPS}
+    """The message that sends a page ``tabs`` with its tab ``only`` (all of them when None).
+
+    viser's buffers keep only the newest of two updates of one element with the same set of props (the
+    older is dropped if not yet sent): the group with one tab, then whole, would be sent whole only to a
+    page its event loop reached late (a loaded server), and that page's tab would not change. The one-tab
+    update carries one more prop (:data:`ONLY_MARK`, which the client keeps and no component reads), so
+    the two never stand for each other."""
+    props: dict[str, Any] = {k: tuple(getattr(tabs, k)) for k in TAB_GROUP_PROPS}
     if only is not None:
-        props = {k: (v[only],) for k, v in props.items()}
+        props = {k: (v[only],) for k, v in props.items()} | {ONLY_MARK: True}
     return _messages.GuiUpdateMessage(tabs._impl.uuid, props)
 
 

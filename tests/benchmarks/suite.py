@@ -54,7 +54,10 @@ def main(argv: list[str] | None = None) -> int:
             ["bash", ".ci/run"], cwd=clone, env={**os.environ, "CI": "true"}, capture_output=True, text=True
         )
         wall = time.monotonic() - start
+    log = Path(tempfile.gettempdir()) / "idm2r-suite-last.log"  # the whole output, to read a failure in
+    log.write_text(run.stdout + run.stderr, "utf-8")
     sys.stdout.write(run.stdout[-3000:])
+    print(f"\nthe whole output: {log}")
     if run.returncode != 0:
         print(
             f"\n.ci/run failed (status {run.returncode}) after {wall:.0f} s: nothing recorded",
