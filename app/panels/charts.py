@@ -4,7 +4,7 @@ viser's uPlot charts are canvases: a screen reader finds nothing in them, and uP
 only. So every chart of the page is a :class:`Chart`: viser's chart and, right after it, a visually
 hidden element (``data-chart-description``) that says in the page's language what the chart shows,
 computed from the very data it is sent: its title, its x quantity and range, and per series its
-smallest and largest value and where. The client patch (``app/serving/client_patch.js``, fix 11) makes
+smallest and largest value and where. The client patch (``app/serving/client_patch.js``, fix 12) makes
 the plot area a ``role="img"`` named by the title and described by that text. A chart whose x is time
 takes its x range from a :class:`TimeWindow` ("shown from [s]", "shown to [s]": a click on a
 slider's track, its arrow keys, or a number typed); a chart whose zoom serves nothing is built with
@@ -30,7 +30,7 @@ from lessons.i18n import ENGLISH, Translator
 from ..safe_text import Notice
 from ..serving import viser_private as vp
 
-DESCRIPTION = "data-chart-description"  # the attribute client_patch.js (fix 11) looks for
+DESCRIPTION = "data-chart-description"  # the attribute client_patch.js (fix 12) looks for
 _UNIT = re.compile(r"\s*\[([^\]]+)\]")
 DESCRIBE_EVERY = 1.0  # s, at most, between two descriptions of a chart's new data
 NO_DRAG = viser.uplot.Cursor(drag=viser.uplot.Cursor_Drag(x=False, y=False, setScale=False))
@@ -114,7 +114,7 @@ def describe(
 
 
 def description_html(title: str, text: str) -> str:
-    """The hidden element fix 11 points the chart at: its name (the title) and its description."""
+    """The hidden element fix 12 points the chart at: its name (the title) and its description."""
     return (
         f'<div class="idm-visually-hidden" aria-hidden="true" {DESCRIPTION}>'
         f"<span data-chart-name>{html.escape(title)}</span> "

@@ -1,5 +1,5 @@
 """In Chromium: a chart is an image named by its title and described by its data in words (the client
-patch's fix 11 points the plot at the server's description), and the shown-time sliders zoom it
+patch's fix 12 points the plot at the server's description), and the shown-time sliders zoom it
 without a drag: a key press and a click on a track change uPlot's own x scale in the page."""
 
 from __future__ import annotations
